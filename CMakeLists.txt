@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(leverarm VERSION 0.1.0 DESCRIPTION "Lever arms from total-station surveys" LANGUAGES CXX)
+
+option(LEVERARM_WERROR "Treat warnings as errors" OFF)
+option(LEVERARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LEVERARM_BUILD_TESTS "Build the test suite" ON)
+option(LEVERARM_BUILD_BENCH "Build the benchmarks" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(cmake/warnings.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)            # Boost.Math is header-only
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(apps/leverarm)
+
+if(LEVERARM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LEVERARM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,25 @@
+#pragma once
+// The subcommands of the leverarm tool. Each parses its options, calls the library, writes.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+namespace leverarm::app {
+
+// FORMAT.md's exit codes.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitTestFailed = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNoSolution = 3;
+inline constexpr int kExitInternal = 4;
+
+struct SolveArgs {
+  std::string input;
+  std::string json;                      // empty: none; "-": standard output
+  std::optional<std::string> estimator;  // overrides options.estimator
+  bool quiet = false;
+};
+CLI::App* add_solve_command(CLI::App& app, SolveArgs& args);
+int run_solve(SolveArgs const& args);
+
+}  // namespace leverarm::app

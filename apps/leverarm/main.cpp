@@ -1,0 +1,42 @@
+// leverarm: the command line. A dispatch table over the library; no numerics here.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "leverarm/core/error.hpp"
+#include "leverarm/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace leverarm::app;
+  CLI::App app{"leverarm: lever arms of aiding sensors in the IMU frame from total-station surveys"};
+  app.set_version_flag("--version", std::string("leverarm ") + leverarm::kVersion);
+  app.require_subcommand(1);
+  SolveArgs solve_args;
+  CLI::App* solve = add_solve_command(app, solve_args);
+  try {
+    app.parse(argc, argv);
+  } catch (CLI::ParseError const& e) {
+    int const code = app.exit(e);  // prints help/version (0) or the usage error
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    if (solve->parsed()) return run_solve(solve_args);
+  } catch (leverarm::InputError const& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (leverarm::InternalError const& e) {
+    std::cerr << e.what() << "\n";
+    return kExitInternal;
+  } catch (leverarm::Error const& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (std::exception const& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// Frames and rotations (docs/method.md §2, Eqs. M1–M4). Names follow `a_R_b`: v_a = a_R_b · v_b.
+///  - `marker`: the project file's frame of the reference coordinates, FRD or FLU;
+///  - `level`:  x, y horizontal, z down along the plumb line; x is the horizontal projection of the
+///              marker x axis. All observation equations are written in it;
+///  - `imu`:    the IMU navigation frame (origin and axes from the file's `imu` key).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string_view>
+
+namespace leverarm {
+
+enum class MarkerFrame {
+  FRD,  ///< x forward, y right, z down (the default)
+  FLU,  ///< x forward, y left, z up (ROS REP-103)
+};
+
+[[nodiscard]] std::string_view name(MarkerFrame frame);
+[[nodiscard]] std::optional<MarkerFrame> parse_marker_frame(std::string_view text);
+
+/// Active rotations about the coordinate axes by `angle_rad` (right-handed).
+[[nodiscard]] Eigen::Matrix3d rotation_x(double angle_rad);
+[[nodiscard]] Eigen::Matrix3d rotation_y(double angle_rad);
+[[nodiscard]] Eigen::Matrix3d rotation_z(double angle_rad);
+
+/// z-y-x Euler angles to the rotation R = Rz(yaw)·Ry(pitch)·Rx(roll) (Eq. M2): the axes of a frame
+/// b with attitude (roll, pitch, yaw) relative to a, expressed in a: a_R_b.
+[[nodiscard]] Eigen::Matrix3d rotation_from_rpy(Eigen::Vector3d const& rpy_rad);
+
+/// The level frame's axes from the marker frame's (Eq. M3):
+/// level_R_marker = F · Ry(pitch) · Rx(roll), F = I for FRD and diag(1, −1, −1) for FLU (whose roll
+/// and pitch are taken w.r.t. a level forward-left-up frame, as FORMAT.md defines them).
+[[nodiscard]] Eigen::Matrix3d level_R_marker(MarkerFrame frame, double roll_rad, double pitch_rad);
+
+/// Partial derivatives of level_R_marker w.r.t. roll and pitch (Eq. M4).
+[[nodiscard]] Eigen::Matrix3d d_level_R_marker_d_roll(MarkerFrame frame, double roll_rad, double pitch_rad);
+[[nodiscard]] Eigen::Matrix3d d_level_R_marker_d_pitch(MarkerFrame frame, double roll_rad, double pitch_rad);
+
+}  // namespace leverarm

@@ -1,0 +1,132 @@
+#pragma once
+/// @file
+/// A survey as the project file describes it (FORMAT.md, `leverarm/1`), in SI units: metres and
+/// radians, face two still as measured. `io::read_project` fills it; `model::Network` turns it into
+/// unknowns and scalar observations. Every element remembers where it was written, so that errors
+/// found later (an unknown name, an undetermined target) can still name the file and line.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "leverarm/core/angle.hpp"
+#include "leverarm/core/error.hpp"
+#include "leverarm/core/frames.hpp"
+
+namespace leverarm {
+
+/// A priori standard deviations of an instrument (FORMAT.md `instrument`). Empty = not given here
+/// (a station's override falls back to the project default; the default falls back to 0).
+struct Accuracy {
+  std::optional<double> distance_m;     ///< constant part a of σ_D = sqrt(a² + (b·1e-6·D)²) (Eq. M10)
+  std::optional<double> distance_ppm;   ///< proportional part b [ppm]
+  std::optional<double> direction_rad;  ///< one pointing's horizontal direction
+  std::optional<double> zenith_rad;     ///< one pointing's zenith angle
+  std::optional<double> centering_m;    ///< target centring (the station is free: Eq. M10)
+  [[nodiscard]] bool empty() const {
+    return !distance_m && !distance_ppm && !direction_rad && !zenith_rad && !centering_m;
+  }
+  /// This accuracy with every empty member taken from `fallback`.
+  [[nodiscard]] Accuracy or_else(Accuracy const& fallback) const;
+};
+
+/// A reference point on the IMU casing, coordinates in the marker frame.
+struct Marker {
+  std::string name;
+  Eigen::Vector3d xyz_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_m = Eigen::Vector3d::Zero();  ///< all zero: fixed (known exactly)
+  SourceLocation where;
+  [[nodiscard]] bool fixed() const { return sigma_m.isZero(); }
+};
+
+/// An unknown point (a reflector, a sensor's reference point).
+struct Target {
+  std::string name;
+  std::optional<Eigen::Vector3d> approx_m;  ///< approximate marker-frame coordinates, if given
+  SourceLocation where;
+};
+
+/// One pointing from a station: any of slant distance, horizontal direction and zenith angle, as
+/// read (a zenith angle above π is a face-two pointing).
+struct Pointing {
+  std::string target;
+  std::optional<double> distance_m;
+  std::optional<double> direction_rad;
+  std::optional<double> zenith_rad;
+  std::optional<double> sigma_distance_m;   ///< overrides the instrument's σ for this value
+  std::optional<double> sigma_direction_rad;
+  std::optional<double> sigma_zenith_rad;
+  double prism_constant_m = 0.0;  ///< added to the measured distance (absolute convention, Eq. M9)
+  SourceLocation where;
+  [[nodiscard]] bool measured_anything() const { return distance_m || direction_rad || zenith_rad; }
+};
+
+/// One instrument set-up.
+struct Setup {
+  std::string name;
+  std::optional<Eigen::Vector3d> approx_m;  ///< approximate marker-frame position, if given
+  Accuracy accuracy;                        ///< this station's overrides of the project default
+  std::vector<Pointing> pointings;
+  SourceLocation where;
+};
+
+/// How the marker frame's xy plane relates to the level (FORMAT.md `tilt`).
+struct Tilt {
+  enum class Mode { level, free, observed };
+  Mode mode = Mode::level;
+  double roll_rad = 0.0;   ///< observed roll (Mode::observed)
+  double pitch_rad = 0.0;  ///< observed pitch (Mode::observed)
+  double sigma_rad = 0.0;  ///< σ of the observed roll and pitch
+  SourceLocation where;
+};
+
+/// The IMU navigation frame within the marker frame.
+struct Imu {
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  ///< marker frame
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();   ///< marker → IMU axes, z-y-x (Eq. M2)
+};
+
+/// A sensor whose lever arm is wanted: point `point` plus `offset_m` in IMU axes.
+struct Sensor {
+  std::string name;
+  std::string point;
+  Eigen::Vector3d offset_imu_m = Eigen::Vector3d::Zero();
+  SourceLocation where;
+};
+
+/// lsq: least squares, every observation tested and flagged, none removed; snooping: iterative
+/// data snooping (Eq. M36); huber, danish: robust M-estimation (Eqs. M40–M41).
+enum class Estimator { lsq, snooping, huber, danish };
+[[nodiscard]] char const* name(Estimator estimator);
+
+/// FORMAT.md `options`, with defaults.
+struct Options {
+  Estimator estimator = Estimator::lsq;
+  double alpha = 0.001;         ///< size of each single-observation test (Baarda's α0)
+  double alpha_global = 0.05;   ///< size of the global (variance factor) test
+  double power = 0.80;          ///< power β0 of the single-observation tests (MDB)
+  double confidence = 0.95;     ///< level of the lever arms' confidence regions
+  double convergence_m = 1e-6;  ///< stop once every correction is below it (Eq. M20)
+  int max_iterations = 50;
+  double huber_k = 1.5;   ///< Huber's tuning constant, in units of σ (Eq. M40)
+  double danish_k = 2.0;  ///< Danish method's threshold, in units of σ (Eq. M41)
+};
+
+/// The whole project.
+struct Survey {
+  std::string source;  ///< the file it was read from (for messages)
+  std::string title;
+  AngleUnit angle_unit = AngleUnit::deg;
+  MarkerFrame frame = MarkerFrame::FRD;
+  Accuracy instrument;
+  std::vector<Marker> markers;
+  std::vector<Target> targets;
+  std::vector<Setup> stations;
+  Tilt tilt;
+  Imu imu;
+  std::vector<Sensor> sensors;  ///< empty in the file: every target is reported as a sensor
+  Options options;
+};
+
+}  // namespace leverarm

@@ -1,0 +1,16 @@
+#pragma once
+/// @file
+/// The result as JSON, `format: leverarm-result/1` (FORMAT.md). Lengths in metres; angles in the
+/// project's angle_unit; residuals in the sense of the value as read (face two included). Every
+/// field of the schema is written; fields beyond it (program, snooping, robust, variance
+/// components, confidence regions, per-row details) extend it without changing its meaning.
+
+#include <nlohmann/json.hpp>
+
+#include "leverarm/solve_survey.hpp"
+
+namespace leverarm::io {
+
+[[nodiscard]] nlohmann::json result_to_json(Result const& result);
+
+}  // namespace leverarm::io

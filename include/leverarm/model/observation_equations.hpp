@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// Observation equations of a levelled total station (docs/method.md §3, Eqs. M5–M7) as functions of
+/// the level-frame vector d = level_R_marker · (p_marker − s_marker) from the instrument's centre
+/// to the target (Eq. M4). Each returns the value and its gradient J_value_d (row, 1/m or rad/m);
+/// the chain rule to points, stations and tilt is in network.cpp (Eq. M11).
+
+#include <Eigen/Core>
+
+namespace leverarm::model {
+
+struct Linearized {
+  double value = 0.0;
+  Eigen::RowVector3d J_value_d = Eigen::RowVector3d::Zero();
+};
+
+/// Slant distance |d| in metres (Eq. M5). Gradient dᵀ/|d|; zero at d = 0.
+[[nodiscard]] Linearized slant_distance(Eigen::Vector3d const& d_level);
+
+/// Azimuth of d, clockwise from level x seen from above (z down), in [0, 2π) rad (Eq. M6). The
+/// horizontal direction read is azimuth + orientation. Gradient zero when d is vertical.
+[[nodiscard]] Linearized azimuth(Eigen::Vector3d const& d_level);
+
+/// Zenith angle of d in [0, π] rad, 0 straight up (Eq. M7). Gradient zero when d is vertical.
+[[nodiscard]] Linearized zenith_angle(Eigen::Vector3d const& d_level);
+
+}  // namespace leverarm::model

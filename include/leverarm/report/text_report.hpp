@@ -1,0 +1,19 @@
+#pragma once
+/// @file
+/// The readable report of a `Result`: summary and global test, the lever arms first (what the
+/// user came for), then points and stations, outlier handling, reliability warnings, variance
+/// components and the residual table. Distances in mm, angles in arc-seconds (mgon for gon
+/// projects), coordinates in m. Formats only; computes nothing.
+
+#include <string>
+
+#include "leverarm/solve_survey.hpp"
+
+namespace leverarm::report {
+
+[[nodiscard]] std::string text_report(Result const& result);
+
+/// The short explanation of a failed run (exit 3): what is undetermined or did not converge.
+[[nodiscard]] std::string failure_report(Result const& result);
+
+}  // namespace leverarm::report

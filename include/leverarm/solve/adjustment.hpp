@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Gauss–Newton adjustment of indirect observations (docs/method.md §5, Eqs. M16–M22), with
+/// Levenberg–Marquardt damping whenever a full step would increase the weighted sum of squares,
+/// and a Cholesky (LDLᵀ) factorization of the Jacobi-scaled normal matrix that detects rank
+/// deficiency and names the undetermined parameters from its null space.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "leverarm/model/network.hpp"
+
+namespace leverarm::solve {
+
+inline constexpr int kDefaultMaxIterations = 50;
+
+struct SolveOptions {
+  int max_iterations = kDefaultMaxIterations;
+  /// Converged once max_j |Δx_j| < convergence_m, an angular correction counting as the arc it
+  /// sweeps at the survey's longest sight, |Δω|·D_max (Eq. M20).
+  double convergence_m = 1e-6;
+  /// A pivot of the Jacobi-scaled normal matrix (unit diagonal) below this marks a rank defect:
+  /// the parameter combination is then determined 1e5 times worse than by its own observations,
+  /// i.e. more than 10 of double precision's 16 digits are lost solving for it (Eq. M19).
+  double rank_tolerance = 1e-10;
+};
+
+enum class Termination {
+  converged,       ///< the last correction met SolveOptions::convergence_m
+  max_iterations,  ///< not converged within SolveOptions::max_iterations; x is the last iterate
+  rank_deficient,  ///< the normal matrix is singular: Summary::undetermined names what
+  diverged,        ///< no damped step reduced the cost, or the cost became non-finite
+};
+[[nodiscard]] char const* name(Termination termination);
+
+struct IterationRecord {
+  int iteration = 0;
+  double cost = 0.0;              ///< vᵀPv before the step
+  double max_correction_m = 0.0;  ///< the step's size in the sense of Eq. M20
+  double damping = 0.0;           ///< Levenberg–Marquardt λ used for the step (0 = Gauss–Newton)
+  double step_fraction = 1.0;     ///< fraction of the Gauss–Newton step taken (undamped steps)
+};
+
+struct Summary {
+  Termination termination = Termination::max_iterations;
+  std::string message;  ///< with numbers: "converged in 3 iterations, last correction 2.1e-09 m"
+  std::vector<IterationRecord> iterations;
+  /// When rank_deficient: one line per null-space direction, naming its parameters.
+  std::vector<std::string> undetermined;
+  [[nodiscard]] bool usable() const { return termination == Termination::converged; }
+};
+
+/// The adjusted state at the last iterate. When `summary.usable()` is false only `summary`, `x`
+/// and the observation-space vectors are meaningful.
+struct Adjustment {
+  Summary summary;
+  Eigen::VectorXd x;         ///< parameters (Eq. M12), m and rad
+  Eigen::MatrixXd Qxx;       ///< (AᵀPA)⁻¹: the parameters' covariance for σ0 = 1 [m², rad²] (Eq. M21)
+  Eigen::MatrixXd J;         ///< A at x
+  Eigen::VectorXd computed;  ///< f(x)
+  Eigen::VectorXd residual;  ///< v = f(x) − l (Eq. M15)
+  Eigen::VectorXd sigma;     ///< a priori σ_i at x (Eq. M10)
+  Eigen::VectorXd weight;    ///< p_i = factor_i / σ_i² (factor 0: excluded)
+  Eigen::VectorXd factor;    ///< weight factors used (robust estimation, snooping)
+  double vtpv = 0.0;         ///< Σ p_i v_i²
+  Eigen::Index active = 0;   ///< observations with factor > 0
+  Eigen::Index dof = 0;      ///< active − unknowns (Eq. M22)
+};
+
+/// Adjusts `network` from `x0`. `factor` (empty = all 1) scales each observation's weight; 0
+/// removes it. Never throws for numerical reasons: the outcome is in the Summary.
+[[nodiscard]] Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0,
+                                SolveOptions const& options, Eigen::VectorXd const& factor = {});
+
+}  // namespace leverarm::solve

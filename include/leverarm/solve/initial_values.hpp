@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// Approximate values in closed form, so that no approximation is needed in the project file
+/// (docs/method.md §6, Eqs. M23–M26):
+///  - a station's position and orientation from the polar vectors to points already known, by a
+///    least-squares fit: yaw only (2D Procrustes) when the tilt is known, a full rigid fit (Kabsch)
+///    that also gives roll and pitch when the tilt is free;
+///  - a target by the polar point from a placed station, or by intersecting the rays of several.
+/// Approximations given in the file are used as they are; they only start the iteration.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "leverarm/model/network.hpp"
+
+namespace leverarm::solve {
+
+struct InitialValues {
+  Eigen::VectorXd x;
+  /// What could not be placed, in plain words; empty on success.
+  std::vector<std::string> problems;
+  [[nodiscard]] bool ok() const { return problems.empty(); }
+};
+
+[[nodiscard]] InitialValues initial_values(model::Network const& network, Tilt const& tilt);
+
+}  // namespace leverarm::solve

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// The whole job on one survey: model, approximate values, adjustment, outlier handling (data
+/// snooping or robust M-estimation), tests and the sensors' lever arms in the IMU frame with
+/// their covariance and external reliability. Reports and exports format a `Result`; they
+/// compute nothing themselves.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "leverarm/core/survey.hpp"
+#include "leverarm/model/network.hpp"
+#include "leverarm/solve/adjustment.hpp"
+#include "leverarm/stats/quality.hpp"
+#include "leverarm/stats/testing.hpp"
+
+namespace leverarm {
+
+/// A sensor's lever arm: l_imu = imu_R_marker · (p_marker − o_marker) + offset_imu (Eq. M37).
+struct SensorResult {
+  std::string name;
+  std::size_t point = 0;                  ///< index into Network::points
+  Eigen::Vector3d lever_arm_imu_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cov_apriori_imu = Eigen::Matrix3d::Zero();  ///< σ0 = 1 [m²] (Eq. M38)
+  /// External reliability (Eq. M39): the largest shift of the lever arm that a just-undetectable
+  /// blunder (one MDB) in any single controlled observation causes, and that observation.
+  Eigen::Vector3d mdb_effect_imu_m = Eigen::Vector3d::Zero();
+  std::optional<std::size_t> mdb_effect_observation;
+  /// Observations with r_i < kUncontrolled whose blunder would move this lever arm unseen.
+  std::vector<std::size_t> uncontrolled_observations;
+  stats::ConfidenceRegion region;  ///< a posteriori (or a priori at zero redundancy)
+};
+
+/// One step of iterative data snooping: observation `observation` had the largest |w| and went.
+struct SnoopingStep {
+  std::size_t observation = 0;
+  double w = 0.0;
+  double critical = 0.0;
+};
+
+struct Result {
+  Survey survey;
+  model::Network network;
+  std::vector<std::string> problems;  ///< why no solution could be computed (with adjustment)
+  solve::Adjustment adjustment;
+  std::optional<double> sigma0;       ///< a posteriori, empty at zero redundancy
+  stats::GlobalTest global;
+  std::vector<stats::ObservationTest> tests;
+  std::vector<SnoopingStep> snooping;
+  stats::RobustSummary robust;                 ///< filled for huber and danish
+  std::vector<stats::VarianceComponent> variance_components;
+  std::vector<SensorResult> sensors;
+  std::vector<std::string> warnings;  ///< plain-language findings for the report
+  Eigen::Matrix3d imu_R_marker = Eigen::Matrix3d::Identity();
+
+  [[nodiscard]] bool usable() const { return problems.empty() && adjustment.summary.usable(); }
+  /// σ̂0² when it exists, else 1: the factor that turns Qxx into the a posteriori covariance.
+  [[nodiscard]] double variance_factor() const { return sigma0 ? *sigma0 * *sigma0 : 1.0; }
+  [[nodiscard]] bool any_outlier() const;
+  /// FORMAT.md's exit code: 0 done, 1 done but a test failed, 3 no usable solution.
+  [[nodiscard]] int exit_code() const;
+};
+
+/// Runs the whole job. Throws InputError for input the model rejects (unknown names, ...);
+/// numerical failure is a Result whose usable() is false, with the reason in `problems` or in
+/// the adjustment's summary.
+[[nodiscard]] Result solve_survey(Survey const& survey);
+
+}  // namespace leverarm

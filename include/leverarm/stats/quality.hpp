@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// Quality beyond the single-observation tests (docs/method.md §8–§10): confidence regions of a
+/// 3D point (Eqs. M42–M44), robust M-estimation by iteratively reweighted least squares (Huber,
+/// Danish; Eqs. M40–M41) and variance component estimation per observation group (Förstner's
+/// iterative estimator; Eqs. M45–M47).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "leverarm/core/survey.hpp"
+#include "leverarm/model/network.hpp"
+#include "leverarm/solve/adjustment.hpp"
+
+namespace leverarm::stats {
+
+/// A 2D standard (1σ) ellipse of two coordinates.
+struct Ellipse2D {
+  double semi_major_m = 0.0;
+  double semi_minor_m = 0.0;
+  double angle_rad = 0.0;  ///< of the major axis, from the first coordinate toward the second
+};
+
+/// A confidence ellipsoid: {x : (x − x̂)ᵀ C⁻¹ (x − x̂) ≤ k²}, semi-axes k·sqrt(λ_j).
+struct ConfidenceRegion {
+  double level = 0.95;
+  double scale = 0.0;  ///< k: sqrt(χ²_3(level)) a priori, sqrt(3·F_{3,f}(level)) a posteriori
+  bool posterior = false;
+  Eigen::Vector3d semi_axes_m = Eigen::Vector3d::Zero();  ///< descending
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();      ///< columns: unit directions
+  Ellipse2D plan;  ///< x–y (view from above)
+  Ellipse2D side;  ///< x–z (view from the side)
+};
+
+/// `cov` is the a priori covariance (σ0 = 1) when `dof` is empty, else the a posteriori one with
+/// σ̂0 estimated from `dof` degrees of freedom (Eqs. M42–M44).
+[[nodiscard]] ConfidenceRegion confidence_region(Eigen::Matrix3d const& cov, double level,
+                                                 std::optional<Eigen::Index> dof);
+[[nodiscard]] Ellipse2D standard_ellipse(Eigen::Matrix2d const& cov);
+
+/// Robust weight factor of a standardized residual ū = v / (σ·sqrt(r)) (Eqs. M40, M41).
+[[nodiscard]] double robust_factor(Estimator estimator, double standardized, double k);
+
+struct RobustStep {
+  int iteration = 0;
+  double max_factor_change = 0.0;
+};
+struct RobustSummary {
+  bool used = false;
+  Estimator estimator = Estimator::lsq;
+  double k = 0.0;
+  double scale = 1.0;  ///< robust estimate of σ0 (1.4826 · median |ū|) at the last iteration
+  int iterations = 0;
+  bool converged = false;
+  std::vector<RobustStep> steps;
+  std::string message;
+};
+
+/// IRLS from `start` (a converged least-squares adjustment): re-adjusts with robust weight factors
+/// until the factors change by less than 1e-6 (Eq. M40'). `factor0` are the fixed factors (0 for
+/// excluded observations). Returns the final adjustment.
+[[nodiscard]] solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment const& start,
+                                              solve::SolveOptions const& options, Estimator estimator, double k,
+                                              RobustSummary& summary);
+
+/// One observation group's variance factor.
+struct VarianceComponent {
+  std::string group;              ///< "distance", "direction @ TS1", ...
+  std::vector<std::size_t> members;
+  double redundancy = 0.0;        ///< r_g = Σ r_i (Eq. M46)
+  std::optional<double> factor;   ///< σ̂_g² (the a priori variances should be multiplied by it)
+  std::optional<double> factor_sd;  ///< ≈ σ̂_g²·sqrt(2/r_g) (Eq. M47)
+  bool realistic = true;          ///< 1 inside factor ± 1.96·factor_sd
+  std::string verdict;            ///< a sentence for the report
+};
+
+/// Förstner's iterative estimator over groups by kind, and by kind per station when there are
+/// several stations (Eq. M45). Diagnostic only: the reported solution keeps the a priori weights.
+[[nodiscard]] std::vector<VarianceComponent> variance_components(model::Network const& network,
+                                                                 solve::Adjustment const& adj,
+                                                                 solve::SolveOptions const& options);
+
+}  // namespace leverarm::stats

@@ -1,0 +1,27 @@
+#include "leverarm/core/error.hpp"
+
+#include <fmt/format.h>
+
+namespace leverarm {
+
+std::string SourceLocation::str() const {
+  if (line <= 0) return file;
+  if (column <= 0) return fmt::format("{}:{}", file, line);
+  return fmt::format("{}:{}:{}", file, line, column);
+}
+
+namespace {
+std::string located(SourceLocation const& where, std::string const& message) {
+  std::string const place = where.str();
+  return place.empty() ? message : place + ": " + message;
+}
+}  // namespace
+
+InputError::InputError(SourceLocation where, std::string const& message)
+    : Error(located(where, message)), where_(std::move(where)), message_(message) {}
+
+void assertion_failed(char const* condition, char const* file, int line, std::string const& why) {
+  throw InternalError(fmt::format("internal error: {} ({}:{}): {}", condition, file, line, why));
+}
+
+}  // namespace leverarm

@@ -1,0 +1,55 @@
+#include "leverarm/core/frames.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace leverarm {
+
+std::string_view name(MarkerFrame frame) { return frame == MarkerFrame::FRD ? "FRD" : "FLU"; }
+
+std::optional<MarkerFrame> parse_marker_frame(std::string_view text) {
+  if (text == "FRD") return MarkerFrame::FRD;
+  if (text == "FLU") return MarkerFrame::FLU;
+  return std::nullopt;
+}
+
+Eigen::Matrix3d rotation_x(double angle_rad) {
+  return Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+}
+Eigen::Matrix3d rotation_y(double angle_rad) {
+  return Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
+Eigen::Matrix3d rotation_z(double angle_rad) {
+  return Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+Eigen::Matrix3d rotation_from_rpy(Eigen::Vector3d const& rpy_rad) {
+  return rotation_z(rpy_rad.z()) * rotation_y(rpy_rad.y()) * rotation_x(rpy_rad.x());
+}
+
+namespace {
+Eigen::Matrix3d axis_flip(MarkerFrame frame) {
+  return frame == MarkerFrame::FRD ? Eigen::Matrix3d::Identity()
+                                   : Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix();
+}
+// Derivatives of the elementary rotations: dRx/dφ = Rx(φ)·[e_x]×, dRy/dθ = Ry(θ)·[e_y]× (Eq. M4).
+Eigen::Matrix3d skew(Eigen::Vector3d const& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+}  // namespace
+
+Eigen::Matrix3d level_R_marker(MarkerFrame frame, double roll_rad, double pitch_rad) {
+  return axis_flip(frame) * rotation_y(pitch_rad) * rotation_x(roll_rad);
+}
+
+Eigen::Matrix3d d_level_R_marker_d_roll(MarkerFrame frame, double roll_rad, double pitch_rad) {
+  return axis_flip(frame) * rotation_y(pitch_rad) * rotation_x(roll_rad) * skew(Eigen::Vector3d::UnitX());
+}
+
+Eigen::Matrix3d d_level_R_marker_d_pitch(MarkerFrame frame, double roll_rad, double pitch_rad) {
+  return axis_flip(frame) * rotation_y(pitch_rad) * skew(Eigen::Vector3d::UnitY()) * rotation_x(roll_rad);
+}
+
+}  // namespace leverarm

@@ -1,0 +1,443 @@
+#include "leverarm/io/read_project.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace leverarm::io {
+
+std::string did_you_mean(std::string const& word, std::vector<std::string> const& candidates) {
+  // Levenshtein distance; a candidate within a third of the word's length (at least 1, at most 3
+  // edits) is a plausible misspelling.
+  auto distance = [](std::string const& a, std::string const& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        std::size_t const above = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+        diagonal = above;
+      }
+    }
+    return row[b.size()];
+  };
+  std::size_t const allowed = std::clamp<std::size_t>(word.size() / 3, 1, 3);
+  std::string best;
+  std::size_t best_distance = allowed + 1;
+  for (auto const& c : candidates) {
+    std::size_t const d = distance(word, c);
+    if (d < best_distance) best = c, best_distance = d;
+  }
+  return best;
+}
+
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  SourceLocation where(YAML::Node const& node) const {
+    YAML::Mark const mark = node.Mark();
+    if (mark.is_null()) return {source_, 0, 0};
+    return {source_, mark.line + 1, mark.column + 1};
+  }
+
+  [[noreturn]] void fail(YAML::Node const& node, std::string const& message) const {
+    throw InputError(where(node), message);
+  }
+
+  static std::string text_of(YAML::Node const& node) {
+    if (node.IsScalar()) return node.Scalar();
+    if (node.IsNull()) return "~";
+    if (node.IsSequence()) return "a list";
+    if (node.IsMap()) return "a mapping";
+    return "nothing";
+  }
+
+  void require_map(YAML::Node const& node, std::string const& what) const {
+    if (!node.IsMap()) fail(node, fmt::format("{} must be a mapping of keys to values, not {}", what, text_of(node)));
+  }
+
+  void check_keys(YAML::Node const& map, std::vector<std::string> const& allowed, std::string const& what) const {
+    std::set<std::string> seen;
+    for (auto const& item : map) {
+      std::string const key = item.first.as<std::string>();
+      if (!seen.insert(key).second) fail(item.first, fmt::format("{}: key '{}' appears twice", what, key));
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string const hint = did_you_mean(key, allowed);
+      std::string list;
+      for (auto const& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(item.first, hint.empty() ? fmt::format("{}: unknown key '{}' (known keys: {})", what, key, list)
+                                    : fmt::format("{}: unknown key '{}'; did you mean '{}'?", what, key, hint));
+    }
+  }
+
+  double number(YAML::Node const& node, std::string const& what) const {
+    if (!node.IsScalar()) fail(node, fmt::format("{}: expected a number, got {}", what, text_of(node)));
+    std::string const& s = node.Scalar();
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(s, &used);
+    } catch (std::exception const&) {
+      used = 0;
+    }
+    if (used == 0 || used != s.size() || !std::isfinite(value)) {
+      fail(node, fmt::format("{}: expected a number, got '{}'", what, s));
+    }
+    return value;
+  }
+
+  double positive(YAML::Node const& node, std::string const& what) const {
+    double const v = number(node, what);
+    if (!(v > 0.0)) fail(node, fmt::format("{}: must be greater than 0, got {}", what, node.Scalar()));
+    return v;
+  }
+
+  double non_negative(YAML::Node const& node, std::string const& what) const {
+    double const v = number(node, what);
+    if (v < 0.0) fail(node, fmt::format("{}: must not be negative, got {}", what, node.Scalar()));
+    return v;
+  }
+
+  double fraction(YAML::Node const& node, std::string const& what) const {
+    double const v = number(node, what);
+    if (!(v > 0.0 && v < 1.0)) fail(node, fmt::format("{}: must lie strictly between 0 and 1, got {}", what, node.Scalar()));
+    return v;
+  }
+
+  std::string string(YAML::Node const& node, std::string const& what) const {
+    if (!node.IsScalar() || node.Scalar().empty()) fail(node, fmt::format("{}: expected a name, got {}", what, text_of(node)));
+    return node.Scalar();
+  }
+
+  Eigen::Vector3d vec3(YAML::Node const& node, std::string const& what) const {
+    if (!node.IsSequence() || node.size() != 3) {
+      fail(node, fmt::format("{}: expected three numbers [x, y, z] in metres, got {}", what, text_of(node)));
+    }
+    return {number(node[0], what + " x"), number(node[1], what + " y"), number(node[2], what + " z")};
+  }
+
+  std::string const& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+constexpr double kMm = 1e-3;
+
+AngleUnit read_angle_unit(Reader const& r, YAML::Node const& root) {
+  YAML::Node const node = root["angle_unit"];
+  if (!node) r.fail(root, "angle_unit is missing: add `angle_unit: deg` (or gon, rad) for the file's angles");
+  auto const unit = parse_angle_unit(r.string(node, "angle_unit"));
+  if (!unit) r.fail(node, fmt::format("angle_unit: '{}' is not deg, gon or rad", node.Scalar()));
+  return *unit;
+}
+
+Accuracy read_accuracy(Reader const& r, YAML::Node const& node, std::string const& what) {
+  r.require_map(node, what);
+  r.check_keys(node, {"distance_mm", "distance_ppm", "direction_arcsec", "zenith_arcsec", "centering_mm"}, what);
+  Accuracy a;
+  if (auto n = node["distance_mm"]) a.distance_m = r.non_negative(n, what + ".distance_mm") * kMm;
+  if (auto n = node["distance_ppm"]) a.distance_ppm = r.non_negative(n, what + ".distance_ppm");
+  if (auto n = node["direction_arcsec"]) a.direction_rad = r.non_negative(n, what + ".direction_arcsec") * kArcsecond_rad;
+  if (auto n = node["zenith_arcsec"]) a.zenith_rad = r.non_negative(n, what + ".zenith_arcsec") * kArcsecond_rad;
+  if (auto n = node["centering_mm"]) a.centering_m = r.non_negative(n, what + ".centering_mm") * kMm;
+  bool const all_zero = a.distance_m.value_or(0.0) == 0.0 && a.distance_ppm.value_or(0.0) == 0.0 &&
+                        a.direction_rad.value_or(0.0) == 0.0 && a.zenith_rad.value_or(0.0) == 0.0 &&
+                        a.centering_m.value_or(0.0) == 0.0;
+  if (all_zero) r.fail(node, fmt::format("{}: give at least one non-zero standard deviation, e.g. distance_mm: 1", what));
+  return a;
+}
+
+void read_markers(Reader const& r, YAML::Node const& node, Survey& survey) {
+  r.require_map(node, "markers");
+  for (auto const& item : node) {
+    Marker m;
+    m.name = r.string(item.first, "marker name");
+    m.where = r.where(item.first);
+    std::string const what = "marker " + m.name;
+    YAML::Node const value = item.second;
+    if (value.IsSequence()) {
+      m.xyz_m = r.vec3(value, what);
+    } else if (value.IsMap()) {
+      r.check_keys(value, {"xyz", "sigma_mm"}, what);
+      if (!value["xyz"]) r.fail(value, what + ": `xyz: [x, y, z]` is missing");
+      m.xyz_m = r.vec3(value["xyz"], what + " xyz");
+      if (YAML::Node const s = value["sigma_mm"]) {
+        if (s.IsSequence()) {
+          if (s.size() != 3) r.fail(s, what + ": sigma_mm is one number or three [sx, sy, sz]");
+          for (int k = 0; k < 3; ++k) m.sigma_m[k] = r.positive(s[k], what + " sigma_mm") * kMm;
+        } else {
+          m.sigma_m.setConstant(r.positive(s, what + " sigma_mm") * kMm);
+        }
+      }
+    } else {
+      r.fail(value, fmt::format("{}: expected [x, y, z] or {{xyz: [x, y, z], sigma_mm: s}}, got {}", what,
+                                Reader::text_of(value)));
+    }
+    survey.markers.push_back(m);
+  }
+}
+
+void read_targets(Reader const& r, YAML::Node const& node, Survey& survey) {
+  r.require_map(node, "targets");
+  for (auto const& item : node) {
+    Target t;
+    t.name = r.string(item.first, "target name");
+    t.where = r.where(item.first);
+    if (!item.second.IsNull()) t.approx_m = r.vec3(item.second, "target " + t.name);
+    survey.targets.push_back(t);
+  }
+}
+
+std::optional<double> optional_number(Reader const& r, YAML::Node const& node, std::string const& what) {
+  if (!node || node.IsNull()) return std::nullopt;
+  return r.number(node, what);
+}
+
+Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, std::string const& station) {
+  Pointing p;
+  p.where = r.where(row);
+  std::string const what = "station " + station + " observation";
+  YAML::Node distance, direction, zenith;
+  if (row.IsScalar()) {
+    p.target = r.string(row, what + " target");
+  } else if (row.IsSequence()) {
+    if (row.size() != 4 && row.size() != 1) {
+      r.fail(row, fmt::format("{}: a row is [target, slant_distance, direction, zenith] (use ~ for a value not "
+                              "measured), this one has {} entries",
+                              what, row.size()));
+    }
+    p.target = r.string(row[0], what + " target");
+    if (row.size() == 4) distance = row[1], direction = row[2], zenith = row[3];
+  } else if (row.IsMap()) {
+    r.check_keys(row, {"target", "distance", "direction", "zenith", "sigma_distance_mm", "sigma_direction_arcsec",
+                       "sigma_zenith_arcsec", "prism_constant_mm"},
+                 what);
+    if (!row["target"]) r.fail(row, what + ": `target` is missing");
+    p.target = r.string(row["target"], what + " target");
+    distance = row["distance"], direction = row["direction"], zenith = row["zenith"];
+    if (auto n = row["sigma_distance_mm"]) p.sigma_distance_m = r.positive(n, what + " sigma_distance_mm") * kMm;
+    if (auto n = row["sigma_direction_arcsec"]) p.sigma_direction_rad = r.positive(n, what + " sigma_direction_arcsec") * kArcsecond_rad;
+    if (auto n = row["sigma_zenith_arcsec"]) p.sigma_zenith_rad = r.positive(n, what + " sigma_zenith_arcsec") * kArcsecond_rad;
+    if (auto n = row["prism_constant_mm"]) p.prism_constant_m = r.number(n, what + " prism_constant_mm") * kMm;
+  } else {
+    r.fail(row, what + ": expected [target, slant_distance, direction, zenith]");
+  }
+  std::string const at = fmt::format("{} to {}", what, p.target);
+  double const circle = from_rad(2.0 * kPi, unit);
+  if (auto v = optional_number(r, distance, at + ": slant distance")) {
+    if (!(*v > 0.0)) r.fail(distance, fmt::format("{}: slant distance must be positive metres, got {}", at, distance.Scalar()));
+    p.distance_m = *v;
+  }
+  if (auto v = optional_number(r, direction, at + ": direction")) {
+    if (*v < 0.0 || *v >= circle) {
+      r.fail(direction, fmt::format("{}: direction {} is outside [0, {}) {}", at, direction.Scalar(), circle, name(unit)));
+    }
+    p.direction_rad = to_rad(*v, unit);
+  }
+  if (auto v = optional_number(r, zenith, at + ": zenith angle")) {
+    if (*v <= 0.0 || *v >= circle) {
+      r.fail(zenith, fmt::format("{}: zenith angle {} is outside (0, {}) {}", at, zenith.Scalar(), circle, name(unit)));
+    }
+    p.zenith_rad = to_rad(*v, unit);
+  }
+  return p;
+}
+
+void read_stations(Reader const& r, YAML::Node const& node, AngleUnit unit, Survey& survey) {
+  if (!node.IsSequence()) r.fail(node, "stations must be a list of set-ups (- name: ...)");
+  std::set<std::string> names;
+  for (YAML::Node const& st : node) {
+    r.require_map(st, "a station");
+    r.check_keys(st, {"name", "approx", "instrument", "observations"}, "station");
+    Setup s;
+    s.where = r.where(st);
+    if (!st["name"]) r.fail(st, "station: `name` is missing");
+    s.name = r.string(st["name"], "station name");
+    if (!names.insert(s.name).second) r.fail(st["name"], fmt::format("station name '{}' is used twice", s.name));
+    if (auto a = st["approx"]) s.approx_m = r.vec3(a, "station " + s.name + " approx");
+    if (auto i = st["instrument"]) s.accuracy = read_accuracy(r, i, "station " + s.name + " instrument");
+    YAML::Node const rows = st["observations"];
+    if (!rows || !rows.IsSequence() || rows.size() == 0) {
+      r.fail(rows ? rows : st, fmt::format("station {}: `observations` must be a non-empty list of rows", s.name));
+    }
+    for (YAML::Node const& row : rows) s.pointings.push_back(read_pointing(r, row, unit, s.name));
+    survey.stations.push_back(s);
+  }
+  if (survey.stations.empty()) r.fail(node, "stations: at least one station is needed");
+}
+
+Tilt read_tilt(Reader const& r, YAML::Node const& node, AngleUnit unit) {
+  Tilt t;
+  t.where = r.where(node);
+  if (node.IsScalar()) {
+    if (node.Scalar() == "level") return t;
+    if (node.Scalar() == "free") {
+      t.mode = Tilt::Mode::free;
+      return t;
+    }
+    r.fail(node, fmt::format("tilt: '{}' is not level, free or {{roll, pitch, sigma}}", node.Scalar()));
+  }
+  r.require_map(node, "tilt");
+  r.check_keys(node, {"roll", "pitch", "sigma"}, "tilt");
+  for (char const* key : {"roll", "pitch", "sigma"}) {
+    if (!node[key]) r.fail(node, fmt::format("tilt: `{}` is missing (all of roll, pitch and sigma, in {})", key, name(unit)));
+  }
+  t.mode = Tilt::Mode::observed;
+  t.roll_rad = to_rad(r.number(node["roll"], "tilt roll"), unit);
+  t.pitch_rad = to_rad(r.number(node["pitch"], "tilt pitch"), unit);
+  t.sigma_rad = to_rad(r.positive(node["sigma"], "tilt sigma"), unit);
+  return t;
+}
+
+Imu read_imu(Reader const& r, YAML::Node const& node, AngleUnit unit) {
+  r.require_map(node, "imu");
+  r.check_keys(node, {"origin", "rpy"}, "imu");
+  Imu imu;
+  if (auto o = node["origin"]) imu.origin_m = r.vec3(o, "imu origin");
+  if (auto a = node["rpy"]) {
+    if (!a.IsSequence() || a.size() != 3) r.fail(a, fmt::format("imu rpy: expected [roll, pitch, yaw] in {}", name(unit)));
+    for (int k = 0; k < 3; ++k) imu.rpy_rad[k] = to_rad(r.number(a[k], "imu rpy"), unit);
+  }
+  return imu;
+}
+
+void read_sensors(Reader const& r, YAML::Node const& node, Survey& survey) {
+  r.require_map(node, "sensors");
+  for (auto const& item : node) {
+    Sensor s;
+    s.name = r.string(item.first, "sensor name");
+    s.where = r.where(item.first);
+    std::string const what = "sensor " + s.name;
+    r.require_map(item.second, what);
+    r.check_keys(item.second, {"point", "offset"}, what);
+    if (!item.second["point"]) r.fail(item.second, what + ": `point` is missing (the target or marker it sits on)");
+    s.point = r.string(item.second["point"], what + " point");
+    if (auto o = item.second["offset"]) s.offset_imu_m = r.vec3(o, what + " offset");
+    survey.sensors.push_back(s);
+  }
+}
+
+Options read_options(Reader const& r, YAML::Node const& node) {
+  r.require_map(node, "options");
+  r.check_keys(node, {"estimator", "alpha", "alpha_global", "power", "convergence_mm", "max_iterations", "confidence",
+                      "huber_k", "danish_k"},
+               "options");
+  Options o;
+  if (auto n = node["estimator"]) {
+    std::string const e = r.string(n, "options estimator");
+    if (e == "lsq") o.estimator = Estimator::lsq;
+    else if (e == "snooping") o.estimator = Estimator::snooping;
+    else if (e == "huber") o.estimator = Estimator::huber;
+    else if (e == "danish") o.estimator = Estimator::danish;
+    else r.fail(n, fmt::format("options estimator: '{}' is not lsq, snooping, huber or danish", e));
+  }
+  if (auto n = node["alpha"]) o.alpha = r.fraction(n, "options alpha");
+  if (auto n = node["alpha_global"]) o.alpha_global = r.fraction(n, "options alpha_global");
+  if (auto n = node["power"]) o.power = r.fraction(n, "options power");
+  if (auto n = node["confidence"]) o.confidence = r.fraction(n, "options confidence");
+  if (auto n = node["convergence_mm"]) o.convergence_m = r.positive(n, "options convergence_mm") * kMm;
+  if (auto n = node["huber_k"]) o.huber_k = r.positive(n, "options huber_k");
+  if (auto n = node["danish_k"]) o.danish_k = r.positive(n, "options danish_k");
+  if (auto n = node["max_iterations"]) {
+    double const v = r.number(n, "options max_iterations");
+    if (v < 1.0 || v > 10000.0 || v != std::floor(v)) r.fail(n, "options max_iterations: a whole number from 1 to 10000");
+    o.max_iterations = static_cast<int>(v);
+  }
+  return o;
+}
+
+void check_names(Reader const& r, YAML::Node const& root, Survey const& survey) {
+  std::set<std::string> names;
+  for (Marker const& m : survey.markers) {
+    if (!names.insert(m.name).second) throw InputError(m.where, fmt::format("marker '{}' is defined twice", m.name));
+  }
+  for (Target const& t : survey.targets) {
+    if (!names.insert(t.name).second) {
+      throw InputError(t.where, fmt::format("'{}' is both a marker and a target: a name appears once across "
+                                            "markers and targets", t.name));
+    }
+  }
+  std::vector<std::string> const all(names.begin(), names.end());
+  auto unknown = [&](std::string const& name, SourceLocation const& where, std::string const& what) {
+    std::string const hint = did_you_mean(name, all);
+    throw InputError(where, hint.empty() ? fmt::format("{}: unknown point '{}': declare it under markers or targets "
+                                                       "(`{}: ~` lets the tool find it)", what, name, name)
+                                         : fmt::format("{}: unknown point '{}'; did you mean '{}'?", what, name, hint));
+  };
+  for (Setup const& s : survey.stations) {
+    for (Pointing const& p : s.pointings) {
+      if (!names.count(p.target)) unknown(p.target, p.where, "station " + s.name);
+    }
+  }
+  std::set<std::string> sensor_names;
+  for (Sensor const& s : survey.sensors) {
+    if (!names.count(s.point)) unknown(s.point, s.where, "sensor " + s.name);
+  }
+  if (survey.markers.empty()) r.fail(root, "markers: at least one reference point is needed");
+}
+
+}  // namespace
+
+Survey parse_project(std::string const& text, std::string const& source_name) {
+  Reader const r(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (YAML::ParserException const& e) {
+    throw InputError({source_name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError({source_name, 1, 1}, "a project file is a YAML mapping starting with `format: leverarm/1`");
+  r.check_keys(root, {"format", "title", "angle_unit", "frame", "instrument", "markers", "targets", "stations",
+                      "tilt", "imu", "sensors", "options"},
+               "project");
+  if (!root["format"]) r.fail(root, "`format: leverarm/1` is missing");
+  if (root["format"].as<std::string>("") != "leverarm/1") {
+    r.fail(root["format"], fmt::format("format '{}' is not supported: expected leverarm/1", Reader::text_of(root["format"])));
+  }
+  Survey survey;
+  survey.source = source_name;
+  if (auto t = root["title"]) survey.title = Reader::text_of(t);
+  survey.angle_unit = read_angle_unit(r, root);
+  if (auto f = root["frame"]) {
+    auto const frame = parse_marker_frame(r.string(f, "frame"));
+    if (!frame) r.fail(f, fmt::format("frame: '{}' is not FRD or FLU", f.Scalar()));
+    survey.frame = *frame;
+  }
+  if (!root["instrument"]) r.fail(root, "instrument is missing: give the a priori standard deviations, e.g. "
+                                        "`instrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: 1}`");
+  survey.instrument = read_accuracy(r, root["instrument"], "instrument");
+  if (!root["markers"]) r.fail(root, "markers are missing: the reference points with known coordinates");
+  read_markers(r, root["markers"], survey);
+  if (auto t = root["targets"]) {
+    if (!t.IsNull()) read_targets(r, t, survey);
+  }
+  if (!root["stations"]) r.fail(root, "stations are missing: at least one set-up with observations");
+  read_stations(r, root["stations"], survey.angle_unit, survey);
+  if (auto t = root["tilt"]) survey.tilt = read_tilt(r, t, survey.angle_unit);
+  if (auto i = root["imu"]) survey.imu = read_imu(r, i, survey.angle_unit);
+  if (auto s = root["sensors"]) read_sensors(r, s, survey);
+  if (auto o = root["options"]) survey.options = read_options(r, o);
+  check_names(r, root, survey);
+  return survey;
+}
+
+Survey read_project(std::filesystem::path const& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path.string(), 0, 0}, "cannot open the project file (check the path and permissions)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_project(text.str(), path.string());
+}
+
+}  // namespace leverarm::io

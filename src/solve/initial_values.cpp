@@ -1,0 +1,230 @@
+#include "leverarm/solve/initial_values.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <complex>
+#include <optional>
+
+namespace leverarm::solve {
+
+namespace {
+
+using model::ObservationKind;
+
+// A pointing's face-one values from one station to one point, averaged over repeated rows
+// (directions as a circular mean).
+struct Polar {
+  double distance_sum = 0.0, zenith_sum = 0.0;
+  int distances = 0, zeniths = 0;
+  std::complex<double> direction_sum{0.0, 0.0};
+  [[nodiscard]] std::optional<double> distance() const {
+    return distances ? std::optional(distance_sum / distances) : std::nullopt;
+  }
+  [[nodiscard]] std::optional<double> zenith() const {
+    return zeniths ? std::optional(zenith_sum / zeniths) : std::nullopt;
+  }
+  [[nodiscard]] std::optional<double> direction() const {
+    return std::abs(direction_sum) > 0.0 ? std::optional(std::arg(direction_sum)) : std::nullopt;
+  }
+  [[nodiscard]] bool full() const { return distances && zeniths && std::abs(direction_sum) > 0.0; }
+};
+
+// The level-frame vector (Eq. M23) of a pointing at azimuth `azimuth_rad`.
+Eigen::Vector3d level_vector(double distance_m, double azimuth_rad, double zenith_rad) {
+  return distance_m * Eigen::Vector3d(std::sin(zenith_rad) * std::cos(azimuth_rad),
+                                      std::sin(zenith_rad) * std::sin(azimuth_rad), -std::cos(zenith_rad));
+}
+
+// Singular values below this fraction of the largest mark a degenerate point configuration
+// (collinear markers for the 3D fit, parallel rays for an intersection): 1e-6 of the spread is
+// a micrometre in a metre.
+constexpr double kDegenerate = 1e-6;
+
+struct Pose {
+  Eigen::Vector3d position_m;
+  double orientation_rad;
+  std::optional<Eigen::Vector2d> tilt_rad;  // from the full rigid fit only
+};
+
+// Eq. M24: yaw-only least-squares fit of instrument-frame polar vectors to known level points.
+std::optional<Pose> fit_yaw(std::vector<Eigen::Vector3d> const& instrument, std::vector<Eigen::Vector3d> const& level) {
+  auto const k = static_cast<double>(instrument.size());
+  if (instrument.size() < 2) return std::nullopt;
+  Eigen::Vector3d v_mean = Eigen::Vector3d::Zero(), q_mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < instrument.size(); ++i) {
+    v_mean += instrument[i] / k;
+    q_mean += level[i] / k;
+  }
+  double cross = 0.0, dot = 0.0, spread = 0.0;
+  for (std::size_t i = 0; i < instrument.size(); ++i) {
+    Eigen::Vector2d const a = (instrument[i] - v_mean).head<2>(), b = (level[i] - q_mean).head<2>();
+    cross += a.x() * b.y() - a.y() * b.x();
+    dot += a.dot(b);
+    spread += a.squaredNorm();
+  }
+  if (spread <= 0.0 || std::hypot(cross, dot) <= 0.0) return std::nullopt;
+  double const rotation = std::atan2(cross, dot);  // level = Rz(rotation)·instrument, rotation = −ω
+  Eigen::Matrix3d const Rz = rotation_z(rotation);
+  return Pose{q_mean - Rz * v_mean, wrap_two_pi(-rotation), std::nullopt};
+}
+
+// Eq. M25: full rigid fit (Kabsch) of instrument vectors to marker coordinates; gives the tilt.
+std::optional<Pose> fit_rigid(std::vector<Eigen::Vector3d> const& instrument,
+                              std::vector<Eigen::Vector3d> const& marker, MarkerFrame frame) {
+  if (instrument.size() < 3) return std::nullopt;
+  auto const k = static_cast<double>(instrument.size());
+  Eigen::Vector3d v_mean = Eigen::Vector3d::Zero(), m_mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < instrument.size(); ++i) {
+    v_mean += instrument[i] / k;
+    m_mean += marker[i] / k;
+  }
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < instrument.size(); ++i) H += (instrument[i] - v_mean) * (marker[i] - m_mean).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> const svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  if (svd.singularValues()[1] < kDegenerate * svd.singularValues()[0]) return std::nullopt;
+  Eigen::Matrix3d const U = svd.matrixU(), V = svd.matrixV();
+  Eigen::Vector3d const signs(1.0, 1.0, (V * U.transpose()).determinant() < 0.0 ? -1.0 : 1.0);
+  Eigen::Matrix3d const marker_R_instrument = V * signs.asDiagonal() * U.transpose();
+  // instrument_R_marker = Rz(ω)·F·Ry(θ)·Rx(φ) = F·Rz(±ω)·Ry(θ)·Rx(φ): a z-y-x Euler split of F·M.
+  Eigen::Matrix3d const E = level_R_marker(frame, 0.0, 0.0) * marker_R_instrument.transpose();
+  double const yaw = std::atan2(E(1, 0), E(0, 0));
+  double const pitch = std::asin(std::clamp(-E(2, 0), -1.0, 1.0));
+  double const roll = std::atan2(E(2, 1), E(2, 2));
+  double const omega = frame == MarkerFrame::FRD ? yaw : -yaw;
+  return Pose{m_mean - marker_R_instrument * v_mean, wrap_two_pi(omega), Eigen::Vector2d(roll, pitch)};
+}
+
+}  // namespace
+
+InitialValues initial_values(model::Network const& net, Tilt const& tilt) {
+  auto const& points = net.points();
+  auto const& stations = net.stations();
+  InitialValues out;
+  out.x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.parameter_count()));
+
+  std::vector<std::optional<Eigen::Vector3d>> known(points.size());
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    if (points[p].has_approx) known[p] = points[p].xyz_m;
+  }
+  Eigen::Vector2d roll_pitch = Eigen::Vector2d::Zero();
+  if (tilt.mode == Tilt::Mode::observed) roll_pitch = {tilt.roll_rad, tilt.pitch_rad};
+  bool tilt_known = tilt.mode != Tilt::Mode::free;
+
+  std::vector<std::vector<Polar>> polar(stations.size(), std::vector<Polar>(points.size()));
+  for (model::Observation const& o : net.observations()) {
+    Polar& pp = polar[o.station][o.point];
+    if (o.kind == ObservationKind::distance) pp.distance_sum += o.value, ++pp.distances;
+    if (o.kind == ObservationKind::zenith) pp.zenith_sum += o.value, ++pp.zeniths;
+    if (o.kind == ObservationKind::direction) pp.direction_sum += std::polar(1.0, o.value);
+  }
+
+  std::vector<std::optional<Pose>> pose(stations.size());
+  auto R = [&] { return level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]); };
+
+  // Alternate between placing stations and points until nothing more can be placed (Eq. M26).
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t s = 0; s < stations.size(); ++s) {
+      if (pose[s]) continue;
+      std::vector<Eigen::Vector3d> instrument, marker;
+      for (std::size_t p = 0; p < points.size(); ++p) {
+        Polar const& pp = polar[s][p];
+        if (!known[p] || !pp.full()) continue;
+        instrument.push_back(level_vector(*pp.distance(), *pp.direction(), *pp.zenith()));
+        marker.push_back(*known[p]);
+      }
+      std::optional<Pose> fitted;
+      if (!tilt_known) fitted = fit_rigid(instrument, marker, net.frame());
+      if (fitted) {
+        roll_pitch = *fitted->tilt_rad;
+        tilt_known = true;
+      } else {
+        std::vector<Eigen::Vector3d> level;
+        for (auto const& m : marker) level.push_back(R() * m);
+        fitted = fit_yaw(instrument, level);
+        if (fitted) fitted->position_m = R().transpose() * fitted->position_m;
+      }
+      if (stations[s].approx_m) {
+        // Given position; orientation from every direction to a known point (circular mean).
+        std::complex<double> sum{0.0, 0.0};
+        for (std::size_t p = 0; p < points.size(); ++p) {
+          auto const dir = polar[s][p].direction();
+          if (!known[p] || !dir) continue;
+          Eigen::Vector3d const d = R() * (*known[p] - *stations[s].approx_m);
+          sum += std::polar(1.0, *dir - std::atan2(d.y(), d.x()));
+        }
+        if (std::abs(sum) == 0.0 && !fitted) continue;
+        double const omega = std::abs(sum) > 0.0 ? wrap_two_pi(std::arg(sum)) : fitted->orientation_rad;
+        fitted = Pose{*stations[s].approx_m, omega, std::nullopt};
+      }
+      if (fitted) {
+        pose[s] = fitted;
+        progress = true;
+      }
+    }
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      if (known[p]) continue;
+      // Polar points from every placed station that measured all three values.
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      int count = 0;
+      // Rays from placed stations with a direction and a zenith angle, for an intersection.
+      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d b = Eigen::Vector3d::Zero();
+      int rays = 0;
+      for (std::size_t s = 0; s < stations.size(); ++s) {
+        Polar const& pp = polar[s][p];
+        if (!pose[s] || !pp.direction() || !pp.zenith()) continue;
+        double const az = *pp.direction() - pose[s]->orientation_rad;
+        Eigen::Vector3d const ray = R().transpose() * level_vector(1.0, az, *pp.zenith());
+        if (pp.distance()) {
+          sum += pose[s]->position_m + *pp.distance() * ray;
+          ++count;
+        }
+        Eigen::Matrix3d const across = Eigen::Matrix3d::Identity() - ray * ray.transpose();
+        A += across;
+        b += across * pose[s]->position_m;
+        ++rays;
+      }
+      if (count > 0) {
+        known[p] = sum / count;
+      } else if (rays >= 2) {
+        Eigen::JacobiSVD<Eigen::Matrix3d> const svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        if (svd.singularValues()[2] < kDegenerate * svd.singularValues()[0]) continue;
+        known[p] = svd.solve(b);
+      } else {
+        continue;
+      }
+      progress = true;
+    }
+  }
+
+  for (std::size_t s = 0; s < stations.size(); ++s) {
+    if (!pose[s]) {
+      out.problems.push_back(fmt::format(
+          "station {}: cannot be placed: it needs distances, directions and zenith angles to at least two "
+          "points of known position (markers, or targets with approximate coordinates)",
+          stations[s].name));
+      continue;
+    }
+    auto const j = static_cast<Eigen::Index>(stations[s].parameter);
+    out.x.segment<3>(j) = pose[s]->position_m;
+    out.x[j + 3] = pose[s]->orientation_rad;
+  }
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    if (!points[p].parameter) continue;
+    if (!known[p]) {
+      out.problems.push_back(fmt::format(
+          "point {}: cannot be placed: it needs a distance, direction and zenith angle from one placed "
+          "station, or directions and zenith angles from two",
+          points[p].name));
+      continue;
+    }
+    out.x.segment<3>(static_cast<Eigen::Index>(*points[p].parameter)) = *known[p];
+  }
+  if (auto const t = net.tilt_parameter()) out.x.segment<2>(static_cast<Eigen::Index>(*t)) = roll_pitch;
+  return out;
+}
+
+}  // namespace leverarm::solve

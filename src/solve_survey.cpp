@@ -1,0 +1,198 @@
+#include "leverarm/solve_survey.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "leverarm/solve/initial_values.hpp"
+
+namespace leverarm {
+
+bool Result::any_outlier() const {
+  if (!snooping.empty()) return true;
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    if (tests[i].outlier && tests[i].control != stats::Control::excluded) return true;
+  }
+  return false;
+}
+
+int Result::exit_code() const {
+  if (!usable()) return 3;
+  bool const global_failed = global.applicable && !global.passed;
+  return global_failed || any_outlier() ? 1 : 0;
+}
+
+namespace {
+
+solve::SolveOptions solve_options(Options const& options) {
+  solve::SolveOptions out;
+  out.max_iterations = options.max_iterations;
+  out.convergence_m = options.convergence_m;
+  return out;
+}
+
+// Iterative data snooping (Eq. M36): remove the controlled observation with the largest |w| above
+// the critical value, re-adjust, repeat. Stops when none is left or a removal leaves something
+// undetermined (then that observation stays, and a warning says so).
+solve::Adjustment snoop(Result& result, solve::Adjustment adj, solve::SolveOptions const& options,
+                        stats::TestingOptions const& testing) {
+  double const critical = stats::w_critical(testing.alpha);
+  for (;;) {
+    std::vector<stats::ObservationTest> const tests = stats::test_observations(adj, testing);
+    std::optional<std::size_t> worst;
+    for (std::size_t i = 0; i < tests.size(); ++i) {
+      if (tests[i].control == stats::Control::excluded || !tests[i].w || std::abs(*tests[i].w) <= critical) continue;
+      if (!worst || std::abs(*tests[i].w) > std::abs(*tests[*worst].w)) worst = i;
+    }
+    if (!worst || adj.dof <= 1) return adj;
+    Eigen::VectorXd factor = adj.factor;
+    factor[static_cast<Eigen::Index>(*worst)] = 0.0;
+    solve::Adjustment next = solve::adjust(result.network, adj.x, options, factor);
+    if (!next.summary.usable()) {
+      result.warnings.push_back(fmt::format(
+          "data snooping stopped: removing observation #{} (|w| = {:.1f}) would leave the adjustment {}",
+          *worst + 1, std::abs(*tests[*worst].w), solve::name(next.summary.termination)));
+      return adj;
+    }
+    result.snooping.push_back({*worst, *tests[*worst].w, critical});
+    adj = std::move(next);
+  }
+}
+
+void compute_sensors(Result& result) {
+  model::Network const& net = result.network;
+  solve::Adjustment const& adj = result.adjustment;
+  Survey const& survey = result.survey;
+  result.imu_R_marker = rotation_from_rpy(survey.imu.rpy_rad).transpose();  // Eq. M2: marker_R_imu = Rz·Ry·Rx
+  std::vector<Sensor> sensors = survey.sensors;
+  if (sensors.empty()) {
+    for (Target const& t : survey.targets) sensors.push_back({t.name, t.name, Eigen::Vector3d::Zero(), t.where});
+  }
+  for (Sensor const& sensor : sensors) {
+    SensorResult s;
+    s.name = sensor.name;
+    auto const p = net.find_point(sensor.point);
+    if (!p) throw InputError(sensor.where, fmt::format("sensor {}: unknown point '{}'", sensor.name, sensor.point));
+    s.point = *p;
+    // Eq. M37.
+    s.lever_arm_imu_m =
+        result.imu_R_marker * (net.point_position(adj.x, *p) - survey.imu.origin_m) + sensor.offset_imu_m;
+    if (auto const j = net.points()[*p].parameter) {
+      auto const jj = static_cast<Eigen::Index>(*j);
+      Eigen::Matrix3d const cov_marker = adj.Qxx.block<3, 3>(jj, jj);
+      s.cov_apriori_imu = result.imu_R_marker * cov_marker * result.imu_R_marker.transpose();  // Eq. M38
+      // Eq. M39: a blunder ∇_i in observation i moves x by Qxx a_iᵀ p_i ∇_i.
+      double largest = -1.0;
+      for (std::size_t i = 0; i < result.tests.size(); ++i) {
+        auto const& t = result.tests[i];
+        auto const ii = static_cast<Eigen::Index>(i);
+        Eigen::Vector3d const shift_per_unit =
+            result.imu_R_marker * (adj.Qxx.middleRows(jj, 3) * adj.J.row(ii).transpose()) * adj.weight[ii];
+        if (t.control == stats::Control::uncontrolled) {
+          if (shift_per_unit.norm() * adj.sigma[ii] > 1e-9) s.uncontrolled_observations.push_back(i);
+          continue;
+        }
+        if (!t.mdb) continue;
+        Eigen::Vector3d const shift = shift_per_unit * *t.mdb;
+        if (shift.norm() > largest) {
+          largest = shift.norm();
+          s.mdb_effect_imu_m = shift.cwiseAbs();
+          s.mdb_effect_observation = i;
+        }
+      }
+    }
+    Eigen::Matrix3d const cov = s.cov_apriori_imu * result.variance_factor();
+    s.region = stats::confidence_region(cov, survey.options.confidence,
+                                        result.sigma0 ? std::optional(result.adjustment.dof) : std::nullopt);
+    result.sensors.push_back(std::move(s));
+  }
+}
+
+// Plain-language findings on what the tests cannot see (Eq. M34).
+void reliability_warnings(Result& result) {
+  model::Network const& net = result.network;
+  std::vector<std::vector<std::size_t>> uncontrolled(net.points().size());
+  std::size_t poorly = 0;
+  for (std::size_t i = 0; i < result.tests.size(); ++i) {
+    auto const& o = net.observations()[i];
+    if (result.tests[i].control == stats::Control::uncontrolled && o.polar()) uncontrolled[o.point].push_back(i);
+    if (result.tests[i].control == stats::Control::poorly_controlled) ++poorly;
+  }
+  for (std::size_t p = 0; p < net.points().size(); ++p) {
+    if (uncontrolled[p].empty()) continue;
+    std::string list;
+    for (std::size_t i : uncontrolled[p]) {
+      auto const& o = net.observations()[i];
+      list += fmt::format("{}#{} {} from {}", list.empty() ? "" : ", ", i + 1, model::name(o.kind),
+                          net.stations()[o.station].name);
+    }
+    bool const is_target = net.points()[p].role == model::Point::Role::target;
+    result.warnings.push_back(fmt::format(
+        "{} {}: {} observation{} ({}) {} redundancy 0: a blunder there would be invisible to every test and "
+        "would move {} by its full effect. {}",
+        is_target ? "target" : "marker", net.points()[p].name, uncontrolled[p].size(),
+        uncontrolled[p].size() == 1 ? "" : "s", list, uncontrolled[p].size() == 1 ? "has" : "have",
+        is_target ? "its position and lever arm" : "the solution",
+        is_target ? "To control it, observe it from a second station, or measure it again in face two "
+                    "(each repeated pointing gives the tests something to compare)."
+                  : "Observe it from a second station or repeat the pointing."));
+  }
+  std::size_t flagged = 0, testable = 0;
+  for (auto const& t : result.tests) {
+    if (t.control == stats::Control::excluded || !t.w) continue;
+    ++testable;
+    if (t.outlier) ++flagged;
+  }
+  flagged += result.snooping.size();
+  // A handful of blunders is plausible; a tenth of all observations failing is a model error.
+  if (testable > 0 && 10 * flagged > testable + result.snooping.size()) {
+    result.warnings.push_back(fmt::format(
+        "{} of {} tested observations fail the w-test: that many blunders are unlikely. It points at a model "
+        "error: a priori standard deviations too small (see the variance components), a tilted casing "
+        "(try `tilt: free`) or marker coordinates off (give them a `sigma_mm`).",
+        flagged, testable + result.snooping.size()));
+  }
+  if (poorly > 0) {
+    result.warnings.push_back(fmt::format(
+        "{} observation{} poorly controlled (redundancy below {}): a blunder there shows in its residual "
+        "at less than a tenth of its size.",
+        poorly, poorly == 1 ? " is" : "s are", stats::kPoorlyControlled));
+  }
+}
+
+}  // namespace
+
+Result solve_survey(Survey const& survey) {
+  Result result{survey, model::Network::from_survey(survey), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Options const& options = survey.options;
+  solve::SolveOptions const solve_opts = solve_options(options);
+  stats::TestingOptions const testing{options.alpha_global, options.alpha, options.power};
+
+  solve::InitialValues const start = solve::initial_values(result.network, survey.tilt);
+  if (!start.ok()) {
+    result.problems = start.problems;
+    return result;
+  }
+  solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
+  if (adj.summary.usable()) {
+    if (options.estimator == Estimator::snooping) {
+      adj = snoop(result, std::move(adj), solve_opts, testing);
+    } else if (options.estimator != Estimator::lsq) {
+      double const k = options.estimator == Estimator::huber ? options.huber_k : options.danish_k;
+      adj = stats::robust_adjust(result.network, adj, solve_opts, options.estimator, k, result.robust);
+    }
+  }
+  result.adjustment = std::move(adj);
+  if (!result.adjustment.summary.usable()) return result;
+
+  solve::Adjustment const& a = result.adjustment;
+  result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);
+  result.global = stats::global_test(a.vtpv, a.dof, options.alpha_global);
+  result.tests = stats::test_observations(a, testing);
+  reliability_warnings(result);
+  if (a.dof > 0) result.variance_components = stats::variance_components(result.network, a, solve_opts);
+  compute_sensors(result);
+  return result;
+}
+
+}  // namespace leverarm

@@ -1,0 +1,199 @@
+#include "leverarm/stats/quality.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <cmath>
+#include <algorithm>
+#include <map>
+
+#include "leverarm/stats/testing.hpp"
+
+namespace leverarm::stats {
+
+Ellipse2D standard_ellipse(Eigen::Matrix2d const& cov) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> const eig(cov);
+  Ellipse2D e;
+  e.semi_major_m = std::sqrt(std::max(eig.eigenvalues()[1], 0.0));
+  e.semi_minor_m = std::sqrt(std::max(eig.eigenvalues()[0], 0.0));
+  Eigen::Vector2d const major = eig.eigenvectors().col(1);
+  e.angle_rad = std::atan2(major.y(), major.x());
+  if (e.angle_rad < 0.0) e.angle_rad += kPi;  // an axis, not a direction: fold into [0, π)
+  if (e.angle_rad >= kPi) e.angle_rad -= kPi;
+  return e;
+}
+
+ConfidenceRegion confidence_region(Eigen::Matrix3d const& cov, double level, std::optional<Eigen::Index> dof) {
+  ConfidenceRegion region;
+  region.level = level;
+  region.posterior = dof.has_value() && *dof > 0;
+  if (region.posterior) {
+    // Eq. M43: with σ0 estimated, (x − x̂)ᵀ C⁻¹ (x − x̂) / 3 ~ F(3, f).
+    boost::math::fisher_f const F(3.0, static_cast<double>(*dof));
+    region.scale = std::sqrt(3.0 * boost::math::quantile(F, level));
+  } else {
+    // Eq. M42: with σ0 known, the quadratic form is χ²(3).
+    region.scale = std::sqrt(boost::math::quantile(boost::math::chi_squared(3.0), level));
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> const eig(cov);
+  for (int j = 0; j < 3; ++j) {
+    region.semi_axes_m[j] = region.scale * std::sqrt(std::max(eig.eigenvalues()[2 - j], 0.0));
+    region.axes.col(j) = eig.eigenvectors().col(2 - j);
+  }
+  // Eq. M44: 1σ ellipses of the plan (x, y) and side (x, z) views.
+  Eigen::Matrix2d plan, side;
+  plan << cov(0, 0), cov(0, 1), cov(1, 0), cov(1, 1);
+  side << cov(0, 0), cov(0, 2), cov(2, 0), cov(2, 2);
+  region.plan = standard_ellipse(plan);
+  region.side = standard_ellipse(side);
+  return region;
+}
+
+double robust_factor(Estimator estimator, double standardized, double k) {
+  double const u = std::abs(standardized);
+  switch (estimator) {
+    case Estimator::lsq:
+    case Estimator::snooping: return 1.0;
+    case Estimator::huber: return u <= k ? 1.0 : k / u;                              // Eq. M40
+    case Estimator::danish: return u <= k ? 1.0 : std::exp(1.0 - (u / k) * (u / k));  // Eq. M41
+  }
+  return 1.0;
+}
+
+namespace {
+// IRLS stops once no weight factor changes by more than this between iterations; 1e-6 moves a
+// lever arm by far less than a micrometre at these weights.
+constexpr double kFactorTolerance = 1e-6;
+constexpr int kMaxRobustIterations = 100;
+// The median absolute deviation of a normal variable is 0.6745 σ, so σ ≈ 1.4826 · MAD.
+constexpr double kMadToSigma = 1.4826;
+// A floor for the robust scale, so that an exact fit (all ū ≈ 0) does not divide by zero.
+constexpr double kMinRobustScale = 1e-9;
+}  // namespace
+
+solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment const& start,
+                                solve::SolveOptions const& options, Estimator estimator, double k,
+                                RobustSummary& summary) {
+  summary = RobustSummary{};
+  summary.used = true;
+  summary.estimator = estimator;
+  summary.k = k;
+  Eigen::VectorXd const fixed = start.factor;  // 0 stays 0
+  solve::Adjustment adj = start;
+  for (int iteration = 1; iteration <= kMaxRobustIterations; ++iteration) {
+    std::vector<ObservationTest> const tests = test_observations(adj, {});
+    // ū with the original σ and the current redundancy (Eq. M40'): a down-weighted blunder keeps
+    // its large residual and so its small weight.
+    Eigen::VectorXd standardized = Eigen::VectorXd::Zero(adj.residual.size());
+    std::vector<double> magnitudes;
+    for (Eigen::Index i = 0; i < standardized.size(); ++i) {
+      auto const& t = tests[static_cast<std::size_t>(i)];
+      if (fixed[i] <= 0.0 || t.control == Control::uncontrolled) continue;
+      standardized[i] = adj.residual[i] / (adj.sigma[i] * std::sqrt(t.redundancy));
+      magnitudes.push_back(std::abs(standardized[i]));
+    }
+    // Robust scale (Eq. M40''): 1.4826 · median |ū| estimates σ0 unaffected by the blunders, so that
+    // k counts in realistic standard deviations even when the a priori σ are too optimistic.
+    if (magnitudes.empty()) {
+      summary.message = "no controlled observation to weight";
+      summary.converged = true;
+      return adj;
+    }
+    auto const middle = magnitudes.begin() + static_cast<std::ptrdiff_t>(magnitudes.size() / 2);
+    std::nth_element(magnitudes.begin(), middle, magnitudes.end());
+    summary.scale = std::max(kMadToSigma * *middle, kMinRobustScale);
+    Eigen::VectorXd factor = fixed;
+    for (Eigen::Index i = 0; i < factor.size(); ++i) {
+      if (fixed[i] <= 0.0 || tests[static_cast<std::size_t>(i)].control == Control::uncontrolled) continue;
+      factor[i] = fixed[i] * robust_factor(estimator, standardized[i] / summary.scale, k);
+    }
+    double const change = (factor - adj.factor).cwiseAbs().maxCoeff();
+    summary.steps.push_back({iteration, change});
+    summary.iterations = iteration;
+    if (change < kFactorTolerance) {
+      summary.converged = true;
+      summary.message = fmt::format("robust weights settled after {} iterations", iteration);
+      return adj;
+    }
+    solve::Adjustment next = solve::adjust(network, adj.x, options, factor);
+    if (!next.summary.usable()) {
+      summary.message = fmt::format("robust iteration {} failed: {}", iteration, next.summary.message);
+      return next;
+    }
+    adj = std::move(next);
+  }
+  summary.message = fmt::format("robust weights still changing after {} iterations", kMaxRobustIterations);
+  return adj;
+}
+
+std::vector<VarianceComponent> variance_components(model::Network const& network, solve::Adjustment const& adj,
+                                                   solve::SolveOptions const& options) {
+  // Groups (Eq. M45): polar observations by kind, per station when there are several.
+  std::map<std::string, std::vector<std::size_t>> groups;
+  std::vector<std::string> order;
+  bool const per_station = network.stations().size() > 1;
+  for (std::size_t i = 0; i < network.observations().size(); ++i) {
+    auto const& o = network.observations()[i];
+    if (adj.factor[static_cast<Eigen::Index>(i)] <= 0.0) continue;
+    std::string label = model::name(o.kind);
+    if (o.polar() && per_station) label += " @ " + network.stations()[o.station].name;
+    if (!groups.count(label)) order.push_back(label);
+    groups[label].push_back(i);
+  }
+  std::vector<VarianceComponent> components;
+  for (auto const& label : order) components.push_back({label, groups[label], 0.0, std::nullopt, std::nullopt, true, ""});
+
+  // Förstner's iteration: σ̂_g² = v_gᵀ P_g v_g / r_g, then P_g /= σ̂_g², until every σ̂_g² ≈ 1 (Eq. M46).
+  constexpr int kMaxVceIterations = 50;
+  constexpr double kVceTolerance = 1e-4;  // relative change of a factor; far below its own sd
+  std::vector<double> total(components.size(), 1.0);
+  solve::Adjustment current = adj;
+  for (int iteration = 0; iteration < kMaxVceIterations; ++iteration) {
+    std::vector<ObservationTest> const tests = test_observations(current, {});
+    Eigen::VectorXd factor = current.factor;
+    double largest_change = 0.0;
+    for (std::size_t g = 0; g < components.size(); ++g) {
+      double vtpv = 0.0, r = 0.0;
+      for (std::size_t i : components[g].members) {
+        auto const ii = static_cast<Eigen::Index>(i);
+        vtpv += current.weight[ii] * current.residual[ii] * current.residual[ii];
+        r += tests[i].redundancy;
+      }
+      components[g].redundancy = r;
+      // A group with less than one redundant observation cannot estimate its own variance.
+      if (r < 1.0) continue;
+      double const estimate = vtpv / r;
+      total[g] *= estimate;
+      largest_change = std::max(largest_change, std::abs(estimate - 1.0));
+      for (std::size_t i : components[g].members) factor[static_cast<Eigen::Index>(i)] /= estimate;
+    }
+    if (largest_change < kVceTolerance) break;
+    solve::Adjustment next = solve::adjust(network, current.x, options, factor);
+    if (!next.summary.usable()) break;
+    current = std::move(next);
+  }
+  for (std::size_t g = 0; g < components.size(); ++g) {
+    VarianceComponent& c = components[g];
+    if (c.redundancy < 1.0) {
+      c.verdict = fmt::format("not estimable: the group's redundancy is {:.2f} (< 1)", c.redundancy);
+      continue;
+    }
+    c.factor = total[g];
+    c.factor_sd = total[g] * std::sqrt(2.0 / c.redundancy);  // Eq. M47
+    double const z = std::abs(*c.factor - 1.0) / *c.factor_sd;
+    c.realistic = z <= 1.96;  // the two-sided 95 % band of an approximately normal estimate
+    double const scale = std::sqrt(*c.factor);
+    if (c.realistic) {
+      c.verdict = fmt::format("a priori σ realistic (estimated factor {:.2f} ± {:.2f} on σ²)", *c.factor, *c.factor_sd);
+    } else if (*c.factor > 1.0) {
+      c.verdict = fmt::format("a priori σ too optimistic: the data suggest σ × {:.2f}", scale);
+    } else {
+      c.verdict = fmt::format("a priori σ too pessimistic: the data suggest σ × {:.2f}", scale);
+    }
+  }
+  return components;
+}
+
+}  // namespace leverarm::stats
