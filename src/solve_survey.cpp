@@ -168,7 +168,17 @@ Result solve_survey(Survey const& survey) {
   solve::SolveOptions const solve_opts = solve_options(options);
   stats::TestingOptions const testing{options.alpha_global, options.alpha, options.power};
 
-  solve::InitialValues const start = solve::initial_values(result.network, survey.tilt);
+  // Two starts when the file gives approximations: as given, and the closed form alone. The one
+  // with the smaller weighted sum of squares starts the iteration, so that a bad approximation
+  // (tens of metres, 90° off) cannot trap it in a far minimum (Eq. M26').
+  solve::InitialValues start = solve::initial_values(result.network, survey.tilt, true);
+  solve::InitialValues const closed_form = solve::initial_values(result.network, survey.tilt, false);
+  auto cost = [&](Eigen::VectorXd const& x) {
+    model::Linearization const lin = result.network.linearize(x);
+    Eigen::VectorXd const v = result.network.residuals(lin.computed).cwiseQuotient(lin.sigma);
+    return v.squaredNorm();
+  };
+  if (closed_form.ok() && (!start.ok() || cost(closed_form.x) < cost(start.x))) start = closed_form;
   if (!start.ok()) {
     result.problems = start.problems;
     return result;

@@ -1,1 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(leverarm_test_support support/synthetic_survey.cpp support/independent_solver.cpp)
+target_include_directories(leverarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(leverarm_test_support PUBLIC leverarm::io leverarm::report GTest::gtest
+                      PRIVATE leverarm_warnings leverarm_sanitizers)
+
+# leverarm_test(name source...): one gtest executable, its tests registered with CTest.
+function(leverarm_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE leverarm_test_support GTest::gtest_main leverarm_warnings leverarm_sanitizers)
+  target_compile_definitions(${name} PRIVATE
+    LEVERARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LEVERARM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    LEVERARM_BINARY="$<TARGET_FILE:leverarm>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+leverarm_test(unit_tests
+  unit/angle_frames_test.cpp
+  unit/observation_equations_test.cpp
+  unit/reader_test.cpp
+  unit/adjustment_test.cpp
+  unit/stats_test.cpp)
+leverarm_test(paper_tests unit/paper_test.cpp unit/independent_solver_test.cpp)
+leverarm_test(cli_tests cli/cli_test.cpp)
+add_dependencies(cli_tests leverarm)

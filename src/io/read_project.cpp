@@ -28,12 +28,20 @@ std::string did_you_mean(std::string const& word, std::vector<std::string> const
     }
     return row[b.size()];
   };
+  auto common_prefix = [](std::string const& a, std::string const& b) {
+    std::size_t n = 0;
+    while (n < a.size() && n < b.size() && a[n] == b[n]) ++n;
+    return n;
+  };
   std::size_t const allowed = std::clamp<std::size_t>(word.size() / 3, 1, 3);
   std::string best;
-  std::size_t best_distance = allowed + 1;
+  std::size_t best_distance = allowed + 1, best_prefix = 0;
   for (auto const& c : candidates) {
-    std::size_t const d = distance(word, c);
-    if (d < best_distance) best = c, best_distance = d;
+    std::size_t const d = distance(word, c), prefix = common_prefix(word, c);
+    // Ties go to the longer common prefix: "L-7" suggests "L-7x" before "L-1".
+    if (d < best_distance || (d == best_distance && prefix > best_prefix)) {
+      best = c, best_distance = d, best_prefix = prefix;
+    }
   }
   return best;
 }
@@ -234,7 +242,7 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
     r.fail(row, what + ": expected [target, slant_distance, direction, zenith]");
   }
   std::string const at = fmt::format("{} to {}", what, p.target);
-  double const circle = from_rad(2.0 * kPi, unit);
+  double const circle = full_circle(unit);
   if (auto v = optional_number(r, distance, at + ": slant distance")) {
     if (!(*v > 0.0)) r.fail(distance, fmt::format("{}: slant distance must be positive metres, got {}", at, distance.Scalar()));
     p.distance_m = *v;

@@ -98,7 +98,7 @@ std::optional<Pose> fit_rigid(std::vector<Eigen::Vector3d> const& instrument,
 
 }  // namespace
 
-InitialValues initial_values(model::Network const& net, Tilt const& tilt) {
+InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool use_given) {
   auto const& points = net.points();
   auto const& stations = net.stations();
   InitialValues out;
@@ -106,7 +106,8 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt) {
 
   std::vector<std::optional<Eigen::Vector3d>> known(points.size());
   for (std::size_t p = 0; p < points.size(); ++p) {
-    if (points[p].has_approx) known[p] = points[p].xyz_m;
+    bool const is_marker = points[p].role != model::Point::Role::target;
+    if (points[p].has_approx && (use_given || is_marker)) known[p] = points[p].xyz_m;
   }
   Eigen::Vector2d roll_pitch = Eigen::Vector2d::Zero();
   if (tilt.mode == Tilt::Mode::observed) roll_pitch = {tilt.roll_rad, tilt.pitch_rad};
@@ -146,7 +147,7 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt) {
         fitted = fit_yaw(instrument, level);
         if (fitted) fitted->position_m = R().transpose() * fitted->position_m;
       }
-      if (stations[s].approx_m) {
+      if (stations[s].approx_m && use_given) {
         // Given position; orientation from every direction to a known point (circular mean).
         std::complex<double> sum{0.0, 0.0};
         for (std::size_t p = 0; p < points.size(); ++p) {
@@ -200,6 +201,12 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt) {
     }
   }
 
+  if (!use_given) {
+    // The closed form could not place everything: fall back to the given values there.
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      if (!known[p] && points[p].has_approx) known[p] = points[p].xyz_m;
+    }
+  }
   for (std::size_t s = 0; s < stations.size(); ++s) {
     if (!pose[s]) {
       out.problems.push_back(fmt::format(

@@ -23,6 +23,10 @@ inline constexpr double kArcsecond_rad = kPi / (180.0 * 3600.0);  ///< 1″ = 4.
   }
   return 1.0;
 }
+/// A full circle in `unit`: 360, 400 or 2π (exact, for range checks in file units).
+[[nodiscard]] constexpr double full_circle(AngleUnit unit) {
+  return unit == AngleUnit::deg ? 360.0 : unit == AngleUnit::gon ? 400.0 : 2.0 * kPi;
+}
 [[nodiscard]] constexpr double to_rad(double value, AngleUnit unit) { return value * radians_per(unit); }
 [[nodiscard]] constexpr double from_rad(double value_rad, AngleUnit unit) { return value_rad / radians_per(unit); }
 

@@ -1,0 +1,136 @@
+#include "support/independent_solver.hpp"
+
+#include <Eigen/QR>
+#include <cmath>
+#include <stdexcept>
+
+namespace leverarm::test {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kPiHere = 3.141592653589793238462643383280;
+
+struct Row {
+  std::size_t station;
+  std::string point;
+  int kind;  // 0 distance, 1 direction, 2 zenith
+  double value;
+  double sigma;
+};
+
+}  // namespace
+
+IndependentSolution independent_adjustment(Survey const& survey) {
+  if (survey.frame != MarkerFrame::FRD || survey.tilt.mode != Tilt::Mode::level) {
+    throw std::invalid_argument("independent solver: levelled FRD surveys only");
+  }
+  std::map<std::string, Eigen::Vector3d> fixed;
+  for (auto const& m : survey.markers) fixed[m.name] = m.xyz_m;
+  std::map<std::string, int> target_index;
+  for (auto const& t : survey.targets) target_index[t.name] = static_cast<int>(target_index.size());
+
+  std::vector<Row> rows;
+  for (std::size_t s = 0; s < survey.stations.size(); ++s) {
+    Accuracy const acc = survey.stations[s].accuracy.or_else(survey.instrument);
+    for (auto const& p : survey.stations[s].pointings) {
+      bool const face_two = p.zenith_rad && *p.zenith_rad > kPiHere;
+      if (p.distance_m) rows.push_back({s, p.target, 0, *p.distance_m, *acc.distance_m});
+      if (p.direction_rad) {
+        double const r = face_two ? std::fmod(*p.direction_rad + kPiHere, kTwoPi) : *p.direction_rad;
+        rows.push_back({s, p.target, 1, r, *acc.direction_rad});
+      }
+      if (p.zenith_rad) rows.push_back({s, p.target, 2, face_two ? kTwoPi - *p.zenith_rad : *p.zenith_rad, *acc.zenith_rad});
+    }
+  }
+  auto const n_st = static_cast<Eigen::Index>(survey.stations.size());
+  auto const u = 4 * n_st + 3 * static_cast<Eigen::Index>(target_index.size());
+  Eigen::VectorXd x(u);
+  for (Eigen::Index s = 0; s < n_st; ++s) {
+    auto const& st = survey.stations[static_cast<std::size_t>(s)];
+    x.segment<3>(4 * s) = *st.approx_m;
+    // Orientation from the first direction to a fixed marker.
+    for (auto const& p : st.pointings) {
+      if (!fixed.count(p.target) || !p.direction_rad) continue;
+      Eigen::Vector3d const d = fixed[p.target] - *st.approx_m;
+      x[4 * s + 3] = *p.direction_rad - std::atan2(d.y(), d.x());
+      break;
+    }
+  }
+  for (auto const& t : survey.targets) x.segment<3>(4 * n_st + 3 * target_index[t.name]) = *t.approx_m;
+
+  auto point = [&](Eigen::VectorXd const& xx, std::string const& name) -> Eigen::Vector3d {
+    if (fixed.count(name)) return fixed.at(name);
+    return xx.segment<3>(4 * n_st + 3 * target_index.at(name));
+  };
+  // Weighted residuals e_i = (f_i(x) − l_i)/σ_i.
+  auto residuals = [&](Eigen::VectorXd const& xx) {
+    Eigen::VectorXd e(static_cast<Eigen::Index>(rows.size()));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      Row const& r = rows[i];
+      auto const s = static_cast<Eigen::Index>(r.station);
+      Eigen::Vector3d const d = point(xx, r.point) - xx.segment<3>(4 * s);
+      double const D = std::sqrt(d.dot(d));
+      double f = 0.0, diff = 0.0;
+      if (r.kind == 0) {
+        f = D;
+        diff = f - r.value;
+      } else if (r.kind == 1) {
+        f = std::atan2(d.y(), d.x()) + xx[4 * s + 3];
+        diff = std::remainder(f - r.value, kTwoPi);
+      } else {
+        f = std::acos(-d.z() / D);
+        diff = f - r.value;
+      }
+      e[static_cast<Eigen::Index>(i)] = diff / r.sigma;
+    }
+    return e;
+  };
+
+  IndependentSolution out;
+  double lambda = 1e-3;
+  Eigen::VectorXd e = residuals(x);
+  for (int it = 1; it <= 500; ++it) {
+    out.iterations = it;
+    // Central differences with h = 1e-5 (m or rad) on residuals scaled by 1/σ ≈ 300: rounding
+    // ε·|f|/(σ·h) ≈ 1e-8 and truncation h²·|e'''|/6 ≈ 5e-11 on entries of ~300. The weak lateral
+    // direction of a one-station survey amplifies Jacobian errors, so they must be this small.
+    constexpr double h = 1e-5;
+    Eigen::MatrixXd J(e.size(), u);
+    for (Eigen::Index j = 0; j < u; ++j) {
+      Eigen::VectorXd xp = x, xm = x;
+      xp[j] += h;
+      xm[j] -= h;
+      J.col(j) = (residuals(xp) - residuals(xm)) / (2.0 * h);
+    }
+    // Damped step from the augmented system [J; sqrt(λ)·diag(|J_j|)] dx = [−e; 0], by QR.
+    Eigen::VectorXd const col_norm = J.colwise().norm().transpose();
+    Eigen::MatrixXd Aug(e.size() + u, u);
+    Aug << J, Eigen::MatrixXd(std::sqrt(lambda) * col_norm.asDiagonal());
+    Eigen::VectorXd rhs(e.size() + u);
+    rhs << -e, Eigen::VectorXd::Zero(u);
+    Eigen::VectorXd const dx = Aug.colPivHouseholderQr().solve(rhs);
+    Eigen::VectorXd const e_new = residuals(x + dx);
+    if (e_new.squaredNorm() <= e.squaredNorm()) {
+      x += dx;
+      e = e_new;
+      lambda = std::max(lambda / 10.0, 1e-12);
+      if (dx.cwiseAbs().maxCoeff() < 1e-11) {
+        out.converged = true;
+        break;
+      }
+    } else {
+      lambda *= 10.0;
+      if (lambda > 1e12) break;
+    }
+  }
+  out.vtpv = e.squaredNorm();
+  for (Eigen::Index s = 0; s < n_st; ++s) {
+    out.stations.push_back(x.segment<3>(4 * s));
+    out.orientations_rad.push_back(x[4 * s + 3]);
+  }
+  for (auto const& [name, j] : target_index) out.targets[name] = x.segment<3>(4 * n_st + 3 * j);
+  return out;
+}
+
+}  // namespace leverarm::test

@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+
+#include "leverarm/model/network.hpp"
+#include "leverarm/solve/adjustment.hpp"
+#include "leverarm/solve/initial_values.hpp"
+#include "leverarm/solve_survey.hpp"
+#include "support/synthetic_survey.hpp"
+
+namespace leverarm {
+namespace {
+
+// Exact observations are reproduced to rounding: 1e-9 m is ~1e7 ulp of a 10 m sight, the
+// accuracy Gauss–Newton reaches after its last correction of < 1e-12 m.
+constexpr double kRoundTripTol_m = 1e-9;
+
+Survey tight(Survey s) {
+  s.options.convergence_m = 1e-12;
+  return s;
+}
+
+void expect_truth(Result const& r, test::SyntheticSurvey const& syn) {
+  ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
+  for (std::size_t p = 0; p < r.network.points().size(); ++p) {
+    auto const& point = r.network.points()[p];
+    EXPECT_LT((r.network.point_position(r.adjustment.x, p) - syn.truth.at(point.name)).norm(), kRoundTripTol_m)
+        << point.name;
+  }
+  for (std::size_t s = 0; s < syn.station_truth.size(); ++s) {
+    EXPECT_LT((r.network.station_position(r.adjustment.x, s) - syn.station_truth[s]).norm(), kRoundTripTol_m);
+    // Orientation as the arc at 12 m, the longest sight.
+    EXPECT_LT(std::abs(wrap_pi(r.network.orientation(r.adjustment.x, s) - syn.orientation_truth[s])) * 12.0,
+              kRoundTripTol_m);
+  }
+  for (SensorResult const& sensor : r.sensors) {
+    Eigen::Vector3d const truth = syn.truth.at(sensor.name) - syn.survey.imu.origin_m;
+    EXPECT_LT((sensor.lever_arm_imu_m - truth).norm(), kRoundTripTol_m) << sensor.name;
+  }
+}
+
+TEST(RoundTrip, ExactObservationsAreSolvedBack) {
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    test::SyntheticOptions opt;
+    opt.seed = seed;
+    opt.stations = 1 + static_cast<int>(seed % 3);
+    opt.sensors = 1 + static_cast<int>(seed % 4);
+    test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
+    expect_truth(solve_survey(tight(syn.survey)), syn);
+  }
+}
+
+TEST(RoundTrip, WithoutApproximationsFaceTwoAndFlu) {
+  for (std::uint32_t seed = 11; seed <= 16; ++seed) {
+    test::SyntheticOptions opt;
+    opt.seed = seed;
+    opt.stations = 2;
+    opt.sensors = 2;
+    opt.approximations = false;
+    opt.face_two = seed % 2 == 0;
+    opt.frame = seed % 3 == 0 ? MarkerFrame::FLU : MarkerFrame::FRD;
+    opt.missing_distances = 0.3;
+    test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
+    expect_truth(solve_survey(tight(syn.survey)), syn);
+  }
+}
+
+TEST(RoundTrip, FreeAndObservedTilt) {
+  for (Tilt::Mode mode : {Tilt::Mode::free, Tilt::Mode::observed}) {
+    for (std::uint32_t seed = 21; seed <= 24; ++seed) {
+      test::SyntheticOptions opt;
+      opt.seed = seed;
+      opt.stations = 2;
+      opt.tilt = mode;
+      opt.roll_rad = 0.03;
+      opt.pitch_rad = -0.02;
+      opt.approximations = seed % 2 == 0;
+      test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
+      Result const r = solve_survey(tight(syn.survey));
+      expect_truth(r, syn);
+      EXPECT_LT((r.network.tilt(r.adjustment.x) - Eigen::Vector2d(0.03, -0.02)).norm() * 12.0, kRoundTripTol_m);
+    }
+  }
+}
+
+TEST(RoundTrip, BadApproximationsEndAtTheSameSolution) {
+  test::SyntheticOptions opt;
+  opt.seed = 5;
+  opt.stations = 2;
+  test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+  // Tens of metres off: still the same solution (the closed-form start is not used then, so
+  // Levenberg–Marquardt has to bring it back).
+  syn.survey.stations[0].approx_m = syn.station_truth[0] + Eigen::Vector3d(20.0, -15.0, 5.0);
+  syn.survey.targets[0].approx_m = syn.truth.at("S1") + Eigen::Vector3d(-5.0, 8.0, 3.0);
+  expect_truth(solve_survey(tight(syn.survey)), syn);
+}
+
+TEST(Adjustment, TargetSeenOnceByDirectionIsUndetermined) {
+  test::SyntheticOptions opt;
+  opt.seed = 3;
+  test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+  // Keep only the direction to the sensor: its distance along the ray and its height are free.
+  for (Pointing& p : syn.survey.stations[0].pointings) {
+    if (p.target == "S1") p.distance_m.reset(), p.zenith_rad.reset();
+  }
+  model::Network const net = model::Network::from_survey(syn.survey);
+  Eigen::VectorXd x = solve::initial_values(net, syn.survey.tilt).x;
+  solve::Adjustment const adj = solve::adjust(net, x, {});
+  EXPECT_EQ(adj.summary.termination, solve::Termination::rank_deficient);
+  ASSERT_FALSE(adj.summary.undetermined.empty());
+  bool names_target = false;
+  for (auto const& line : adj.summary.undetermined) names_target |= line.find("point S1") != std::string::npos;
+  EXPECT_TRUE(names_target) << adj.summary.undetermined.front();
+  Result const r = solve_survey(syn.survey);
+  EXPECT_FALSE(r.usable());
+  EXPECT_EQ(r.exit_code(), 3);
+}
+
+TEST(Adjustment, NonConvergenceIsAnOutcome) {
+  test::SyntheticOptions opt;
+  opt.seed = 4;
+  opt.noise = true;  // so that one step cannot land on the solution
+  test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+  syn.survey.stations[0].approx_m = syn.station_truth[0] + Eigen::Vector3d(3.0, 0.0, 0.0);
+  syn.survey.options.max_iterations = 1;
+  Result const r = solve_survey(syn.survey);
+  EXPECT_EQ(r.adjustment.summary.termination, solve::Termination::max_iterations);
+  EXPECT_NE(r.adjustment.summary.message.find("not converged in 1 iterations"), std::string::npos);
+  EXPECT_EQ(r.exit_code(), 3);
+}
+
+TEST(Adjustment, StationWithOneMarkerCannotBePlaced) {
+  test::SyntheticOptions opt;
+  opt.seed = 6;
+  opt.approximations = false;
+  test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+  auto& rows = syn.survey.stations[0].pointings;
+  rows.erase(rows.begin() + 1, rows.end() - 1);  // one marker and the sensor remain
+  Result const r = solve_survey(syn.survey);
+  EXPECT_FALSE(r.usable());
+  ASSERT_FALSE(r.problems.empty());
+  EXPECT_NE(r.problems.front().find("station TS1: cannot be placed"), std::string::npos) << r.problems.front();
+}
+
+TEST(Adjustment, ZeroRedundancyTargetIsThePolarPoint) {
+  // Closed form: with a single pointing, the target is exactly where its polar coordinates put it
+  // from the adjusted station, written out here with spherical coordinates (FRD, level).
+  test::SyntheticOptions opt;
+  opt.seed = 8;
+  opt.noise = true;
+  test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
+  Result const r = solve_survey(tight(syn.survey));
+  ASSERT_TRUE(r.usable());
+  Pointing const& row = syn.survey.stations[0].pointings.back();
+  ASSERT_EQ(row.target, "S1");
+  Eigen::Vector3d const s = r.network.station_position(r.adjustment.x, 0);
+  double const a = *row.direction_rad - r.network.orientation(r.adjustment.x, 0);
+  double const D = *row.distance_m, z = *row.zenith_rad;
+  Eigen::Vector3d const polar = s + D * Eigen::Vector3d(std::sin(z) * std::cos(a), std::sin(z) * std::sin(a), -std::cos(z));
+  EXPECT_LT((r.sensors[0].lever_arm_imu_m + syn.survey.imu.origin_m - polar).norm(), kRoundTripTol_m);
+}
+
+}  // namespace
+}  // namespace leverarm

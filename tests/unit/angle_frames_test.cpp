@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/LU>
+
+#include "leverarm/core/angle.hpp"
+#include "leverarm/core/frames.hpp"
+#include "support/numdiff.hpp"
+
+namespace leverarm {
+namespace {
+
+TEST(Angle, UnitsConvertExactly) {
+  EXPECT_DOUBLE_EQ(to_rad(180.0, AngleUnit::deg), kPi);
+  EXPECT_DOUBLE_EQ(to_rad(200.0, AngleUnit::gon), kPi);
+  EXPECT_DOUBLE_EQ(to_rad(1.5, AngleUnit::rad), 1.5);
+  EXPECT_DOUBLE_EQ(from_rad(kPi / 2, AngleUnit::gon), 100.0);
+  EXPECT_NEAR(kArcsecond_rad, 4.84813681109536e-6, 1e-20);
+}
+
+TEST(Angle, WrapStaysInRange) {
+  for (double a : {-7.0, -kPi, -1e-18, 0.0, 1.0, kPi, 2 * kPi, 13.0}) {
+    double const w = wrap_two_pi(a);
+    EXPECT_GE(w, 0.0);
+    EXPECT_LT(w, 2 * kPi);
+    double const p = wrap_pi(a);
+    EXPECT_GT(p, -kPi);
+    EXPECT_LE(p, kPi);
+    EXPECT_NEAR(std::remainder(p - a, 2 * kPi), 0.0, 1e-15);
+  }
+}
+
+TEST(Frames, RpyIsZyxAndOrthonormal) {
+  Eigen::Vector3d const rpy(0.1, -0.2, 0.3);
+  Eigen::Matrix3d const R = rotation_from_rpy(rpy);
+  EXPECT_NEAR((R * R.transpose() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-15);
+  // Hand-expanded element (Titterton & Weston, C_b^n(3,1) = −sin θ).
+  EXPECT_NEAR(R(2, 0), -std::sin(-0.2), 1e-15);
+  EXPECT_NEAR(R(0, 0), std::cos(-0.2) * std::cos(0.3), 1e-15);
+  // A positive yaw turns x toward y (forward toward right in FRD).
+  EXPECT_GT((rotation_from_rpy({0, 0, 0.1}) * Eigen::Vector3d::UnitX()).y(), 0.0);
+}
+
+TEST(Frames, LevelFromFluFlipsYandZ) {
+  Eigen::Matrix3d const R = level_R_marker(MarkerFrame::FLU, 0.0, 0.0);
+  EXPECT_EQ(R * Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, -2, -3));
+  EXPECT_EQ(level_R_marker(MarkerFrame::FRD, 0.0, 0.0), Eigen::Matrix3d::Identity());
+}
+
+TEST(Frames, TiltDerivativesMatchCentralDifferences) {
+  // h = 1e-6 rad; truncation h²/6 ~ 2e-13 and rounding ε/h ~ 2e-10 for unit-size entries.
+  constexpr double kTol = 1e-9;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-0.3, 0.3);
+  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
+    for (int k = 0; k < 20; ++k) {
+      double const roll = angle(rng), pitch = angle(rng);
+      auto flat = [&](Eigen::VectorXd const& rp) {
+        Eigen::Matrix3d const R = level_R_marker(frame, rp[0], rp[1]);
+        return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd const>(R.data(), 9));
+      };
+      Eigen::MatrixXd const J = test::central_diff(flat, Eigen::Vector2d(roll, pitch), 1e-6);
+      Eigen::Matrix3d const d_roll = d_level_R_marker_d_roll(frame, roll, pitch);
+      Eigen::Matrix3d const d_pitch = d_level_R_marker_d_pitch(frame, roll, pitch);
+      EXPECT_LT((J.col(0) - Eigen::Map<Eigen::VectorXd const>(d_roll.data(), 9)).cwiseAbs().maxCoeff(), kTol);
+      EXPECT_LT((J.col(1) - Eigen::Map<Eigen::VectorXd const>(d_pitch.data(), 9)).cwiseAbs().maxCoeff(), kTol);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace leverarm

@@ -1,0 +1,112 @@
+// The seed paper, Simav & Akdogan (2022): its transcription error, its vertical, its data file.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "leverarm/io/read_project.hpp"
+#include "leverarm/solve_survey.hpp"
+
+namespace leverarm {
+namespace {
+
+std::string const kExamples = std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/";
+
+std::string slurp(std::string const& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(SeedPaper, BundledAsPrintedCopyIsTheSharedFile) {
+  std::string const shared = slurp(std::string(LEVERARM_SHARED_DIR) + "/data/simav2022/project.yaml");
+  if (shared.empty()) GTEST_SKIP() << "shared/ is not beside this checkout";
+  EXPECT_EQ(slurp(kExamples + "as_printed.yaml"), shared);
+}
+
+TEST(SeedPaper, CorrectedFileChangesOnlyL11) {
+  Survey const printed = io::read_project(kExamples + "as_printed.yaml");
+  Survey const corrected = io::read_project(kExamples + "corrected.yaml");
+  ASSERT_EQ(printed.markers.size(), corrected.markers.size());
+  for (std::size_t m = 0; m < printed.markers.size(); ++m) {
+    Eigen::Vector3d const diff = corrected.markers[m].xyz_m - printed.markers[m].xyz_m;
+    if (printed.markers[m].name == "L-11") {
+      EXPECT_EQ(diff, Eigen::Vector3d(0.0, 0.0, -0.1820 + 0.0130));
+    } else {
+      EXPECT_EQ(diff, Eigen::Vector3d::Zero()) << printed.markers[m].name;
+    }
+  }
+  ASSERT_EQ(printed.stations.size(), corrected.stations.size());
+  for (std::size_t i = 0; i < printed.stations[0].pointings.size(); ++i) {
+    EXPECT_EQ(printed.stations[0].pointings[i].zenith_rad, corrected.stations[0].pointings[i].zenith_rad);
+    EXPECT_EQ(printed.stations[0].pointings[i].direction_rad, corrected.stations[0].pointings[i].direction_rad);
+    EXPECT_EQ(printed.stations[0].pointings[i].distance_m, corrected.stations[0].pointings[i].distance_m);
+  }
+}
+
+TEST(SeedPaper, OutlierTestExposesTheTranscriptionError) {
+  Result const r = solve_survey(io::read_project(kExamples + "as_printed.yaml"));
+  ASSERT_TRUE(r.usable());
+  std::size_t worst = 0, second = 0;
+  for (std::size_t i = 0; i < r.tests.size(); ++i) {
+    if (!r.tests[i].w) continue;
+    double const w = std::abs(*r.tests[i].w);
+    if (w > std::abs(r.tests[worst].w.value_or(0.0))) {
+      second = worst;
+      worst = i;
+    } else if (w > std::abs(r.tests[second].w.value_or(0.0))) {
+      second = i;
+    }
+  }
+  auto const& o = r.network.observations()[worst];
+  EXPECT_EQ(r.network.points()[o.point].name, "L-11");
+  EXPECT_EQ(o.kind, model::ObservationKind::zenith);
+  EXPECT_TRUE(r.tests[worst].outlier);
+  // It stands out by an order of magnitude: a blunder, not the model's general misfit.
+  EXPECT_GT(std::abs(*r.tests[worst].w), 10.0 * std::abs(*r.tests[second].w));
+  EXPECT_EQ(r.exit_code(), 1);
+}
+
+TEST(SeedPaper, CorrectionBringsSigma0DownFrom146To9p5) {
+  Result const printed = solve_survey(io::read_project(kExamples + "as_printed.yaml"));
+  Result const corrected = solve_survey(io::read_project(kExamples + "corrected.yaml"));
+  ASSERT_TRUE(printed.usable() && corrected.usable());
+  // Values recorded in the corrected file's header and in docs/validation.md; the independent
+  // solver test checks the minimum itself.
+  EXPECT_NEAR(*printed.sigma0, 146.18, 0.01);
+  EXPECT_NEAR(*corrected.sigma0, 9.494, 0.001);
+  EXPECT_EQ(corrected.adjustment.dof, 50);
+}
+
+// The vertical, by hand: every marker's zenith angle and distance give the station's height,
+// z_s = z_m + D·cos(zenith) (z down); the reflector's own zenith then puts it at z_s − D·cos(zenith).
+TEST(SeedPaper, VerticalFollowsFromZenithAnglesNotTable4) {
+  Survey const survey = io::read_project(kExamples + "corrected.yaml");
+  double sum = 0.0;
+  int count = 0;
+  Pointing reflector;
+  for (Pointing const& p : survey.stations[0].pointings) {
+    if (p.target == "Reflector") {
+      reflector = p;
+      continue;
+    }
+    for (Marker const& m : survey.markers) {
+      if (m.name == p.target) sum += m.xyz_m.z() + *p.distance_m * std::cos(*p.zenith_rad), ++count;
+    }
+  }
+  double const station_z = sum / count;
+  double const reflector_z = station_z - *reflector.distance_m * std::cos(*reflector.zenith_rad);
+  EXPECT_NEAR(station_z, -1.192, 0.001);
+  EXPECT_NEAR(reflector_z, -1.592, 0.001);
+  Result const r = solve_survey(survey);
+  ASSERT_TRUE(r.usable());
+  double const adjusted_z = r.network.point_position(r.adjustment.x, *r.network.find_point("Reflector")).z();
+  // The adjustment agrees with the hand computation to its own σ_z (~0.2 mm a priori) ...
+  EXPECT_NEAR(adjusted_z, reflector_z, 1e-3);
+  // ... and Table 4's −1.551 m is 40 mm (≈ 20 σ a posteriori) away: it is not what the data say.
+  EXPECT_GT(std::abs(adjusted_z - (-1.551)), 0.035);
+}
+
+}  // namespace
+}  // namespace leverarm
