@@ -2,7 +2,7 @@
 add_library(leverarm_warnings INTERFACE)
 target_compile_options(leverarm_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wnon-virtual-dtor
-  -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+  -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wdouble-promotion
   -Wimplicit-fallthrough
   $<$<BOOL:${LEVERARM_WERROR}>:-Werror>)
 

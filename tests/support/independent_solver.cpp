@@ -92,16 +92,19 @@ IndependentSolution independent_adjustment(Survey const& survey) {
   Eigen::VectorXd e = residuals(x);
   for (int it = 1; it <= 500; ++it) {
     out.iterations = it;
-    // Central differences with h = 1e-5 (m or rad) on residuals scaled by 1/σ ≈ 300: rounding
-    // ε·|f|/(σ·h) ≈ 1e-8 and truncation h²·|e'''|/6 ≈ 5e-11 on entries of ~300. The weak lateral
-    // direction of a one-station survey amplifies Jacobian errors, so they must be this small.
-    constexpr double h = 1e-5;
+    // Five-point central differences, h = 1e-3 (m or rad), on residuals scaled by 1/σ ≈ 300:
+    // truncation h⁴·|e⁽⁵⁾|/30 ≈ 1e-15, rounding ≈ 1.5·ε·|f|/(σ·h) ≈ 5e-10 on entries of ~300. The
+    // weak lateral direction of a one-station survey amplifies Jacobian errors (times the large
+    // residuals of the as-printed data), so they must be this small.
+    constexpr double h = 1e-3;
     Eigen::MatrixXd J(e.size(), u);
     for (Eigen::Index j = 0; j < u; ++j) {
-      Eigen::VectorXd xp = x, xm = x;
-      xp[j] += h;
-      xm[j] -= h;
-      J.col(j) = (residuals(xp) - residuals(xm)) / (2.0 * h);
+      auto shifted = [&](double by) {
+        Eigen::VectorXd xs = x;
+        xs[j] += by;
+        return residuals(xs);
+      };
+      J.col(j) = (-shifted(2 * h) + 8.0 * shifted(h) - 8.0 * shifted(-h) + shifted(-2 * h)) / (12.0 * h);
     }
     // Damped step from the augmented system [J; sqrt(λ)·diag(|J_j|)] dx = [−e; 0], by QR.
     Eigen::VectorXd const col_norm = J.colwise().norm().transpose();

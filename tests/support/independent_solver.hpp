@@ -1,6 +1,6 @@
 #pragma once
 // A second, independent adjustment for the tests: its own observation equations (spherical
-// coordinates of p − s), numeric Jacobians by central differences, Levenberg–Marquardt steps
+// coordinates of p − s), numeric Jacobians by five-point central differences, Levenberg–Marquardt steps
 // solved by a column-pivoting QR of the weighted Jacobian (not the normal equations). It shares
 // nothing with src/ but the Survey struct, and handles what the seed paper needs: levelled FRD
 // stations, fixed markers, targets with approximate values, σ from the instrument (no centring,
