@@ -207,16 +207,17 @@ void read_targets(Reader const& r, YAML::Node const& node, Survey& survey) {
   }
 }
 
-std::optional<double> optional_number(Reader const& r, YAML::Node const& node, std::string const& what) {
-  if (!node || node.IsNull()) return std::nullopt;
-  return r.number(node, what);
+std::optional<double> optional_number(Reader const& r, std::optional<YAML::Node> const& node, std::string const& what) {
+  if (!node || !*node || node->IsNull()) return std::nullopt;
+  return r.number(*node, what);
 }
 
 Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, std::string const& station) {
   Pointing p;
   p.where = r.where(row);
   std::string const what = "station " + station + " observation";
-  YAML::Node distance, direction, zenith;
+  // Optional nodes: a missing map key is a "zombie" node that yaml-cpp refuses to rebind.
+  std::optional<YAML::Node> distance, direction, zenith;
   if (row.IsScalar()) {
     p.target = r.string(row, what + " target");
   } else if (row.IsSequence()) {
@@ -226,14 +227,14 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
                               what, row.size()));
     }
     p.target = r.string(row[0], what + " target");
-    if (row.size() == 4) distance = row[1], direction = row[2], zenith = row[3];
+    if (row.size() == 4) distance.emplace(row[1]), direction.emplace(row[2]), zenith.emplace(row[3]);
   } else if (row.IsMap()) {
     r.check_keys(row, {"target", "distance", "direction", "zenith", "sigma_distance_mm", "sigma_direction_arcsec",
                        "sigma_zenith_arcsec", "prism_constant_mm"},
                  what);
     if (!row["target"]) r.fail(row, what + ": `target` is missing");
     p.target = r.string(row["target"], what + " target");
-    distance = row["distance"], direction = row["direction"], zenith = row["zenith"];
+    distance.emplace(row["distance"]), direction.emplace(row["direction"]), zenith.emplace(row["zenith"]);
     if (auto n = row["sigma_distance_mm"]) p.sigma_distance_m = r.positive(n, what + " sigma_distance_mm") * kMm;
     if (auto n = row["sigma_direction_arcsec"]) p.sigma_direction_rad = r.positive(n, what + " sigma_direction_arcsec") * kArcsecond_rad;
     if (auto n = row["sigma_zenith_arcsec"]) p.sigma_zenith_rad = r.positive(n, what + " sigma_zenith_arcsec") * kArcsecond_rad;
@@ -244,18 +245,18 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
   std::string const at = fmt::format("{} to {}", what, p.target);
   double const circle = full_circle(unit);
   if (auto v = optional_number(r, distance, at + ": slant distance")) {
-    if (!(*v > 0.0)) r.fail(distance, fmt::format("{}: slant distance must be positive metres, got {}", at, distance.Scalar()));
+    if (!(*v > 0.0)) r.fail(*distance, fmt::format("{}: slant distance must be positive metres, got {}", at, distance->Scalar()));
     p.distance_m = *v;
   }
   if (auto v = optional_number(r, direction, at + ": direction")) {
     if (*v < 0.0 || *v >= circle) {
-      r.fail(direction, fmt::format("{}: direction {} is outside [0, {}) {}", at, direction.Scalar(), circle, name(unit)));
+      r.fail(*direction, fmt::format("{}: direction {} is outside [0, {}) {}", at, direction->Scalar(), circle, name(unit)));
     }
     p.direction_rad = to_rad(*v, unit);
   }
   if (auto v = optional_number(r, zenith, at + ": zenith angle")) {
     if (*v <= 0.0 || *v >= circle) {
-      r.fail(zenith, fmt::format("{}: zenith angle {} is outside (0, {}) {}", at, zenith.Scalar(), circle, name(unit)));
+      r.fail(*zenith, fmt::format("{}: zenith angle {} is outside (0, {}) {}", at, zenith->Scalar(), circle, name(unit)));
     }
     p.zenith_rad = to_rad(*v, unit);
   }
@@ -397,6 +398,10 @@ void check_names(Reader const& r, YAML::Node const& root, Survey const& survey) 
 
 }  // namespace
 
+namespace {
+Survey parse_root(Reader const& r, YAML::Node const& root, std::string const& source_name);
+}  // namespace
+
 Survey parse_project(std::string const& text, std::string const& source_name) {
   Reader const r(source_name);
   YAML::Node root;
@@ -406,6 +411,17 @@ Survey parse_project(std::string const& text, std::string const& source_name) {
     throw InputError({source_name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) throw InputError({source_name, 1, 1}, "a project file is a YAML mapping starting with `format: leverarm/1`");
+  try {
+    return parse_root(r, root, source_name);
+  } catch (YAML::Exception const& e) {
+    // A yaml-cpp error past parsing (a value of an unexpected shape): still the file's fault.
+    throw InputError({source_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
+                     "cannot read this value: " + e.msg);
+  }
+}
+
+namespace {
+Survey parse_root(Reader const& r, YAML::Node const& root, std::string const& source_name) {
   r.check_keys(root, {"format", "title", "angle_unit", "frame", "instrument", "markers", "targets", "stations",
                       "tilt", "imu", "sensors", "options"},
                "project");
@@ -439,6 +455,8 @@ Survey parse_project(std::string const& text, std::string const& source_name) {
   check_names(r, root, survey);
   return survey;
 }
+
+}  // namespace
 
 Survey read_project(std::filesystem::path const& path) {
   std::ifstream in(path, std::ios::binary);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <algorithm>
 #include <map>
+#include <numeric>
 
 #include "leverarm/stats/testing.hpp"
 
@@ -51,6 +52,23 @@ ConfidenceRegion confidence_region(Eigen::Matrix3d const& cov, double level, std
   return region;
 }
 
+std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups(model::Network const& network,
+                                                                                Eigen::VectorXd const& factor) {
+  // Eq. M45: polar observations by kind, per station when there are several.
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> groups;
+  bool const per_station = network.stations().size() > 1;
+  for (std::size_t i = 0; i < network.observations().size(); ++i) {
+    auto const& o = network.observations()[i];
+    if (factor[static_cast<Eigen::Index>(i)] <= 0.0) continue;
+    std::string label = model::name(o.kind);
+    if (o.polar() && per_station) label += " @ " + network.stations()[o.station].name;
+    auto it = std::find_if(groups.begin(), groups.end(), [&](auto const& g) { return g.first == label; });
+    if (it == groups.end()) it = groups.insert(groups.end(), {label, {}});
+    it->second.push_back(i);
+  }
+  return groups;
+}
+
 double robust_factor(Estimator estimator, double standardized, double k) {
   double const u = std::abs(standardized);
   switch (estimator) {
@@ -71,6 +89,8 @@ constexpr int kMaxRobustIterations = 100;
 constexpr double kMadToSigma = 1.4826;
 // A floor for the robust scale, so that an exact fit (all ū ≈ 0) does not divide by zero.
 constexpr double kMinRobustScale = 1e-9;
+// A median of fewer than 5 values is too erratic to scale a group by.
+constexpr std::size_t kMinGroupForScale = 5;
 }  // namespace
 
 solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment const& start,
@@ -87,27 +107,44 @@ solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment
     // ū with the original σ and the current redundancy (Eq. M40'): a down-weighted blunder keeps
     // its large residual and so its small weight.
     Eigen::VectorXd standardized = Eigen::VectorXd::Zero(adj.residual.size());
-    std::vector<double> magnitudes;
     for (Eigen::Index i = 0; i < standardized.size(); ++i) {
       auto const& t = tests[static_cast<std::size_t>(i)];
       if (fixed[i] <= 0.0 || t.control == Control::uncontrolled) continue;
       standardized[i] = adj.residual[i] / (adj.sigma[i] * std::sqrt(t.redundancy));
-      magnitudes.push_back(std::abs(standardized[i]));
     }
-    // Robust scale (Eq. M40''): 1.4826 · median |ū| estimates σ0 unaffected by the blunders, so that
-    // k counts in realistic standard deviations even when the a priori σ are too optimistic.
-    if (magnitudes.empty()) {
-      summary.message = "no controlled observation to weight";
+    // Robust scale per observation group (Eq. M40''): 1.4826 · median |ū| estimates each group's
+    // σ0 unaffected by blunders, so that k counts in realistic standard deviations even when the
+    // a priori σ of one kind are too optimistic. Small groups use the pooled scale.
+    auto mad_scale = [&](std::vector<std::size_t> const& members) -> std::optional<double> {
+      std::vector<double> magnitudes;
+      for (std::size_t i : members) {
+        auto const ii = static_cast<Eigen::Index>(i);
+        if (fixed[ii] > 0.0 && tests[i].control != Control::uncontrolled) magnitudes.push_back(std::abs(standardized[ii]));
+      }
+      if (magnitudes.size() < kMinGroupForScale) return std::nullopt;
+      auto const middle = magnitudes.begin() + static_cast<std::ptrdiff_t>(magnitudes.size() / 2);
+      std::nth_element(magnitudes.begin(), middle, magnitudes.end());
+      return std::max(kMadToSigma * *middle, kMinRobustScale);
+    };
+    std::vector<std::size_t> everything(static_cast<std::size_t>(standardized.size()));
+    std::iota(everything.begin(), everything.end(), std::size_t{0});
+    std::optional<double> const pooled = mad_scale(everything);
+    if (!pooled) {
+      summary.message = "too few controlled observations to estimate a robust scale";
       summary.converged = true;
       return adj;
     }
-    auto const middle = magnitudes.begin() + static_cast<std::ptrdiff_t>(magnitudes.size() / 2);
-    std::nth_element(magnitudes.begin(), middle, magnitudes.end());
-    summary.scale = std::max(kMadToSigma * *middle, kMinRobustScale);
+    Eigen::VectorXd scale = Eigen::VectorXd::Constant(standardized.size(), *pooled);
+    summary.scales.clear();
+    for (auto const& [label, members] : observation_groups(network, fixed)) {
+      double const s_g = mad_scale(members).value_or(*pooled);
+      for (std::size_t i : members) scale[static_cast<Eigen::Index>(i)] = s_g;
+      summary.scales.emplace_back(label, s_g);
+    }
     Eigen::VectorXd factor = fixed;
     for (Eigen::Index i = 0; i < factor.size(); ++i) {
       if (fixed[i] <= 0.0 || tests[static_cast<std::size_t>(i)].control == Control::uncontrolled) continue;
-      factor[i] = fixed[i] * robust_factor(estimator, standardized[i] / summary.scale, k);
+      factor[i] = fixed[i] * robust_factor(estimator, standardized[i] / scale[i], k);
     }
     double const change = (factor - adj.factor).cwiseAbs().maxCoeff();
     summary.steps.push_back({iteration, change});
@@ -130,20 +167,10 @@ solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment
 
 std::vector<VarianceComponent> variance_components(model::Network const& network, solve::Adjustment const& adj,
                                                    solve::SolveOptions const& options) {
-  // Groups (Eq. M45): polar observations by kind, per station when there are several.
-  std::map<std::string, std::vector<std::size_t>> groups;
-  std::vector<std::string> order;
-  bool const per_station = network.stations().size() > 1;
-  for (std::size_t i = 0; i < network.observations().size(); ++i) {
-    auto const& o = network.observations()[i];
-    if (adj.factor[static_cast<Eigen::Index>(i)] <= 0.0) continue;
-    std::string label = model::name(o.kind);
-    if (o.polar() && per_station) label += " @ " + network.stations()[o.station].name;
-    if (!groups.count(label)) order.push_back(label);
-    groups[label].push_back(i);
-  }
   std::vector<VarianceComponent> components;
-  for (auto const& label : order) components.push_back({label, groups[label], 0.0, std::nullopt, std::nullopt, true, ""});
+  for (auto const& [label, members] : observation_groups(network, adj.factor)) {
+    components.push_back({label, members, 0.0, std::nullopt, std::nullopt, true, ""});
+  }
 
   // Förstner's iteration: σ̂_g² = v_gᵀ P_g v_g / r_g, then P_g /= σ̂_g², until every σ̂_g² ≈ 1 (Eq. M46).
   constexpr int kMaxVceIterations = 50;

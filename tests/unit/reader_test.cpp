@@ -165,3 +165,20 @@ TEST(Reader, DidYouMeanIgnoresFarWords) {
 
 }  // namespace
 }  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+// Regression (2026-12-14): a mapping row without one of its values crashed the reader with
+// yaml-cpp's "invalid node" (a missing key cannot be rebound into a Node).
+TEST(Reader, MappingRowMayLeaveValuesOut) {
+  std::string text = kMinimal;
+  text.replace(text.find("[C, 10.1, 101.0, 104.0]"), 23, "{target: C, distance: 10.1, direction: 101.0}");
+  Survey const s = io::parse_project(text, "t.yaml");
+  Pointing const& p = s.stations[0].pointings[3];
+  EXPECT_TRUE(p.distance_m && p.direction_rad);
+  EXPECT_FALSE(p.zenith_rad.has_value());
+}
+
+}  // namespace
+}  // namespace leverarm

@@ -40,6 +40,11 @@ struct ConfidenceRegion {
                                                  std::optional<Eigen::Index> dof);
 [[nodiscard]] Ellipse2D standard_ellipse(Eigen::Matrix2d const& cov);
 
+/// Observation groups (Eq. M45): polar observations by kind, per station when there are several;
+/// coordinates and tilt as their own. Observations with factor 0 are left out.
+[[nodiscard]] std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups(
+    model::Network const& network, Eigen::VectorXd const& factor);
+
 /// Robust weight factor of a standardized residual ū = v / (σ·sqrt(r)) (Eqs. M40, M41).
 [[nodiscard]] double robust_factor(Estimator estimator, double standardized, double k);
 
@@ -51,7 +56,8 @@ struct RobustSummary {
   bool used = false;
   Estimator estimator = Estimator::lsq;
   double k = 0.0;
-  double scale = 1.0;  ///< robust estimate of σ0 (1.4826 · median |ū|) at the last iteration
+  /// Robust σ0 per observation group (1.4826 · median |ū|) at the last iteration (Eq. M40'').
+  std::vector<std::pair<std::string, double>> scales;
   int iterations = 0;
   bool converged = false;
   std::vector<RobustStep> steps;
