@@ -24,5 +24,6 @@ leverarm_test(unit_tests
   unit/adjustment_test.cpp
   unit/stats_test.cpp)
 leverarm_test(paper_tests unit/paper_test.cpp unit/independent_solver_test.cpp)
+leverarm_test(simulation_tests unit/simulation_test.cpp)
 leverarm_test(cli_tests cli/cli_test.cpp)
 add_dependencies(cli_tests leverarm)

@@ -84,9 +84,9 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
         row.target = name;
         double distance = exact[0], direction = exact[1], zenith = exact[2];
         if (opt.noise) {
-          distance += opt.sigma_distance_m * normal(rng);
-          direction += opt.sigma_angle_rad * normal(rng);
-          zenith += opt.sigma_angle_rad * normal(rng);
+          distance += opt.noise_scale[0] * opt.sigma_distance_m * normal(rng);
+          direction += opt.noise_scale[1] * opt.sigma_angle_rad * normal(rng);
+          zenith += opt.noise_scale[2] * opt.sigma_angle_rad * normal(rng);
         }
         if (face == 1) {
           direction = wrap_two_pi(direction + kPi);

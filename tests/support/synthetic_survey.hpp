@@ -19,7 +19,8 @@ struct SyntheticOptions {
   MarkerFrame frame = MarkerFrame::FRD;
   Tilt::Mode tilt = Tilt::Mode::level;
   double roll_rad = 0.0, pitch_rad = 0.0;  // true tilt of the marker frame
-  bool noise = false;                      // draw observation errors from the a priori σ
+  bool noise = false;                      // draw observation errors from the a priori σ ...
+  Eigen::Vector3d noise_scale = Eigen::Vector3d::Ones();  // ... times these (distance, direction, zenith)
   double sigma_distance_m = 1e-3;
   double sigma_angle_rad = 1.0 * 4.84813681109536e-6;  // 1″
   bool face_two = false;           // observe every point in both faces

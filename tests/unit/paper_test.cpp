@@ -108,5 +108,62 @@ TEST(SeedPaper, VerticalFollowsFromZenithAnglesNotTable4) {
   EXPECT_GT(std::abs(adjusted_z - (-1.551)), 0.035);
 }
 
+Eigen::Vector3d reflector(Result const& r) {
+  return r.network.point_position(r.adjustment.x, *r.network.find_point("Reflector"));
+}
+
+Result solve_with(std::string const& file, Estimator estimator) {
+  Survey s = io::read_project(kExamples + file);
+  s.options.estimator = estimator;
+  return solve_survey(s);
+}
+
+TEST(SeedPaper, DataSnoopingRemovesTheTranscriptionErrorFirst) {
+  Result const r = solve_with("as_printed.yaml", Estimator::snooping);
+  ASSERT_TRUE(r.usable());
+  ASSERT_FALSE(r.snooping.empty());
+  auto const& o = r.network.observations()[r.snooping.front().observation];
+  EXPECT_EQ(r.network.points()[o.point].name, "L-11");
+  EXPECT_EQ(o.kind, model::ObservationKind::zenith);
+  EXPECT_GT(std::abs(r.snooping.front().w), 1000.0);
+  // Removing just that observation lands within 0.6 mm of the corrected file's solution.
+  Survey without = io::read_project(kExamples + "as_printed.yaml");
+  for (Pointing& p : without.stations[0].pointings) {
+    if (p.target == "L-11") p.zenith_rad.reset();
+  }
+  Result const corrected = solve_survey(io::read_project(kExamples + "corrected.yaml"));
+  EXPECT_LT((reflector(solve_survey(without)) - reflector(corrected)).cwiseAbs().maxCoeff(), 0.6e-3);
+}
+
+// Robust estimation makes the transcription error irrelevant: on the file as printed, Huber and
+// the Danish method weight L-11's zenith angle to (almost) nothing and give the lever arm they
+// give on the corrected file, within 1 mm. They do not reproduce the corrected file's *least-
+// squares* solution to 2 mm: both also down-weight T-1's and T-2's angles (66–100″ misfits,
+// docs/validation.md §6.4), and the Danish result equals least squares without those angles.
+TEST(SeedPaper, RobustEstimatorsNeutraliseTheTranscriptionError) {
+  for (Estimator e : {Estimator::huber, Estimator::danish}) {
+    Result const printed = solve_with("as_printed.yaml", e);
+    Result const corrected = solve_with("corrected.yaml", e);
+    ASSERT_TRUE(printed.usable() && corrected.usable());
+    std::size_t l11_zenith = 0;
+    for (std::size_t i = 0; i < printed.network.observations().size(); ++i) {
+      auto const& o = printed.network.observations()[i];
+      if (printed.network.points()[o.point].name == "L-11" && o.kind == model::ObservationKind::zenith) l11_zenith = i;
+    }
+    // Huber's weight k·s/|ū| never reaches 0 (here ≈ 0.012); the Danish weight falls exponentially.
+    double const bound = e == Estimator::huber ? 0.02 : 1e-3;
+    EXPECT_LT(printed.adjustment.factor[static_cast<Eigen::Index>(l11_zenith)], bound) << name(e);
+    EXPECT_LT((reflector(printed) - reflector(corrected)).cwiseAbs().maxCoeff(), 1e-3) << name(e);
+  }
+  Survey no_t = io::read_project(kExamples + "corrected.yaml");
+  for (Pointing& p : no_t.stations[0].pointings) {
+    if (p.target == "T-1" || p.target == "T-2") p.direction_rad.reset(), p.zenith_rad.reset();
+  }
+  EXPECT_LT((reflector(solve_with("as_printed.yaml", Estimator::danish)) - reflector(solve_survey(no_t)))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-3);
+}
+
 }  // namespace
 }  // namespace leverarm
