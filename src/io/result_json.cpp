@@ -160,8 +160,11 @@ json result_to_json(Result const& result) {
   out["snooping"] = snooping;
   out["estimator"] = name(survey.options.estimator);
   if (result.robust.used) {
-    out["robust"] = {{"k", result.robust.k}, {"iterations", result.robust.iterations},
-                     {"converged", result.robust.converged}, {"message", result.robust.message}};
+    json scales = json::object();
+    for (auto const& [group, s] : result.robust.scales) scales[group] = s;
+    out["robust"] = {{"k", result.robust.k},           {"iterations", result.robust.iterations},
+                     {"converged", result.robust.converged}, {"message", result.robust.message},
+                     {"scales", scales}};
   }
   json vce = json::array();
   for (auto const& c : result.variance_components) {

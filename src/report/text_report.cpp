@@ -156,12 +156,17 @@ std::string text_report(Result const& r) {
   }
   if (r.robust.used) {
     out += fmt::format("ROBUST ESTIMATION (k = {:.2f}): {}\n", r.robust.k, r.robust.message);
+    out += "  robust scale s per group (1.4826 median |u|):";
+    for (auto const& [group, s] : r.robust.scales) out += fmt::format(" {} {:.2f};", group, s);
+    out += "\n";
     for (std::size_t i = 0; i < net.observations().size(); ++i) {
       double const f = adj.factor[static_cast<Eigen::Index>(i)];
       if (f > 0.999) continue;
       auto const& o = net.observations()[i];
-      out += fmt::format("  down-weighted #{} {} {} -> {} (line {}): weight x {:.3g}\n", i + 1, model::name(o.kind),
-                         o.polar() ? net.stations()[o.station].name : "", net.points()[o.point].name, o.where.line, f);
+      double const u = r.robust.normalized.size() ? std::abs(r.robust.normalized[static_cast<Eigen::Index>(i)]) : 0.0;
+      out += fmt::format("  down-weighted #{} {} {} -> {} (line {}): |u|/s = {:.2f} > k, weight x {:.3g}\n", i + 1,
+                         model::name(o.kind), o.polar() ? net.stations()[o.station].name : "",
+                         net.points()[o.point].name, o.where.line, u, f);
     }
     out += "\n";
   }

@@ -89,6 +89,7 @@ constexpr int kMaxRobustIterations = 100;
 constexpr double kMadToSigma = 1.4826;
 // A floor for the robust scale, so that an exact fit (all ū ≈ 0) does not divide by zero.
 constexpr double kMinRobustScale = 1e-9;
+constexpr double kMinRobustFactor = 1e-10;
 // A median of fewer than 5 values is too erratic to scale a group by.
 constexpr std::size_t kMinGroupForScale = 5;
 }  // namespace
@@ -141,10 +142,13 @@ solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment
       for (std::size_t i : members) scale[static_cast<Eigen::Index>(i)] = s_g;
       summary.scales.emplace_back(label, s_g);
     }
+    summary.normalized = standardized.cwiseQuotient(scale);
     Eigen::VectorXd factor = fixed;
     for (Eigen::Index i = 0; i < factor.size(); ++i) {
       if (fixed[i] <= 0.0 || tests[static_cast<std::size_t>(i)].control == Control::uncontrolled) continue;
-      factor[i] = fixed[i] * robust_factor(estimator, standardized[i] / scale[i], k);
+      // Floored so that a rejected observation stays in the adjustment (weight 1e-10: nil for
+      // the solution) and keeps its residual, redundancy and test instead of becoming "removed".
+      factor[i] = fixed[i] * std::max(robust_factor(estimator, summary.normalized[i], k), kMinRobustFactor);
     }
     double const change = (factor - adj.factor).cwiseAbs().maxCoeff();
     summary.steps.push_back({iteration, change});

@@ -58,6 +58,8 @@ struct RobustSummary {
   double k = 0.0;
   /// Robust σ0 per observation group (1.4826 · median |ū|) at the last iteration (Eq. M40'').
   std::vector<std::pair<std::string, double>> scales;
+  /// ū_i / s_g at the last iteration: what each weight factor was computed from.
+  Eigen::VectorXd normalized;
   int iterations = 0;
   bool converged = false;
   std::vector<RobustStep> steps;
