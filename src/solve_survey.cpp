@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "leverarm/solve/initial_values.hpp"
@@ -108,6 +109,101 @@ void compute_sensors(Result& result) {
   }
 }
 
+// What the components of one owner are called in a sentence: "orientation", "position (x, z)".
+std::string component_words(std::vector<int> const& components, bool station) {
+  std::string axes;
+  bool orientation = false;
+  for (int c : components) {
+    if (c == 3) {
+      orientation = true;
+    } else {
+      axes += (axes.empty() ? "" : ", ") + std::string(1, "xyz"[c]);
+    }
+  }
+  std::string words;
+  if (!axes.empty()) words = axes.size() == 7 ? "position" : "position (" + axes + ")";
+  if (orientation && station) words += words.empty() ? "orientation" : " and orientation";
+  return words;
+}
+
+// Failure in plain words (exit 3). For a rank defect, the null space of the normal matrix says
+// *what* is undetermined (Eq. M19); counts of what the owner was observed by only say *why*.
+std::vector<std::string> explain_failure(model::Network const& net, solve::Summary const& summary,
+                                         std::vector<std::string> const& hints) {
+  std::vector<std::string> out;
+  if (summary.termination != solve::Termination::rank_deficient) {
+    out.push_back(summary.message);
+    out.insert(out.end(), hints.begin(), hints.end());
+    return out;
+  }
+  using Owner = model::ParameterInfo::Owner;
+  std::vector<std::pair<std::pair<Owner, std::size_t>, std::vector<int>>> owners;
+  for (auto const& set : summary.undetermined_sets) {
+    for (std::size_t j : set) {
+      auto const& info = net.parameters()[j];
+      auto const key = std::make_pair(info.owner, info.index);
+      auto it = std::find_if(owners.begin(), owners.end(), [&](auto const& o) { return o.first == key; });
+      if (it == owners.end()) it = owners.insert(owners.end(), {key, {}});
+      if (std::find(it->second.begin(), it->second.end(), info.component) == it->second.end()) {
+        it->second.push_back(info.component);
+      }
+    }
+  }
+  for (auto& [key, components] : owners) {
+    std::sort(components.begin(), components.end());
+    auto const [owner, index] = key;
+    if (owner == Owner::station) {
+      // Markers (points of known position) this station sees with a direction.
+      std::vector<Eigen::Vector3d> seen;
+      for (auto const& o : net.observations()) {
+        if (o.kind != model::ObservationKind::direction || o.station != index) continue;
+        if (net.points()[o.point].role == model::Point::Role::target) continue;
+        Eigen::Vector3d const m = net.points()[o.point].xyz_m;
+        if (std::none_of(seen.begin(), seen.end(), [&](auto const& q) { return (q - m).norm() < 1e-6; })) {
+          seen.push_back(m);
+        }
+      }
+      std::string reason;
+      if (seen.empty()) {
+        reason = "it sees no marker with a direction";
+      } else if (seen.size() == 1) {
+        reason = "it sees one marker (or several at the same place); it needs two at different places";
+      } else {
+        reason = "its markers do not fix it (are they in one line with the station?)";
+      }
+      std::string const what = component_words(components, true);
+      out.push_back(fmt::format("station {}: its {} {} not determined: {}", net.stations()[index].name, what,
+                                what.find(" and ") != std::string::npos ? "are" : "is", reason));
+    } else if (owner == Owner::point) {
+      int directions = 0, zeniths = 0, distances = 0;
+      std::vector<std::size_t> stations;
+      for (auto const& o : net.observations()) {
+        if (!o.polar() || o.point != index) continue;
+        directions += o.kind == model::ObservationKind::direction;
+        zeniths += o.kind == model::ObservationKind::zenith;
+        distances += o.kind == model::ObservationKind::distance;
+        if (std::find(stations.begin(), stations.end(), o.station) == stations.end()) stations.push_back(o.station);
+      }
+      out.push_back(fmt::format(
+          "point {}: its {} is not determined: it has {} direction{}, {} zenith angle{} and {} distance{} from {} "
+          "station{}; it needs a distance, direction and zenith angle from one station, or directions and "
+          "zenith angles from two",
+          net.points()[index].name, component_words(components, false), directions, directions == 1 ? "" : "s",
+          zeniths, zeniths == 1 ? "" : "s", distances, distances == 1 ? "" : "s", stations.size(),
+          stations.size() == 1 ? "" : "s"));
+    } else {
+      std::string const what = components.size() == 2 ? "roll and pitch are" : components[0] == 0 ? "roll is" : "pitch is";
+      out.push_back(fmt::format(
+          "tilt: the marker frame's {} not determined by the markers: a rotation about {} changes no observation "
+          "(markers in one line along an axis leave the rotation about it free); observe the tilt "
+          "(`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
+          what, components.size() == 2 ? "a horizontal axis" : components[0] == 0 ? "the x axis" : "the y axis"));
+    }
+  }
+  for (auto const& h : hints) out.push_back("hint: " + h);
+  return out;
+}
+
 // Plain-language findings on what the tests cannot see (Eq. M34).
 void reliability_warnings(Result& result) {
   model::Network const& net = result.network;
@@ -178,12 +274,15 @@ Result solve_survey(Survey const& survey) {
     Eigen::VectorXd const v = result.network.residuals(lin.computed).cwiseQuotient(lin.sigma);
     return v.squaredNorm();
   };
-  if (closed_form.ok() && (!start.ok() || cost(closed_form.x) < cost(start.x))) start = closed_form;
-  if (!start.ok()) {
-    result.problems = start.problems;
+  bool const closed_form_better = closed_form.complete() == start.complete() ? cost(closed_form.x) < cost(start.x)
+                                                                             : closed_form.complete();
+  if (closed_form_better) start = closed_form;
+  solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
+  if (!adj.summary.usable()) {
+    result.adjustment = std::move(adj);
+    result.problems = explain_failure(result.network, result.adjustment.summary, start.problems);
     return result;
   }
-  solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
   if (adj.summary.usable()) {
     if (options.estimator == Estimator::snooping) {
       adj = snoop(result, std::move(adj), solve_opts, testing);
@@ -193,7 +292,10 @@ Result solve_survey(Survey const& survey) {
     }
   }
   result.adjustment = std::move(adj);
-  if (!result.adjustment.summary.usable()) return result;
+  if (!result.adjustment.summary.usable()) {
+    result.problems = explain_failure(result.network, result.adjustment.summary, {});
+    return result;
+  }
 
   solve::Adjustment const& a = result.adjustment;
   result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);

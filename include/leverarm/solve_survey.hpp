@@ -43,7 +43,8 @@ struct SnoopingStep {
 struct Result {
   Survey survey;
   model::Network network;
-  std::vector<std::string> problems;  ///< why no solution could be computed (with adjustment)
+  /// When there is no usable solution: what is undetermined or why it failed, in plain words.
+  std::vector<std::string> problems;
   solve::Adjustment adjustment;
   std::optional<double> sigma0;       ///< a posteriori, empty at zero redundancy
   stats::GlobalTest global;
@@ -55,7 +56,7 @@ struct Result {
   std::vector<std::string> warnings;  ///< plain-language findings for the report
   Eigen::Matrix3d imu_R_marker = Eigen::Matrix3d::Identity();
 
-  [[nodiscard]] bool usable() const { return problems.empty() && adjustment.summary.usable(); }
+  [[nodiscard]] bool usable() const { return adjustment.summary.usable(); }
   /// σ̂0² when it exists, else 1: the factor that turns Qxx into the a posteriori covariance.
   [[nodiscard]] double variance_factor() const { return sigma0 ? *sigma0 * *sigma0 : 1.0; }
   [[nodiscard]] bool any_outlier() const;

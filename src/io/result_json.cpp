@@ -39,8 +39,8 @@ json result_to_json(Result const& result) {
   out["angle_unit"] = std::string(name(unit));
   out["frame"] = std::string(name(survey.frame));
   out["converged"] = usable;
-  out["termination"] = result.problems.empty() ? solve::name(adj.summary.termination) : "no approximate values";
-  out["message"] = result.problems.empty() ? adj.summary.message : result.problems.front();
+  out["termination"] = solve::name(adj.summary.termination);
+  out["message"] = adj.summary.message;
   out["iterations"] = adj.summary.iterations.size();
   out["observations"] = adj.active;
   out["observations_total"] = net.observations().size();

@@ -41,14 +41,11 @@ void header(std::string& out, Result const& r) {
 std::string failure_report(Result const& r) {
   std::string out;
   header(out, r);
-  out += "NO USABLE SOLUTION\n";
-  for (auto const& p : r.problems) out += "  " + p + "\n";
-  if (r.problems.empty()) {
-    out += "  " + r.adjustment.summary.message + "\n";
-    if (!r.adjustment.summary.undetermined.empty()) {
-      out += "  not determined (these can change together without changing any observation):\n";
-      for (auto const& line : r.adjustment.summary.undetermined) out += "    - " + line + "\n";
-    }
+  out += "NO USABLE SOLUTION: " + r.adjustment.summary.message + "\n";
+  for (auto const& p : r.problems) out += "  - " + p + "\n";
+  if (!r.adjustment.summary.undetermined.empty()) {
+    out += "  parameters that can change together without changing any observation:\n";
+    for (auto const& line : r.adjustment.summary.undetermined) out += "    " + line + "\n";
   }
   return out;
 }

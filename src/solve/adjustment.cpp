@@ -58,19 +58,23 @@ Normal normal_equations(model::Linearization const& lin, Eigen::VectorXd const& 
 }
 
 // One line per null-space direction of the scaled normal matrix, naming its parameters.
-std::vector<std::string> undetermined_parameters(model::Network const& network, Eigen::MatrixXd const& N_scaled,
-                                                 double tolerance) {
+void undetermined_parameters(model::Network const& network, Eigen::MatrixXd const& N_scaled, double tolerance,
+                             Summary& summary) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> const eig(N_scaled);
   double const largest = std::max(eig.eigenvalues().cwiseAbs().maxCoeff(), 1.0);
-  std::vector<std::string> lines;
+  std::vector<std::string>& lines = summary.undetermined;
+  lines.clear();
+  summary.undetermined_sets.clear();
   for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k) {
     if (eig.eigenvalues()[k] > tolerance * largest) break;  // ascending order
     Eigen::VectorXd const direction = eig.eigenvectors().col(k);
     // Group the involved parameters by owner: "point Reflector: x, z".
     std::map<std::string, std::string> by_owner;
     std::vector<std::string> order;
+    std::vector<std::size_t> set;
     for (Eigen::Index j = 0; j < direction.size(); ++j) {
       if (std::abs(direction[j]) < kNullComponent) continue;
+      set.push_back(static_cast<std::size_t>(j));
       std::string const label = network.describe(static_cast<std::size_t>(j));
       auto const colon = label.find(": ");
       std::string const owner = label.substr(0, colon), what = label.substr(colon + 2);
@@ -80,9 +84,11 @@ std::vector<std::string> undetermined_parameters(model::Network const& network, 
     }
     std::string line;
     for (std::string const& owner : order) line += (line.empty() ? "" : "; ") + owner + ": " + by_owner[owner];
-    if (std::find(lines.begin(), lines.end(), line) == lines.end()) lines.push_back(line);
+    if (std::find(lines.begin(), lines.end(), line) == lines.end()) {
+      lines.push_back(line);
+      summary.undetermined_sets.push_back(set);
+    }
   }
-  return lines;
 }
 
 // Longest computed sight, the length that turns an angular correction into metres (Eq. M20).
@@ -153,7 +159,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     Eigen::LDLT<Eigen::MatrixXd> const ldlt(normal.N_scaled);
     Eigen::VectorXd const pivots = ldlt.vectorD();
     if (ldlt.info() != Eigen::Success || pivots.size() == 0 || pivots.minCoeff() < options.rank_tolerance) {
-      summary.undetermined = undetermined_parameters(network, normal.N_scaled, options.rank_tolerance);
+      undetermined_parameters(network, normal.N_scaled, options.rank_tolerance, summary);
       finish(Termination::rank_deficient,
              fmt::format("the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
                          pivots.size() ? pivots.minCoeff() : 0.0, options.rank_tolerance));
@@ -223,7 +229,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     normal = normal_equations(lin, w, v);
     Eigen::LDLT<Eigen::MatrixXd> const ldlt(normal.N_scaled);
     if (ldlt.info() != Eigen::Success || ldlt.vectorD().minCoeff() < options.rank_tolerance) {
-      summary.undetermined = undetermined_parameters(network, normal.N_scaled, options.rank_tolerance);
+      undetermined_parameters(network, normal.N_scaled, options.rank_tolerance, summary);
       finish(Termination::rank_deficient, "the normal matrix became singular at the solution");
     } else {
       Eigen::MatrixXd const inv = ldlt.solve(Eigen::MatrixXd::Identity(u, u));

@@ -207,27 +207,54 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool u
       if (!known[p] && points[p].has_approx) known[p] = points[p].xyz_m;
     }
   }
+  // Whatever the closed form could not place gets a placeholder, so that the adjustment's rank
+  // test (not a count here) decides and names what is undetermined (Eq. M26'').
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  int known_count = 0;
+  for (auto const& k : known) {
+    if (k) centroid += *k, ++known_count;
+  }
+  if (known_count > 0) centroid /= known_count;
   for (std::size_t s = 0; s < stations.size(); ++s) {
-    if (!pose[s]) {
-      out.problems.push_back(fmt::format(
-          "station {}: cannot be placed: it needs distances, directions and zenith angles to at least two "
-          "points of known position (markers, or targets with approximate coordinates)",
-          stations[s].name));
-      continue;
+    if (pose[s]) continue;
+    out.problems.push_back(fmt::format(
+        "station {}: cannot be placed in closed form: that needs distances, directions and zenith angles to at "
+        "least two points of known position (markers, or targets with approximate coordinates)",
+        stations[s].name));
+    Pose guess{stations[s].approx_m.value_or(centroid + Eigen::Vector3d(10.0, 0.0, 0.0)), 0.0, std::nullopt};
+    for (std::size_t p = 0; p < points.size() && !stations[s].approx_m; ++p) {
+      Polar const& pp = polar[s][p];
+      if (known[p] && pp.full()) {
+        guess.position_m = *known[p] - R().transpose() * level_vector(*pp.distance(), *pp.direction(), *pp.zenith());
+        break;
+      }
     }
+    pose[s] = guess;
+  }
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    if (known[p] || !points[p].parameter) continue;
+    out.problems.push_back(fmt::format(
+        "point {}: cannot be placed in closed form: that needs a distance, direction and zenith angle from one "
+        "placed station, or directions and zenith angles from two",
+        points[p].name));
+    known[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
+    for (std::size_t s = 0; s < stations.size(); ++s) {
+      auto const dir = polar[s][p].direction();
+      if (!dir) continue;
+      double const az = *dir - pose[s]->orientation_rad;
+      double const zen = polar[s][p].zenith().value_or(kPi / 2);
+      double const range = std::max((centroid - pose[s]->position_m).norm(), 1.0);
+      known[p] = pose[s]->position_m + R().transpose() * level_vector(polar[s][p].distance().value_or(range), az, zen);
+      break;
+    }
+  }
+  for (std::size_t s = 0; s < stations.size(); ++s) {
     auto const j = static_cast<Eigen::Index>(stations[s].parameter);
     out.x.segment<3>(j) = pose[s]->position_m;
     out.x[j + 3] = pose[s]->orientation_rad;
   }
   for (std::size_t p = 0; p < points.size(); ++p) {
     if (!points[p].parameter) continue;
-    if (!known[p]) {
-      out.problems.push_back(fmt::format(
-          "point {}: cannot be placed: it needs a distance, direction and zenith angle from one placed "
-          "station, or directions and zenith angles from two",
-          points[p].name));
-      continue;
-    }
     out.x.segment<3>(static_cast<Eigen::Index>(*points[p].parameter)) = *known[p];
   }
   if (auto const t = net.tilt_parameter()) out.x.segment<2>(static_cast<Eigen::Index>(*t)) = roll_pitch;

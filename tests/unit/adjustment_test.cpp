@@ -137,7 +137,9 @@ TEST(Adjustment, StationWithOneMarkerCannotBePlaced) {
   Result const r = solve_survey(syn.survey);
   EXPECT_FALSE(r.usable());
   ASSERT_FALSE(r.problems.empty());
-  EXPECT_NE(r.problems.front().find("station TS1: cannot be placed"), std::string::npos) << r.problems.front();
+  EXPECT_NE(r.problems.front().find("station TS1: its position (y) and orientation are not determined: it sees one marker"),
+            std::string::npos)
+      << r.problems.front();
 }
 
 TEST(Adjustment, ZeroRedundancyTargetIsThePolarPoint) {

@@ -17,10 +17,12 @@
 namespace leverarm::solve {
 
 struct InitialValues {
+  /// Always complete: what the closed form cannot place gets a placeholder (Eq. M26''), so that the
+  /// adjustment's rank test decides what is undetermined.
   Eigen::VectorXd x;
-  /// What could not be placed, in plain words; empty on success.
+  /// What could not be placed in closed form, in plain words (hints for a failed adjustment).
   std::vector<std::string> problems;
-  [[nodiscard]] bool ok() const { return problems.empty(); }
+  [[nodiscard]] bool complete() const { return problems.empty(); }
 };
 
 /// With `use_given` false, approximations in the file are ignored wherever the closed form can
