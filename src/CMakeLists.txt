@@ -27,6 +27,7 @@ target_link_libraries(leverarm_core
 add_library(leverarm_io
   io/read_project.cpp
   io/result_json.cpp
+  io/write_project.cpp
   io/write_file.cpp)
 add_library(leverarm::io ALIAS leverarm_io)
 target_link_libraries(leverarm_io

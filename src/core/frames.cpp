@@ -1,6 +1,7 @@
 #include "leverarm/core/frames.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace leverarm {
@@ -25,6 +26,12 @@ Eigen::Matrix3d rotation_z(double angle_rad) {
 
 Eigen::Matrix3d rotation_from_rpy(Eigen::Vector3d const& rpy_rad) {
   return rotation_z(rpy_rad.z()) * rotation_y(rpy_rad.y()) * rotation_x(rpy_rad.x());
+}
+
+Eigen::Vector3d rpy_from_rotation(Eigen::Matrix3d const& R) {
+  double const pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  if (std::abs(R(2, 0)) > 1.0 - 1e-12) return {0.0, pitch, std::atan2(-R(0, 1), R(1, 1))};
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
 }
 
 namespace {

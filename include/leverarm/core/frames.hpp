@@ -29,6 +29,10 @@ enum class MarkerFrame {
 /// b with attitude (roll, pitch, yaw) relative to a, expressed in a: a_R_b.
 [[nodiscard]] Eigen::Matrix3d rotation_from_rpy(Eigen::Vector3d const& rpy_rad);
 
+/// The inverse of rotation_from_rpy: z-y-x Euler angles [roll, pitch, yaw] of R, pitch in
+/// [−π/2, π/2] (at ±π/2 roll and yaw are not separable; roll is then returned as 0).
+[[nodiscard]] Eigen::Vector3d rpy_from_rotation(Eigen::Matrix3d const& R);
+
 /// The level frame's axes from the marker frame's (Eq. M3):
 /// level_R_marker = F · Ry(pitch) · Rx(roll), F = I for FRD and diag(1, −1, −1) for FLU (whose roll
 /// and pitch are taken w.r.t. a level forward-left-up frame, as FORMAT.md defines them).

@@ -1,0 +1,16 @@
+#pragma once
+/// @file
+/// Writes a `Survey` as a project file (`format: leverarm/1`) in a chosen angle unit, with every
+/// number at full precision (17 significant digits), so that read_project(write_project(s))
+/// reproduces s up to the rounding of the unit conversion (~1e-16 relative). For importers and
+/// tools that generate surveys, and for tests of equivalent encodings.
+
+#include <string>
+
+#include "leverarm/core/survey.hpp"
+
+namespace leverarm::io {
+
+[[nodiscard]] std::string write_project(Survey const& survey, AngleUnit unit);
+
+}  // namespace leverarm::io

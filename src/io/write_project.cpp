@@ -1,0 +1,157 @@
+#include "leverarm/io/write_project.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <limits>
+
+namespace leverarm::io {
+
+namespace {
+
+constexpr double kMmPerM = 1e3;
+
+void vec(YAML::Emitter& out, Eigen::Vector3d const& v, double scale = 1.0) {
+  out << YAML::Flow << YAML::BeginSeq << v.x() * scale << v.y() * scale << v.z() * scale << YAML::EndSeq;
+}
+
+void accuracy(YAML::Emitter& out, Accuracy const& a) {
+  out << YAML::Flow << YAML::BeginMap;
+  if (a.distance_m) out << YAML::Key << "distance_mm" << YAML::Value << *a.distance_m * kMmPerM;
+  if (a.distance_ppm) out << YAML::Key << "distance_ppm" << YAML::Value << *a.distance_ppm;
+  if (a.direction_rad) out << YAML::Key << "direction_arcsec" << YAML::Value << *a.direction_rad / kArcsecond_rad;
+  if (a.zenith_rad) out << YAML::Key << "zenith_arcsec" << YAML::Value << *a.zenith_rad / kArcsecond_rad;
+  if (a.centering_m) out << YAML::Key << "centering_mm" << YAML::Value << *a.centering_m * kMmPerM;
+  out << YAML::EndMap;
+}
+
+void optional_value(YAML::Emitter& out, std::optional<double> const& v, double scale) {
+  if (v) {
+    out << *v * scale;
+  } else {
+    out << YAML::Null;
+  }
+}
+
+void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
+  double const to_unit = from_rad(1.0, unit);
+  bool const extended = p.sigma_distance_m || p.sigma_direction_rad || p.sigma_zenith_rad || p.prism_constant_m != 0.0;
+  if (!extended) {
+    out << YAML::Flow << YAML::BeginSeq << p.target;
+    optional_value(out, p.distance_m, 1.0);
+    optional_value(out, p.direction_rad, to_unit);
+    optional_value(out, p.zenith_rad, to_unit);
+    out << YAML::EndSeq;
+    return;
+  }
+  out << YAML::Flow << YAML::BeginMap << YAML::Key << "target" << YAML::Value << p.target;
+  if (p.distance_m) out << YAML::Key << "distance" << YAML::Value << *p.distance_m;
+  if (p.direction_rad) out << YAML::Key << "direction" << YAML::Value << *p.direction_rad * to_unit;
+  if (p.zenith_rad) out << YAML::Key << "zenith" << YAML::Value << *p.zenith_rad * to_unit;
+  if (p.sigma_distance_m) out << YAML::Key << "sigma_distance_mm" << YAML::Value << *p.sigma_distance_m * kMmPerM;
+  if (p.sigma_direction_rad) {
+    out << YAML::Key << "sigma_direction_arcsec" << YAML::Value << *p.sigma_direction_rad / kArcsecond_rad;
+  }
+  if (p.sigma_zenith_rad) out << YAML::Key << "sigma_zenith_arcsec" << YAML::Value << *p.sigma_zenith_rad / kArcsecond_rad;
+  if (p.prism_constant_m != 0.0) out << YAML::Key << "prism_constant_mm" << YAML::Value << p.prism_constant_m * kMmPerM;
+  out << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string write_project(Survey const& s, AngleUnit unit) {
+  double const to_unit = from_rad(1.0, unit);
+  YAML::Emitter out;
+  out.SetDoublePrecision(std::numeric_limits<double>::max_digits10);
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << "leverarm/1";
+  if (!s.title.empty()) out << YAML::Key << "title" << YAML::Value << s.title;
+  out << YAML::Key << "angle_unit" << YAML::Value << std::string(name(unit));
+  out << YAML::Key << "frame" << YAML::Value << std::string(name(s.frame));
+  out << YAML::Key << "instrument" << YAML::Value;
+  accuracy(out, s.instrument);
+
+  out << YAML::Key << "markers" << YAML::Value << YAML::BeginMap;
+  for (Marker const& m : s.markers) {
+    out << YAML::Key << m.name << YAML::Value;
+    if (m.fixed()) {
+      vec(out, m.xyz_m);
+    } else {
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "xyz" << YAML::Value;
+      vec(out, m.xyz_m);
+      out << YAML::Key << "sigma_mm" << YAML::Value;
+      vec(out, m.sigma_m, kMmPerM);
+      out << YAML::EndMap;
+    }
+  }
+  out << YAML::EndMap;
+
+  if (!s.targets.empty()) {
+    out << YAML::Key << "targets" << YAML::Value << YAML::BeginMap;
+    for (Target const& t : s.targets) {
+      out << YAML::Key << t.name << YAML::Value;
+      if (t.approx_m) {
+        vec(out, *t.approx_m);
+      } else {
+        out << YAML::Null;
+      }
+    }
+    out << YAML::EndMap;
+  }
+
+  out << YAML::Key << "stations" << YAML::Value << YAML::BeginSeq;
+  for (Setup const& st : s.stations) {
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << st.name;
+    if (st.approx_m) {
+      out << YAML::Key << "approx" << YAML::Value;
+      vec(out, *st.approx_m);
+    }
+    if (!st.accuracy.empty()) {
+      out << YAML::Key << "instrument" << YAML::Value;
+      accuracy(out, st.accuracy);
+    }
+    out << YAML::Key << "observations" << YAML::Value << YAML::BeginSeq;
+    for (Pointing const& p : st.pointings) pointing(out, p, unit);
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+
+  if (s.tilt.mode == Tilt::Mode::free) out << YAML::Key << "tilt" << YAML::Value << "free";
+  if (s.tilt.mode == Tilt::Mode::observed) {
+    out << YAML::Key << "tilt" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "roll" << YAML::Value
+        << s.tilt.roll_rad * to_unit << YAML::Key << "pitch" << YAML::Value << s.tilt.pitch_rad * to_unit << YAML::Key
+        << "sigma" << YAML::Value << s.tilt.sigma_rad * to_unit << YAML::EndMap;
+  }
+  out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "origin" << YAML::Value;
+  vec(out, s.imu.origin_m);
+  out << YAML::Key << "rpy" << YAML::Value;
+  vec(out, s.imu.rpy_rad, to_unit);
+  out << YAML::EndMap;
+
+  if (!s.sensors.empty()) {
+    out << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
+    for (Sensor const& sensor : s.sensors) {
+      out << YAML::Key << sensor.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "point"
+          << YAML::Value << sensor.point << YAML::Key << "offset" << YAML::Value;
+      vec(out, sensor.offset_imu_m);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
+
+  Options const& o = s.options;
+  out << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "estimator" << YAML::Value << name(o.estimator);
+  out << YAML::Key << "alpha" << YAML::Value << o.alpha;
+  out << YAML::Key << "alpha_global" << YAML::Value << o.alpha_global;
+  out << YAML::Key << "power" << YAML::Value << o.power;
+  out << YAML::Key << "confidence" << YAML::Value << o.confidence;
+  out << YAML::Key << "convergence_mm" << YAML::Value << o.convergence_m * kMmPerM;
+  out << YAML::Key << "max_iterations" << YAML::Value << o.max_iterations;
+  out << YAML::Key << "huber_k" << YAML::Value << o.huber_k;
+  out << YAML::Key << "danish_k" << YAML::Value << o.danish_k;
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace leverarm::io
