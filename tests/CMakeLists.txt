@@ -24,7 +24,8 @@ leverarm_test(unit_tests
   unit/adjustment_test.cpp
   unit/stats_test.cpp
   unit/defects_test.cpp
-  unit/encodings_test.cpp)
+  unit/encodings_test.cpp
+  unit/general_survey_test.cpp)
 leverarm_test(paper_tests unit/paper_test.cpp unit/independent_solver_test.cpp)
 leverarm_test(simulation_tests unit/simulation_test.cpp)
 leverarm_test(cli_tests cli/cli_test.cpp)

@@ -53,6 +53,12 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
     s.markers.push_back({"M" + std::to_string(++k), c, Eigen::Vector3d::Zero(), {}});
   }
   for (auto const& m : s.markers) out.truth[m.name] = m.xyz_m;
+  if (opt.marker_sigma_m > 0.0) {
+    for (auto& m : s.markers) {
+      m.sigma_m.setConstant(opt.marker_sigma_m);
+      for (int k = 0; k < 3; ++k) m.xyz_m[k] += opt.marker_sigma_m * normal(rng);
+    }
+  }
 
   // Sensors up to 2 m from the box, above it ("up" is −z in FRD, +z in FLU).
   double const up = opt.frame == MarkerFrame::FRD ? -1.0 : 1.0;
@@ -98,7 +104,7 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
         setup.pointings.push_back(row);
       }
     };
-    for (auto const& m : s.markers) observe(m.name, m.xyz_m, true);
+    for (auto const& m : s.markers) observe(m.name, out.truth[m.name], true);
     for (auto const& t : s.targets) observe(t.name, out.truth[t.name], false);
     s.stations.push_back(setup);
   }

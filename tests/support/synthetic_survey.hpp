@@ -26,6 +26,8 @@ struct SyntheticOptions {
   bool face_two = false;           // observe every point in both faces
   double missing_distances = 0.0;  // fraction of marker rows without a distance
   bool approximations = true;      // give targets' and stations' approximate values (perturbed)
+  double marker_sigma_m = 0.0;     // > 0: markers are uncertain; the file's coordinates are the
+                                   // truth plus N(0, marker_sigma_m) (drawing tolerance)
 };
 
 struct SyntheticSurvey {
