@@ -1,8 +1,8 @@
 #include "leverarm/io/write_project.hpp"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include <limits>
 
 namespace leverarm::io {
 
@@ -10,23 +10,26 @@ namespace {
 
 constexpr double kMmPerM = 1e3;
 
+// The shortest text that reads back as the same double (fmt's default): exact and readable.
+std::string num(double v) { return fmt::format("{}", v); }
+
 void vec(YAML::Emitter& out, Eigen::Vector3d const& v, double scale = 1.0) {
-  out << YAML::Flow << YAML::BeginSeq << v.x() * scale << v.y() * scale << v.z() * scale << YAML::EndSeq;
+  out << YAML::Flow << YAML::BeginSeq << num(v.x() * scale) << num(v.y() * scale) << num(v.z() * scale) << YAML::EndSeq;
 }
 
 void accuracy(YAML::Emitter& out, Accuracy const& a) {
   out << YAML::Flow << YAML::BeginMap;
-  if (a.distance_m) out << YAML::Key << "distance_mm" << YAML::Value << *a.distance_m * kMmPerM;
-  if (a.distance_ppm) out << YAML::Key << "distance_ppm" << YAML::Value << *a.distance_ppm;
-  if (a.direction_rad) out << YAML::Key << "direction_arcsec" << YAML::Value << *a.direction_rad / kArcsecond_rad;
-  if (a.zenith_rad) out << YAML::Key << "zenith_arcsec" << YAML::Value << *a.zenith_rad / kArcsecond_rad;
-  if (a.centering_m) out << YAML::Key << "centering_mm" << YAML::Value << *a.centering_m * kMmPerM;
+  if (a.distance_m) out << YAML::Key << "distance_mm" << YAML::Value << num(*a.distance_m * kMmPerM);
+  if (a.distance_ppm) out << YAML::Key << "distance_ppm" << YAML::Value << num(*a.distance_ppm);
+  if (a.direction_rad) out << YAML::Key << "direction_arcsec" << YAML::Value << num(*a.direction_rad / kArcsecond_rad);
+  if (a.zenith_rad) out << YAML::Key << "zenith_arcsec" << YAML::Value << num(*a.zenith_rad / kArcsecond_rad);
+  if (a.centering_m) out << YAML::Key << "centering_mm" << YAML::Value << num(*a.centering_m * kMmPerM);
   out << YAML::EndMap;
 }
 
 void optional_value(YAML::Emitter& out, std::optional<double> const& v, double scale) {
   if (v) {
-    out << *v * scale;
+    out << num(*v * scale);
   } else {
     out << YAML::Null;
   }
@@ -44,15 +47,15 @@ void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
     return;
   }
   out << YAML::Flow << YAML::BeginMap << YAML::Key << "target" << YAML::Value << p.target;
-  if (p.distance_m) out << YAML::Key << "distance" << YAML::Value << *p.distance_m;
-  if (p.direction_rad) out << YAML::Key << "direction" << YAML::Value << *p.direction_rad * to_unit;
-  if (p.zenith_rad) out << YAML::Key << "zenith" << YAML::Value << *p.zenith_rad * to_unit;
-  if (p.sigma_distance_m) out << YAML::Key << "sigma_distance_mm" << YAML::Value << *p.sigma_distance_m * kMmPerM;
+  if (p.distance_m) out << YAML::Key << "distance" << YAML::Value << num(*p.distance_m);
+  if (p.direction_rad) out << YAML::Key << "direction" << YAML::Value << num(*p.direction_rad * to_unit);
+  if (p.zenith_rad) out << YAML::Key << "zenith" << YAML::Value << num(*p.zenith_rad * to_unit);
+  if (p.sigma_distance_m) out << YAML::Key << "sigma_distance_mm" << YAML::Value << num(*p.sigma_distance_m * kMmPerM);
   if (p.sigma_direction_rad) {
-    out << YAML::Key << "sigma_direction_arcsec" << YAML::Value << *p.sigma_direction_rad / kArcsecond_rad;
+    out << YAML::Key << "sigma_direction_arcsec" << YAML::Value << num(*p.sigma_direction_rad / kArcsecond_rad);
   }
-  if (p.sigma_zenith_rad) out << YAML::Key << "sigma_zenith_arcsec" << YAML::Value << *p.sigma_zenith_rad / kArcsecond_rad;
-  if (p.prism_constant_m != 0.0) out << YAML::Key << "prism_constant_mm" << YAML::Value << p.prism_constant_m * kMmPerM;
+  if (p.sigma_zenith_rad) out << YAML::Key << "sigma_zenith_arcsec" << YAML::Value << num(*p.sigma_zenith_rad / kArcsecond_rad);
+  if (p.prism_constant_m != 0.0) out << YAML::Key << "prism_constant_mm" << YAML::Value << num(p.prism_constant_m * kMmPerM);
   out << YAML::EndMap;
 }
 
@@ -61,7 +64,6 @@ void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
 std::string write_project(Survey const& s, AngleUnit unit) {
   double const to_unit = from_rad(1.0, unit);
   YAML::Emitter out;
-  out.SetDoublePrecision(std::numeric_limits<double>::max_digits10);
   out << YAML::BeginMap;
   out << YAML::Key << "format" << YAML::Value << "leverarm/1";
   if (!s.title.empty()) out << YAML::Key << "title" << YAML::Value << s.title;
@@ -118,8 +120,8 @@ std::string write_project(Survey const& s, AngleUnit unit) {
   if (s.tilt.mode == Tilt::Mode::free) out << YAML::Key << "tilt" << YAML::Value << "free";
   if (s.tilt.mode == Tilt::Mode::observed) {
     out << YAML::Key << "tilt" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "roll" << YAML::Value
-        << s.tilt.roll_rad * to_unit << YAML::Key << "pitch" << YAML::Value << s.tilt.pitch_rad * to_unit << YAML::Key
-        << "sigma" << YAML::Value << s.tilt.sigma_rad * to_unit << YAML::EndMap;
+        << num(s.tilt.roll_rad * to_unit) << YAML::Key << "pitch" << YAML::Value << num(s.tilt.pitch_rad * to_unit) << YAML::Key
+        << "sigma" << YAML::Value << num(s.tilt.sigma_rad * to_unit) << YAML::EndMap;
   }
   out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "origin" << YAML::Value;
   vec(out, s.imu.origin_m);
@@ -141,14 +143,14 @@ std::string write_project(Survey const& s, AngleUnit unit) {
   Options const& o = s.options;
   out << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "estimator" << YAML::Value << name(o.estimator);
-  out << YAML::Key << "alpha" << YAML::Value << o.alpha;
-  out << YAML::Key << "alpha_global" << YAML::Value << o.alpha_global;
-  out << YAML::Key << "power" << YAML::Value << o.power;
-  out << YAML::Key << "confidence" << YAML::Value << o.confidence;
-  out << YAML::Key << "convergence_mm" << YAML::Value << o.convergence_m * kMmPerM;
+  out << YAML::Key << "alpha" << YAML::Value << num(o.alpha);
+  out << YAML::Key << "alpha_global" << YAML::Value << num(o.alpha_global);
+  out << YAML::Key << "power" << YAML::Value << num(o.power);
+  out << YAML::Key << "confidence" << YAML::Value << num(o.confidence);
+  out << YAML::Key << "convergence_mm" << YAML::Value << num(o.convergence_m * kMmPerM);
   out << YAML::Key << "max_iterations" << YAML::Value << o.max_iterations;
-  out << YAML::Key << "huber_k" << YAML::Value << o.huber_k;
-  out << YAML::Key << "danish_k" << YAML::Value << o.danish_k;
+  out << YAML::Key << "huber_k" << YAML::Value << num(o.huber_k);
+  out << YAML::Key << "danish_k" << YAML::Value << num(o.danish_k);
   out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -56,6 +56,21 @@ TEST(Cli, SolvesBothPaperExamples) {
   }
 }
 
+TEST(Cli, EveryExampleSolves) {
+  int count = 0;
+  for (auto const& entry : fs::recursive_directory_iterator(std::string(LEVERARM_SOURCE_DIR) + "/examples")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    fs::path const json_path = scratch() / "example.json";
+    CliRun const r = run("solve " + entry.path().string() + " --json " + json_path.string());
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << entry.path() << " exited " << r.exit_code << "\n" << r.err;
+    nlohmann::json const j = nlohmann::json::parse(slurp(json_path));
+    EXPECT_TRUE(j["converged"].get<bool>()) << entry.path();
+    EXPECT_FALSE(j["sensors"].empty()) << entry.path();
+  }
+  EXPECT_GE(count, 4);
+}
+
 TEST(Cli, JsonHasTheSchemaKeys) {
   fs::path const json_path = scratch() / "result.json";
   CliRun const r = run("solve " + kExamples + "corrected.yaml --json " + json_path.string());

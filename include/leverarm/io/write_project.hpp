@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Writes a `Survey` as a project file (`format: leverarm/1`) in a chosen angle unit, with every
-/// number at full precision (17 significant digits), so that read_project(write_project(s))
+/// Writes a `Survey` as a project file (`format: leverarm/1`) in a chosen angle unit, every
+/// number as the shortest text that reads back exactly, so that read_project(write_project(s))
 /// reproduces s up to the rounding of the unit conversion (~1e-16 relative). For importers and
 /// tools that generate surveys, and for tests of equivalent encodings.
 
