@@ -129,9 +129,14 @@ class Reader {
 
   Eigen::Vector3d vec3(YAML::Node const& node, std::string const& what) const {
     if (!node.IsSequence() || node.size() != 3) {
-      fail(node, fmt::format("{}: expected three numbers [x, y, z] in metres, got {}", what, text_of(node)));
+      std::string const got = node.IsSequence() ? fmt::format("a list of {}", node.size()) : text_of(node);
+      fail(node, fmt::format("{}: expected three numbers [x, y, z] in metres, got {}", what, got));
     }
-    return {number(node[0], what + " x"), number(node[1], what + " y"), number(node[2], what + " z")};
+    Eigen::Vector3d const v(number(node[0], what + " x"), number(node[1], what + " y"), number(node[2], what + " z"));
+    if (v.cwiseAbs().maxCoeff() > 1e7) {
+      fail(node, fmt::format("{}: a coordinate beyond 10 000 km is not a local survey's; are the units metres?", what));
+    }
+    return v;
   }
 
   std::string const& source() const { return source_; }
@@ -141,6 +146,9 @@ class Reader {
 };
 
 constexpr double kMm = 1e-3;
+// Plausibility bounds on lengths: a total station measures at most a few km; coordinates of a
+// vehicle survey are local. Beyond them the file is wrong (units?), not the survey.
+constexpr double kMaxDistance_m = 1e5;
 
 AngleUnit read_angle_unit(Reader const& r, YAML::Node const& root) {
   YAML::Node const node = root["angle_unit"];
@@ -246,6 +254,10 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
   double const circle = full_circle(unit);
   if (auto v = optional_number(r, distance, at + ": slant distance")) {
     if (!(*v > 0.0)) r.fail(*distance, fmt::format("{}: slant distance must be positive metres, got {}", at, distance->Scalar()));
+    if (*v > kMaxDistance_m) {
+      r.fail(*distance, fmt::format("{}: slant distance {} m is beyond any total station's range (at most {} km); "
+                                    "are the units metres?", at, distance->Scalar(), kMaxDistance_m / 1000.0));
+    }
     p.distance_m = *v;
   }
   if (auto v = optional_number(r, direction, at + ": direction")) {

@@ -76,8 +76,11 @@ std::string text_report(Result const& r) {
   out += "\n";
 
   // Lever arms.
-  out += fmt::format("LEVER ARMS in the IMU frame (origin [{:.4f}, {:.4f}, {:.4f}] m in the marker frame)\n",
-                     r.survey.imu.origin_m.x(), r.survey.imu.origin_m.y(), r.survey.imu.origin_m.z());
+  Eigen::Vector3d const rpy = r.survey.imu.rpy_rad.unaryExpr([&](double a) { return from_rad(a, r.survey.angle_unit); });
+  out += fmt::format("LEVER ARMS in the IMU frame (origin [{:.4f}, {:.4f}, {:.4f}] m in the marker frame, axes rpy "
+                     "[{:g}, {:g}, {:g}] {} from the marker frame's)\n",
+                     r.survey.imu.origin_m.x(), r.survey.imu.origin_m.y(), r.survey.imu.origin_m.z(), rpy.x(), rpy.y(),
+                     rpy.z(), name(r.survey.angle_unit));
   out += fmt::format("  {:<12} {:>10} {:>10} {:>10}   {:>6} {:>6} {:>6}  {}\n", "sensor", "x [m]", "y [m]", "z [m]",
                      "sx[mm]", "sy[mm]", "sz[mm]", r.sigma0 ? "(a posteriori)" : "(a priori)");
   for (SensorResult const& s : r.sensors) {

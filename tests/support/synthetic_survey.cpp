@@ -56,7 +56,7 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
   if (opt.marker_sigma_m > 0.0) {
     for (auto& m : s.markers) {
       m.sigma_m.setConstant(opt.marker_sigma_m);
-      for (int k = 0; k < 3; ++k) m.xyz_m[k] += opt.marker_sigma_m * normal(rng);
+      for (int axis = 0; axis < 3; ++axis) m.xyz_m[axis] += opt.marker_sigma_m * normal(rng);
     }
   }
 

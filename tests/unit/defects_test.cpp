@@ -74,7 +74,9 @@ TEST(Defects, FreeTiltWithMarkersInOneLine) {
   test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
   // Every marker on the x axis: a roll about x changes no observation.
   syn.survey.markers.resize(4);
-  for (std::size_t m = 0; m < 4; ++m) syn.survey.markers[m].xyz_m = Eigen::Vector3d(-0.3 + 0.2 * m, 0.0, 0.0);
+  for (std::size_t m = 0; m < 4; ++m) {
+    syn.survey.markers[m].xyz_m = Eigen::Vector3d(-0.3 + 0.2 * static_cast<double>(m), 0.0, 0.0);
+  }
   auto& rows = syn.survey.stations[0].pointings;
   std::vector<Pointing> kept;
   for (Pointing const& p : rows) {

@@ -7,6 +7,8 @@
 
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/io/write_project.hpp"
+#include "leverarm/solve/adjustment.hpp"
+#include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "support/synthetic_survey.hpp"
 
@@ -62,6 +64,14 @@ TEST(GeneralSurveys, MarkerToleranceEntersTheLeverArmCovariance) {
   constexpr int kTrials = 400;
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero(), reported = Eigen::Matrix3d::Zero();
   double fixed_trace = 0.0;
+  // The adjustment alone (no tests, no variance components): only x̂ and Qxx are compared here.
+  auto adjust = [](Survey const& survey) {
+    model::Network net = model::Network::from_survey(survey);
+    solve::Adjustment adj = solve::adjust(net, solve::initial_values(net, survey.tilt).x, {});
+    EXPECT_TRUE(adj.summary.usable());
+    auto const j = static_cast<Eigen::Index>(*net.points()[*net.find_point("S1")].parameter);
+    return std::make_pair(Eigen::Vector3d(adj.x.segment<3>(j)), Eigen::Matrix3d(adj.Qxx.block<3, 3>(j, j)));
+  };
   for (int t = 0; t < kTrials; ++t) {
     test::SyntheticOptions opt;
     opt.seed = static_cast<std::uint32_t>(40000 + t);
@@ -69,15 +79,14 @@ TEST(GeneralSurveys, MarkerToleranceEntersTheLeverArmCovariance) {
     opt.noise = true;
     opt.marker_sigma_m = 0.5e-3;
     test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
-    Result const r = solve_survey(syn.survey);
-    ASSERT_TRUE(r.usable());
-    Eigen::Vector3d const error = r.sensors[0].lever_arm_imu_m - (syn.truth.at("S1") - syn.survey.imu.origin_m);
+    auto const [estimate, cov] = adjust(syn.survey);
+    Eigen::Vector3d const error = estimate - syn.truth.at("S1");
     scatter += error * error.transpose() / kTrials;
-    reported += r.sensors[0].cov_apriori_imu / kTrials;
+    reported += cov / kTrials;
     if (t == 0) {
       Survey fixed = syn.survey;
       for (auto& m : fixed.markers) m.sigma_m.setZero();
-      fixed_trace = solve_survey(fixed).sensors[0].cov_apriori_imu.trace();
+      fixed_trace = adjust(fixed).second.trace();
     }
   }
   std::cout << "lever arm sd (mm): empirical " << 1e3 * std::sqrt(scatter.trace()) << ", reported "

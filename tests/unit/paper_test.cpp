@@ -108,6 +108,22 @@ TEST(SeedPaper, VerticalFollowsFromZenithAnglesNotTable4) {
   EXPECT_GT(std::abs(adjusted_z - (-1.551)), 0.035);
 }
 
+// docs/validation.md §6.3: with the tilt free, the pitch (a trend along the casing, which spans
+// 0.38 m in x) is well determined, the roll (about x; the markers nearly fill one plane facing
+// the instrument) is not. Structural facts of the geometry, not numbers copied from a run.
+TEST(SeedPaper, FreeTiltDeterminesPitchButHardlyRoll) {
+  Survey s = io::read_project(kExamples + "corrected.yaml");
+  s.tilt.mode = Tilt::Mode::free;
+  Result const r = solve_survey(s);
+  ASSERT_TRUE(r.usable());
+  auto const t = static_cast<Eigen::Index>(*r.network.tilt_parameter());
+  double const roll_sd = std::sqrt(r.adjustment.Qxx(t, t)), pitch_sd = std::sqrt(r.adjustment.Qxx(t + 1, t + 1));
+  EXPECT_GT(roll_sd, 3.0 * pitch_sd);
+  // The tilt explains a large part of the misfit: the global test statistic falls by half or more.
+  Result const level = solve_survey(io::read_project(kExamples + "corrected.yaml"));
+  EXPECT_LT(r.adjustment.vtpv, 0.5 * level.adjustment.vtpv);
+}
+
 Eigen::Vector3d reflector(Result const& r) {
   return r.network.point_position(r.adjustment.x, *r.network.find_point("Reflector"));
 }
