@@ -208,11 +208,11 @@ std::vector<std::string> explain_failure(model::Network const& net, solve::Summa
 void reliability_warnings(Result& result) {
   model::Network const& net = result.network;
   std::vector<std::vector<std::size_t>> uncontrolled(net.points().size());
-  std::size_t poorly = 0;
+  std::vector<std::size_t> poorly;
   for (std::size_t i = 0; i < result.tests.size(); ++i) {
     auto const& o = net.observations()[i];
     if (result.tests[i].control == stats::Control::uncontrolled && o.polar()) uncontrolled[o.point].push_back(i);
-    if (result.tests[i].control == stats::Control::poorly_controlled) ++poorly;
+    if (result.tests[i].control == stats::Control::poorly_controlled) poorly.push_back(i);
   }
   for (std::size_t p = 0; p < net.points().size(); ++p) {
     if (uncontrolled[p].empty()) continue;
@@ -248,11 +248,17 @@ void reliability_warnings(Result& result) {
         "(try `tilt: free`) or marker coordinates off (give them a `sigma_mm`).",
         flagged, testable + result.snooping.size()));
   }
-  if (poorly > 0) {
+  if (!poorly.empty()) {
+    std::string list;
+    for (std::size_t i : poorly) {
+      auto const& o = net.observations()[i];
+      list += fmt::format("{}#{} {}", list.empty() ? "" : ", ", i + 1, model::name(o.kind));
+      if (o.polar()) list += fmt::format(" {} -> {}", net.stations()[o.station].name, net.points()[o.point].name);
+    }
     result.warnings.push_back(fmt::format(
-        "{} observation{} poorly controlled (redundancy below {}): a blunder there shows in its residual "
-        "at less than a tenth of its size.",
-        poorly, poorly == 1 ? " is" : "s are", stats::kPoorlyControlled));
+        "{} observation{} poorly controlled (redundancy below {}: a blunder there shows in its residual at "
+        "less than a tenth of its size): {}.",
+        poorly.size(), poorly.size() == 1 ? " is" : "s are", stats::kPoorlyControlled, list));
   }
 }
 

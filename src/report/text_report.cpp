@@ -18,7 +18,7 @@ struct AngleDisplay {
   char const* unit;
 };
 AngleDisplay angle_display(AngleUnit unit) {
-  if (unit == AngleUnit::gon) return {200000.0 / kPi, "mgon"};
+  if (unit == AngleUnit::gon) return {200000.0 / kPi, " mgon"};
   return {1.0 / kArcsecond_rad, "\""};
 }
 
@@ -184,7 +184,8 @@ std::string text_report(Result const& r) {
   }
 
   // Residual table.
-  out += fmt::format("RESIDUALS (adjusted - observed; distances in mm, angles in {})\n", ad.unit);
+  out += fmt::format("RESIDUALS (adjusted - observed; distances in mm, angles in {})\n",
+                     r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds");
   out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9} {:>5} {:>7} {:>7} {:>8}  {}\n", "#", "station", "target",
                      "kind", "observed", "residual", "r", "w", "tau", "MDB", "note");
   for (std::size_t i = 0; i < net.observations().size(); ++i) {

@@ -91,6 +91,10 @@ TEST(RoundTrip, BadApproximationsEndAtTheSameSolution) {
   syn.survey.stations[0].approx_m = syn.station_truth[0] + Eigen::Vector3d(20.0, -15.0, 5.0);
   syn.survey.targets[0].approx_m = syn.truth.at("S1") + Eigen::Vector3d(-5.0, 8.0, 3.0);
   expect_truth(solve_survey(tight(syn.survey)), syn);
+  // 90° off: both stations and the sensor placed a quarter turn around the box.
+  for (std::size_t s = 0; s < 2; ++s) syn.survey.stations[s].approx_m = rotation_z(kPi / 2) * syn.station_truth[s];
+  syn.survey.targets[0].approx_m = rotation_z(kPi / 2) * syn.truth.at("S1");
+  expect_truth(solve_survey(tight(syn.survey)), syn);
 }
 
 TEST(Adjustment, TargetSeenOnceByDirectionIsUndetermined) {
