@@ -55,7 +55,11 @@ void BM_WholeJobBySensors(benchmark::State& state) {
   }
   state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_WholeJobBySensors)->RangeMultiplier(2)->Range(1, 64)->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK(BM_WholeJobBySensors)
+    ->RangeMultiplier(2)
+    ->Range(1, 64)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity();
 
 // One linearization (f(x), A, σ) of the largest survey above.
 void BM_Linearize(benchmark::State& state) {

@@ -42,7 +42,8 @@ solve::Adjustment snoop(Result& result, solve::Adjustment adj, solve::SolveOptio
     std::vector<stats::ObservationTest> const tests = stats::test_observations(adj, testing);
     std::optional<std::size_t> worst;
     for (std::size_t i = 0; i < tests.size(); ++i) {
-      if (tests[i].control == stats::Control::excluded || !tests[i].w || std::abs(*tests[i].w) <= critical) continue;
+      if (tests[i].control == stats::Control::excluded || !tests[i].w || std::abs(*tests[i].w) <= critical)
+        continue;
       if (!worst || std::abs(*tests[i].w) > std::abs(*tests[*worst].w)) worst = i;
     }
     if (!worst || adj.dof <= 1) return adj;
@@ -67,13 +68,15 @@ void compute_sensors(Result& result) {
   result.imu_R_marker = rotation_from_rpy(survey.imu.rpy_rad).transpose();  // Eq. M2: marker_R_imu = Rz·Ry·Rx
   std::vector<Sensor> sensors = survey.sensors;
   if (sensors.empty()) {
-    for (Target const& t : survey.targets) sensors.push_back({t.name, t.name, Eigen::Vector3d::Zero(), t.where});
+    for (Target const& t : survey.targets)
+      sensors.push_back({t.name, t.name, Eigen::Vector3d::Zero(), t.where});
   }
   for (Sensor const& sensor : sensors) {
     SensorResult s;
     s.name = sensor.name;
     auto const p = net.find_point(sensor.point);
-    if (!p) throw InputError(sensor.where, fmt::format("sensor {}: unknown point '{}'", sensor.name, sensor.point));
+    if (!p)
+      throw InputError(sensor.where, fmt::format("sensor {}: unknown point '{}'", sensor.name, sensor.point));
     s.point = *p;
     // Eq. M37.
     s.lever_arm_imu_m =
@@ -182,22 +185,30 @@ std::vector<std::string> explain_failure(model::Network const& net, solve::Summa
         directions += o.kind == model::ObservationKind::direction;
         zeniths += o.kind == model::ObservationKind::zenith;
         distances += o.kind == model::ObservationKind::distance;
-        if (std::find(stations.begin(), stations.end(), o.station) == stations.end()) stations.push_back(o.station);
+        if (std::find(stations.begin(), stations.end(), o.station) == stations.end())
+          stations.push_back(o.station);
       }
       out.push_back(fmt::format(
-          "point {}: its {} is not determined: it has {} direction{}, {} zenith angle{} and {} distance{} from {} "
+          "point {}: its {} is not determined: it has {} direction{}, {} zenith angle{} and {} distance{} "
+          "from {} "
           "station{}; it needs a distance, direction and zenith angle from one station, or directions and "
           "zenith angles from two",
-          net.points()[index].name, component_words(components, false), directions, directions == 1 ? "" : "s",
-          zeniths, zeniths == 1 ? "" : "s", distances, distances == 1 ? "" : "s", stations.size(),
-          stations.size() == 1 ? "" : "s"));
+          net.points()[index].name, component_words(components, false), directions,
+          directions == 1 ? "" : "s", zeniths, zeniths == 1 ? "" : "s", distances, distances == 1 ? "" : "s",
+          stations.size(), stations.size() == 1 ? "" : "s"));
     } else {
-      std::string const what = components.size() == 2 ? "roll and pitch are" : components[0] == 0 ? "roll is" : "pitch is";
+      std::string const what = components.size() == 2 ? "roll and pitch are"
+                               : components[0] == 0   ? "roll is"
+                                                      : "pitch is";
       out.push_back(fmt::format(
-          "tilt: the marker frame's {} not determined by the markers: a rotation about {} changes no observation "
+          "tilt: the marker frame's {} not determined by the markers: a rotation about {} changes no "
+          "observation "
           "(markers in one line along an axis leave the rotation about it free); observe the tilt "
           "(`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
-          what, components.size() == 2 ? "a horizontal axis" : components[0] == 0 ? "the x axis" : "the y axis"));
+          what,
+          components.size() == 2 ? "a horizontal axis"
+          : components[0] == 0   ? "the x axis"
+                                 : "the y axis"));
     }
   }
   for (auto const& h : hints) out.push_back("hint: " + h);
@@ -211,7 +222,8 @@ void reliability_warnings(Result& result) {
   std::vector<std::size_t> poorly;
   for (std::size_t i = 0; i < result.tests.size(); ++i) {
     auto const& o = net.observations()[i];
-    if (result.tests[i].control == stats::Control::uncontrolled && o.polar()) uncontrolled[o.point].push_back(i);
+    if (result.tests[i].control == stats::Control::uncontrolled && o.polar())
+      uncontrolled[o.point].push_back(i);
     if (result.tests[i].control == stats::Control::poorly_controlled) poorly.push_back(i);
   }
   for (std::size_t p = 0; p < net.points().size(); ++p) {
@@ -253,7 +265,8 @@ void reliability_warnings(Result& result) {
     for (std::size_t i : poorly) {
       auto const& o = net.observations()[i];
       list += fmt::format("{}#{} {}", list.empty() ? "" : ", ", i + 1, model::name(o.kind));
-      if (o.polar()) list += fmt::format(" {} -> {}", net.stations()[o.station].name, net.points()[o.point].name);
+      if (o.polar())
+        list += fmt::format(" {} -> {}", net.stations()[o.station].name, net.points()[o.point].name);
     }
     result.warnings.push_back(fmt::format(
         "{} observation{} poorly controlled (redundancy below {}: a blunder there shows in its residual at "
@@ -280,8 +293,9 @@ Result solve_survey(Survey const& survey) {
     Eigen::VectorXd const v = result.network.residuals(lin.computed).cwiseQuotient(lin.sigma);
     return v.squaredNorm();
   };
-  bool const closed_form_better = closed_form.complete() == start.complete() ? cost(closed_form.x) < cost(start.x)
-                                                                             : closed_form.complete();
+  bool const closed_form_better = closed_form.complete() == start.complete()
+                                      ? cost(closed_form.x) < cost(start.x)
+                                      : closed_form.complete();
   if (closed_form_better) start = closed_form;
   solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
   if (!adj.summary.usable()) {

@@ -14,7 +14,9 @@ namespace leverarm::app {
 
 CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
   CLI::App* cmd = app.add_subcommand("solve", "Adjust a survey, test it and report the lever arms");
-  cmd->add_option("file", args.input, "Project file (format leverarm/1)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("file", args.input, "Project file (format leverarm/1)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--json", args.json, "Also write the result as JSON to this file ('-' = standard output)");
   cmd->add_option("--estimator", args.estimator, "Override options.estimator")
       ->check(CLI::IsMember({"lsq", "snooping", "huber", "danish"}));

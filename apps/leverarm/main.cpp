@@ -1,7 +1,7 @@
 // leverarm: the command line. A dispatch table over the library; no numerics here.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <iostream>

@@ -21,7 +21,7 @@ namespace leverarm {
 /// A sensor's lever arm: l_imu = imu_R_marker · (p_marker − o_marker) + offset_imu (Eq. M37).
 struct SensorResult {
   std::string name;
-  std::size_t point = 0;                  ///< index into Network::points
+  std::size_t point = 0;  ///< index into Network::points
   Eigen::Vector3d lever_arm_imu_m = Eigen::Vector3d::Zero();
   Eigen::Matrix3d cov_apriori_imu = Eigen::Matrix3d::Zero();  ///< σ0 = 1 [m²] (Eq. M38)
   /// External reliability (Eq. M39): the largest shift of the lever arm that a just-undetectable
@@ -46,11 +46,11 @@ struct Result {
   /// When there is no usable solution: what is undetermined or why it failed, in plain words.
   std::vector<std::string> problems;
   solve::Adjustment adjustment;
-  std::optional<double> sigma0;       ///< a posteriori, empty at zero redundancy
+  std::optional<double> sigma0;  ///< a posteriori, empty at zero redundancy
   stats::GlobalTest global;
   std::vector<stats::ObservationTest> tests;
   std::vector<SnoopingStep> snooping;
-  stats::RobustSummary robust;                 ///< filled for huber and danish
+  stats::RobustSummary robust;  ///< filled for huber and danish
   std::vector<stats::VarianceComponent> variance_components;
   std::vector<SensorResult> sensors;
   std::vector<std::string> warnings;  ///< plain-language findings for the report

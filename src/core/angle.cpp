@@ -6,9 +6,12 @@ namespace leverarm {
 
 std::string_view name(AngleUnit unit) {
   switch (unit) {
-    case AngleUnit::deg: return "deg";
-    case AngleUnit::gon: return "gon";
-    case AngleUnit::rad: return "rad";
+    case AngleUnit::deg:
+      return "deg";
+    case AngleUnit::gon:
+      return "gon";
+    case AngleUnit::rad:
+      return "rad";
   }
   return "?";
 }

@@ -4,10 +4,14 @@ namespace leverarm {
 
 char const* name(Estimator estimator) {
   switch (estimator) {
-    case Estimator::lsq: return "lsq";
-    case Estimator::snooping: return "snooping";
-    case Estimator::huber: return "huber";
-    case Estimator::danish: return "danish";
+    case Estimator::lsq:
+      return "lsq";
+    case Estimator::snooping:
+      return "snooping";
+    case Estimator::huber:
+      return "huber";
+    case Estimator::danish:
+      return "danish";
   }
   return "?";
 }

@@ -71,10 +71,12 @@ class Reader {
   }
 
   void require_map(YAML::Node const& node, std::string const& what) const {
-    if (!node.IsMap()) fail(node, fmt::format("{} must be a mapping of keys to values, not {}", what, text_of(node)));
+    if (!node.IsMap())
+      fail(node, fmt::format("{} must be a mapping of keys to values, not {}", what, text_of(node)));
   }
 
-  void check_keys(YAML::Node const& map, std::vector<std::string> const& allowed, std::string const& what) const {
+  void check_keys(YAML::Node const& map, std::vector<std::string> const& allowed,
+                  std::string const& what) const {
     std::set<std::string> seen;
     for (auto const& item : map) {
       std::string const key = item.first.as<std::string>();
@@ -83,8 +85,9 @@ class Reader {
       std::string const hint = did_you_mean(key, allowed);
       std::string list;
       for (auto const& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(item.first, hint.empty() ? fmt::format("{}: unknown key '{}' (known keys: {})", what, key, list)
-                                    : fmt::format("{}: unknown key '{}'; did you mean '{}'?", what, key, hint));
+      fail(item.first, hint.empty()
+                           ? fmt::format("{}: unknown key '{}' (known keys: {})", what, key, list)
+                           : fmt::format("{}: unknown key '{}'; did you mean '{}'?", what, key, hint));
     }
   }
 
@@ -118,12 +121,14 @@ class Reader {
 
   double fraction(YAML::Node const& node, std::string const& what) const {
     double const v = number(node, what);
-    if (!(v > 0.0 && v < 1.0)) fail(node, fmt::format("{}: must lie strictly between 0 and 1, got {}", what, node.Scalar()));
+    if (!(v > 0.0 && v < 1.0))
+      fail(node, fmt::format("{}: must lie strictly between 0 and 1, got {}", what, node.Scalar()));
     return v;
   }
 
   std::string string(YAML::Node const& node, std::string const& what) const {
-    if (!node.IsScalar() || node.Scalar().empty()) fail(node, fmt::format("{}: expected a name, got {}", what, text_of(node)));
+    if (!node.IsScalar() || node.Scalar().empty())
+      fail(node, fmt::format("{}: expected a name, got {}", what, text_of(node)));
     return node.Scalar();
   }
 
@@ -132,9 +137,12 @@ class Reader {
       std::string const got = node.IsSequence() ? fmt::format("a list of {}", node.size()) : text_of(node);
       fail(node, fmt::format("{}: expected three numbers [x, y, z] in metres, got {}", what, got));
     }
-    Eigen::Vector3d const v(number(node[0], what + " x"), number(node[1], what + " y"), number(node[2], what + " z"));
+    Eigen::Vector3d const v(number(node[0], what + " x"), number(node[1], what + " y"),
+                            number(node[2], what + " z"));
     if (v.cwiseAbs().maxCoeff() > 1e7) {
-      fail(node, fmt::format("{}: a coordinate beyond 10 000 km is not a local survey's; are the units metres?", what));
+      fail(node,
+           fmt::format("{}: a coordinate beyond 10 000 km is not a local survey's; are the units metres?",
+                       what));
     }
     return v;
   }
@@ -160,17 +168,21 @@ AngleUnit read_angle_unit(Reader const& r, YAML::Node const& root) {
 
 Accuracy read_accuracy(Reader const& r, YAML::Node const& node, std::string const& what) {
   r.require_map(node, what);
-  r.check_keys(node, {"distance_mm", "distance_ppm", "direction_arcsec", "zenith_arcsec", "centering_mm"}, what);
+  r.check_keys(node, {"distance_mm", "distance_ppm", "direction_arcsec", "zenith_arcsec", "centering_mm"},
+               what);
   Accuracy a;
   if (auto n = node["distance_mm"]) a.distance_m = r.non_negative(n, what + ".distance_mm") * kMm;
   if (auto n = node["distance_ppm"]) a.distance_ppm = r.non_negative(n, what + ".distance_ppm");
-  if (auto n = node["direction_arcsec"]) a.direction_rad = r.non_negative(n, what + ".direction_arcsec") * kArcsecond_rad;
-  if (auto n = node["zenith_arcsec"]) a.zenith_rad = r.non_negative(n, what + ".zenith_arcsec") * kArcsecond_rad;
+  if (auto n = node["direction_arcsec"])
+    a.direction_rad = r.non_negative(n, what + ".direction_arcsec") * kArcsecond_rad;
+  if (auto n = node["zenith_arcsec"])
+    a.zenith_rad = r.non_negative(n, what + ".zenith_arcsec") * kArcsecond_rad;
   if (auto n = node["centering_mm"]) a.centering_m = r.non_negative(n, what + ".centering_mm") * kMm;
   bool const all_zero = a.distance_m.value_or(0.0) == 0.0 && a.distance_ppm.value_or(0.0) == 0.0 &&
                         a.direction_rad.value_or(0.0) == 0.0 && a.zenith_rad.value_or(0.0) == 0.0 &&
                         a.centering_m.value_or(0.0) == 0.0;
-  if (all_zero) r.fail(node, fmt::format("{}: give at least one non-zero standard deviation, e.g. distance_mm: 1", what));
+  if (all_zero)
+    r.fail(node, fmt::format("{}: give at least one non-zero standard deviation, e.g. distance_mm: 1", what));
   return a;
 }
 
@@ -215,7 +227,8 @@ void read_targets(Reader const& r, YAML::Node const& node, Survey& survey) {
   }
 }
 
-std::optional<double> optional_number(Reader const& r, std::optional<YAML::Node> const& node, std::string const& what) {
+std::optional<double> optional_number(Reader const& r, std::optional<YAML::Node> const& node,
+                                      std::string const& what) {
   if (!node || !*node || node->IsNull()) return std::nullopt;
   return r.number(*node, what);
 }
@@ -230,45 +243,57 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
     p.target = r.string(row, what + " target");
   } else if (row.IsSequence()) {
     if (row.size() != 4 && row.size() != 1) {
-      r.fail(row, fmt::format("{}: a row is [target, slant_distance, direction, zenith] (use ~ for a value not "
-                              "measured), this one has {} entries",
-                              what, row.size()));
+      r.fail(row,
+             fmt::format("{}: a row is [target, slant_distance, direction, zenith] (use ~ for a value not "
+                         "measured), this one has {} entries",
+                         what, row.size()));
     }
     p.target = r.string(row[0], what + " target");
     if (row.size() == 4) distance.emplace(row[1]), direction.emplace(row[2]), zenith.emplace(row[3]);
   } else if (row.IsMap()) {
-    r.check_keys(row, {"target", "distance", "direction", "zenith", "sigma_distance_mm", "sigma_direction_arcsec",
-                       "sigma_zenith_arcsec", "prism_constant_mm"},
+    r.check_keys(row,
+                 {"target", "distance", "direction", "zenith", "sigma_distance_mm", "sigma_direction_arcsec",
+                  "sigma_zenith_arcsec", "prism_constant_mm"},
                  what);
     if (!row["target"]) r.fail(row, what + ": `target` is missing");
     p.target = r.string(row["target"], what + " target");
     distance.emplace(row["distance"]), direction.emplace(row["direction"]), zenith.emplace(row["zenith"]);
-    if (auto n = row["sigma_distance_mm"]) p.sigma_distance_m = r.positive(n, what + " sigma_distance_mm") * kMm;
-    if (auto n = row["sigma_direction_arcsec"]) p.sigma_direction_rad = r.positive(n, what + " sigma_direction_arcsec") * kArcsecond_rad;
-    if (auto n = row["sigma_zenith_arcsec"]) p.sigma_zenith_rad = r.positive(n, what + " sigma_zenith_arcsec") * kArcsecond_rad;
-    if (auto n = row["prism_constant_mm"]) p.prism_constant_m = r.number(n, what + " prism_constant_mm") * kMm;
+    if (auto n = row["sigma_distance_mm"])
+      p.sigma_distance_m = r.positive(n, what + " sigma_distance_mm") * kMm;
+    if (auto n = row["sigma_direction_arcsec"])
+      p.sigma_direction_rad = r.positive(n, what + " sigma_direction_arcsec") * kArcsecond_rad;
+    if (auto n = row["sigma_zenith_arcsec"])
+      p.sigma_zenith_rad = r.positive(n, what + " sigma_zenith_arcsec") * kArcsecond_rad;
+    if (auto n = row["prism_constant_mm"])
+      p.prism_constant_m = r.number(n, what + " prism_constant_mm") * kMm;
   } else {
     r.fail(row, what + ": expected [target, slant_distance, direction, zenith]");
   }
   std::string const at = fmt::format("{} to {}", what, p.target);
   double const circle = full_circle(unit);
   if (auto v = optional_number(r, distance, at + ": slant distance")) {
-    if (!(*v > 0.0)) r.fail(*distance, fmt::format("{}: slant distance must be positive metres, got {}", at, distance->Scalar()));
+    if (!(*v > 0.0))
+      r.fail(*distance,
+             fmt::format("{}: slant distance must be positive metres, got {}", at, distance->Scalar()));
     if (*v > kMaxDistance_m) {
-      r.fail(*distance, fmt::format("{}: slant distance {} m is beyond any total station's range (at most {} km); "
-                                    "are the units metres?", at, distance->Scalar(), kMaxDistance_m / 1000.0));
+      r.fail(*distance,
+             fmt::format("{}: slant distance {} m is beyond any total station's range (at most {} km); "
+                         "are the units metres?",
+                         at, distance->Scalar(), kMaxDistance_m / 1000.0));
     }
     p.distance_m = *v;
   }
   if (auto v = optional_number(r, direction, at + ": direction")) {
     if (*v < 0.0 || *v >= circle) {
-      r.fail(*direction, fmt::format("{}: direction {} is outside [0, {}) {}", at, direction->Scalar(), circle, name(unit)));
+      r.fail(*direction, fmt::format("{}: direction {} is outside [0, {}) {}", at, direction->Scalar(),
+                                     circle, name(unit)));
     }
     p.direction_rad = to_rad(*v, unit);
   }
   if (auto v = optional_number(r, zenith, at + ": zenith angle")) {
     if (*v <= 0.0 || *v >= circle) {
-      r.fail(*zenith, fmt::format("{}: zenith angle {} is outside (0, {}) {}", at, zenith->Scalar(), circle, name(unit)));
+      r.fail(*zenith, fmt::format("{}: zenith angle {} is outside (0, {}) {}", at, zenith->Scalar(), circle,
+                                  name(unit)));
     }
     p.zenith_rad = to_rad(*v, unit);
   }
@@ -285,12 +310,14 @@ void read_stations(Reader const& r, YAML::Node const& node, AngleUnit unit, Surv
     s.where = r.where(st);
     if (!st["name"]) r.fail(st, "station: `name` is missing");
     s.name = r.string(st["name"], "station name");
-    if (!names.insert(s.name).second) r.fail(st["name"], fmt::format("station name '{}' is used twice", s.name));
+    if (!names.insert(s.name).second)
+      r.fail(st["name"], fmt::format("station name '{}' is used twice", s.name));
     if (auto a = st["approx"]) s.approx_m = r.vec3(a, "station " + s.name + " approx");
     if (auto i = st["instrument"]) s.accuracy = read_accuracy(r, i, "station " + s.name + " instrument");
     YAML::Node const rows = st["observations"];
     if (!rows || !rows.IsSequence() || rows.size() == 0) {
-      r.fail(rows ? rows : st, fmt::format("station {}: `observations` must be a non-empty list of rows", s.name));
+      r.fail(rows ? rows : st,
+             fmt::format("station {}: `observations` must be a non-empty list of rows", s.name));
     }
     for (YAML::Node const& row : rows) s.pointings.push_back(read_pointing(r, row, unit, s.name));
     survey.stations.push_back(s);
@@ -312,7 +339,9 @@ Tilt read_tilt(Reader const& r, YAML::Node const& node, AngleUnit unit) {
   r.require_map(node, "tilt");
   r.check_keys(node, {"roll", "pitch", "sigma"}, "tilt");
   for (char const* key : {"roll", "pitch", "sigma"}) {
-    if (!node[key]) r.fail(node, fmt::format("tilt: `{}` is missing (all of roll, pitch and sigma, in {})", key, name(unit)));
+    if (!node[key])
+      r.fail(node,
+             fmt::format("tilt: `{}` is missing (all of roll, pitch and sigma, in {})", key, name(unit)));
   }
   t.mode = Tilt::Mode::observed;
   t.roll_rad = to_rad(r.number(node["roll"], "tilt roll"), unit);
@@ -327,7 +356,8 @@ Imu read_imu(Reader const& r, YAML::Node const& node, AngleUnit unit) {
   Imu imu;
   if (auto o = node["origin"]) imu.origin_m = r.vec3(o, "imu origin");
   if (auto a = node["rpy"]) {
-    if (!a.IsSequence() || a.size() != 3) r.fail(a, fmt::format("imu rpy: expected [roll, pitch, yaw] in {}", name(unit)));
+    if (!a.IsSequence() || a.size() != 3)
+      r.fail(a, fmt::format("imu rpy: expected [roll, pitch, yaw] in {}", name(unit)));
     for (int k = 0; k < 3; ++k) imu.rpy_rad[k] = to_rad(r.number(a[k], "imu rpy"), unit);
   }
   return imu;
@@ -342,7 +372,8 @@ void read_sensors(Reader const& r, YAML::Node const& node, Survey& survey) {
     std::string const what = "sensor " + s.name;
     r.require_map(item.second, what);
     r.check_keys(item.second, {"point", "offset"}, what);
-    if (!item.second["point"]) r.fail(item.second, what + ": `point` is missing (the target or marker it sits on)");
+    if (!item.second["point"])
+      r.fail(item.second, what + ": `point` is missing (the target or marker it sits on)");
     s.point = r.string(item.second["point"], what + " point");
     if (auto o = item.second["offset"]) s.offset_imu_m = r.vec3(o, what + " offset");
     survey.sensors.push_back(s);
@@ -351,17 +382,23 @@ void read_sensors(Reader const& r, YAML::Node const& node, Survey& survey) {
 
 Options read_options(Reader const& r, YAML::Node const& node) {
   r.require_map(node, "options");
-  r.check_keys(node, {"estimator", "alpha", "alpha_global", "power", "convergence_mm", "max_iterations", "confidence",
-                      "huber_k", "danish_k"},
+  r.check_keys(node,
+               {"estimator", "alpha", "alpha_global", "power", "convergence_mm", "max_iterations",
+                "confidence", "huber_k", "danish_k"},
                "options");
   Options o;
   if (auto n = node["estimator"]) {
     std::string const e = r.string(n, "options estimator");
-    if (e == "lsq") o.estimator = Estimator::lsq;
-    else if (e == "snooping") o.estimator = Estimator::snooping;
-    else if (e == "huber") o.estimator = Estimator::huber;
-    else if (e == "danish") o.estimator = Estimator::danish;
-    else r.fail(n, fmt::format("options estimator: '{}' is not lsq, snooping, huber or danish", e));
+    if (e == "lsq")
+      o.estimator = Estimator::lsq;
+    else if (e == "snooping")
+      o.estimator = Estimator::snooping;
+    else if (e == "huber")
+      o.estimator = Estimator::huber;
+    else if (e == "danish")
+      o.estimator = Estimator::danish;
+    else
+      r.fail(n, fmt::format("options estimator: '{}' is not lsq, snooping, huber or danish", e));
   }
   if (auto n = node["alpha"]) o.alpha = r.fraction(n, "options alpha");
   if (auto n = node["alpha_global"]) o.alpha_global = r.fraction(n, "options alpha_global");
@@ -372,7 +409,8 @@ Options read_options(Reader const& r, YAML::Node const& node) {
   if (auto n = node["danish_k"]) o.danish_k = r.positive(n, "options danish_k");
   if (auto n = node["max_iterations"]) {
     double const v = r.number(n, "options max_iterations");
-    if (v < 1.0 || v > 10000.0 || v != std::floor(v)) r.fail(n, "options max_iterations: a whole number from 1 to 10000");
+    if (v < 1.0 || v > 10000.0 || v != std::floor(v))
+      r.fail(n, "options max_iterations: a whole number from 1 to 10000");
     o.max_iterations = static_cast<int>(v);
   }
   return o;
@@ -381,20 +419,24 @@ Options read_options(Reader const& r, YAML::Node const& node) {
 void check_names(Reader const& r, YAML::Node const& root, Survey const& survey) {
   std::set<std::string> names;
   for (Marker const& m : survey.markers) {
-    if (!names.insert(m.name).second) throw InputError(m.where, fmt::format("marker '{}' is defined twice", m.name));
+    if (!names.insert(m.name).second)
+      throw InputError(m.where, fmt::format("marker '{}' is defined twice", m.name));
   }
   for (Target const& t : survey.targets) {
     if (!names.insert(t.name).second) {
       throw InputError(t.where, fmt::format("'{}' is both a marker and a target: a name appears once across "
-                                            "markers and targets", t.name));
+                                            "markers and targets",
+                                            t.name));
     }
   }
   std::vector<std::string> const all(names.begin(), names.end());
   auto unknown = [&](std::string const& name, SourceLocation const& where, std::string const& what) {
     std::string const hint = did_you_mean(name, all);
-    throw InputError(where, hint.empty() ? fmt::format("{}: unknown point '{}': declare it under markers or targets "
-                                                       "(`{}: ~` lets the tool find it)", what, name, name)
-                                         : fmt::format("{}: unknown point '{}'; did you mean '{}'?", what, name, hint));
+    throw InputError(
+        where, hint.empty() ? fmt::format("{}: unknown point '{}': declare it under markers or targets "
+                                          "(`{}: ~` lets the tool find it)",
+                                          what, name, name)
+                            : fmt::format("{}: unknown point '{}'; did you mean '{}'?", what, name, hint));
   };
   for (Setup const& s : survey.stations) {
     for (Pointing const& p : s.pointings) {
@@ -422,24 +464,29 @@ Survey parse_project(std::string const& text, std::string const& source_name) {
   } catch (YAML::ParserException const& e) {
     throw InputError({source_name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap()) throw InputError({source_name, 1, 1}, "a project file is a YAML mapping starting with `format: leverarm/1`");
+  if (!root.IsMap())
+    throw InputError({source_name, 1, 1},
+                     "a project file is a YAML mapping starting with `format: leverarm/1`");
   try {
     return parse_root(r, root, source_name);
   } catch (YAML::Exception const& e) {
     // A yaml-cpp error past parsing (a value of an unexpected shape): still the file's fault.
-    throw InputError({source_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
-                     "cannot read this value: " + e.msg);
+    throw InputError(
+        {source_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
+        "cannot read this value: " + e.msg);
   }
 }
 
 namespace {
 Survey parse_root(Reader const& r, YAML::Node const& root, std::string const& source_name) {
-  r.check_keys(root, {"format", "title", "angle_unit", "frame", "instrument", "markers", "targets", "stations",
-                      "tilt", "imu", "sensors", "options"},
+  r.check_keys(root,
+               {"format", "title", "angle_unit", "frame", "instrument", "markers", "targets", "stations",
+                "tilt", "imu", "sensors", "options"},
                "project");
   if (!root["format"]) r.fail(root, "`format: leverarm/1` is missing");
   if (root["format"].as<std::string>("") != "leverarm/1") {
-    r.fail(root["format"], fmt::format("format '{}' is not supported: expected leverarm/1", Reader::text_of(root["format"])));
+    r.fail(root["format"],
+           fmt::format("format '{}' is not supported: expected leverarm/1", Reader::text_of(root["format"])));
   }
   Survey survey;
   survey.source = source_name;
@@ -450,8 +497,10 @@ Survey parse_root(Reader const& r, YAML::Node const& root, std::string const& so
     if (!frame) r.fail(f, fmt::format("frame: '{}' is not FRD or FLU", f.Scalar()));
     survey.frame = *frame;
   }
-  if (!root["instrument"]) r.fail(root, "instrument is missing: give the a priori standard deviations, e.g. "
-                                        "`instrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: 1}`");
+  if (!root["instrument"])
+    r.fail(root,
+           "instrument is missing: give the a priori standard deviations, e.g. "
+           "`instrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: 1}`");
   survey.instrument = read_accuracy(r, root["instrument"], "instrument");
   if (!root["markers"]) r.fail(root, "markers are missing: the reference points with known coordinates");
   read_markers(r, root["markers"], survey);
@@ -472,7 +521,8 @@ Survey parse_root(Reader const& r, YAML::Node const& root, std::string const& so
 
 Survey read_project(std::filesystem::path const& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path.string(), 0, 0}, "cannot open the project file (check the path and permissions)");
+  if (!in)
+    throw InputError({path.string(), 0, 0}, "cannot open the project file (check the path and permissions)");
   std::ostringstream text;
   text << in.rdbuf();
   return parse_project(text.str(), path.string());

@@ -19,7 +19,8 @@ json mat(Eigen::Matrix3d const& m) {
 json optional_number(std::optional<double> const& v) { return v ? json(*v) : json(nullptr); }
 
 json ellipse(stats::Ellipse2D const& e, AngleUnit unit) {
-  return {{"semi_major", e.semi_major_m}, {"semi_minor", e.semi_minor_m}, {"angle", from_rad(e.angle_rad, unit)}};
+  return {
+      {"semi_major", e.semi_major_m}, {"semi_minor", e.semi_minor_m}, {"angle", from_rad(e.angle_rad, unit)}};
 }
 
 }  // namespace
@@ -47,8 +48,8 @@ json result_to_json(Result const& result) {
   out["unknowns"] = net.parameter_count();
   out["dof"] = adj.dof;
   out["sigma0"] = optional_number(result.sigma0);
-  out["global_test"] = {{"statistic", result.global.statistic}, {"lower", result.global.lower},
-                        {"upper", result.global.upper},        {"passed", result.global.passed},
+  out["global_test"] = {{"statistic", result.global.statistic},   {"lower", result.global.lower},
+                        {"upper", result.global.upper},           {"passed", result.global.passed},
                         {"applicable", result.global.applicable}, {"alpha", result.global.alpha}};
   if (!usable) {
     out["undetermined"] = adj.summary.undetermined;
@@ -75,10 +76,11 @@ json result_to_json(Result const& result) {
   for (std::size_t s = 0; s < net.stations().size(); ++s) {
     auto const j = static_cast<Eigen::Index>(net.stations()[s].parameter);
     Eigen::Vector3d const sd = adj.Qxx.block<3, 3>(j, j).diagonal().cwiseSqrt() * std::sqrt(vf);
-    stations[net.stations()[s].name] = {{"xyz", vec(net.station_position(adj.x, s))},
-                                        {"sd", vec(sd)},
-                                        {"orientation", from_rad(net.orientation(adj.x, s), unit)},
-                                        {"orientation_sd", from_rad(std::sqrt(adj.Qxx(j + 3, j + 3) * vf), unit)}};
+    stations[net.stations()[s].name] = {
+        {"xyz", vec(net.station_position(adj.x, s))},
+        {"sd", vec(sd)},
+        {"orientation", from_rad(net.orientation(adj.x, s), unit)},
+        {"orientation_sd", from_rad(std::sqrt(adj.Qxx(j + 3, j + 3) * vf), unit)}};
   }
   out["stations"] = stations;
 
@@ -94,7 +96,9 @@ json result_to_json(Result const& result) {
 
   auto observation_ref = [&](std::size_t i) {
     auto const& o = net.observations()[i];
-    json ref = {{"index", i}, {"kind", model::name(o.kind)}, {"target", net.points()[o.point].name},
+    json ref = {{"index", i},
+                {"kind", model::name(o.kind)},
+                {"target", net.points()[o.point].name},
                 {"line", o.where.line}};
     ref["station"] = o.polar() ? json(net.stations()[o.station].name) : json(nullptr);
     return ref;
@@ -108,7 +112,8 @@ json result_to_json(Result const& result) {
                {"sd_apriori", vec(s.cov_apriori_imu.diagonal().cwiseSqrt())},
                {"cov", mat(s.cov_apriori_imu * vf)},
                {"mdb_effect", vec(s.mdb_effect_imu_m)}};
-    js["mdb_effect_observation"] = s.mdb_effect_observation ? observation_ref(*s.mdb_effect_observation) : json(nullptr);
+    js["mdb_effect_observation"] =
+        s.mdb_effect_observation ? observation_ref(*s.mdb_effect_observation) : json(nullptr);
     json uncontrolled = json::array();
     for (std::size_t i : s.uncontrolled_observations) uncontrolled.push_back(observation_ref(i));
     js["uncontrolled_observations"] = uncontrolled;
@@ -117,7 +122,8 @@ json result_to_json(Result const& result) {
                        {"scale", s.region.scale},
                        {"semi_axes", vec(s.region.semi_axes_m)},
                        {"axes", mat(s.region.axes.transpose())}};
-    js["ellipses_1sigma"] = {{"plan_xy", ellipse(s.region.plan, unit)}, {"side_xz", ellipse(s.region.side, unit)}};
+    js["ellipses_1sigma"] = {{"plan_xy", ellipse(s.region.plan, unit)},
+                             {"side_xz", ellipse(s.region.side, unit)}};
     sensors[s.name] = js;
   }
   out["sensors"] = sensors;
@@ -162,14 +168,20 @@ json result_to_json(Result const& result) {
   if (result.robust.used) {
     json scales = json::object();
     for (auto const& [group, s] : result.robust.scales) scales[group] = s;
-    out["robust"] = {{"k", result.robust.k},           {"iterations", result.robust.iterations},
-                     {"converged", result.robust.converged}, {"message", result.robust.message},
+    out["robust"] = {{"k", result.robust.k},
+                     {"iterations", result.robust.iterations},
+                     {"converged", result.robust.converged},
+                     {"message", result.robust.message},
                      {"scales", scales}};
   }
   json vce = json::array();
   for (auto const& c : result.variance_components) {
-    vce.push_back({{"group", c.group}, {"redundancy", c.redundancy}, {"factor", optional_number(c.factor)},
-                   {"factor_sd", optional_number(c.factor_sd)}, {"realistic", c.realistic}, {"verdict", c.verdict}});
+    vce.push_back({{"group", c.group},
+                   {"redundancy", c.redundancy},
+                   {"factor", optional_number(c.factor)},
+                   {"factor_sd", optional_number(c.factor_sd)},
+                   {"realistic", c.realistic},
+                   {"verdict", c.verdict}});
   }
   out["variance_components"] = vce;
   out["warnings"] = result.warnings;

@@ -14,7 +14,9 @@ void write_file_atomically(std::filesystem::path const& path, std::string const&
   temporary += ".leverarm-tmp";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(fmt::format("{}: cannot write here (check the folder exists and is writable)", path.string()));
+    if (!out)
+      throw Error(
+          fmt::format("{}: cannot write here (check the folder exists and is writable)", path.string()));
     out << content;
     out.flush();
     if (!out) {

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-
 namespace leverarm::io {
 
 namespace {
@@ -14,14 +13,16 @@ constexpr double kMmPerM = 1e3;
 std::string num(double v) { return fmt::format("{}", v); }
 
 void vec(YAML::Emitter& out, Eigen::Vector3d const& v, double scale = 1.0) {
-  out << YAML::Flow << YAML::BeginSeq << num(v.x() * scale) << num(v.y() * scale) << num(v.z() * scale) << YAML::EndSeq;
+  out << YAML::Flow << YAML::BeginSeq << num(v.x() * scale) << num(v.y() * scale) << num(v.z() * scale)
+      << YAML::EndSeq;
 }
 
 void accuracy(YAML::Emitter& out, Accuracy const& a) {
   out << YAML::Flow << YAML::BeginMap;
   if (a.distance_m) out << YAML::Key << "distance_mm" << YAML::Value << num(*a.distance_m * kMmPerM);
   if (a.distance_ppm) out << YAML::Key << "distance_ppm" << YAML::Value << num(*a.distance_ppm);
-  if (a.direction_rad) out << YAML::Key << "direction_arcsec" << YAML::Value << num(*a.direction_rad / kArcsecond_rad);
+  if (a.direction_rad)
+    out << YAML::Key << "direction_arcsec" << YAML::Value << num(*a.direction_rad / kArcsecond_rad);
   if (a.zenith_rad) out << YAML::Key << "zenith_arcsec" << YAML::Value << num(*a.zenith_rad / kArcsecond_rad);
   if (a.centering_m) out << YAML::Key << "centering_mm" << YAML::Value << num(*a.centering_m * kMmPerM);
   out << YAML::EndMap;
@@ -37,7 +38,8 @@ void optional_value(YAML::Emitter& out, std::optional<double> const& v, double s
 
 void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
   double const to_unit = from_rad(1.0, unit);
-  bool const extended = p.sigma_distance_m || p.sigma_direction_rad || p.sigma_zenith_rad || p.prism_constant_m != 0.0;
+  bool const extended =
+      p.sigma_distance_m || p.sigma_direction_rad || p.sigma_zenith_rad || p.prism_constant_m != 0.0;
   if (!extended) {
     out << YAML::Flow << YAML::BeginSeq << p.target;
     optional_value(out, p.distance_m, 1.0);
@@ -50,12 +52,16 @@ void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
   if (p.distance_m) out << YAML::Key << "distance" << YAML::Value << num(*p.distance_m);
   if (p.direction_rad) out << YAML::Key << "direction" << YAML::Value << num(*p.direction_rad * to_unit);
   if (p.zenith_rad) out << YAML::Key << "zenith" << YAML::Value << num(*p.zenith_rad * to_unit);
-  if (p.sigma_distance_m) out << YAML::Key << "sigma_distance_mm" << YAML::Value << num(*p.sigma_distance_m * kMmPerM);
+  if (p.sigma_distance_m)
+    out << YAML::Key << "sigma_distance_mm" << YAML::Value << num(*p.sigma_distance_m * kMmPerM);
   if (p.sigma_direction_rad) {
-    out << YAML::Key << "sigma_direction_arcsec" << YAML::Value << num(*p.sigma_direction_rad / kArcsecond_rad);
+    out << YAML::Key << "sigma_direction_arcsec" << YAML::Value
+        << num(*p.sigma_direction_rad / kArcsecond_rad);
   }
-  if (p.sigma_zenith_rad) out << YAML::Key << "sigma_zenith_arcsec" << YAML::Value << num(*p.sigma_zenith_rad / kArcsecond_rad);
-  if (p.prism_constant_m != 0.0) out << YAML::Key << "prism_constant_mm" << YAML::Value << num(p.prism_constant_m * kMmPerM);
+  if (p.sigma_zenith_rad)
+    out << YAML::Key << "sigma_zenith_arcsec" << YAML::Value << num(*p.sigma_zenith_rad / kArcsecond_rad);
+  if (p.prism_constant_m != 0.0)
+    out << YAML::Key << "prism_constant_mm" << YAML::Value << num(p.prism_constant_m * kMmPerM);
   out << YAML::EndMap;
 }
 
@@ -119,9 +125,10 @@ std::string write_project(Survey const& s, AngleUnit unit) {
 
   if (s.tilt.mode == Tilt::Mode::free) out << YAML::Key << "tilt" << YAML::Value << "free";
   if (s.tilt.mode == Tilt::Mode::observed) {
-    out << YAML::Key << "tilt" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "roll" << YAML::Value
-        << num(s.tilt.roll_rad * to_unit) << YAML::Key << "pitch" << YAML::Value << num(s.tilt.pitch_rad * to_unit) << YAML::Key
-        << "sigma" << YAML::Value << num(s.tilt.sigma_rad * to_unit) << YAML::EndMap;
+    out << YAML::Key << "tilt" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "roll"
+        << YAML::Value << num(s.tilt.roll_rad * to_unit) << YAML::Key << "pitch" << YAML::Value
+        << num(s.tilt.pitch_rad * to_unit) << YAML::Key << "sigma" << YAML::Value
+        << num(s.tilt.sigma_rad * to_unit) << YAML::EndMap;
   }
   out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "origin" << YAML::Value;
   vec(out, s.imu.origin_m);

@@ -10,11 +10,16 @@ namespace leverarm::model {
 
 char const* name(ObservationKind kind) {
   switch (kind) {
-    case ObservationKind::distance: return "distance";
-    case ObservationKind::direction: return "direction";
-    case ObservationKind::zenith: return "zenith";
-    case ObservationKind::coordinate: return "coordinate";
-    case ObservationKind::tilt: return "tilt";
+    case ObservationKind::distance:
+      return "distance";
+    case ObservationKind::direction:
+      return "direction";
+    case ObservationKind::zenith:
+      return "zenith";
+    case ObservationKind::coordinate:
+      return "coordinate";
+    case ObservationKind::tilt:
+      return "tilt";
   }
   return "?";
 }
@@ -88,9 +93,10 @@ Network Network::from_survey(Survey const& survey) {
       auto const p = net.find_point(row.target);
       if (!p) throw InputError(row.where, fmt::format("unknown point '{}'", row.target));
       if (!row.measured_anything()) {
-        throw InputError(row.where, fmt::format("the row for '{}' measures nothing: give a distance, direction "
-                                                "or zenith angle (rows with a name only are for `leverarm plan`)",
-                                                row.target));
+        throw InputError(row.where,
+                         fmt::format("the row for '{}' measures nothing: give a distance, direction "
+                                     "or zenith angle (rows with a name only are for `leverarm plan`)",
+                                     row.target));
       }
       // Face two (Eq. M8): a zenith angle beyond the half circle.
       bool const face_two = row.zenith_rad && *row.zenith_rad > kPi;
@@ -109,8 +115,9 @@ Network Network::from_survey(Survey const& survey) {
         double const b = row.sigma_distance_m ? 0.0 : acc.distance_ppm.value_or(0.0) * 1e-6 * o.value;
         o.sigma_base = std::hypot(a, b);
         if (!(o.sigma_base > 0.0)) {
-          throw InputError(row.where, "a distance is measured here but its a priori standard deviation is 0: "
-                                      "give `instrument: {distance_mm: ...}` or a per-row `sigma_distance_mm`");
+          throw InputError(row.where,
+                           "a distance is measured here but its a priori standard deviation is 0: "
+                           "give `instrument: {distance_mm: ...}` or a per-row `sigma_distance_mm`");
         }
         net.observations_.push_back(o);
       }
@@ -128,8 +135,8 @@ Network Network::from_survey(Survey const& survey) {
         o.kind = ObservationKind::zenith;
         o.as_read = *row.zenith_rad;
         o.value = face_two ? 2.0 * kPi - *row.zenith_rad : *row.zenith_rad;
-        o.sigma_base =
-            require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "zenith angle", "zenith_arcsec", row.where);
+        o.sigma_base = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "zenith angle",
+                                              "zenith_arcsec", row.where);
         net.observations_.push_back(o);
       }
     }
@@ -258,14 +265,16 @@ Linearization Network::linearize(Eigen::VectorXd const& x) const {
         f = zenith_angle(d_level);
         if (slant_m > 0.0) sigma2 += c2 / (slant_m * slant_m);
         break;
-      default: LEVERARM_ASSERT(false, "not a polar observation");
+      default:
+        LEVERARM_ASSERT(false, "not a polar observation");
     }
     lin.computed[i] = f.value;
     lin.sigma[i] = std::sqrt(sigma2);
     // Chain rule (Eq. M11): d = R·(p − s).
     Eigen::RowVector3d const J_value_p = f.J_value_d * R;
     lin.J.block<1, 3>(i, static_cast<Eigen::Index>(st.parameter)) -= J_value_p;
-    if (auto const pp = points_[o.point].parameter) lin.J.block<1, 3>(i, static_cast<Eigen::Index>(*pp)) += J_value_p;
+    if (auto const pp = points_[o.point].parameter)
+      lin.J.block<1, 3>(i, static_cast<Eigen::Index>(*pp)) += J_value_p;
     if (tilt_parameter_) {
       auto const t = static_cast<Eigen::Index>(*tilt_parameter_);
       lin.J(i, t) = f.J_value_d * (dR_droll * delta_marker);

@@ -27,7 +27,8 @@ std::string fmt_opt(std::optional<double> const& v, char const* spec) {
 }
 
 void header(std::string& out, Result const& r) {
-  out += fmt::format("leverarm {} — {}\n", kVersion, r.survey.title.empty() ? r.survey.source : r.survey.title);
+  out +=
+      fmt::format("leverarm {} — {}\n", kVersion, r.survey.title.empty() ? r.survey.source : r.survey.title);
   out += fmt::format("input {}; angles in {}; marker frame {}; ", r.survey.source, name(r.survey.angle_unit),
                      name(r.survey.frame));
   char const* const names[] = {"least squares", "least squares with iterative data snooping",
@@ -67,79 +68,90 @@ std::string text_report(Result const& r) {
   out += fmt::format("  {}\n", adj.summary.message);
   if (r.sigma0) {
     out += fmt::format("  sigma0 a posteriori {:.3f} (a priori 1)\n", *r.sigma0);
-    out += fmt::format("  global test, chi-square({}) at alpha {}: vTPv = {:.2f}, accepted in [{:.2f}, {:.2f}]: {}\n",
-                       adj.dof, r.global.alpha, r.global.statistic, r.global.lower, r.global.upper,
-                       r.global.passed ? "passed" : "FAILED");
+    out += fmt::format(
+        "  global test, chi-square({}) at alpha {}: vTPv = {:.2f}, accepted in [{:.2f}, {:.2f}]: {}\n",
+        adj.dof, r.global.alpha, r.global.statistic, r.global.lower, r.global.upper,
+        r.global.passed ? "passed" : "FAILED");
   } else {
     out += "  sigma0 a posteriori: not applicable (zero redundancy); global test: not applicable\n";
   }
   out += "\n";
 
   // Lever arms.
-  Eigen::Vector3d const rpy = r.survey.imu.rpy_rad.unaryExpr([&](double a) { return from_rad(a, r.survey.angle_unit); });
-  out += fmt::format("LEVER ARMS in the IMU frame (origin [{:.4f}, {:.4f}, {:.4f}] m in the marker frame, axes rpy "
-                     "[{:g}, {:g}, {:g}] {} from the marker frame's)\n",
-                     r.survey.imu.origin_m.x(), r.survey.imu.origin_m.y(), r.survey.imu.origin_m.z(), rpy.x(), rpy.y(),
-                     rpy.z(), name(r.survey.angle_unit));
-  out += fmt::format("  {:<12} {:>10} {:>10} {:>10}   {:>6} {:>6} {:>6}  {}\n", "sensor", "x [m]", "y [m]", "z [m]",
-                     "sx[mm]", "sy[mm]", "sz[mm]", r.sigma0 ? "(a posteriori)" : "(a priori)");
+  Eigen::Vector3d const rpy =
+      r.survey.imu.rpy_rad.unaryExpr([&](double a) { return from_rad(a, r.survey.angle_unit); });
+  out += fmt::format(
+      "LEVER ARMS in the IMU frame (origin [{:.4f}, {:.4f}, {:.4f}] m in the marker frame, axes rpy "
+      "[{:g}, {:g}, {:g}] {} from the marker frame's)\n",
+      r.survey.imu.origin_m.x(), r.survey.imu.origin_m.y(), r.survey.imu.origin_m.z(), rpy.x(), rpy.y(),
+      rpy.z(), name(r.survey.angle_unit));
+  out += fmt::format("  {:<12} {:>10} {:>10} {:>10}   {:>6} {:>6} {:>6}  {}\n", "sensor", "x [m]", "y [m]",
+                     "z [m]", "sx[mm]", "sy[mm]", "sz[mm]", r.sigma0 ? "(a posteriori)" : "(a priori)");
   for (SensorResult const& s : r.sensors) {
     Eigen::Vector3d const sd = s.cov_apriori_imu.diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
     out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}\n", s.name,
-                       s.lever_arm_imu_m.x(), s.lever_arm_imu_m.y(), s.lever_arm_imu_m.z(), sd.x(), sd.y(), sd.z());
+                       s.lever_arm_imu_m.x(), s.lever_arm_imu_m.y(), s.lever_arm_imu_m.z(), sd.x(), sd.y(),
+                       sd.z());
   }
   for (SensorResult const& s : r.sensors) {
-    out += fmt::format("  {}: {:.0f} % confidence ellipsoid ({}), semi-axes {:.2f} / {:.2f} / {:.2f} mm\n", s.name,
-                       s.region.level * 100.0, s.region.posterior ? "F(3, f)" : "chi-square(3)",
+    out += fmt::format("  {}: {:.0f} % confidence ellipsoid ({}), semi-axes {:.2f} / {:.2f} / {:.2f} mm\n",
+                       s.name, s.region.level * 100.0, s.region.posterior ? "F(3, f)" : "chi-square(3)",
                        s.region.semi_axes_m[0] * kMmPerM, s.region.semi_axes_m[1] * kMmPerM,
                        s.region.semi_axes_m[2] * kMmPerM);
-    out += fmt::format("  {}: 1-sigma ellipses: plan {:.2f} x {:.2f} mm at {:.1f} deg, side {:.2f} x {:.2f} mm at {:.1f} deg\n",
-                       s.name, s.region.plan.semi_major_m * kMmPerM, s.region.plan.semi_minor_m * kMmPerM,
-                       s.region.plan.angle_rad * 180.0 / kPi, s.region.side.semi_major_m * kMmPerM,
-                       s.region.side.semi_minor_m * kMmPerM, s.region.side.angle_rad * 180.0 / kPi);
+    out += fmt::format(
+        "  {}: 1-sigma ellipses: plan {:.2f} x {:.2f} mm at {:.1f} deg, side {:.2f} x {:.2f} mm at {:.1f} "
+        "deg\n",
+        s.name, s.region.plan.semi_major_m * kMmPerM, s.region.plan.semi_minor_m * kMmPerM,
+        s.region.plan.angle_rad * 180.0 / kPi, s.region.side.semi_major_m * kMmPerM,
+        s.region.side.semi_minor_m * kMmPerM, s.region.side.angle_rad * 180.0 / kPi);
     if (s.mdb_effect_observation) {
       auto const& o = net.observations()[*s.mdb_effect_observation];
-      out += fmt::format("  {}: a just-undetectable blunder moves it by up to [{:.2f}, {:.2f}, {:.2f}] mm "
-                         "(worst: #{} {} {} -> {})\n",
-                         s.name, s.mdb_effect_imu_m.x() * kMmPerM, s.mdb_effect_imu_m.y() * kMmPerM,
-                         s.mdb_effect_imu_m.z() * kMmPerM, *s.mdb_effect_observation + 1, model::name(o.kind),
-                         o.polar() ? net.stations()[o.station].name : "", net.points()[o.point].name);
+      out += fmt::format(
+          "  {}: a just-undetectable blunder moves it by up to [{:.2f}, {:.2f}, {:.2f}] mm "
+          "(worst: #{} {} {} -> {})\n",
+          s.name, s.mdb_effect_imu_m.x() * kMmPerM, s.mdb_effect_imu_m.y() * kMmPerM,
+          s.mdb_effect_imu_m.z() * kMmPerM, *s.mdb_effect_observation + 1, model::name(o.kind),
+          o.polar() ? net.stations()[o.station].name : "", net.points()[o.point].name);
     }
   }
   out += "\n";
 
   // Points and stations.
   out += "ADJUSTED POINTS (marker frame)\n";
-  out += fmt::format("  {:<12} {:>10} {:>10} {:>10}   {:>6} {:>6} {:>6}\n", "point", "x [m]", "y [m]", "z [m]", "sx[mm]",
-                     "sy[mm]", "sz[mm]");
+  out += fmt::format("  {:<12} {:>10} {:>10} {:>10}   {:>6} {:>6} {:>6}\n", "point", "x [m]", "y [m]",
+                     "z [m]", "sx[mm]", "sy[mm]", "sz[mm]");
   for (std::size_t p = 0; p < net.points().size(); ++p) {
     auto const& point = net.points()[p];
     if (!point.parameter) continue;
     auto const j = static_cast<Eigen::Index>(*point.parameter);
     Eigen::Vector3d const xyz = net.point_position(adj.x, p);
     Eigen::Vector3d const sd = adj.Qxx.block<3, 3>(j, j).diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
-    out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}\n", point.name, xyz.x(),
-                       xyz.y(), xyz.z(), sd.x(), sd.y(), sd.z());
+    out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}\n", point.name,
+                       xyz.x(), xyz.y(), xyz.z(), sd.x(), sd.y(), sd.z());
   }
   out += "STATIONS (marker frame)\n";
   for (std::size_t s = 0; s < net.stations().size(); ++s) {
     auto const j = static_cast<Eigen::Index>(net.stations()[s].parameter);
     Eigen::Vector3d const xyz = net.station_position(adj.x, s);
     Eigen::Vector3d const sd = adj.Qxx.block<3, 3>(j, j).diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
-    out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}   orientation {:.6f} {} "
-                       "± {:.1f}{}\n",
-                       net.stations()[s].name, xyz.x(), xyz.y(), xyz.z(), sd.x(), sd.y(), sd.z(),
-                       from_rad(net.orientation(adj.x, s), r.survey.angle_unit), name(r.survey.angle_unit),
-                       std::sqrt(adj.Qxx(j + 3, j + 3) * vf) * ad.per_rad, ad.unit);
+    out += fmt::format(
+        "  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}   orientation {:.6f} {} "
+        "± {:.1f}{}\n",
+        net.stations()[s].name, xyz.x(), xyz.y(), xyz.z(), sd.x(), sd.y(), sd.z(),
+        from_rad(net.orientation(adj.x, s), r.survey.angle_unit), name(r.survey.angle_unit),
+        std::sqrt(adj.Qxx(j + 3, j + 3) * vf) * ad.per_rad, ad.unit);
   }
   if (auto const t = net.tilt_parameter()) {
     auto const j = static_cast<Eigen::Index>(*t);
     Eigen::Vector2d const rp = net.tilt(adj.x);
-    out += fmt::format("TILT of the marker frame ({}): roll {:.5f} ± {:.5f}, pitch {:.5f} ± {:.5f} {}\n",
+    int const decimals = r.survey.angle_unit == AngleUnit::rad ? 7 : 5;  // ~0.02" either way
+    out += fmt::format("TILT of the marker frame ({}): roll {:.{}f} ± {:.{}f}, pitch {:.{}f} ± {:.{}f} {}\n",
                        r.survey.tilt.mode == Tilt::Mode::free ? "free" : "observed",
-                       from_rad(rp[0], r.survey.angle_unit), from_rad(std::sqrt(adj.Qxx(j, j) * vf), r.survey.angle_unit),
-                       from_rad(rp[1], r.survey.angle_unit),
-                       from_rad(std::sqrt(adj.Qxx(j + 1, j + 1) * vf), r.survey.angle_unit), name(r.survey.angle_unit));
+                       from_rad(rp[0], r.survey.angle_unit), decimals,
+                       from_rad(std::sqrt(adj.Qxx(j, j) * vf), r.survey.angle_unit), decimals,
+                       from_rad(rp[1], r.survey.angle_unit), decimals,
+                       from_rad(std::sqrt(adj.Qxx(j + 1, j + 1) * vf), r.survey.angle_unit), decimals,
+                       name(r.survey.angle_unit));
   }
   out += "\n";
 
@@ -148,9 +160,10 @@ std::string text_report(Result const& r) {
     out += "DATA SNOOPING (removed, largest |w| first)\n";
     for (SnoopingStep const& step : r.snooping) {
       auto const& o = net.observations()[step.observation];
-      out += fmt::format("  step: removed #{} {} {} -> {} (line {}): |w| = {:.2f} > {:.2f}\n", step.observation + 1,
-                         model::name(o.kind), o.polar() ? net.stations()[o.station].name : "",
-                         net.points()[o.point].name, o.where.line, std::abs(step.w), step.critical);
+      out += fmt::format("  step: removed #{} {} {} -> {} (line {}): |w| = {:.2f} > {:.2f}\n",
+                         step.observation + 1, model::name(o.kind),
+                         o.polar() ? net.stations()[o.station].name : "", net.points()[o.point].name,
+                         o.where.line, std::abs(step.w), step.critical);
     }
     out += "\n";
   }
@@ -163,9 +176,10 @@ std::string text_report(Result const& r) {
       double const f = adj.factor[static_cast<Eigen::Index>(i)];
       if (f > 0.999) continue;
       auto const& o = net.observations()[i];
-      double const u = r.robust.normalized.size() ? std::abs(r.robust.normalized[static_cast<Eigen::Index>(i)]) : 0.0;
-      out += fmt::format("  down-weighted #{} {} {} -> {} (line {}): |u|/s = {:.2f} > k, weight x {:.3g}\n", i + 1,
-                         model::name(o.kind), o.polar() ? net.stations()[o.station].name : "",
+      double const u =
+          r.robust.normalized.size() ? std::abs(r.robust.normalized[static_cast<Eigen::Index>(i)]) : 0.0;
+      out += fmt::format("  down-weighted #{} {} {} -> {} (line {}): |u|/s = {:.2f} > k, weight x {:.3g}\n",
+                         i + 1, model::name(o.kind), o.polar() ? net.stations()[o.station].name : "",
                          net.points()[o.point].name, o.where.line, u, f);
     }
     out += "\n";
@@ -186,8 +200,8 @@ std::string text_report(Result const& r) {
   // Residual table.
   out += fmt::format("RESIDUALS (adjusted - observed; distances in mm, angles in {})\n",
                      r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds");
-  out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9} {:>5} {:>7} {:>7} {:>8}  {}\n", "#", "station", "target",
-                     "kind", "observed", "residual", "r", "w", "tau", "MDB", "note");
+  out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9} {:>5} {:>7} {:>7} {:>8}  {}\n", "#",
+                     "station", "target", "kind", "observed", "residual", "r", "w", "tau", "MDB", "note");
   for (std::size_t i = 0; i < net.observations().size(); ++i) {
     auto const& o = net.observations()[i];
     auto const& t = r.tests[i];
@@ -199,11 +213,16 @@ std::string text_report(Result const& r) {
                                    : fmt::format("{:.4f}", o.as_read);
     if (o.kind == model::ObservationKind::coordinate) observed += fmt::format(" {}", "xyz"[o.axis]);
     std::string note;
-    if (adj.factor[ii] <= 0.0) note = "REMOVED";
-    else if (t.outlier) note = "OUTLIER";
-    else if (t.control == stats::Control::uncontrolled) note = "uncontrolled";
-    else if (t.control == stats::Control::poorly_controlled) note = "poorly controlled";
-    if (adj.factor[ii] > 0.0 && adj.factor[ii] < 0.999) note += fmt::format(" weight x{:.3g}", adj.factor[ii]);
+    if (adj.factor[ii] <= 0.0)
+      note = "REMOVED";
+    else if (t.outlier)
+      note = "OUTLIER";
+    else if (t.control == stats::Control::uncontrolled)
+      note = "uncontrolled";
+    else if (t.control == stats::Control::poorly_controlled)
+      note = "poorly controlled";
+    if (adj.factor[ii] > 0.0 && adj.factor[ii] < 0.999)
+      note += fmt::format(" weight x{:.3g}", adj.factor[ii]);
     if (o.face_two) note += " face II";
     out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9.2f} {:>5.2f} {:>7} {:>7} {:>8}  {}\n", i + 1,
                        o.polar() ? net.stations()[o.station].name : "-", net.points()[o.point].name,

@@ -12,10 +12,14 @@ namespace leverarm::solve {
 
 char const* name(Termination termination) {
   switch (termination) {
-    case Termination::converged: return "converged";
-    case Termination::max_iterations: return "not converged";
-    case Termination::rank_deficient: return "rank deficient";
-    case Termination::diverged: return "diverged";
+    case Termination::converged:
+      return "converged";
+    case Termination::max_iterations:
+      return "not converged";
+    case Termination::rank_deficient:
+      return "rank deficient";
+    case Termination::diverged:
+      return "diverged";
   }
   return "?";
 }
@@ -83,7 +87,8 @@ void undetermined_parameters(model::Network const& network, Eigen::MatrixXd cons
       list += list.empty() ? what : ", " + what;
     }
     std::string line;
-    for (std::string const& owner : order) line += (line.empty() ? "" : "; ") + owner + ": " + by_owner[owner];
+    for (std::string const& owner : order)
+      line += (line.empty() ? "" : "; ") + owner + ": " + by_owner[owner];
     if (std::find(lines.begin(), lines.end(), line) == lines.end()) {
       lines.push_back(line);
       summary.undetermined_sets.push_back(set);
@@ -130,7 +135,8 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   adj.active = (adj.factor.array() > 0.0).count();
   adj.dof = adj.active - u;
 
-  auto evaluate = [&](Eigen::VectorXd const& x, model::Linearization& lin, Eigen::VectorXd& v, Eigen::VectorXd& w) {
+  auto evaluate = [&](Eigen::VectorXd const& x, model::Linearization& lin, Eigen::VectorXd& v,
+                      Eigen::VectorXd& w) {
     lin = network.linearize(x);
     v = network.residuals(lin.computed);
     w = adj.factor.cwiseQuotient(lin.sigma.cwiseProduct(lin.sigma));  // Eq. M16
@@ -152,7 +158,8 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   Normal normal;
   for (int iteration = 1; iteration <= options.max_iterations && !converged; ++iteration) {
     if (!std::isfinite(cost)) {
-      finish(Termination::diverged, fmt::format("the residuals became non-finite at iteration {}", iteration));
+      finish(Termination::diverged,
+             fmt::format("the residuals became non-finite at iteration {}", iteration));
       break;
     }
     normal = normal_equations(lin, w, v);
@@ -161,8 +168,9 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     if (ldlt.info() != Eigen::Success || pivots.size() == 0 || pivots.minCoeff() < options.rank_tolerance) {
       undetermined_parameters(network, normal.N_scaled, options.rank_tolerance, summary);
       finish(Termination::rank_deficient,
-             fmt::format("the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
-                         pivots.size() ? pivots.minCoeff() : 0.0, options.rank_tolerance));
+             fmt::format(
+                 "the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
+                 pivots.size() ? pivots.minCoeff() : 0.0, options.rank_tolerance));
       break;
     }
     // Gauss–Newton step (Eq. M18). When it raises the cost, first shorter steps along it (the
@@ -184,7 +192,8 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     Eigen::VectorXd const gauss_newton = normal.scale.cwiseProduct(ldlt.solve(normal.n_scaled));
     double fraction = 1.0;
     if (damping == 0.0) {
-      for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0) accepted = try_step(fraction * gauss_newton);
+      for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0)
+        accepted = try_step(fraction * gauss_newton);
       if (!accepted) damping = kInitialDamping;
     }
     while (!accepted && damping <= kMaxDamping) {
@@ -196,8 +205,9 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     double const size_m = step_size_m(network, dx, sight_m);
     summary.iterations.push_back({iteration, cost, size_m, damping, damping == 0.0 ? fraction * 2.0 : 1.0});
     if (!accepted) {
-      finish(Termination::diverged,
-             fmt::format("no step reduced the weighted sum of squares {:.6g} at iteration {}", cost, iteration));
+      finish(
+          Termination::diverged,
+          fmt::format("no step reduced the weighted sum of squares {:.6g} at iteration {}", cost, iteration));
       break;
     }
     adj.x += dx;
@@ -208,15 +218,18 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     damping = damping / 10.0 < kInitialDamping ? 0.0 : damping / 10.0;
     converged = size_m < options.convergence_m;
     if (converged) {
-      finish(Termination::converged, fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m",
-                                                 iteration, size_m, options.convergence_m));
+      finish(Termination::converged,
+             fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m", iteration, size_m,
+                         options.convergence_m));
     } else if (iteration == options.max_iterations) {
-      finish(Termination::max_iterations, fmt::format("not converged in {} iterations: last correction {:.2e} m "
-                                                      "is not below {:.1e} m",
-                                                      iteration, size_m, options.convergence_m));
+      finish(Termination::max_iterations,
+             fmt::format("not converged in {} iterations: last correction {:.2e} m "
+                         "is not below {:.1e} m",
+                         iteration, size_m, options.convergence_m));
     }
   }
-  if (options.max_iterations <= 0) finish(Termination::max_iterations, "max_iterations is 0: nothing was done");
+  if (options.max_iterations <= 0)
+    finish(Termination::max_iterations, "max_iterations is 0: nothing was done");
 
   adj.J = lin.J;
   adj.computed = lin.computed;

@@ -49,7 +49,8 @@ struct Pose {
 };
 
 // Eq. M24: yaw-only least-squares fit of instrument-frame polar vectors to known level points.
-std::optional<Pose> fit_yaw(std::vector<Eigen::Vector3d> const& instrument, std::vector<Eigen::Vector3d> const& level) {
+std::optional<Pose> fit_yaw(std::vector<Eigen::Vector3d> const& instrument,
+                            std::vector<Eigen::Vector3d> const& level) {
   auto const k = static_cast<double>(instrument.size());
   if (instrument.size() < 2) return std::nullopt;
   Eigen::Vector3d v_mean = Eigen::Vector3d::Zero(), q_mean = Eigen::Vector3d::Zero();
@@ -81,7 +82,8 @@ std::optional<Pose> fit_rigid(std::vector<Eigen::Vector3d> const& instrument,
     m_mean += marker[i] / k;
   }
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < instrument.size(); ++i) H += (instrument[i] - v_mean) * (marker[i] - m_mean).transpose();
+  for (std::size_t i = 0; i < instrument.size(); ++i)
+    H += (instrument[i] - v_mean) * (marker[i] - m_mean).transpose();
   Eigen::JacobiSVD<Eigen::Matrix3d> const svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   if (svd.singularValues()[1] < kDegenerate * svd.singularValues()[0]) return std::nullopt;
   Eigen::Matrix3d const U = svd.matrixU(), V = svd.matrixV();
@@ -217,15 +219,17 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool u
   if (known_count > 0) centroid /= known_count;
   for (std::size_t s = 0; s < stations.size(); ++s) {
     if (pose[s]) continue;
-    out.problems.push_back(fmt::format(
-        "station {}: cannot be placed in closed form: that needs distances, directions and zenith angles to at "
-        "least two points of known position (markers, or targets with approximate coordinates)",
-        stations[s].name));
+    out.problems.push_back(
+        fmt::format("station {}: cannot be placed in closed form: that needs distances, directions and "
+                    "zenith angles to at "
+                    "least two points of known position (markers, or targets with approximate coordinates)",
+                    stations[s].name));
     Pose guess{stations[s].approx_m.value_or(centroid + Eigen::Vector3d(10.0, 0.0, 0.0)), 0.0, std::nullopt};
     for (std::size_t p = 0; p < points.size() && !stations[s].approx_m; ++p) {
       Polar const& pp = polar[s][p];
       if (known[p] && pp.full()) {
-        guess.position_m = *known[p] - R().transpose() * level_vector(*pp.distance(), *pp.direction(), *pp.zenith());
+        guess.position_m =
+            *known[p] - R().transpose() * level_vector(*pp.distance(), *pp.direction(), *pp.zenith());
         break;
       }
     }
@@ -233,10 +237,11 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool u
   }
   for (std::size_t p = 0; p < points.size(); ++p) {
     if (known[p] || !points[p].parameter) continue;
-    out.problems.push_back(fmt::format(
-        "point {}: cannot be placed in closed form: that needs a distance, direction and zenith angle from one "
-        "placed station, or directions and zenith angles from two",
-        points[p].name));
+    out.problems.push_back(
+        fmt::format("point {}: cannot be placed in closed form: that needs a distance, direction and zenith "
+                    "angle from one "
+                    "placed station, or directions and zenith angles from two",
+                    points[p].name));
     known[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
     for (std::size_t s = 0; s < stations.size(); ++s) {
       auto const dir = polar[s][p].direction();
@@ -244,7 +249,8 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool u
       double const az = *dir - pose[s]->orientation_rad;
       double const zen = polar[s][p].zenith().value_or(kPi / 2);
       double const range = std::max((centroid - pose[s]->position_m).norm(), 1.0);
-      known[p] = pose[s]->position_m + R().transpose() * level_vector(polar[s][p].distance().value_or(range), az, zen);
+      known[p] = pose[s]->position_m +
+                 R().transpose() * level_vector(polar[s][p].distance().value_or(range), az, zen);
       break;
     }
   }

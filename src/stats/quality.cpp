@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <cmath>
-#include <algorithm>
 #include <map>
 #include <numeric>
 
@@ -26,7 +26,8 @@ Ellipse2D standard_ellipse(Eigen::Matrix2d const& cov) {
   return e;
 }
 
-ConfidenceRegion confidence_region(Eigen::Matrix3d const& cov, double level, std::optional<Eigen::Index> dof) {
+ConfidenceRegion confidence_region(Eigen::Matrix3d const& cov, double level,
+                                   std::optional<Eigen::Index> dof) {
   ConfidenceRegion region;
   region.level = level;
   region.posterior = dof.has_value() && *dof > 0;
@@ -52,8 +53,8 @@ ConfidenceRegion confidence_region(Eigen::Matrix3d const& cov, double level, std
   return region;
 }
 
-std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups(model::Network const& network,
-                                                                                Eigen::VectorXd const& factor) {
+std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups(
+    model::Network const& network, Eigen::VectorXd const& factor) {
   // Eq. M45: polar observations by kind, per station when there are several.
   std::vector<std::pair<std::string, std::vector<std::size_t>>> groups;
   bool const per_station = network.stations().size() > 1;
@@ -73,9 +74,12 @@ double robust_factor(Estimator estimator, double standardized, double k) {
   double const u = std::abs(standardized);
   switch (estimator) {
     case Estimator::lsq:
-    case Estimator::snooping: return 1.0;
-    case Estimator::huber: return u <= k ? 1.0 : k / u;                              // Eq. M40
-    case Estimator::danish: return u <= k ? 1.0 : std::exp(1.0 - (u / k) * (u / k));  // Eq. M41
+    case Estimator::snooping:
+      return 1.0;
+    case Estimator::huber:
+      return u <= k ? 1.0 : k / u;  // Eq. M40
+    case Estimator::danish:
+      return u <= k ? 1.0 : std::exp(1.0 - (u / k) * (u / k));  // Eq. M41
   }
   return 1.0;
 }
@@ -120,7 +124,8 @@ solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment
       std::vector<double> magnitudes;
       for (std::size_t i : members) {
         auto const ii = static_cast<Eigen::Index>(i);
-        if (fixed[ii] > 0.0 && tests[i].control != Control::uncontrolled) magnitudes.push_back(std::abs(standardized[ii]));
+        if (fixed[ii] > 0.0 && tests[i].control != Control::uncontrolled)
+          magnitudes.push_back(std::abs(standardized[ii]));
       }
       if (magnitudes.size() < kMinGroupForScale) return std::nullopt;
       auto const middle = magnitudes.begin() + static_cast<std::ptrdiff_t>(magnitudes.size() / 2);
@@ -169,7 +174,8 @@ solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment
   return adj;
 }
 
-std::vector<VarianceComponent> variance_components(model::Network const& network, solve::Adjustment const& adj,
+std::vector<VarianceComponent> variance_components(model::Network const& network,
+                                                   solve::Adjustment const& adj,
                                                    solve::SolveOptions const& options) {
   std::vector<VarianceComponent> components;
   for (auto const& [label, members] : observation_groups(network, adj.factor)) {
@@ -217,7 +223,8 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
     c.realistic = z <= 1.96;  // the two-sided 95 % band of an approximately normal estimate
     double const scale = std::sqrt(*c.factor);
     if (c.realistic) {
-      c.verdict = fmt::format("a priori σ realistic (estimated factor {:.2f} ± {:.2f} on σ²)", *c.factor, *c.factor_sd);
+      c.verdict = fmt::format("a priori σ realistic (estimated factor {:.2f} ± {:.2f} on σ²)", *c.factor,
+                              *c.factor_sd);
     } else if (*c.factor > 1.0) {
       c.verdict = fmt::format("a priori σ too optimistic: the data suggest σ × {:.2f}", scale);
     } else {

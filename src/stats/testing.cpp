@@ -25,9 +25,7 @@ std::optional<double> sigma0_posterior(double vtpv, Eigen::Index dof) {
   return std::sqrt(vtpv / static_cast<double>(dof));
 }
 
-double w_critical(double alpha) {
-  return boost::math::quantile(boost::math::normal(), 1.0 - alpha / 2.0);
-}
+double w_critical(double alpha) { return boost::math::quantile(boost::math::normal(), 1.0 - alpha / 2.0); }
 
 double noncentrality(double alpha, double power) {
   return w_critical(alpha) + boost::math::quantile(boost::math::normal(), power);
@@ -43,10 +41,14 @@ std::optional<double> tau_critical(double alpha, Eigen::Index dof) {
 
 char const* name(Control control) {
   switch (control) {
-    case Control::controlled: return "controlled";
-    case Control::poorly_controlled: return "poorly controlled";
-    case Control::uncontrolled: return "uncontrolled";
-    case Control::excluded: return "excluded";
+    case Control::controlled:
+      return "controlled";
+    case Control::poorly_controlled:
+      return "poorly controlled";
+    case Control::uncontrolled:
+      return "uncontrolled";
+    case Control::excluded:
+      return "excluded";
   }
   return "?";
 }
@@ -79,9 +81,9 @@ std::vector<ObservationTest> test_observations(solve::Adjustment const& adj, Tes
       continue;
     }
     t.control = t.redundancy < kPoorlyControlled ? Control::poorly_controlled : Control::controlled;
-    t.w = adj.residual[i] / std::sqrt(t.qvv);                               // Eq. M31
-    if (s0 && *s0 > 0.0) t.tau = *t.w / *s0;                                // Eq. M32
-    t.mdb = delta0 * std::sqrt(1.0 / p) / std::sqrt(t.redundancy);         // Eq. M33
+    t.w = adj.residual[i] / std::sqrt(t.qvv);                       // Eq. M31
+    if (s0 && *s0 > 0.0) t.tau = *t.w / *s0;                        // Eq. M32
+    t.mdb = delta0 * std::sqrt(1.0 / p) / std::sqrt(t.redundancy);  // Eq. M33
     t.outlier = std::abs(*t.w) > k;
   }
   return tests;

@@ -63,7 +63,8 @@ TEST(Cli, EveryExampleSolves) {
     ++count;
     fs::path const json_path = scratch() / "example.json";
     CliRun const r = run("solve " + entry.path().string() + " --json " + json_path.string());
-    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << entry.path() << " exited " << r.exit_code << "\n" << r.err;
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << entry.path() << " exited " << r.exit_code << "\n"
+                                                      << r.err;
     nlohmann::json const j = nlohmann::json::parse(slurp(json_path));
     EXPECT_TRUE(j["converged"].get<bool>()) << entry.path();
     EXPECT_FALSE(j["sensors"].empty()) << entry.path();
@@ -77,21 +78,25 @@ TEST(Cli, JsonHasTheSchemaKeys) {
   ASSERT_EQ(r.exit_code, 1) << r.err;
   nlohmann::json const j = nlohmann::json::parse(slurp(json_path));
   EXPECT_EQ(j["format"], "leverarm-result/1");
-  for (char const* key : {"converged", "iterations", "observations", "unknowns", "dof", "sigma0", "global_test",
-                          "points", "stations", "sensors", "residuals"}) {
+  for (char const* key : {"converged", "iterations", "observations", "unknowns", "dof", "sigma0",
+                          "global_test", "points", "stations", "sensors", "residuals"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["observations"], 57);
   EXPECT_EQ(j["unknowns"], 7);
   EXPECT_EQ(j["dof"], 50);
-  for (char const* key : {"statistic", "lower", "upper", "passed"}) EXPECT_TRUE(j["global_test"].contains(key)) << key;
-  for (char const* key : {"xyz", "sd", "sd_apriori", "cov"}) EXPECT_TRUE(j["points"]["Reflector"].contains(key)) << key;
+  for (char const* key : {"statistic", "lower", "upper", "passed"})
+    EXPECT_TRUE(j["global_test"].contains(key)) << key;
+  for (char const* key : {"xyz", "sd", "sd_apriori", "cov"})
+    EXPECT_TRUE(j["points"]["Reflector"].contains(key)) << key;
   for (char const* key : {"xyz", "sd", "orientation", "orientation_sd"}) {
     EXPECT_TRUE(j["stations"]["Standing"].contains(key)) << key;
   }
-  for (char const* key : {"lever_arm", "sd", "cov", "mdb_effect"}) EXPECT_TRUE(j["sensors"]["GNSS"].contains(key)) << key;
+  for (char const* key : {"lever_arm", "sd", "cov", "mdb_effect"})
+    EXPECT_TRUE(j["sensors"]["GNSS"].contains(key)) << key;
   ASSERT_EQ(j["residuals"].size(), 57u);
-  for (char const* key : {"station", "target", "kind", "observed", "residual", "redundancy", "w", "tau", "mdb", "outlier"}) {
+  for (char const* key :
+       {"station", "target", "kind", "observed", "residual", "redundancy", "w", "tau", "mdb", "outlier"}) {
     EXPECT_TRUE(j["residuals"][0].contains(key)) << key;
   }
   EXPECT_EQ(j["residuals"][0]["kind"], "distance");

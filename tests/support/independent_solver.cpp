@@ -40,7 +40,8 @@ IndependentSolution independent_adjustment(Survey const& survey) {
         double const r = face_two ? std::fmod(*p.direction_rad + kPiHere, kTwoPi) : *p.direction_rad;
         rows.push_back({s, p.target, 1, r, *acc.direction_rad});
       }
-      if (p.zenith_rad) rows.push_back({s, p.target, 2, face_two ? kTwoPi - *p.zenith_rad : *p.zenith_rad, *acc.zenith_rad});
+      if (p.zenith_rad)
+        rows.push_back({s, p.target, 2, face_two ? kTwoPi - *p.zenith_rad : *p.zenith_rad, *acc.zenith_rad});
     }
   }
   auto const n_st = static_cast<Eigen::Index>(survey.stations.size());

@@ -8,8 +8,9 @@
 
 namespace leverarm::test {
 
-Eigen::Vector3d exact_polar(MarkerFrame frame, double roll_rad, double pitch_rad, Eigen::Vector3d const& station,
-                            double orientation_rad, Eigen::Vector3d const& point) {
+Eigen::Vector3d exact_polar(MarkerFrame frame, double roll_rad, double pitch_rad,
+                            Eigen::Vector3d const& station, double orientation_rad,
+                            Eigen::Vector3d const& point) {
   // Written out independently of model/: spherical coordinates of the level vector.
   Eigen::Vector3d const d = level_R_marker(frame, roll_rad, pitch_rad) * (point - station);
   double const distance = d.norm();
@@ -44,7 +45,8 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
   for (double x : {-0.2, 0.2}) {
     for (double y : {-0.15, 0.15}) {
       for (double z : {-0.1, 0.1}) {
-        s.markers.push_back({"M" + std::to_string(++k), Eigen::Vector3d(x, y, z), Eigen::Vector3d::Zero(), {}});
+        s.markers.push_back(
+            {"M" + std::to_string(++k), Eigen::Vector3d(x, y, z), Eigen::Vector3d::Zero(), {}});
       }
     }
   }
@@ -67,7 +69,8 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
     Eigen::Vector3d const p(between(-1.5, 1.5), between(-1.0, 1.0), up * between(0.3, 1.5));
     out.truth[name] = p;
     Target t{name, std::nullopt, {}};
-    if (opt.approximations) t.approx_m = p + Eigen::Vector3d(between(-0.05, 0.05), between(-0.05, 0.05), between(-0.05, 0.05));
+    if (opt.approximations)
+      t.approx_m = p + Eigen::Vector3d(between(-0.05, 0.05), between(-0.05, 0.05), between(-0.05, 0.05));
     s.targets.push_back(t);
     s.sensors.push_back({name, name, Eigen::Vector3d::Zero(), {}});
   }
@@ -76,15 +79,18 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
   for (int st = 0; st < opt.stations; ++st) {
     double const azimuth = 2.0 * kPi * (st + between(0.1, 0.9)) / opt.stations;
     double const range = between(3.0, 12.0);
-    Eigen::Vector3d const position(range * std::cos(azimuth), range * std::sin(azimuth), up * between(1.0, 1.8));
+    Eigen::Vector3d const position(range * std::cos(azimuth), range * std::sin(azimuth),
+                                   up * between(1.0, 1.8));
     double const orientation = between(0.0, 2.0 * kPi);
     out.station_truth.push_back(position);
     out.orientation_truth.push_back(orientation);
     Setup setup;
     setup.name = "TS" + std::to_string(st + 1);
-    if (opt.approximations) setup.approx_m = position + Eigen::Vector3d(between(-0.1, 0.1), between(-0.1, 0.1), between(-0.1, 0.1));
+    if (opt.approximations)
+      setup.approx_m = position + Eigen::Vector3d(between(-0.1, 0.1), between(-0.1, 0.1), between(-0.1, 0.1));
     auto observe = [&](std::string const& name, Eigen::Vector3d const& p, bool is_marker) {
-      Eigen::Vector3d const exact = exact_polar(opt.frame, opt.roll_rad, opt.pitch_rad, position, orientation, p);
+      Eigen::Vector3d const exact =
+          exact_polar(opt.frame, opt.roll_rad, opt.pitch_rad, position, orientation, p);
       for (int face = 0; face < (opt.face_two ? 2 : 1); ++face) {
         Pointing row;
         row.target = name;

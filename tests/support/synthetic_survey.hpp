@@ -18,16 +18,16 @@ struct SyntheticOptions {
   int sensors = 1;
   MarkerFrame frame = MarkerFrame::FRD;
   Tilt::Mode tilt = Tilt::Mode::level;
-  double roll_rad = 0.0, pitch_rad = 0.0;  // true tilt of the marker frame
-  bool noise = false;                      // draw observation errors from the a priori σ ...
+  double roll_rad = 0.0, pitch_rad = 0.0;                 // true tilt of the marker frame
+  bool noise = false;                                     // draw observation errors from the a priori σ ...
   Eigen::Vector3d noise_scale = Eigen::Vector3d::Ones();  // ... times these (distance, direction, zenith)
   double sigma_distance_m = 1e-3;
   double sigma_angle_rad = 1.0 * 4.84813681109536e-6;  // 1″
-  bool face_two = false;           // observe every point in both faces
-  double missing_distances = 0.0;  // fraction of marker rows without a distance
-  bool approximations = true;      // give targets' and stations' approximate values (perturbed)
-  double marker_sigma_m = 0.0;     // > 0: markers are uncertain; the file's coordinates are the
-                                   // truth plus N(0, marker_sigma_m) (drawing tolerance)
+  bool face_two = false;                               // observe every point in both faces
+  double missing_distances = 0.0;                      // fraction of marker rows without a distance
+  bool approximations = true;   // give targets' and stations' approximate values (perturbed)
+  double marker_sigma_m = 0.0;  // > 0: markers are uncertain; the file's coordinates are the
+                                // truth plus N(0, marker_sigma_m) (drawing tolerance)
 };
 
 struct SyntheticSurvey {

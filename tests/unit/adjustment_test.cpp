@@ -1,7 +1,8 @@
+#include "leverarm/solve/adjustment.hpp"
+
 #include <gtest/gtest.h>
 
 #include "leverarm/model/network.hpp"
-#include "leverarm/solve/adjustment.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "support/synthetic_survey.hpp"
@@ -22,7 +23,8 @@ void expect_truth(Result const& r, test::SyntheticSurvey const& syn) {
   ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
   for (std::size_t p = 0; p < r.network.points().size(); ++p) {
     auto const& point = r.network.points()[p];
-    EXPECT_LT((r.network.point_position(r.adjustment.x, p) - syn.truth.at(point.name)).norm(), kRoundTripTol_m)
+    EXPECT_LT((r.network.point_position(r.adjustment.x, p) - syn.truth.at(point.name)).norm(),
+              kRoundTripTol_m)
         << point.name;
   }
   for (std::size_t s = 0; s < syn.station_truth.size(); ++s) {
@@ -76,7 +78,8 @@ TEST(RoundTrip, FreeAndObservedTilt) {
       test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
       Result const r = solve_survey(tight(syn.survey));
       expect_truth(r, syn);
-      EXPECT_LT((r.network.tilt(r.adjustment.x) - Eigen::Vector2d(0.03, -0.02)).norm() * 12.0, kRoundTripTol_m);
+      EXPECT_LT((r.network.tilt(r.adjustment.x) - Eigen::Vector2d(0.03, -0.02)).norm() * 12.0,
+                kRoundTripTol_m);
     }
   }
 }
@@ -92,7 +95,8 @@ TEST(RoundTrip, BadApproximationsEndAtTheSameSolution) {
   syn.survey.targets[0].approx_m = syn.truth.at("S1") + Eigen::Vector3d(-5.0, 8.0, 3.0);
   expect_truth(solve_survey(tight(syn.survey)), syn);
   // 90° off: both stations and the sensor placed a quarter turn around the box.
-  for (std::size_t s = 0; s < 2; ++s) syn.survey.stations[s].approx_m = rotation_z(kPi / 2) * syn.station_truth[s];
+  for (std::size_t s = 0; s < 2; ++s)
+    syn.survey.stations[s].approx_m = rotation_z(kPi / 2) * syn.station_truth[s];
   syn.survey.targets[0].approx_m = rotation_z(kPi / 2) * syn.truth.at("S1");
   expect_truth(solve_survey(tight(syn.survey)), syn);
 }
@@ -111,7 +115,8 @@ TEST(Adjustment, TargetSeenOnceByDirectionIsUndetermined) {
   EXPECT_EQ(adj.summary.termination, solve::Termination::rank_deficient);
   ASSERT_FALSE(adj.summary.undetermined.empty());
   bool names_target = false;
-  for (auto const& line : adj.summary.undetermined) names_target |= line.find("point S1") != std::string::npos;
+  for (auto const& line : adj.summary.undetermined)
+    names_target |= line.find("point S1") != std::string::npos;
   EXPECT_TRUE(names_target) << adj.summary.undetermined.front();
   Result const r = solve_survey(syn.survey);
   EXPECT_FALSE(r.usable());
@@ -141,7 +146,8 @@ TEST(Adjustment, StationWithOneMarkerCannotBePlaced) {
   Result const r = solve_survey(syn.survey);
   EXPECT_FALSE(r.usable());
   ASSERT_FALSE(r.problems.empty());
-  EXPECT_NE(r.problems.front().find("station TS1: its position (y) and orientation are not determined: it sees one marker"),
+  EXPECT_NE(r.problems.front().find(
+                "station TS1: its position (y) and orientation are not determined: it sees one marker"),
             std::string::npos)
       << r.problems.front();
 }
@@ -160,7 +166,8 @@ TEST(Adjustment, ZeroRedundancyTargetIsThePolarPoint) {
   Eigen::Vector3d const s = r.network.station_position(r.adjustment.x, 0);
   double const a = *row.direction_rad - r.network.orientation(r.adjustment.x, 0);
   double const D = *row.distance_m, z = *row.zenith_rad;
-  Eigen::Vector3d const polar = s + D * Eigen::Vector3d(std::sin(z) * std::cos(a), std::sin(z) * std::sin(a), -std::cos(z));
+  Eigen::Vector3d const polar =
+      s + D * Eigen::Vector3d(std::sin(z) * std::cos(a), std::sin(z) * std::sin(a), -std::cos(z));
   EXPECT_LT((r.sensors[0].lever_arm_imu_m + syn.survey.imu.origin_m - polar).norm(), kRoundTripTol_m);
 }
 

@@ -1,8 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include <Eigen/LU>
+#include <random>
 
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/frames.hpp"
@@ -65,7 +64,8 @@ TEST(Frames, TiltDerivativesMatchCentralDifferences) {
       Eigen::Matrix3d const d_roll = d_level_R_marker_d_roll(frame, roll, pitch);
       Eigen::Matrix3d const d_pitch = d_level_R_marker_d_pitch(frame, roll, pitch);
       EXPECT_LT((J.col(0) - Eigen::Map<Eigen::VectorXd const>(d_roll.data(), 9)).cwiseAbs().maxCoeff(), kTol);
-      EXPECT_LT((J.col(1) - Eigen::Map<Eigen::VectorXd const>(d_pitch.data(), 9)).cwiseAbs().maxCoeff(), kTol);
+      EXPECT_LT((J.col(1) - Eigen::Map<Eigen::VectorXd const>(d_pitch.data(), 9)).cwiseAbs().maxCoeff(),
+                kTol);
     }
   }
 }

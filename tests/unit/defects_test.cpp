@@ -19,7 +19,8 @@ void expect_defect(Survey const& survey, std::string const& expected) {
   EXPECT_FALSE(r.usable());
   EXPECT_EQ(r.exit_code(), 3);
   EXPECT_EQ(r.adjustment.summary.termination, solve::Termination::rank_deficient);
-  EXPECT_NE(all_problems(r).find(expected), std::string::npos) << "expected: " << expected << "\ngot:\n" << all_problems(r);
+  EXPECT_NE(all_problems(r).find(expected), std::string::npos) << "expected: " << expected << "\ngot:\n"
+                                                               << all_problems(r);
 }
 
 test::SyntheticSurvey base(std::uint32_t seed, int stations = 1) {
@@ -36,7 +37,8 @@ TEST(Defects, TargetWithTooFewObservations) {
     if (p.target == "S1") p.distance_m.reset(), p.zenith_rad.reset();
   }
   expect_defect(syn.survey, "point S1: its position is not determined");
-  expect_defect(syn.survey, "is not determined: it has 1 direction, 0 zenith angles and 0 distances from 1 station");
+  expect_defect(syn.survey,
+                "is not determined: it has 1 direction, 0 zenith angles and 0 distances from 1 station");
 }
 
 TEST(Defects, StationThatSeesOneMarker) {

@@ -41,9 +41,11 @@ std::vector<Eigen::Vector3d> lever_arms(Survey const& s) {
   return out;
 }
 
-void expect_same(std::vector<Eigen::Vector3d> const& a, std::vector<Eigen::Vector3d> const& b, char const* what) {
+void expect_same(std::vector<Eigen::Vector3d> const& a, std::vector<Eigen::Vector3d> const& b,
+                 char const* what) {
   ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT((a[i] - b[i]).norm(), kSame_m) << what << " sensor " << i;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_LT((a[i] - b[i]).norm(), kSame_m) << what << " sensor " << i;
 }
 
 // Rigid motion of the marker frame's coordinates: p' = M·p + t, IMU axes carried along.
@@ -77,8 +79,8 @@ TEST(Encodings, FluIsFrdWithYAndZFlipped) {
     flu.frame = MarkerFrame::FLU;
     // The same physical tilt in FLU axes: roll unchanged, pitch negated (docs/method.md Eq. M3).
     flu.tilt.pitch_rad = -frd.tilt.pitch_rad;
-    expect_same(lever_arms(frd), lever_arms(io::parse_project(io::write_project(flu, AngleUnit::gon), "f.yaml")),
-                "FLU");
+    expect_same(lever_arms(frd),
+                lever_arms(io::parse_project(io::write_project(flu, AngleUnit::gon), "f.yaml")), "FLU");
   }
 }
 
@@ -121,7 +123,8 @@ TEST(Encodings, WithAndWithoutApproximateValues) {
 
 TEST(Encodings, SeedPaperRoundTripsThroughTheWriter) {
   Survey const s = io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/corrected.yaml");
-  expect_same(lever_arms(s), lever_arms(io::parse_project(io::write_project(s, AngleUnit::rad), "r.yaml")), "paper");
+  expect_same(lever_arms(s), lever_arms(io::parse_project(io::write_project(s, AngleUnit::rad), "r.yaml")),
+              "paper");
 }
 
 }  // namespace

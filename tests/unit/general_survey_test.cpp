@@ -37,8 +37,9 @@ TEST(GeneralSurveys, SyntheticVehicleLayoutsRecoverTheTruth) {
     opt.frame = k % 5 == 0 ? MarkerFrame::FLU : MarkerFrame::FRD;
     opt.approximations = k % 6 != 0;
     test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
-    Survey const survey =
-        k % 2 == 0 ? io::parse_project(io::write_project(syn.survey, AngleUnit::gon), "gon.yaml") : syn.survey;
+    Survey const survey = k % 2 == 0
+                              ? io::parse_project(io::write_project(syn.survey, AngleUnit::gon), "gon.yaml")
+                              : syn.survey;
     Result const r = solve_survey(survey);
     ASSERT_TRUE(r.usable()) << "seed " << seed << ": " << r.adjustment.summary.message;
     passed_global += r.global.passed ? 1 : 0;
@@ -90,7 +91,8 @@ TEST(GeneralSurveys, MarkerToleranceEntersTheLeverArmCovariance) {
     }
   }
   std::cout << "lever arm sd (mm): empirical " << 1e3 * std::sqrt(scatter.trace()) << ", reported "
-            << 1e3 * std::sqrt(reported.trace()) << ", fixed markers " << 1e3 * std::sqrt(fixed_trace) << "\n";
+            << 1e3 * std::sqrt(reported.trace()) << ", fixed markers " << 1e3 * std::sqrt(fixed_trace)
+            << "\n";
   EXPECT_NEAR(scatter.trace() / reported.trace(), 1.0, 0.15);
   EXPECT_LT(fixed_trace, 0.5 * reported.trace());
 }
@@ -121,7 +123,7 @@ TEST(GeneralSurveys, PrismConstantIsAddedToTheDistance) {
   test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
   for (auto& st : syn.survey.stations) {
     for (auto& p : st.pointings) {
-      *p.distance_m += 0.0344;  // the instrument read 34.4 mm long ...
+      *p.distance_m += 0.0344;       // the instrument read 34.4 mm long ...
       p.prism_constant_m = -0.0344;  // ... and the prism's absolute constant says so
     }
   }

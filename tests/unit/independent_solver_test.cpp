@@ -1,10 +1,11 @@
 // The tool's adjustment of the seed paper against a second, independent computation
 // (tests/support/independent_solver.cpp: own equations, numeric Jacobians, QR, LM).
+#include "support/independent_solver.hpp"
+
 #include <gtest/gtest.h>
 
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/solve_survey.hpp"
-#include "support/independent_solver.hpp"
 
 namespace leverarm {
 namespace {
@@ -23,13 +24,15 @@ void compare(std::string const& file) {
   EXPECT_NEAR(r.adjustment.vtpv, ind.vtpv, 1e-9 * ind.vtpv);
   for (auto const& [name, xyz] : ind.targets) {
     Eigen::Vector3d const ours = r.network.point_position(r.adjustment.x, *r.network.find_point(name));
-    EXPECT_LT((ours - xyz).cwiseAbs().maxCoeff(), kAgreement_m) << name << ": " << ours.transpose() << " vs "
-                                                                << xyz.transpose();
+    EXPECT_LT((ours - xyz).cwiseAbs().maxCoeff(), kAgreement_m)
+        << name << ": " << ours.transpose() << " vs " << xyz.transpose();
   }
   for (std::size_t s = 0; s < ind.stations.size(); ++s) {
-    EXPECT_LT((r.network.station_position(r.adjustment.x, s) - ind.stations[s]).cwiseAbs().maxCoeff(), kAgreement_m);
-    EXPECT_LT(std::abs(wrap_pi(r.network.orientation(r.adjustment.x, s) - ind.orientations_rad[s])) * kSight_m,
+    EXPECT_LT((r.network.station_position(r.adjustment.x, s) - ind.stations[s]).cwiseAbs().maxCoeff(),
               kAgreement_m);
+    EXPECT_LT(
+        std::abs(wrap_pi(r.network.orientation(r.adjustment.x, s) - ind.orientations_rad[s])) * kSight_m,
+        kAgreement_m);
   }
 }
 

@@ -1,9 +1,10 @@
+#include "leverarm/model/observation_equations.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "leverarm/model/network.hpp"
-#include "leverarm/model/observation_equations.hpp"
 #include "support/numdiff.hpp"
 #include "support/synthetic_survey.hpp"
 
@@ -17,8 +18,10 @@ std::vector<Eigen::Vector3d> random_vectors(std::uint32_t seed, int count) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Eigen::Vector3d> out;
   while (static_cast<int>(out.size()) < count) {
-    double const length = 0.5 + 19.5 * u(rng), az = 2 * kPi * u(rng), zen = (5.0 + 170.0 * u(rng)) * kPi / 180.0;
-    out.emplace_back(length * std::sin(zen) * std::cos(az), length * std::sin(zen) * std::sin(az), -length * std::cos(zen));
+    double const length = 0.5 + 19.5 * u(rng), az = 2 * kPi * u(rng),
+                 zen = (5.0 + 170.0 * u(rng)) * kPi / 180.0;
+    out.emplace_back(length * std::sin(zen) * std::cos(az), length * std::sin(zen) * std::sin(az),
+                     -length * std::cos(zen));
   }
   return out;
 }
@@ -38,7 +41,8 @@ TEST(ObservationEquations, JacobiansMatchCentralDifferences) {
       Eigen::RowVector3d const analytic = f(d).J_value_d;
       // The azimuth wraps at 0/2π; a difference across the cut is not a derivative.
       if (std::abs(numeric(0, 0)) > 1e3 || std::abs(numeric(0, 1)) > 1e3) continue;
-      EXPECT_LT((numeric - analytic).norm(), kRelTol * std::max(1.0, analytic.norm())) << "d = " << d.transpose();
+      EXPECT_LT((numeric - analytic).norm(), kRelTol * std::max(1.0, analytic.norm()))
+          << "d = " << d.transpose();
     }
   }
 }
@@ -47,7 +51,7 @@ TEST(ObservationEquations, ValuesAreTheGeometricOnes) {
   // A target 3 m ahead (x), 4 m to the right (y) and 12 m below (z down): D = 13.
   Eigen::Vector3d const d(3.0, 4.0, 12.0);
   EXPECT_DOUBLE_EQ(model::slant_distance(d).value, 13.0);
-  EXPECT_NEAR(model::azimuth(d).value, std::atan2(4.0, 3.0), 1e-15);   // clockwise from x, seen from above
+  EXPECT_NEAR(model::azimuth(d).value, std::atan2(4.0, 3.0), 1e-15);  // clockwise from x, seen from above
   EXPECT_NEAR(model::zenith_angle(d).value, kPi - std::atan2(5.0, 12.0), 1e-15);  // below the horizon
 }
 

@@ -40,7 +40,8 @@ TEST(SeedPaper, CorrectedFileChangesOnlyL11) {
   ASSERT_EQ(printed.stations.size(), corrected.stations.size());
   for (std::size_t i = 0; i < printed.stations[0].pointings.size(); ++i) {
     EXPECT_EQ(printed.stations[0].pointings[i].zenith_rad, corrected.stations[0].pointings[i].zenith_rad);
-    EXPECT_EQ(printed.stations[0].pointings[i].direction_rad, corrected.stations[0].pointings[i].direction_rad);
+    EXPECT_EQ(printed.stations[0].pointings[i].direction_rad,
+              corrected.stations[0].pointings[i].direction_rad);
     EXPECT_EQ(printed.stations[0].pointings[i].distance_m, corrected.stations[0].pointings[i].distance_m);
   }
 }
@@ -117,7 +118,8 @@ TEST(SeedPaper, FreeTiltDeterminesPitchButHardlyRoll) {
   Result const r = solve_survey(s);
   ASSERT_TRUE(r.usable());
   auto const t = static_cast<Eigen::Index>(*r.network.tilt_parameter());
-  double const roll_sd = std::sqrt(r.adjustment.Qxx(t, t)), pitch_sd = std::sqrt(r.adjustment.Qxx(t + 1, t + 1));
+  double const roll_sd = std::sqrt(r.adjustment.Qxx(t, t)),
+               pitch_sd = std::sqrt(r.adjustment.Qxx(t + 1, t + 1));
   EXPECT_GT(roll_sd, 3.0 * pitch_sd);
   // The tilt explains a large part of the misfit: the global test statistic falls by half or more.
   Result const level = solve_survey(io::read_project(kExamples + "corrected.yaml"));
@@ -164,7 +166,8 @@ TEST(SeedPaper, RobustEstimatorsNeutraliseTheTranscriptionError) {
     std::size_t l11_zenith = 0;
     for (std::size_t i = 0; i < printed.network.observations().size(); ++i) {
       auto const& o = printed.network.observations()[i];
-      if (printed.network.points()[o.point].name == "L-11" && o.kind == model::ObservationKind::zenith) l11_zenith = i;
+      if (printed.network.points()[o.point].name == "L-11" && o.kind == model::ObservationKind::zenith)
+        l11_zenith = i;
     }
     // Huber's weight k·s/|ū| never reaches 0 (here ≈ 0.012); the Danish weight falls exponentially.
     double const bound = e == Estimator::huber ? 0.02 : 1e-3;

@@ -126,7 +126,8 @@ TEST(Reader, YamlSyntaxErrorHasLine) {
 
 TEST(Reader, AllZeroInstrumentIsRejected) {
   std::string text = kMinimal;
-  std::string const accuracy = "{distance_mm: 2, distance_ppm: 1.5, direction_arcsec: 1, zenith_arcsec: 2, centering_mm: 0.5}";
+  std::string const accuracy =
+      "{distance_mm: 2, distance_ppm: 1.5, direction_arcsec: 1, zenith_arcsec: 2, centering_mm: 0.5}";
   text.replace(text.find(accuracy), accuracy.size(), "{distance_mm: 0}");
   InputError const e = parse_error(text);
   EXPECT_NE(e.message().find("at least one non-zero standard deviation"), std::string::npos) << e.what();

@@ -50,7 +50,8 @@ TEST(Simulation, FalseAlarmsStayNearAlpha) {
   long tests = 0, alarms = 0;
   int global_rejections = 0;
   for (int t = 0; t < kTrials; ++t) {
-    Trial const trial = run(test::make_synthetic_survey(survey_options(1000 + static_cast<std::uint32_t>(t))).survey);
+    Trial const trial =
+        run(test::make_synthetic_survey(survey_options(1000 + static_cast<std::uint32_t>(t))).survey);
     for (auto const& w : trial.tests) {
       if (!w.w) continue;
       ++tests;
@@ -60,8 +61,8 @@ TEST(Simulation, FalseAlarmsStayNearAlpha) {
   }
   double const rate = static_cast<double>(alarms) / static_cast<double>(tests);
   double const expected_sd = std::sqrt(0.001 * 0.999 / static_cast<double>(tests));
-  std::cout << "w-test false alarms " << alarms << " of " << tests << " (" << rate << "), global test rejections "
-            << global_rejections << " of " << kTrials << "\n";
+  std::cout << "w-test false alarms " << alarms << " of " << tests << " (" << rate
+            << "), global test rejections " << global_rejections << " of " << kTrials << "\n";
   EXPECT_NEAR(rate, 0.001, 4.0 * expected_sd) << alarms << " of " << tests;
   EXPECT_NEAR(global_rejections / static_cast<double>(kTrials), 0.05, 4.0 * 0.0069);
 }
@@ -102,7 +103,8 @@ TEST(Simulation, BlundersAreDetectedWithNominalPower) {
 TEST(Simulation, ConfidenceEllipsoidCoversTheTruth) {
   int inside_known = 0, inside_estimated = 0;
   for (int t = 0; t < kTrials; ++t) {
-    test::SyntheticSurvey const syn = test::make_synthetic_survey(survey_options(9000 + static_cast<std::uint32_t>(t)));
+    test::SyntheticSurvey const syn =
+        test::make_synthetic_survey(survey_options(9000 + static_cast<std::uint32_t>(t)));
     Trial const trial = run(syn.survey);
     auto const p = *trial.network.find_point("S1");
     auto const j = static_cast<Eigen::Index>(*trial.network.points()[p].parameter);
@@ -115,8 +117,8 @@ TEST(Simulation, ConfidenceEllipsoidCoversTheTruth) {
     inside_known += q <= known.scale * known.scale ? 1 : 0;
     inside_estimated += q / s02 <= est.scale * est.scale ? 1 : 0;
   }
-  std::cout << "inside the 95 % ellipsoid: sigma0 known " << inside_known << ", estimated " << inside_estimated
-            << " of " << kTrials << "\n";
+  std::cout << "inside the 95 % ellipsoid: sigma0 known " << inside_known << ", estimated "
+            << inside_estimated << " of " << kTrials << "\n";
   EXPECT_NEAR(inside_known / static_cast<double>(kTrials), 0.95, 0.02);
   EXPECT_NEAR(inside_estimated / static_cast<double>(kTrials), 0.95, 0.02);
 }

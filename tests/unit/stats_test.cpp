@@ -39,7 +39,8 @@ TEST(Quantiles, TauTendsToNormalAndConfidenceScales) {
   EXPECT_LT(*stats::tau_critical(0.001, 2), std::sqrt(2.0));
   EXPECT_FALSE(stats::tau_critical(0.001, 1).has_value());
   // χ²_3(0.95) = 7.815 and F_{3,50}(0.95) = 2.790 (F table).
-  stats::ConfidenceRegion const known = stats::confidence_region(Eigen::Matrix3d::Identity(), 0.95, std::nullopt);
+  stats::ConfidenceRegion const known =
+      stats::confidence_region(Eigen::Matrix3d::Identity(), 0.95, std::nullopt);
   EXPECT_NEAR(known.scale * known.scale, 7.815, 1e-3);
   stats::ConfidenceRegion const est = stats::confidence_region(Eigen::Matrix3d::Identity(), 0.95, 50);
   EXPECT_NEAR(est.scale * est.scale / 3.0, 2.790, 1e-3);

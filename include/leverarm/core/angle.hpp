@@ -17,9 +17,12 @@ inline constexpr double kArcsecond_rad = kPi / (180.0 * 3600.0);  ///< 1″ = 4.
 /// Radians in one `unit` (e.g. π/200 for gon).
 [[nodiscard]] constexpr double radians_per(AngleUnit unit) {
   switch (unit) {
-    case AngleUnit::deg: return kPi / 180.0;
-    case AngleUnit::gon: return kPi / 200.0;
-    case AngleUnit::rad: return 1.0;
+    case AngleUnit::deg:
+      return kPi / 180.0;
+    case AngleUnit::gon:
+      return kPi / 200.0;
+    case AngleUnit::rad:
+      return 1.0;
   }
   return 1.0;
 }
@@ -28,7 +31,9 @@ inline constexpr double kArcsecond_rad = kPi / (180.0 * 3600.0);  ///< 1″ = 4.
   return unit == AngleUnit::deg ? 360.0 : unit == AngleUnit::gon ? 400.0 : 2.0 * kPi;
 }
 [[nodiscard]] constexpr double to_rad(double value, AngleUnit unit) { return value * radians_per(unit); }
-[[nodiscard]] constexpr double from_rad(double value_rad, AngleUnit unit) { return value_rad / radians_per(unit); }
+[[nodiscard]] constexpr double from_rad(double value_rad, AngleUnit unit) {
+  return value_rad / radians_per(unit);
+}
 
 /// "deg", "gon" or "rad".
 [[nodiscard]] std::string_view name(AngleUnit unit);

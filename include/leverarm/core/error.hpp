@@ -50,7 +50,7 @@ class InternalError : public Error {
 }  // namespace leverarm
 
 /// Checks an internal contract; on failure throws InternalError naming the condition.
-#define LEVERARM_ASSERT(condition, why)                                     \
-  do {                                                                      \
+#define LEVERARM_ASSERT(condition, why)                                                    \
+  do {                                                                                     \
     if (!(condition)) ::leverarm::assertion_failed(#condition, __FILE__, __LINE__, (why)); \
   } while (false)

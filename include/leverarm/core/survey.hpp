@@ -54,7 +54,7 @@ struct Pointing {
   std::optional<double> distance_m;
   std::optional<double> direction_rad;
   std::optional<double> zenith_rad;
-  std::optional<double> sigma_distance_m;   ///< overrides the instrument's σ for this value
+  std::optional<double> sigma_distance_m;  ///< overrides the instrument's σ for this value
   std::optional<double> sigma_direction_rad;
   std::optional<double> sigma_zenith_rad;
   double prism_constant_m = 0.0;  ///< added to the measured distance (absolute convention, Eq. M9)

@@ -45,9 +45,12 @@ struct Observation {
   }
   /// +1, or −1 for a face-two zenith angle: residuals are shown in the sense of the value as read,
   /// and z_II = 2π − z runs opposite to the face-one value (Eq. M8).
-  [[nodiscard]] double as_read_sign() const { return kind == ObservationKind::zenith && face_two ? -1.0 : 1.0; }
+  [[nodiscard]] double as_read_sign() const {
+    return kind == ObservationKind::zenith && face_two ? -1.0 : 1.0;
+  }
   [[nodiscard]] bool angular() const {
-    return kind == ObservationKind::direction || kind == ObservationKind::zenith || kind == ObservationKind::tilt;
+    return kind == ObservationKind::direction || kind == ObservationKind::zenith ||
+           kind == ObservationKind::tilt;
   }
 };
 
@@ -56,8 +59,8 @@ struct Point {
   std::string name;
   Role role = Role::target;
   Eigen::Vector3d xyz_m = Eigen::Vector3d::Zero();  ///< marker's coordinates, or target's approximation
-  bool has_approx = false;                           ///< xyz_m of a target is meaningful
-  std::optional<std::size_t> parameter;              ///< index of its x in the parameter vector
+  bool has_approx = false;                          ///< xyz_m of a target is meaningful
+  std::optional<std::size_t> parameter;             ///< index of its x in the parameter vector
   SourceLocation where;
 };
 

@@ -29,9 +29,9 @@ struct ConfidenceRegion {
   double scale = 0.0;  ///< k: sqrt(χ²_3(level)) a priori, sqrt(3·F_{3,f}(level)) a posteriori
   bool posterior = false;
   Eigen::Vector3d semi_axes_m = Eigen::Vector3d::Zero();  ///< descending
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();      ///< columns: unit directions
-  Ellipse2D plan;  ///< x–y (view from above)
-  Ellipse2D side;  ///< x–z (view from the side)
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();     ///< columns: unit directions
+  Ellipse2D plan;                                         ///< x–y (view from above)
+  Ellipse2D side;                                         ///< x–z (view from the side)
 };
 
 /// `cov` is the a priori covariance (σ0 = 1) when `dof` is empty, else the a posteriori one with
@@ -70,18 +70,18 @@ struct RobustSummary {
 /// until the factors change by less than 1e-6 (Eq. M40'). `factor0` are the fixed factors (0 for
 /// excluded observations). Returns the final adjustment.
 [[nodiscard]] solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment const& start,
-                                              solve::SolveOptions const& options, Estimator estimator, double k,
-                                              RobustSummary& summary);
+                                              solve::SolveOptions const& options, Estimator estimator,
+                                              double k, RobustSummary& summary);
 
 /// One observation group's variance factor.
 struct VarianceComponent {
-  std::string group;              ///< "distance", "direction @ TS1", ...
+  std::string group;  ///< "distance", "direction @ TS1", ...
   std::vector<std::size_t> members;
-  double redundancy = 0.0;        ///< r_g = Σ r_i (Eq. M46)
-  std::optional<double> factor;   ///< σ̂_g² (the a priori variances should be multiplied by it)
+  double redundancy = 0.0;          ///< r_g = Σ r_i (Eq. M46)
+  std::optional<double> factor;     ///< σ̂_g² (the a priori variances should be multiplied by it)
   std::optional<double> factor_sd;  ///< ≈ σ̂_g²·sqrt(2/r_g) (Eq. M47)
-  bool realistic = true;          ///< 1 inside factor ± 1.96·factor_sd
-  std::string verdict;            ///< a sentence for the report
+  bool realistic = true;            ///< 1 inside factor ± 1.96·factor_sd
+  std::string verdict;              ///< a sentence for the report
 };
 
 /// Förstner's iterative estimator over groups by kind, and by kind per station when there are

@@ -51,12 +51,12 @@ enum class Control { controlled, poorly_controlled, uncontrolled, excluded };
 
 /// The tests of one observation (Eqs. M29–M34).
 struct ObservationTest {
-  double redundancy = 0.0;      ///< r_i = 1 − p_i·a_i Qxx a_iᵀ, in [0, 1]
-  double qvv = 0.0;             ///< cofactor of the residual, σ_i² r_i [m² or rad²]
-  std::optional<double> w;      ///< Baarda: v_i / sqrt(qvv_i) (σ0 = 1 a priori)
-  std::optional<double> tau;    ///< Pope: v_i / (σ̂0 sqrt(qvv_i))
-  std::optional<double> mdb;    ///< ∇_i = δ0 σ_i / sqrt(r_i) [m or rad]
-  bool outlier = false;         ///< |w| > w_critical
+  double redundancy = 0.0;    ///< r_i = 1 − p_i·a_i Qxx a_iᵀ, in [0, 1]
+  double qvv = 0.0;           ///< cofactor of the residual, σ_i² r_i [m² or rad²]
+  std::optional<double> w;    ///< Baarda: v_i / sqrt(qvv_i) (σ0 = 1 a priori)
+  std::optional<double> tau;  ///< Pope: v_i / (σ̂0 sqrt(qvv_i))
+  std::optional<double> mdb;  ///< ∇_i = δ0 σ_i / sqrt(r_i) [m or rad]
+  bool outlier = false;       ///< |w| > w_critical
   Control control = Control::controlled;
 };
 
