@@ -104,14 +104,29 @@ std::string text_report(Result const& r) {
         s.name, s.region.plan.semi_major_m * kMmPerM, s.region.plan.semi_minor_m * kMmPerM,
         s.region.plan.angle_rad * 180.0 / kPi, s.region.side.semi_major_m * kMmPerM,
         s.region.side.semi_minor_m * kMmPerM, s.region.side.angle_rad * 180.0 / kPi);
+    {
+      // The full covariance, as standard deviations and correlations (the JSON has it in m²).
+      Eigen::Matrix3d const C = s.cov_apriori_imu * vf;
+      auto rho = [&](int a, int b) {
+        return C(a, a) > 0.0 && C(b, b) > 0.0 ? C(a, b) / std::sqrt(C(a, a) * C(b, b)) : 0.0;
+      };
+      out += fmt::format("  {}: correlations xy {:+.3f}, xz {:+.3f}, yz {:+.3f}\n", s.name, rho(0, 1),
+                         rho(0, 2), rho(1, 2));
+    }
     if (s.mdb_effect_observation) {
       auto const& o = net.observations()[*s.mdb_effect_observation];
       out += fmt::format(
-          "  {}: a just-undetectable blunder moves it by up to [{:.2f}, {:.2f}, {:.2f}] mm "
-          "(worst: #{} {} {} -> {})\n",
+          "  {}: a just-undetectable blunder in a controlled observation moves it by up to "
+          "[{:.2f}, {:.2f}, {:.2f}] mm (worst: #{} {} {} -> {})\n",
           s.name, s.mdb_effect_imu_m.x() * kMmPerM, s.mdb_effect_imu_m.y() * kMmPerM,
           s.mdb_effect_imu_m.z() * kMmPerM, *s.mdb_effect_observation + 1, model::name(o.kind),
           o.polar() ? net.stations()[o.station].name : "", net.points()[o.point].name);
+    }
+    if (!s.uncontrolled_observations.empty()) {
+      out += fmt::format(
+          "  {}: {} uncontrolled observation{} move{} it by any blunder, unseen (see WARNINGS)\n", s.name,
+          s.uncontrolled_observations.size(), s.uncontrolled_observations.size() == 1 ? "" : "s",
+          s.uncontrolled_observations.size() == 1 ? "s" : "");
     }
   }
   out += "\n";
@@ -168,7 +183,10 @@ std::string text_report(Result const& r) {
     out += "\n";
   }
   if (r.robust.used) {
-    out += fmt::format("ROBUST ESTIMATION (k = {:.2f}): {}\n", r.robust.k, r.robust.message);
+    out += fmt::format(
+        "ROBUST ESTIMATION (k = {:.2f}): {}; sigma0 and the global test above use the final "
+        "weights and are indicative only\n",
+        r.robust.k, r.robust.message);
     out += "  robust scale s per group (1.4826 median |u|):";
     for (auto const& [group, s] : r.robust.scales) out += fmt::format(" {} {:.2f};", group, s);
     out += "\n";

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "leverarm/io/read_project.hpp"
+#include "leverarm/solve_survey.hpp"
 
 namespace leverarm {
 namespace {
@@ -179,6 +180,26 @@ TEST(Reader, MappingRowMayLeaveValuesOut) {
   Pointing const& p = s.stations[0].pointings[3];
   EXPECT_TRUE(p.distance_m && p.direction_rad);
   EXPECT_FALSE(p.zenith_rad.has_value());
+}
+
+}  // namespace
+}  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+TEST(Model, PlanningRowIsRefusedBySolveWithAPointer) {
+  std::string text = kMinimal;
+  text.replace(text.find("[C, 10.1, 101.0, 104.0]"), 23, "[C]");
+  Survey const s = io::parse_project(text, "plan.yaml");  // a valid planning file ...
+  try {
+    (void)solve_survey(s);  // ... but nothing to adjust
+    ADD_FAILURE() << "expected an InputError";
+  } catch (InputError const& e) {
+    EXPECT_EQ(e.where().line, 19);
+    EXPECT_NE(e.message().find("measures nothing"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("leverarm plan"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
