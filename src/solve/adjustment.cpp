@@ -216,7 +216,9 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     w = std::move(trial_w);
     cost = trial_cost;
     damping = damping / 10.0 < kInitialDamping ? 0.0 : damping / 10.0;
-    converged = size_m < options.convergence_m;
+    // Judged on the full Gauss–Newton step, not on a shortened or damped one, which can be small
+    // far from the solution (Eq. M20).
+    converged = step_size_m(network, gauss_newton, sight_m) < options.convergence_m;
     if (converged) {
       finish(Termination::converged,
              fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m", iteration, size_m,

@@ -11,11 +11,12 @@ namespace leverarm {
 namespace {
 
 // Exact observations are reproduced to rounding: 1e-9 m is ~1e7 ulp of a 10 m sight, the
-// accuracy Gauss–Newton reaches after its last correction of < 1e-12 m.
+// accuracy Gauss–Newton reaches after a last correction below 1e-10 m (it converges quadratically,
+// so what remains is far smaller; 1e-12 m is below the rounding floor of the step itself).
 constexpr double kRoundTripTol_m = 1e-9;
 
 Survey tight(Survey s) {
-  s.options.convergence_m = 1e-12;
+  s.options.convergence_m = 1e-10;
   return s;
 }
 

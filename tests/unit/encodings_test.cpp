@@ -14,7 +14,7 @@ namespace leverarm {
 namespace {
 
 // Rounding only: 17-digit text, unit conversions (~1e-16 relative) and a converged solution
-// (corrections below 1e-12 m) leave lever arms 2 m long equal to far better than 1e-9 m.
+// (Gauss–Newton steps below 1e-10 m, quadratic convergence) leave lever arms 2 m long equal to far better than 1e-9 m.
 constexpr double kSame_m = 1e-9;
 
 Survey reference_survey(Tilt::Mode tilt = Tilt::Mode::level) {
@@ -29,7 +29,7 @@ Survey reference_survey(Tilt::Mode tilt = Tilt::Mode::level) {
   Survey s = test::make_synthetic_survey(opt).survey;
   s.imu.rpy_rad = Eigen::Vector3d(0.02, -0.01, 0.3);
   s.sensors[1].offset_imu_m = Eigen::Vector3d(0.0, 0.05, -0.12);
-  s.options.convergence_m = 1e-12;
+  s.options.convergence_m = 1e-10;
   return s;
 }
 

@@ -105,7 +105,7 @@ TEST(GeneralSurveys, ImuAxesAndSensorOffsets) {
   test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
   syn.survey.imu.rpy_rad = Eigen::Vector3d(0.0, 0.0, kPi / 2);
   syn.survey.sensors[0].offset_imu_m = Eigen::Vector3d(0.01, -0.02, 0.15);
-  syn.survey.options.convergence_m = 1e-12;
+  syn.survey.options.convergence_m = 1e-10;
   Result const r = solve_survey(syn.survey);
   ASSERT_TRUE(r.usable());
   Eigen::Vector3d const d = syn.truth.at("S1") - syn.survey.imu.origin_m;
@@ -127,7 +127,7 @@ TEST(GeneralSurveys, PrismConstantIsAddedToTheDistance) {
       p.prism_constant_m = -0.0344;  // ... and the prism's absolute constant says so
     }
   }
-  syn.survey.options.convergence_m = 1e-12;
+  syn.survey.options.convergence_m = 1e-10;
   Result const r = solve_survey(syn.survey);
   ASSERT_TRUE(r.usable());
   EXPECT_LT((r.sensors[0].lever_arm_imu_m - (syn.truth.at("S1") - syn.survey.imu.origin_m)).norm(), 1e-9);

@@ -16,7 +16,7 @@ constexpr double kSight_m = 10.9;
 
 void compare(std::string const& file) {
   Survey survey = io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/" + file);
-  survey.options.convergence_m = 1e-12;  // both solvers to the minimum, not to the paper's 0.5 mm
+  survey.options.convergence_m = 1e-10;  // both solvers to the minimum, not to the paper's 0.5 mm
   Result const r = solve_survey(survey);
   ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
   test::IndependentSolution const ind = test::independent_adjustment(survey);
