@@ -66,6 +66,23 @@ TEST(RoundTrip, WithoutApproximationsFaceTwoAndFlu) {
   }
 }
 
+TEST(RoundTrip, TargetsWithoutDistancesAreIntersected) {
+  // No approximations and no distance to any sensor: each is placed by intersecting the rays of
+  // three stations (Eq. M26), then adjusted.
+  test::SyntheticOptions opt;
+  opt.seed = 17;
+  opt.stations = 3;
+  opt.sensors = 3;
+  opt.approximations = false;
+  test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+  for (auto& st : syn.survey.stations) {
+    for (auto& p : st.pointings) {
+      if (p.target[0] == 'S') p.distance_m.reset();
+    }
+  }
+  expect_truth(solve_survey(tight(syn.survey)), syn);
+}
+
 TEST(RoundTrip, FreeAndObservedTilt) {
   for (Tilt::Mode mode : {Tilt::Mode::free, Tilt::Mode::observed}) {
     for (std::uint32_t seed = 21; seed <= 24; ++seed) {

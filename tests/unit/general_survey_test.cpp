@@ -154,6 +154,7 @@ stations:
   Eigen::VectorXd x(7);
   x << -10.0, 0.0, -1.0, 0.0, 5.0, 5.0, -1.0;  // station S, ω = 0, target R
   model::Linearization const lin = net.linearize(x);
+  // The same formulas evaluated twice: equal up to rounding (1e-15 of σ's ~1e-5).
   double const c = 0.5e-3, as = kArcsecond_rad;
   double const D_A = std::sqrt(101.0), h_A = 10.0, D_B = std::sqrt(102.0), h_B = std::sqrt(101.0);
   // Row A: distance (1 mm, 2 ppm of the observed 10.05 m, centring), direction (station's 3″),

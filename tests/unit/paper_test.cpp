@@ -6,6 +6,7 @@
 
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "support/independent_solver.hpp"
 
 namespace leverarm {
 namespace {
@@ -69,15 +70,22 @@ TEST(SeedPaper, OutlierTestExposesTheTranscriptionError) {
   EXPECT_EQ(r.exit_code(), 1);
 }
 
-TEST(SeedPaper, CorrectionBringsSigma0DownFrom146To9p5) {
-  Result const printed = solve_survey(io::read_project(kExamples + "as_printed.yaml"));
-  Result const corrected = solve_survey(io::read_project(kExamples + "corrected.yaml"));
+TEST(SeedPaper, CorrectionBringsSigma0DownByAnOrderOfMagnitude) {
+  Survey const printed_survey = io::read_project(kExamples + "as_printed.yaml");
+  Survey const corrected_survey = io::read_project(kExamples + "corrected.yaml");
+  Result const printed = solve_survey(printed_survey);
+  Result const corrected = solve_survey(corrected_survey);
   ASSERT_TRUE(printed.usable() && corrected.usable());
-  // Values recorded in the corrected file's header and in docs/validation.md; the independent
-  // solver test checks the minimum itself.
-  EXPECT_NEAR(*printed.sigma0, 146.18, 0.01);
-  EXPECT_NEAR(*corrected.sigma0, 9.494, 0.001);
   EXPECT_EQ(corrected.adjustment.dof, 50);
+  // σ̂0 against the independent solver's minimum (its vᵀPv / 50); the adjustments converge to
+  // 1e-6 m here, which moves vᵀPv by far less than 1e-6 relative.
+  for (auto const& [result, survey] :
+       {std::pair{&printed, &printed_survey}, std::pair{&corrected, &corrected_survey}}) {
+    double const independent = std::sqrt(test::independent_adjustment(*survey).vtpv / 50.0);
+    EXPECT_NEAR(*result->sigma0, independent, 1e-6 * independent);
+  }
+  // The one correction removes almost all of the misfit: σ̂0 falls by more than a factor of 10.
+  EXPECT_GT(*printed.sigma0, 10.0 * *corrected.sigma0);
 }
 
 // The vertical, by hand: every marker's zenith angle and distance give the station's height,
