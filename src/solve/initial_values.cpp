@@ -98,6 +98,62 @@ std::optional<Pose> fit_rigid(std::vector<Eigen::Vector3d> const& instrument,
   return Pose{m_mean - marker_R_instrument * v_mean, wrap_two_pi(omega), Eigen::Vector2d(roll, pitch)};
 }
 
+// Eq. M25': angles-only resection of a station with known tilt, from directions r_i to three or
+// more known points q_i (level coordinates). The ray from s through q_i has azimuth r_i − ω:
+//   (q_x − s_x)·sin(r − ω) − (q_y − s_y)·cos(r − ω) = 0,
+// which is linear and homogeneous in (cos ω, sin ω, P, Q) with P = −s_x cos ω + s_y sin ω,
+// Q = s_x sin ω + s_y cos ω:
+//   cos ω·(q_x sin r − q_y cos r) − sin ω·(q_x cos r + q_y sin r) + P·sin r + Q·cos r = 0.
+// Its null vector (smallest singular vector) gives ω and s_x, s_y; the sign is the one that
+// puts the points in front of the instrument. The height follows from the zenith angles,
+// d_z = −h·cot z. Fails near the danger circle (points and station on one circle).
+std::optional<Pose> fit_resection(std::vector<double> const& directions,
+                                  std::vector<std::optional<double>> const& zeniths,
+                                  std::vector<Eigen::Vector3d> const& level) {
+  auto const k = static_cast<Eigen::Index>(directions.size());
+  if (k < 3) return std::nullopt;
+  Eigen::MatrixXd M(k, 4);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    double const r = directions[static_cast<std::size_t>(i)];
+    Eigen::Vector3d const& q = level[static_cast<std::size_t>(i)];
+    M.row(i) << q.x() * std::sin(r) - q.y() * std::cos(r), -(q.x() * std::cos(r) + q.y() * std::sin(r)),
+        std::sin(r), std::cos(r);
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> const svd(M, Eigen::ComputeFullV);
+  // min(k, 4) singular values; a small third one means a second null vector (degenerate).
+  Eigen::VectorXd const singular = svd.singularValues();
+  if (singular[2] < kDegenerate * singular[0]) return std::nullopt;
+  Eigen::Vector4d v = svd.matrixV().col(3);
+  double const norm = std::hypot(v[0], v[1]);
+  if (norm < kDegenerate) return std::nullopt;
+  v /= norm;
+  for (int attempt = 0; attempt < 2; ++attempt, v = -v) {
+    double const c = v[0], s = v[1];
+    // [−c s; s c]·[s_x; s_y] = [P; Q], an orthogonal matrix with determinant −1: its own inverse.
+    Eigen::Vector2d const xy(-c * v[2] + s * v[3], s * v[2] + c * v[3]);
+    double const omega = std::atan2(s, c);
+    bool in_front = true;
+    for (Eigen::Index i = 0; i < k && in_front; ++i) {
+      double const az = directions[static_cast<std::size_t>(i)] - omega;
+      in_front = (level[static_cast<std::size_t>(i)].head<2>() - xy)
+                     .dot(Eigen::Vector2d(std::cos(az), std::sin(az))) > 0.0;
+    }
+    if (!in_front) continue;
+    double z_sum = 0.0;
+    int z_count = 0;
+    for (Eigen::Index i = 0; i < k; ++i) {
+      auto const& zen = zeniths[static_cast<std::size_t>(i)];
+      if (!zen) continue;
+      double const h = (level[static_cast<std::size_t>(i)].head<2>() - xy).norm();
+      z_sum += level[static_cast<std::size_t>(i)].z() + h / std::tan(*zen);  // s_z = q_z − d_z
+      ++z_count;
+    }
+    if (z_count == 0) return std::nullopt;
+    return Pose{Eigen::Vector3d(xy.x(), xy.y(), z_sum / z_count), wrap_two_pi(omega), std::nullopt};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool use_given) {
@@ -147,6 +203,20 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool u
         std::vector<Eigen::Vector3d> level;
         for (auto const& m : marker) level.push_back(R() * m);
         fitted = fit_yaw(instrument, level);
+        if (!fitted) {
+          // Too few distances: resect from directions (and zenith angles) to known points.
+          std::vector<double> directions;
+          std::vector<std::optional<double>> zeniths;
+          std::vector<Eigen::Vector3d> points_level;
+          for (std::size_t p = 0; p < points.size(); ++p) {
+            auto const dir = polar[s][p].direction();
+            if (!known[p] || !dir) continue;
+            directions.push_back(*dir);
+            zeniths.push_back(polar[s][p].zenith());
+            points_level.push_back(R() * *known[p]);
+          }
+          fitted = fit_resection(directions, zeniths, points_level);
+        }
         if (fitted) fitted->position_m = R().transpose() * fitted->position_m;
       }
       if (stations[s].approx_m && use_given) {

@@ -83,6 +83,21 @@ TEST(RoundTrip, TargetsWithoutDistancesAreIntersected) {
   expect_truth(solve_survey(tight(syn.survey)), syn);
 }
 
+TEST(RoundTrip, StationsWithoutMarkerDistancesAreResected) {
+  // Directions and zenith angles to the markers only (no distances) and no approximations: each
+  // station is resected in closed form (Eq. M25'), then adjusted.
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    test::SyntheticOptions opt;
+    opt.seed = seed;
+    opt.stations = 1 + static_cast<int>(seed % 3);
+    opt.sensors = 2;
+    opt.approximations = false;
+    opt.missing_distances = 1.0;
+    test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
+    expect_truth(solve_survey(tight(syn.survey)), syn);
+  }
+}
+
 TEST(RoundTrip, FreeAndObservedTilt) {
   for (Tilt::Mode mode : {Tilt::Mode::free, Tilt::Mode::observed}) {
     for (std::uint32_t seed = 21; seed <= 24; ++seed) {
