@@ -51,6 +51,14 @@ json result_to_json(Result const& result) {
   out["global_test"] = {{"statistic", result.global.statistic},   {"lower", result.global.lower},
                         {"upper", result.global.upper},           {"passed", result.global.passed},
                         {"applicable", result.global.applicable}, {"alpha", result.global.alpha}};
+  {
+    Options const& o = survey.options;
+    out["tests"] = {{"alpha", o.alpha},
+                    {"power", o.power},
+                    {"w_critical", stats::w_critical(o.alpha)},
+                    {"tau_critical", optional_number(stats::tau_critical(o.alpha, adj.dof))},
+                    {"delta0", stats::noncentrality(o.alpha, o.power)}};
+  }
   if (!usable) {
     out["undetermined"] = adj.summary.undetermined;
     out["problems"] = result.problems;

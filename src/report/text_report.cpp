@@ -75,6 +75,16 @@ std::string text_report(Result const& r) {
   } else {
     out += "  sigma0 a posteriori: not applicable (zero redundancy); global test: not applicable\n";
   }
+  {
+    Options const& o = r.survey.options;
+    auto const tau = stats::tau_critical(o.alpha, adj.dof);
+    out += fmt::format(
+        "  single-observation tests at alpha0 {}: |w| > {:.2f} (sigma0 known){}; MDB at power {} "
+        "(delta0 {:.2f})\n",
+        o.alpha, stats::w_critical(o.alpha),
+        tau ? fmt::format(", |tau| > {:.2f} (sigma0 estimated)", *tau) : std::string(), o.power,
+        stats::noncentrality(o.alpha, o.power));
+  }
   out += "\n";
 
   // Lever arms.
