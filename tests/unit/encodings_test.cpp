@@ -14,7 +14,8 @@ namespace leverarm {
 namespace {
 
 // Rounding only: 17-digit text, unit conversions (~1e-16 relative) and a converged solution
-// (Gauss–Newton steps below 1e-10 m, quadratic convergence) leave lever arms 2 m long equal to far better than 1e-9 m.
+// (Gauss–Newton steps below 1e-10 m, quadratic convergence) leave lever arms 2 m long equal to far better
+// than 1e-9 m.
 constexpr double kSame_m = 1e-9;
 
 Survey reference_survey(Tilt::Mode tilt = Tilt::Mode::level) {
