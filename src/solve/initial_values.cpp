@@ -173,6 +173,7 @@ InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool u
 
   std::vector<std::vector<Polar>> polar(stations.size(), std::vector<Polar>(points.size()));
   for (model::Observation const& o : net.observations()) {
+    if (!o.polar()) continue;  // marker coordinates and tilt: not pointings
     Polar& pp = polar[o.station][o.point];
     if (o.kind == ObservationKind::distance) pp.distance_sum += o.value, ++pp.distances;
     if (o.kind == ObservationKind::zenith) pp.zenith_sum += o.value, ++pp.zeniths;
