@@ -321,6 +321,15 @@ Result solve_survey(Survey const& survey) {
   result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);
   result.global = stats::global_test(a.vtpv, a.dof, options.alpha_global);
   result.tests = stats::test_observations(a, testing);
+  if (result.robust.used && result.robust.normalized.size() == a.residual.size()) {
+    // A down-weighted observation's own w is small by construction (its weight is); what marks
+    // it as an outlier is its robustly standardized residual |ū|/s beyond the critical value.
+    double const critical = stats::w_critical(testing.alpha);
+    for (std::size_t i = 0; i < result.tests.size(); ++i) {
+      if (std::abs(result.robust.normalized[static_cast<Eigen::Index>(i)]) > critical)
+        result.tests[i].outlier = true;
+    }
+  }
   reliability_warnings(result);
   if (a.dof > 0) result.variance_components = stats::variance_components(result.network, a, solve_opts);
   compute_sensors(result);

@@ -180,6 +180,7 @@ TEST(SeedPaper, RobustEstimatorsNeutraliseTheTranscriptionError) {
     // Huber's weight k·s/|ū| never reaches 0 (here ≈ 0.012); the Danish weight falls exponentially.
     double const bound = e == Estimator::huber ? 0.02 : 1e-3;
     EXPECT_LT(printed.adjustment.factor[static_cast<Eigen::Index>(l11_zenith)], bound) << name(e);
+    EXPECT_TRUE(printed.tests[l11_zenith].outlier) << name(e);  // flagged, not just down-weighted
     EXPECT_LT((reflector(printed) - reflector(corrected)).cwiseAbs().maxCoeff(), 1e-3) << name(e);
   }
   Survey no_t = io::read_project(kExamples + "corrected.yaml");
