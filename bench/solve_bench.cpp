@@ -36,7 +36,7 @@ test::SyntheticSurvey survey_of_size(int stations, int sensors) {
 void BM_AdjustByStations(benchmark::State& state) {
   auto const syn = survey_of_size(static_cast<int>(state.range(0)), 5);
   model::Network const net = model::Network::from_survey(syn.survey);
-  Eigen::VectorXd const x0 = solve::initial_values(net, syn.survey.tilt).x;
+  Eigen::VectorXd const x0 = solve::initial_values(net).x;
   for (auto _ : state) {
     solve::Adjustment adj = solve::adjust(net, x0, {});
     benchmark::DoNotOptimize(adj.x.data());
@@ -65,7 +65,7 @@ BENCHMARK(BM_WholeJobBySensors)
 void BM_Linearize(benchmark::State& state) {
   auto const syn = survey_of_size(32, 5);
   model::Network const net = model::Network::from_survey(syn.survey);
-  Eigen::VectorXd const x0 = solve::initial_values(net, syn.survey.tilt).x;
+  Eigen::VectorXd const x0 = solve::initial_values(net).x;
   for (auto _ : state) {
     model::Linearization lin = net.linearize(x0);
     benchmark::DoNotOptimize(lin.J.data());

@@ -286,8 +286,8 @@ Result solve_survey(Survey const& survey) {
   // Two starts when the file gives approximations: as given, and the closed form alone. The one
   // with the smaller weighted sum of squares starts the iteration, so that a bad approximation
   // (tens of metres, 90° off) cannot trap it in a far minimum (Eq. M26').
-  solve::InitialValues start = solve::initial_values(result.network, survey.tilt, true);
-  solve::InitialValues const closed_form = solve::initial_values(result.network, survey.tilt, false);
+  solve::InitialValues start = solve::initial_values(result.network, true);
+  solve::InitialValues const closed_form = solve::initial_values(result.network, false);
   auto cost = [&](Eigen::VectorXd const& x) {
     model::Linearization const lin = result.network.linearize(x);
     Eigen::VectorXd const v = result.network.residuals(lin.computed).cwiseQuotient(lin.sigma);

@@ -156,7 +156,8 @@ std::optional<Pose> fit_resection(std::vector<double> const& directions,
 
 }  // namespace
 
-InitialValues initial_values(model::Network const& net, Tilt const& tilt, bool use_given) {
+InitialValues initial_values(model::Network const& net, bool use_given) {
+  Tilt const& tilt = net.tilt_setting();
   auto const& points = net.points();
   auto const& stations = net.stations();
   InitialValues out;

@@ -143,7 +143,7 @@ TEST(Adjustment, TargetSeenOnceByDirectionIsUndetermined) {
     if (p.target == "S1") p.distance_m.reset(), p.zenith_rad.reset();
   }
   model::Network const net = model::Network::from_survey(syn.survey);
-  Eigen::VectorXd x = solve::initial_values(net, syn.survey.tilt).x;
+  Eigen::VectorXd x = solve::initial_values(net).x;
   solve::Adjustment const adj = solve::adjust(net, x, {});
   EXPECT_EQ(adj.summary.termination, solve::Termination::rank_deficient);
   ASSERT_FALSE(adj.summary.undetermined.empty());

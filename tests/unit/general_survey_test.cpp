@@ -72,7 +72,7 @@ TEST(GeneralSurveys, MarkerToleranceEntersTheLeverArmCovariance) {
   // The adjustment alone (no tests, no variance components): only x̂ and Qxx are compared here.
   auto adjust = [](Survey const& survey) {
     model::Network net = model::Network::from_survey(survey);
-    solve::Adjustment adj = solve::adjust(net, solve::initial_values(net, survey.tilt).x, {});
+    solve::Adjustment adj = solve::adjust(net, solve::initial_values(net).x, {});
     EXPECT_TRUE(adj.summary.usable());
     auto const j = static_cast<Eigen::Index>(*net.points()[*net.find_point("S1")].parameter);
     return std::make_pair(Eigen::Vector3d(adj.x.segment<3>(j)), Eigen::Matrix3d(adj.Qxx.block<3, 3>(j, j)));

@@ -28,6 +28,15 @@ test::SyntheticOptions survey_options(std::uint32_t seed) {
   return opt;
 }
 
+// The value in the survey behind network observation `obs`, for synthetic surveys whose rows all
+// hold a distance, direction and zenith angle (in that order) and whose stations see the same rows.
+double& observed_value(Survey& survey, std::size_t obs) {
+  std::size_t const rows_per_station = survey.stations[0].pointings.size();
+  std::size_t const row = obs / 3, kind = obs % 3;
+  Pointing& p = survey.stations[row / rows_per_station].pointings[row % rows_per_station];
+  return kind == 0 ? *p.distance_m : kind == 1 ? *p.direction_rad : *p.zenith_rad;
+}
+
 struct Trial {
   model::Network network;
   solve::Adjustment adj;
@@ -36,7 +45,7 @@ struct Trial {
 
 Trial run(Survey const& survey) {
   model::Network net = model::Network::from_survey(survey);
-  Eigen::VectorXd const x0 = solve::initial_values(net, survey.tilt).x;
+  Eigen::VectorXd const x0 = solve::initial_values(net).x;
   solve::Adjustment adj = solve::adjust(net, x0, {});
   EXPECT_TRUE(adj.summary.usable());
   std::vector<stats::ObservationTest> tests = stats::test_observations(adj, {});
@@ -82,10 +91,7 @@ TEST(Simulation, BlundersAreDetectedWithNominalPower) {
       obs = std::uniform_int_distribution<std::size_t>(0, clean.tests.size() - 1)(rng);
     } while (clean.tests[obs].control != stats::Control::controlled);
     double const sign = std::bernoulli_distribution(0.5)(rng) ? 1.0 : -1.0;
-    std::size_t const rows_per_station = syn.survey.stations[0].pointings.size();
-    std::size_t const row = obs / 3, kind = obs % 3;
-    Pointing& p = syn.survey.stations[row / rows_per_station].pointings[row % rows_per_station];
-    double& value = kind == 0 ? *p.distance_m : kind == 1 ? *p.direction_rad : *p.zenith_rad;
+    double& value = observed_value(syn.survey, obs);
     double const original = value;
     for (double multiple : {1.0, 1.5}) {
       value = original + sign * multiple * *clean.tests[obs].mdb;
@@ -159,10 +165,7 @@ TEST(Simulation, MdbEffectIsTheShiftOfAJustUndetectableBlunder) {
   SensorResult const& s1 = clean.sensors[0];
   ASSERT_TRUE(s1.mdb_effect_observation.has_value());
   std::size_t const obs = *s1.mdb_effect_observation;
-  std::size_t const rows_per_station = syn.survey.stations[0].pointings.size();
-  std::size_t const row = obs / 3, kind = obs % 3;
-  Pointing& p = syn.survey.stations[row / rows_per_station].pointings[row % rows_per_station];
-  double& value = kind == 0 ? *p.distance_m : kind == 1 ? *p.direction_rad : *p.zenith_rad;
+  double& value = observed_value(syn.survey, obs);
   value += *clean.tests[obs].mdb;
   Result const shifted = solve_survey(syn.survey);
   Eigen::Vector3d const shift = (shifted.sensors[0].lever_arm_imu_m - s1.lever_arm_imu_m).cwiseAbs();

@@ -98,7 +98,8 @@ class Network {
   [[nodiscard]] std::vector<ParameterInfo> const& parameters() const { return parameters_; }
   [[nodiscard]] std::size_t parameter_count() const { return parameters_.size(); }
   [[nodiscard]] MarkerFrame frame() const { return frame_; }
-  [[nodiscard]] Tilt::Mode tilt_mode() const { return tilt_.mode; }
+  /// The file's tilt setting: mode and, when observed, the observed roll and pitch.
+  [[nodiscard]] Tilt const& tilt_setting() const { return tilt_; }
   [[nodiscard]] std::optional<std::size_t> tilt_parameter() const { return tilt_parameter_; }
   [[nodiscard]] std::optional<std::size_t> find_point(std::string const& name) const;
 

@@ -27,7 +27,6 @@ struct InitialValues {
 
 /// With `use_given` false, approximations in the file are ignored wherever the closed form can
 /// place a station or point (Eq. M26'); `solve_survey` starts from whichever start fits better.
-[[nodiscard]] InitialValues initial_values(model::Network const& network, Tilt const& tilt,
-                                           bool use_given = true);
+[[nodiscard]] InitialValues initial_values(model::Network const& network, bool use_given = true);
 
 }  // namespace leverarm::solve
