@@ -8,8 +8,15 @@ add_library(leverarm_core
   core/frames.cpp
   core/survey.cpp
   model/network.cpp
-  model/observation_equations.cpp
+  model/kinds/direction.cpp
+  model/kinds/height_difference.cpp
+  model/kinds/horizontal_distance.cpp
+  model/kinds/slant_distance.cpp
+  model/kinds/table.cpp
+  model/kinds/zenith.cpp
   solve/adjustment.cpp
+  solve/linear_solver.cpp
+  solve/normal_equations.cpp
   solve/initial_values.cpp
   stats/quality.cpp
   stats/testing.cpp
@@ -22,6 +29,19 @@ target_compile_features(leverarm_core PUBLIC cxx_std_20)
 target_link_libraries(leverarm_core
   PUBLIC Eigen3::Eigen Boost::headers fmt::fmt
   PRIVATE leverarm_warnings leverarm_sanitizers)
+# The reduced normal matrix is factorized by LAPACK (OpenBLAS) when it is there: blocked kernels
+# for the machine's vector units, several times faster than Eigen's generic build (docs/performance.md).
+find_package(LAPACK)
+find_path(LEVERARM_LAPACKE_INCLUDE lapacke.h)
+find_library(LEVERARM_LAPACKE_LIBRARY lapacke)
+if(LAPACK_FOUND AND LEVERARM_LAPACKE_INCLUDE AND LEVERARM_LAPACKE_LIBRARY)
+  target_compile_definitions(leverarm_core PRIVATE LEVERARM_HAVE_LAPACKE)
+  target_include_directories(leverarm_core PRIVATE ${LEVERARM_LAPACKE_INCLUDE})
+  target_link_libraries(leverarm_core PRIVATE ${LEVERARM_LAPACKE_LIBRARY} LAPACK::LAPACK)
+  message(STATUS "leverarm: reduced normal equations by LAPACK (${LAPACK_LIBRARIES})")
+else()
+  message(STATUS "leverarm: reduced normal equations by Eigen (no LAPACKE found)")
+endif()
 
 # leverarm::io: the project-file reader, JSON, atomic output files.
 add_library(leverarm_io

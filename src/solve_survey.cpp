@@ -81,9 +81,8 @@ void compute_sensors(Result& result) {
     // Eq. M37.
     s.lever_arm_imu_m =
         result.imu_R_marker * (net.point_position(adj.x, *p) - survey.imu.origin_m) + sensor.offset_imu_m;
-    if (auto const j = net.points()[*p].parameter) {
-      auto const jj = static_cast<Eigen::Index>(*j);
-      Eigen::Matrix3d const cov_marker = adj.Qxx.block<3, 3>(jj, jj);
+    if (auto const q = net.points()[*p].parameter_block) {
+      Eigen::Matrix3d const cov_marker = adj.covariance->block(*q, *q);
       s.cov_apriori_imu = result.imu_R_marker * cov_marker * result.imu_R_marker.transpose();  // Eq. M38
       // Eq. M39: a blunder ∇_i in observation i moves x by Qxx a_iᵀ p_i ∇_i.
       double largest = -1.0;
@@ -91,7 +90,7 @@ void compute_sensors(Result& result) {
         auto const& t = result.tests[i];
         auto const ii = static_cast<Eigen::Index>(i);
         Eigen::Vector3d const shift_per_unit =
-            result.imu_R_marker * (adj.Qxx.middleRows(jj, 3) * adj.J.row(ii).transpose()) * adj.weight[ii];
+            result.imu_R_marker * adj.covariance->effect_on(*q, adj.linearization, i) * adj.weight[ii];
         if (t.control == stats::Control::uncontrolled) {
           if (shift_per_unit.norm() * adj.sigma[ii] > 1e-9) s.uncontrolled_observations.push_back(i);
           continue;
@@ -289,7 +288,7 @@ Result solve_survey(Survey const& survey) {
   solve::InitialValues start = solve::initial_values(result.network, true);
   solve::InitialValues const closed_form = solve::initial_values(result.network, false);
   auto cost = [&](Eigen::VectorXd const& x) {
-    model::Linearization const lin = result.network.linearize(x);
+    model::Linearization const lin = result.network.evaluate(x);
     Eigen::VectorXd const v = result.network.residuals(lin.computed).cwiseQuotient(lin.sigma);
     return v.squaredNorm();
   };

@@ -70,7 +70,7 @@ json result_to_json(Result const& result) {
     auto const& point = net.points()[p];
     if (!point.parameter) continue;
     auto const j = static_cast<Eigen::Index>(*point.parameter);
-    Eigen::Matrix3d const q = adj.Qxx.block<3, 3>(j, j);
+    Eigen::Matrix3d const q = adj.Q(static_cast<std::size_t>(j), 3);
     Eigen::Vector3d const sd_apriori = q.diagonal().cwiseSqrt();
     points[point.name] = {{"xyz", vec(net.point_position(adj.x, p))},
                           {"sd", vec(sd_apriori * std::sqrt(vf))},
@@ -83,12 +83,12 @@ json result_to_json(Result const& result) {
   json stations = json::object();
   for (std::size_t s = 0; s < net.stations().size(); ++s) {
     auto const j = static_cast<Eigen::Index>(net.stations()[s].parameter);
-    Eigen::Vector3d const sd = adj.Qxx.block<3, 3>(j, j).diagonal().cwiseSqrt() * std::sqrt(vf);
+    Eigen::Vector3d const sd = adj.Q(static_cast<std::size_t>(j), 3).diagonal().cwiseSqrt() * std::sqrt(vf);
     stations[net.stations()[s].name] = {
         {"xyz", vec(net.station_position(adj.x, s))},
         {"sd", vec(sd)},
         {"orientation", from_rad(net.orientation(adj.x, s), unit)},
-        {"orientation_sd", from_rad(std::sqrt(adj.Qxx(j + 3, j + 3) * vf), unit)}};
+        {"orientation_sd", from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 4)(3, 3) * vf), unit)}};
   }
   out["stations"] = stations;
 
@@ -97,8 +97,8 @@ json result_to_json(Result const& result) {
     Eigen::Vector2d const rp = net.tilt(adj.x);
     out["tilt"] = {{"roll", from_rad(rp[0], unit)},
                    {"pitch", from_rad(rp[1], unit)},
-                   {"roll_sd", from_rad(std::sqrt(adj.Qxx(j, j) * vf), unit)},
-                   {"pitch_sd", from_rad(std::sqrt(adj.Qxx(j + 1, j + 1) * vf), unit)},
+                   {"roll_sd", from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(0, 0) * vf), unit)},
+                   {"pitch_sd", from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(1, 1) * vf), unit)},
                    {"mode", survey.tilt.mode == Tilt::Mode::free ? "free" : "observed"}};
   }
 

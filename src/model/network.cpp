@@ -4,25 +4,7 @@
 
 #include <cmath>
 
-#include "leverarm/model/observation_equations.hpp"
-
 namespace leverarm::model {
-
-char const* name(ObservationKind kind) {
-  switch (kind) {
-    case ObservationKind::distance:
-      return "distance";
-    case ObservationKind::direction:
-      return "direction";
-    case ObservationKind::zenith:
-      return "zenith";
-    case ObservationKind::coordinate:
-      return "coordinate";
-    case ObservationKind::tilt:
-      return "tilt";
-  }
-  return "?";
-}
 
 namespace {
 
@@ -40,6 +22,15 @@ double require_positive_sigma(std::optional<double> override_sigma, std::optiona
 }
 
 }  // namespace
+
+std::uint32_t Network::add_block(std::uint32_t first_row, int rows, std::initializer_list<std::size_t> touched) {
+  ObservationBlock b;
+  b.first_row = first_row;
+  b.rows = rows;
+  for (std::size_t t : touched) b.parameter_blocks[static_cast<std::size_t>(b.touched++)] = static_cast<std::uint32_t>(t);
+  blocks_.push_back(b);
+  return static_cast<std::uint32_t>(blocks_.size() - 1);
+}
 
 Network Network::from_survey(Survey const& survey) {
   Network net;
@@ -64,28 +55,53 @@ Network Network::from_survey(Survey const& survey) {
     p.where = t.where;
     net.points_.push_back(p);
   }
+  for (std::size_t p = 0; p < net.points_.size(); ++p) net.point_index_.emplace(net.points_[p].name, p);
 
   // Parameter layout (Eq. M12).
+  auto add_parameter_block = [&](ParameterInfo::Owner owner, std::size_t index, int dim) {
+    std::size_t const offset = net.parameters_.size();
+    for (int c = 0; c < dim; ++c) {
+      net.parameters_.push_back({owner, index, c});
+      net.block_of_parameter_.push_back(net.parameter_blocks_.size());
+    }
+    net.parameter_blocks_.push_back({owner, index, offset, dim});
+    return net.parameter_blocks_.size() - 1;
+  };
   for (std::size_t s = 0; s < survey.stations.size(); ++s) {
     Station st;
     st.name = survey.stations[s].name;
     st.approx_m = survey.stations[s].approx_m;
     st.where = survey.stations[s].where;
     st.parameter = net.parameters_.size();
-    for (int c = 0; c < 4; ++c) net.parameters_.push_back({ParameterInfo::Owner::station, s, c});
+    st.parameter_block = add_parameter_block(ParameterInfo::Owner::station, s, 4);
     net.stations_.push_back(st);
   }
   for (std::size_t p = 0; p < net.points_.size(); ++p) {
     if (net.points_[p].role == Point::Role::fixed_marker) continue;
     net.points_[p].parameter = net.parameters_.size();
-    for (int c = 0; c < 3; ++c) net.parameters_.push_back({ParameterInfo::Owner::point, p, c});
+    net.points_[p].parameter_block = add_parameter_block(ParameterInfo::Owner::point, p, 3);
   }
   if (survey.tilt.mode != Tilt::Mode::level) {
     net.tilt_parameter_ = net.parameters_.size();
-    for (int c = 0; c < 2; ++c) net.parameters_.push_back({ParameterInfo::Owner::tilt, 0, c});
+    net.tilt_block_ = add_parameter_block(ParameterInfo::Owner::tilt, 0, 2);
   }
 
-  // Observations (Eqs. M8–M10).
+  // Observations (Eqs. M8–M10), one block of one row per polar observation.
+  auto add_polar = [&](Observation o) {
+    auto const row = static_cast<std::uint32_t>(net.observations_.size());
+    std::size_t const station_block = net.stations_[o.station].parameter_block;
+    auto const& point_block = net.points_[o.point].parameter_block;
+    if (point_block && net.tilt_block_) {
+      o.block = net.add_block(row, 1, {station_block, *point_block, *net.tilt_block_});
+    } else if (point_block) {
+      o.block = net.add_block(row, 1, {station_block, *point_block});
+    } else if (net.tilt_block_) {
+      o.block = net.add_block(row, 1, {station_block, *net.tilt_block_});
+    } else {
+      o.block = net.add_block(row, 1, {station_block});
+    }
+    net.observations_.push_back(o);
+  };
   for (std::size_t s = 0; s < survey.stations.size(); ++s) {
     Setup const& setup = survey.stations[s];
     Accuracy const acc = setup.accuracy.or_else(survey.instrument);
@@ -106,20 +122,26 @@ Network Network::from_survey(Survey const& survey) {
       base.face_two = face_two;
       base.centering_m = acc.centering_m.value_or(0.0);
       base.where = row.where;
+      // σ of a distance-like value: the row's own, or a + b·1e-6·D of the instrument (Eq. M10).
+      auto distance_sigma = [&](std::optional<double> row_sigma, double value, char const* what, char const* key) {
+        double const a = row_sigma ? *row_sigma : acc.distance_m.value_or(0.0);
+        double const b = row_sigma ? 0.0 : acc.distance_ppm.value_or(0.0) * 1e-6 * value;
+        double const sigma = std::hypot(a, b);
+        if (!(sigma > 0.0)) {
+          throw InputError(row.where,
+                           fmt::format("a {} is measured here but its a priori standard deviation is 0: "
+                                       "give `instrument: {{distance_mm: ...}}` or a per-row `{}`",
+                                       what, key));
+        }
+        return sigma;
+      };
       if (row.distance_m) {
         Observation o = base;
         o.kind = ObservationKind::distance;
         o.as_read = *row.distance_m;
         o.value = *row.distance_m + row.prism_constant_m;  // Eq. M9
-        double const a = row.sigma_distance_m ? *row.sigma_distance_m : acc.distance_m.value_or(0.0);
-        double const b = row.sigma_distance_m ? 0.0 : acc.distance_ppm.value_or(0.0) * 1e-6 * o.value;
-        o.sigma_base = std::hypot(a, b);
-        if (!(o.sigma_base > 0.0)) {
-          throw InputError(row.where,
-                           "a distance is measured here but its a priori standard deviation is 0: "
-                           "give `instrument: {distance_mm: ...}` or a per-row `sigma_distance_mm`");
-        }
-        net.observations_.push_back(o);
+        o.sigma_base = distance_sigma(row.sigma_distance_m, o.value, "distance", "sigma_distance_mm");
+        add_polar(o);
       }
       if (row.direction_rad) {
         Observation o = base;
@@ -128,7 +150,7 @@ Network Network::from_survey(Survey const& survey) {
         o.value = face_two ? wrap_two_pi(*row.direction_rad - kPi) : *row.direction_rad;
         o.sigma_base = require_positive_sigma(row.sigma_direction_rad, acc.direction_rad, "direction",
                                               "direction_arcsec", row.where);
-        net.observations_.push_back(o);
+        add_polar(o);
       }
       if (row.zenith_rad) {
         Observation o = base;
@@ -137,13 +159,35 @@ Network Network::from_survey(Survey const& survey) {
         o.value = face_two ? 2.0 * kPi - *row.zenith_rad : *row.zenith_rad;
         o.sigma_base = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "zenith angle",
                                               "zenith_arcsec", row.where);
-        net.observations_.push_back(o);
+        add_polar(o);
+      }
+      if (row.hdist_m) {
+        Observation o = base;
+        o.kind = ObservationKind::hdist;
+        o.as_read = o.value = *row.hdist_m;
+        o.sigma_base = distance_sigma(row.sigma_hdist_m, o.value, "horizontal distance", "sigma_hdist_mm");
+        add_polar(o);
+      }
+      if (row.dh_m) {
+        Observation o = base;
+        o.kind = ObservationKind::dh;
+        o.as_read = o.value = *row.dh_m;
+        o.centering_m = 0.0;  // centring is horizontal (Eq. M10b)
+        if (row.sigma_dh_m) {
+          o.sigma_base = *row.sigma_dh_m;
+        } else {
+          o.sigma_angle_rad = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "height difference",
+                                                     "zenith_arcsec", row.where);
+        }
+        add_polar(o);
       }
     }
   }
   // Weighted markers: their drawing coordinates are observations of their parameters (Eq. M13).
   for (std::size_t m = 0; m < survey.markers.size(); ++m) {
     if (survey.markers[m].fixed()) continue;
+    auto const first = static_cast<std::uint32_t>(net.observations_.size());
+    std::uint32_t const block = net.add_block(first, 3, {*net.points_[m].parameter_block});
     for (int axis = 0; axis < 3; ++axis) {
       Observation o;
       o.kind = ObservationKind::coordinate;
@@ -151,18 +195,22 @@ Network Network::from_survey(Survey const& survey) {
       o.axis = axis;
       o.value = o.as_read = survey.markers[m].xyz_m[axis];
       o.sigma_base = survey.markers[m].sigma_m[axis];
+      o.block = block;
       o.where = survey.markers[m].where;
       net.observations_.push_back(o);
     }
   }
   // Observed tilt: roll and pitch are observations of the tilt parameters (Eq. M14).
   if (survey.tilt.mode == Tilt::Mode::observed) {
+    auto const first = static_cast<std::uint32_t>(net.observations_.size());
+    std::uint32_t const block = net.add_block(first, 2, {*net.tilt_block_});
     for (int axis = 0; axis < 2; ++axis) {
       Observation o;
       o.kind = ObservationKind::tilt;
       o.axis = axis;
       o.value = o.as_read = axis == 0 ? survey.tilt.roll_rad : survey.tilt.pitch_rad;
       o.sigma_base = survey.tilt.sigma_rad;
+      o.block = block;
       o.where = survey.tilt.where;
       net.observations_.push_back(o);
     }
@@ -171,10 +219,9 @@ Network Network::from_survey(Survey const& survey) {
 }
 
 std::optional<std::size_t> Network::find_point(std::string const& point_name) const {
-  for (std::size_t p = 0; p < points_.size(); ++p) {
-    if (points_[p].name == point_name) return p;
-  }
-  return std::nullopt;
+  auto const it = point_index_.find(point_name);
+  if (it == point_index_.end()) return std::nullopt;
+  return it->second;
 }
 
 std::string Network::describe(std::size_t parameter) const {
@@ -215,70 +262,68 @@ Eigen::Matrix3d Network::level_R_marker(Eigen::VectorXd const& x) const {
   return leverarm::level_R_marker(frame_, rp[0], rp[1]);
 }
 
-Linearization Network::linearize(Eigen::VectorXd const& x) const {
+Linearization Network::linearize(Eigen::VectorXd const& x) const { return compute(x, true); }
+Linearization Network::evaluate(Eigen::VectorXd const& x) const { return compute(x, false); }
+
+Linearization Network::compute(Eigen::VectorXd const& x, bool with_jacobian) const {
   LEVERARM_ASSERT(static_cast<std::size_t>(x.size()) == parameters_.size(), "parameter vector size");
   auto const n = static_cast<Eigen::Index>(observations_.size());
   Linearization lin;
   lin.computed.resize(n);
   lin.sigma.resize(n);
-  lin.J = Eigen::MatrixXd::Zero(n, x.size());
+  if (with_jacobian) lin.J.resize(blocks_.size());
 
   Eigen::Vector2d const rp = tilt(x);
   Eigen::Matrix3d const R = leverarm::level_R_marker(frame_, rp[0], rp[1]);
-  Eigen::Matrix3d const dR_droll = d_level_R_marker_d_roll(frame_, rp[0], rp[1]);
-  Eigen::Matrix3d const dR_dpitch = d_level_R_marker_d_pitch(frame_, rp[0], rp[1]);
+  Eigen::Matrix3d dR_droll = Eigen::Matrix3d::Zero(), dR_dpitch = Eigen::Matrix3d::Zero();
+  if (tilt_parameter_) {
+    dR_droll = d_level_R_marker_d_roll(frame_, rp[0], rp[1]);
+    dR_dpitch = d_level_R_marker_d_pitch(frame_, rp[0], rp[1]);
+  }
 
-  for (Eigen::Index i = 0; i < n; ++i) {
-    Observation const& o = observations_[static_cast<std::size_t>(i)];
-    if (o.kind == ObservationKind::coordinate) {
-      lin.computed[i] = point_position(x, o.point)[o.axis];
-      lin.J(i, static_cast<Eigen::Index>(*points_[o.point].parameter) + o.axis) = 1.0;
-      lin.sigma[i] = o.sigma_base;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    ObservationBlock const& block = blocks_[b];
+    Observation const& first = observations_[block.first_row];
+    auto const i0 = static_cast<Eigen::Index>(block.first_row);
+    if (!first.polar()) {
+      // Parameter kinds (Eqs. M13, M14): f = x_b[axis], ∂f/∂x_b = identity on the block's rows.
+      ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[0]];
+      for (int r = 0; r < block.rows; ++r) {
+        Observation const& o = observations_[block.first_row + static_cast<std::uint32_t>(r)];
+        lin.computed[i0 + r] = x[static_cast<Eigen::Index>(pb.offset) + o.axis];
+        lin.sigma[i0 + r] = o.sigma_base;
+      }
+      if (with_jacobian) {
+        JacobianBlock& J = lin.J[b][0];
+        J.setZero(block.rows, pb.dim);
+        for (int r = 0; r < block.rows; ++r) J(r, observations_[block.first_row + static_cast<std::uint32_t>(r)].axis) = 1.0;
+      }
       continue;
     }
-    if (o.kind == ObservationKind::tilt) {
-      lin.computed[i] = rp[o.axis];
-      lin.J(i, static_cast<Eigen::Index>(*tilt_parameter_) + o.axis) = 1.0;
-      lin.sigma[i] = o.sigma_base;
-      continue;
-    }
-    Station const& st = stations_[o.station];
-    Eigen::Vector3d const delta_marker = point_position(x, o.point) - station_position(x, o.station);
-    Eigen::Vector3d const d_level = R * delta_marker;  // Eq. M4
-    Linearized f;
-    double sigma2 = o.sigma_base * o.sigma_base;
-    double const slant_m = d_level.norm();
-    double const horizontal_m = std::hypot(d_level.x(), d_level.y());
-    double const c2 = o.centering_m * o.centering_m;
-    switch (o.kind) {
-      case ObservationKind::distance:
-        f = slant_distance(d_level);
-        sigma2 += c2;
-        break;
-      case ObservationKind::direction:
-        f = azimuth(d_level);
-        f.value = wrap_two_pi(f.value + orientation(x, o.station));  // Eq. M6
-        lin.J(i, static_cast<Eigen::Index>(st.parameter) + 3) = 1.0;
-        if (horizontal_m > 0.0) sigma2 += c2 / (horizontal_m * horizontal_m);
-        break;
-      case ObservationKind::zenith:
-        f = zenith_angle(d_level);
-        if (slant_m > 0.0) sigma2 += c2 / (slant_m * slant_m);
-        break;
-      default:
-        LEVERARM_ASSERT(false, "not a polar observation");
-    }
-    lin.computed[i] = f.value;
-    lin.sigma[i] = std::sqrt(sigma2);
-    // Chain rule (Eq. M11): d = R·(p − s).
+    // A polar observation (Eq. M4, M11): d = R·(p − s).
+    PolarKind const& kind = *polar_kind(first.kind);
+    Eigen::Vector3d const delta_marker = point_position(x, first.point) - station_position(x, first.station);
+    Eigen::Vector3d const d_level = R * delta_marker;
+    Linearized f = kind.evaluate(d_level);
+    if (kind.uses_orientation) f.value = wrap_two_pi(f.value + orientation(x, first.station));  // Eq. M6
+    lin.computed[i0] = f.value;
+    lin.sigma[i0] = std::sqrt(kind.variance(first, d_level));
+    if (!with_jacobian) continue;
     Eigen::RowVector3d const J_value_p = f.J_value_d * R;
-    lin.J.block<1, 3>(i, static_cast<Eigen::Index>(st.parameter)) -= J_value_p;
-    if (auto const pp = points_[o.point].parameter)
-      lin.J.block<1, 3>(i, static_cast<Eigen::Index>(*pp)) += J_value_p;
-    if (tilt_parameter_) {
-      auto const t = static_cast<Eigen::Index>(*tilt_parameter_);
-      lin.J(i, t) = f.J_value_d * (dR_droll * delta_marker);
-      lin.J(i, t + 1) = f.J_value_d * (dR_dpitch * delta_marker);
+    auto& J = lin.J[b];
+    int t = 0;
+    J[t].resize(1, 4);  // station: −∂f/∂p, and ∂f/∂ω
+    J[t].leftCols<3>() = -J_value_p;
+    J[t](0, 3) = kind.uses_orientation ? 1.0 : 0.0;
+    ++t;
+    if (points_[first.point].parameter_block) {
+      J[t] = J_value_p;
+      ++t;
+    }
+    if (tilt_block_) {
+      J[t].resize(1, 2);
+      J[t](0, 0) = f.J_value_d * (dR_droll * delta_marker);
+      J[t](0, 1) = f.J_value_d * (dR_dpitch * delta_marker);
     }
   }
   return lin;
@@ -292,6 +337,32 @@ Eigen::VectorXd Network::residuals(Eigen::VectorXd const& computed) const {
     v[i] = o.angular() ? wrap_pi(diff) : diff;  // Eq. M15
   }
   return v;
+}
+
+Eigen::MatrixXd Network::dense_jacobian(Linearization const& lin) const {
+  auto const n = static_cast<Eigen::Index>(observations_.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(parameter_count()));
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    ObservationBlock const& block = blocks_[b];
+    for (int t = 0; t < block.touched; ++t) {
+      ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[static_cast<std::size_t>(t)]];
+      A.block(static_cast<Eigen::Index>(block.first_row), static_cast<Eigen::Index>(pb.offset), block.rows, pb.dim) =
+          lin.J[b][static_cast<std::size_t>(t)];
+    }
+  }
+  return A;
+}
+
+Eigen::RowVectorXd Network::jacobian_row(Linearization const& lin, std::size_t i) const {
+  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(static_cast<Eigen::Index>(parameter_count()));
+  Observation const& o = observations_[i];
+  ObservationBlock const& block = blocks_[o.block];
+  int const r = static_cast<int>(i - block.first_row);
+  for (int t = 0; t < block.touched; ++t) {
+    ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[static_cast<std::size_t>(t)]];
+    row.segment(static_cast<Eigen::Index>(pb.offset), pb.dim) = lin.J[o.block][static_cast<std::size_t>(t)].row(r);
+  }
+  return row;
 }
 
 }  // namespace leverarm::model

@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -38,40 +36,106 @@ constexpr double kCostRoundingSlack = 1e-12;
 // component of 0.1 carries 1 % of the direction's squared length.
 constexpr double kNullComponent = 0.1;
 
-struct Normal {
-  Eigen::MatrixXd N_scaled;  // D·N·D, unit diagonal
-  Eigen::VectorXd n_scaled;  // D·Aᵀ P (−v)
-  Eigen::VectorXd scale;     // D = diag(N)^(−1/2); 0 for a parameter no observation touches
+// The normal equations at one linearization, Jacobi-scaled and factorized (Eqs. M18a–M18b).
+struct Factored {
+  NormalEquations normal;
+  Eigen::VectorXd scale;  // D = diag(S)^(−1/2) of the undamped reduced matrix; 0 where S_jj = 0
+  DenseCholesky cholesky;
+  bool points_determined = true;
+  bool reduced_determined = true;
+  [[nodiscard]] bool ok() const { return points_determined && reduced_determined; }
 };
 
-// Eq. M17–M18 with Jacobi scaling.
-Normal normal_equations(model::Linearization const& lin, Eigen::VectorXd const& weight,
-                        Eigen::VectorXd const& v) {
-  Eigen::VectorXd const root_w = weight.cwiseSqrt();
-  Eigen::MatrixXd const A_w = root_w.asDiagonal() * lin.J;
-  Eigen::VectorXd const b_w = -(root_w.cwiseProduct(v));
-  Eigen::MatrixXd const N = A_w.transpose() * A_w;
-  Normal out;
-  out.scale = N.diagonal().unaryExpr([](double d) { return d > 0.0 ? 1.0 / std::sqrt(d) : 0.0; });
-  out.N_scaled = out.scale.asDiagonal() * N * out.scale.asDiagonal();
-  for (Eigen::Index j = 0; j < N.rows(); ++j) {
-    if (out.scale[j] == 0.0) out.N_scaled(j, j) = 0.0;
+Eigen::MatrixXd scaled(Eigen::MatrixXd const& S, Eigen::VectorXd const& scale) {
+  Eigen::MatrixXd out = scale.asDiagonal() * S * scale.asDiagonal();
+  for (Eigen::Index j = 0; j < S.rows(); ++j) {
+    if (scale[j] == 0.0) out(j, j) = 0.0;
   }
-  out.n_scaled = out.scale.cwiseProduct(A_w.transpose() * b_w);
   return out;
 }
 
-// One line per null-space direction of the scaled normal matrix, naming its parameters.
-void undetermined_parameters(model::Network const& network, Eigen::MatrixXd const& N_scaled, double tolerance,
-                             Summary& summary) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> const eig(N_scaled);
-  double const largest = std::max(eig.eigenvalues().cwiseAbs().maxCoeff(), 1.0);
+Factored factorize(model::Network const& net, Elimination const& elim, model::Linearization const& lin,
+                   Eigen::VectorXd const& v, Eigen::VectorXd const& w, double damping, double tolerance) {
+  Factored f;
+  f.normal = build_normal_equations(net, elim, lin, v, w, damping);
+  f.scale = (f.normal.S.diagonal() / (1.0 + damping)).unaryExpr([](double d) {
+    return d > 0.0 ? 1.0 / std::sqrt(d) : 0.0;
+  });
+  for (PointFactor const& p : f.normal.points) f.points_determined &= p.null_directions.empty();
+  f.reduced_determined = f.cholesky.factorize(scaled(f.normal.S, f.scale), tolerance);
+  return f;
+}
+
+// Δx from a factorized system (Eq. M18b, then M18c for the points).
+Eigen::VectorXd step(model::Network const& net, Elimination const& elim, Factored const& f) {
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.parameter_count()));
+  Eigen::VectorXd const dxs = f.scale.cwiseProduct(f.cholesky.solve(f.scale.cwiseProduct(f.normal.rhs)));
+  auto const& pblocks = net.parameter_blocks();
+  for (std::size_t b = 0; b < pblocks.size(); ++b) {
+    if (auto const off = elim.reduced_offset[b])
+      dx.segment(static_cast<Eigen::Index>(pblocks[b].offset), pblocks[b].dim) =
+          dxs.segment(static_cast<Eigen::Index>(*off), pblocks[b].dim);
+  }
+  for (std::size_t e = 0; e < elim.eliminated.size(); ++e) {
+    auto const& el = elim.eliminated[e];
+    PointFactor const& pf = f.normal.points[e];
+    Eigen::VectorXd loc(el.local_dim);
+    for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
+      loc.segment(el.local_offset[k], pblocks[el.reduced_blocks[k]].dim) =
+          dxs.segment(static_cast<Eigen::Index>(*elim.reduced_offset[el.reduced_blocks[k]]),
+                      pblocks[el.reduced_blocks[k]].dim);
+    }
+    dx.segment<3>(static_cast<Eigen::Index>(pblocks[el.parameter_block].offset)) = pf.R_pinv * (pf.y - pf.R_ps * loc);
+  }
+  return dx;
+}
+
+// Names the null-space directions (Eq. M19): a point's own (M19a), then the reduced system's,
+// carried to the points they move (x_p = −R⁺R_ps x_s). Each direction is a unit vector in the
+// Jacobi-scaled metric; every parameter with a component above kNullComponent is named.
+void undetermined_parameters(model::Network const& net, Elimination const& elim, Factored const& f,
+                             double tolerance, Summary& summary) {
+  auto const u = static_cast<Eigen::Index>(net.parameter_count());
+  auto const& pblocks = net.parameter_blocks();
+  std::vector<Eigen::VectorXd> directions;
+  for (std::size_t e = 0; e < elim.eliminated.size(); ++e) {
+    for (Eigen::Vector3d const& d : f.normal.points[e].null_directions) {
+      Eigen::VectorXd full = Eigen::VectorXd::Zero(u);
+      full.segment<3>(static_cast<Eigen::Index>(pblocks[elim.eliminated[e].parameter_block].offset)) = d;
+      directions.push_back(full);
+    }
+  }
+  if (!f.reduced_determined) {
+    for (Eigen::VectorXd const& z : null_directions(scaled(f.normal.S, f.scale), tolerance)) {
+      Eigen::VectorXd dxs = z;
+      for (Eigen::Index j = 0; j < z.size(); ++j) dxs[j] = f.scale[j] > 0.0 ? f.scale[j] * z[j] : z[j];
+      Eigen::VectorXd full = Eigen::VectorXd::Zero(u);
+      for (std::size_t b = 0; b < pblocks.size(); ++b) {
+        if (auto const off = elim.reduced_offset[b])
+          full.segment(static_cast<Eigen::Index>(pblocks[b].offset), pblocks[b].dim) =
+              z.segment(static_cast<Eigen::Index>(*off), pblocks[b].dim);
+      }
+      for (std::size_t e = 0; e < elim.eliminated.size(); ++e) {
+        auto const& el = elim.eliminated[e];
+        PointFactor const& pf = f.normal.points[e];
+        Eigen::VectorXd loc(el.local_dim);
+        for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
+          loc.segment(el.local_offset[k], pblocks[el.reduced_blocks[k]].dim) =
+              dxs.segment(static_cast<Eigen::Index>(*elim.reduced_offset[el.reduced_blocks[k]]),
+                          pblocks[el.reduced_blocks[k]].dim);
+        }
+        Eigen::Vector3d const moved = -pf.R_pinv * pf.R_ps * loc;
+        Eigen::Vector3d scaled_moved;
+        for (int c = 0; c < 3; ++c) scaled_moved[c] = pf.column_norm[c] > 0.0 ? pf.column_norm[c] * moved[c] : moved[c];
+        full.segment<3>(static_cast<Eigen::Index>(pblocks[el.parameter_block].offset)) = scaled_moved;
+      }
+      if (full.norm() > 0.0) directions.push_back(full / full.norm());
+    }
+  }
   std::vector<std::string>& lines = summary.undetermined;
   lines.clear();
   summary.undetermined_sets.clear();
-  for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k) {
-    if (eig.eigenvalues()[k] > tolerance * largest) break;  // ascending order
-    Eigen::VectorXd const direction = eig.eigenvectors().col(k);
+  for (Eigen::VectorXd const& direction : directions) {
     // Group the involved parameters by owner: "point Reflector: x, z".
     std::map<std::string, std::string> by_owner;
     std::vector<std::string> order;
@@ -79,7 +143,7 @@ void undetermined_parameters(model::Network const& network, Eigen::MatrixXd cons
     for (Eigen::Index j = 0; j < direction.size(); ++j) {
       if (std::abs(direction[j]) < kNullComponent) continue;
       set.push_back(static_cast<std::size_t>(j));
-      std::string const label = network.describe(static_cast<std::size_t>(j));
+      std::string const label = net.describe(static_cast<std::size_t>(j));
       auto const colon = label.find(": ");
       std::string const owner = label.substr(0, colon), what = label.substr(colon + 2);
       if (!by_owner.count(owner)) order.push_back(owner);
@@ -87,9 +151,8 @@ void undetermined_parameters(model::Network const& network, Eigen::MatrixXd cons
       list += list.empty() ? what : ", " + what;
     }
     std::string line;
-    for (std::string const& owner : order)
-      line += (line.empty() ? "" : "; ") + owner + ": " + by_owner[owner];
-    if (std::find(lines.begin(), lines.end(), line) == lines.end()) {
+    for (std::string const& owner : order) line += (line.empty() ? "" : "; ") + owner + ": " + by_owner[owner];
+    if (!line.empty() && std::find(lines.begin(), lines.end(), line) == lines.end()) {
       lines.push_back(line);
       summary.undetermined_sets.push_back(set);
     }
@@ -97,12 +160,11 @@ void undetermined_parameters(model::Network const& network, Eigen::MatrixXd cons
 }
 
 // Longest computed sight, the length that turns an angular correction into metres (Eq. M20).
-double longest_sight_m(model::Network const& network, model::Linearization const& lin) {
+double longest_sight_m(model::Network const& network, Eigen::VectorXd const& computed) {
   double longest = 1.0;  // at least 1 m, so that tiny networks do not relax the rule
   for (std::size_t i = 0; i < network.observations().size(); ++i) {
-    if (network.observations()[i].kind == model::ObservationKind::distance) {
-      longest = std::max(longest, lin.computed[static_cast<Eigen::Index>(i)]);
-    }
+    if (network.observations()[i].kind == model::ObservationKind::distance)
+      longest = std::max(longest, computed[static_cast<Eigen::Index>(i)]);
   }
   return longest;
 }
@@ -114,10 +176,6 @@ double step_size_m(model::Network const& network, Eigen::VectorXd const& dx, dou
     size = std::max(size, network.parameters()[j].angular() ? d * sight_m : d);
   }
   return size;
-}
-
-double weighted_cost(Eigen::VectorXd const& v, Eigen::VectorXd const& weight) {
-  return v.cwiseProduct(v).dot(weight);
 }
 
 }  // namespace
@@ -134,123 +192,117 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   adj.factor = factor.size() == 0 ? Eigen::VectorXd::Ones(n) : factor;
   adj.active = (adj.factor.array() > 0.0).count();
   adj.dof = adj.active - u;
+  Elimination const elim = Elimination::of(network);
 
-  auto evaluate = [&](Eigen::VectorXd const& x, model::Linearization& lin, Eigen::VectorXd& v,
-                      Eigen::VectorXd& w) {
-    lin = network.linearize(x);
-    v = network.residuals(lin.computed);
-    w = adj.factor.cwiseQuotient(lin.sigma.cwiseProduct(lin.sigma));  // Eq. M16
-    return weighted_cost(v, w);
+  // f(x), v, P and vᵀPv (Eq. M16); the Jacobian only where a step is taken.
+  struct State {
+    model::Linearization lin;
+    Eigen::VectorXd v, w;
+    double cost = 0.0;
+  };
+  auto evaluate = [&](Eigen::VectorXd const& x, bool with_jacobian) {
+    State s;
+    s.lin = with_jacobian ? network.linearize(x) : network.evaluate(x);
+    s.v = network.residuals(s.lin.computed);
+    s.w = adj.factor.cwiseQuotient(s.lin.sigma.cwiseProduct(s.lin.sigma));
+    s.cost = s.v.cwiseProduct(s.v).dot(s.w);
+    return s;
   };
 
-  model::Linearization lin;
-  Eigen::VectorXd v, w;
-  double cost = evaluate(adj.x, lin, v, w);
+  State state = evaluate(adj.x, true);
   double damping = 0.0;
   Summary& summary = adj.summary;
-
   auto finish = [&](Termination termination, std::string message) {
     summary.termination = termination;
     summary.message = std::move(message);
   };
 
   bool converged = false;
-  Normal normal;
   for (int iteration = 1; iteration <= options.max_iterations && !converged; ++iteration) {
-    if (!std::isfinite(cost)) {
-      finish(Termination::diverged,
-             fmt::format("the residuals became non-finite at iteration {}", iteration));
+    if (!std::isfinite(state.cost)) {
+      finish(Termination::diverged, fmt::format("the residuals became non-finite at iteration {}", iteration));
       break;
     }
-    normal = normal_equations(lin, w, v);
-    Eigen::LDLT<Eigen::MatrixXd> const ldlt(normal.N_scaled);
-    Eigen::VectorXd const pivots = ldlt.vectorD();
-    if (ldlt.info() != Eigen::Success || pivots.size() == 0 || pivots.minCoeff() < options.rank_tolerance) {
-      undetermined_parameters(network, normal.N_scaled, options.rank_tolerance, summary);
+    Factored const f = factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
+    if (!f.ok()) {
+      undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
       finish(Termination::rank_deficient,
-             fmt::format(
-                 "the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
-                 pivots.size() ? pivots.minCoeff() : 0.0, options.rank_tolerance));
+             f.points_determined
+                 ? fmt::format("the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
+                               f.cholesky.smallest_pivot(), options.rank_tolerance)
+                 : "the observations do not determine every unknown point");
       break;
     }
     // Gauss–Newton step (Eq. M18). When it raises the cost, first shorter steps along it (the
     // survey's weak directions are long, curved valleys where the full step overshoots), then
     // Levenberg–Marquardt damping, which also turns the step toward the gradient (Eq. M19').
-    double const sight_m = longest_sight_m(network, lin);
-    model::Linearization trial_lin;
-    Eigen::VectorXd trial_v, trial_w, dx;
-    double trial_cost = 0.0;
+    double const sight_m = longest_sight_m(network, state.lin.computed);
+    Eigen::VectorXd dx;
+    State trial;
     bool accepted = false;
-    auto try_step = [&](Eigen::VectorXd const& step) {
-      dx = step;
-      trial_cost = evaluate(adj.x + dx, trial_lin, trial_v, trial_w);
+    auto try_step = [&](Eigen::VectorXd const& candidate) {
+      dx = candidate;
+      trial = evaluate(adj.x + dx, false);
       // A step below the convergence threshold is taken even if rounding raised the cost by a hair:
       // near an exact fit the cost is at the level of rounding noise and cannot decrease reliably.
       bool const negligible = step_size_m(network, dx, sight_m) < options.convergence_m;
-      return std::isfinite(trial_cost) && (negligible || trial_cost <= cost * (1.0 + kCostRoundingSlack));
+      return std::isfinite(trial.cost) && (negligible || trial.cost <= state.cost * (1.0 + kCostRoundingSlack));
     };
-    Eigen::VectorXd const gauss_newton = normal.scale.cwiseProduct(ldlt.solve(normal.n_scaled));
+    Eigen::VectorXd const gauss_newton = step(network, elim, f);
     double fraction = 1.0;
     if (damping == 0.0) {
-      for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0)
-        accepted = try_step(fraction * gauss_newton);
+      for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0) accepted = try_step(fraction * gauss_newton);
       if (!accepted) damping = kInitialDamping;
     }
     while (!accepted && damping <= kMaxDamping) {
-      Eigen::VectorXd const dz =
-          (normal.N_scaled + damping * Eigen::MatrixXd::Identity(u, u)).ldlt().solve(normal.n_scaled);
-      accepted = try_step(normal.scale.cwiseProduct(dz));
+      Factored const damped = factorize(network, elim, state.lin, state.v, state.w, damping, 0.0);
+      accepted = damped.ok() && try_step(step(network, elim, damped));
       if (!accepted) damping *= 10.0;
     }
     double const size_m = step_size_m(network, dx, sight_m);
-    summary.iterations.push_back({iteration, cost, size_m, damping, damping == 0.0 ? fraction * 2.0 : 1.0});
+    summary.iterations.push_back({iteration, state.cost, size_m, damping, damping == 0.0 ? fraction * 2.0 : 1.0});
     if (!accepted) {
-      finish(
-          Termination::diverged,
-          fmt::format("no step reduced the weighted sum of squares {:.6g} at iteration {}", cost, iteration));
+      finish(Termination::diverged,
+             fmt::format("no step reduced the weighted sum of squares {:.6g} at iteration {}", state.cost, iteration));
       break;
     }
     adj.x += dx;
-    lin = std::move(trial_lin);
-    v = std::move(trial_v);
-    w = std::move(trial_w);
-    cost = trial_cost;
+    state = evaluate(adj.x, true);
     damping = damping / 10.0 < kInitialDamping ? 0.0 : damping / 10.0;
     // Judged on the full Gauss–Newton step, not on a shortened or damped one, which can be small
     // far from the solution (Eq. M20).
-    converged = step_size_m(network, gauss_newton, sight_m) < options.convergence_m;
+    double const gauss_newton_m = step_size_m(network, gauss_newton, sight_m);
+    converged = gauss_newton_m < options.convergence_m;
     if (converged) {
-      finish(Termination::converged,
-             fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m", iteration, size_m,
-                         options.convergence_m));
+      finish(Termination::converged, fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m",
+                                                 iteration, gauss_newton_m, options.convergence_m));
     } else if (iteration == options.max_iterations) {
       finish(Termination::max_iterations,
-             fmt::format("not converged in {} iterations: last correction {:.2e} m "
+             fmt::format("not converged in {} iterations: the last Gauss-Newton correction {:.2e} m "
                          "is not below {:.1e} m",
-                         iteration, size_m, options.convergence_m));
+                         iteration, gauss_newton_m, options.convergence_m));
     }
   }
-  if (options.max_iterations <= 0)
-    finish(Termination::max_iterations, "max_iterations is 0: nothing was done");
+  if (options.max_iterations <= 0) finish(Termination::max_iterations, "max_iterations is 0: nothing was done");
 
-  adj.J = lin.J;
-  adj.computed = lin.computed;
-  adj.residual = v;
-  adj.sigma = lin.sigma;
-  adj.weight = w;
-  adj.vtpv = cost;
+  adj.computed = state.lin.computed;
+  adj.residual = state.v;
+  adj.sigma = state.lin.sigma;
+  adj.weight = state.w;
+  adj.vtpv = state.cost;
   if (converged) {
-    // Covariance at the solution (Eq. M21): Qxx = D·(D N D)⁻¹·D.
-    normal = normal_equations(lin, w, v);
-    Eigen::LDLT<Eigen::MatrixXd> const ldlt(normal.N_scaled);
-    if (ldlt.info() != Eigen::Success || ldlt.vectorD().minCoeff() < options.rank_tolerance) {
-      undetermined_parameters(network, normal.N_scaled, options.rank_tolerance, summary);
+    // Covariance at the solution (Eq. M21): the reduced inverse Q_ss = D (D S D)⁻¹ D and the point
+    // factors; the blocks are formed on demand (Eqs. M21a–M21c).
+    Factored const f = factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
+    if (!f.ok()) {
+      undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
       finish(Termination::rank_deficient, "the normal matrix became singular at the solution");
     } else {
-      Eigen::MatrixXd const inv = ldlt.solve(Eigen::MatrixXd::Identity(u, u));
-      adj.Qxx = normal.scale.asDiagonal() * inv * normal.scale.asDiagonal();
+      Eigen::MatrixXd const Qss = f.scale.asDiagonal() * f.cholesky.inverse() * f.scale.asDiagonal();
+      adj.covariance = std::make_shared<Covariance const>(network, elim, f.normal, Qss);
     }
   }
+  adj.linearization = std::move(state.lin);
   return adj;
 }
 

@@ -75,7 +75,7 @@ TEST(GeneralSurveys, MarkerToleranceEntersTheLeverArmCovariance) {
     solve::Adjustment adj = solve::adjust(net, solve::initial_values(net).x, {});
     EXPECT_TRUE(adj.summary.usable());
     auto const j = static_cast<Eigen::Index>(*net.points()[*net.find_point("S1")].parameter);
-    return std::make_pair(Eigen::Vector3d(adj.x.segment<3>(j)), Eigen::Matrix3d(adj.Qxx.block<3, 3>(j, j)));
+    return std::make_pair(Eigen::Vector3d(adj.x.segment<3>(j)), Eigen::Matrix3d(adj.Q(static_cast<std::size_t>(j), 3)));
   };
   for (int t = 0; t < kTrials; ++t) {
     test::SyntheticOptions opt;
@@ -116,8 +116,8 @@ TEST(GeneralSurveys, ImuAxesAndSensorOffsets) {
   Eigen::Vector3d const expected = Eigen::Vector3d(d.y(), -d.x(), d.z()) + Eigen::Vector3d(0.01, -0.02, 0.15);
   EXPECT_LT((r.sensors[0].lever_arm_imu_m - expected).norm(), 1e-9);
   // The covariance turns with the axes: σ_x(imu) is σ_y(marker).
-  auto const j = static_cast<Eigen::Index>(*r.network.points()[r.sensors[0].point].parameter);
-  EXPECT_NEAR(r.sensors[0].cov_apriori_imu(0, 0), r.adjustment.Qxx(j + 1, j + 1), 1e-15);
+  auto const j = *r.network.points()[r.sensors[0].point].parameter;
+  EXPECT_NEAR(r.sensors[0].cov_apriori_imu(0, 0), r.adjustment.Q(j, 3)(1, 1), 1e-15);
 }
 
 TEST(GeneralSurveys, PrismConstantIsAddedToTheDistance) {

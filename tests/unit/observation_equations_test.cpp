@@ -81,7 +81,7 @@ TEST(Network, JacobianMatchesCentralDifferences) {
       x.tail<2>() = Eigen::Vector2d(0.02, -0.03);
       auto f = [&](Eigen::VectorXd const& xx) { return Eigen::VectorXd(net.linearize(xx).computed); };
       Eigen::MatrixXd const numeric = test::central_diff(f, x, 1e-6);
-      Eigen::MatrixXd const analytic = net.linearize(x).J;
+      Eigen::MatrixXd const analytic = net.dense_jacobian(net.linearize(x));
       for (Eigen::Index i = 0; i < numeric.rows(); ++i) {
         if (numeric.row(i).cwiseAbs().maxCoeff() > 1e3) continue;  // a direction across the 0/2π cut
         EXPECT_LT((numeric.row(i) - analytic.row(i)).cwiseAbs().maxCoeff(), kTol) << "row " << i;

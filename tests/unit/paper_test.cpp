@@ -125,9 +125,8 @@ TEST(SeedPaper, FreeTiltDeterminesPitchButHardlyRoll) {
   s.tilt.mode = Tilt::Mode::free;
   Result const r = solve_survey(s);
   ASSERT_TRUE(r.usable());
-  auto const t = static_cast<Eigen::Index>(*r.network.tilt_parameter());
-  double const roll_sd = std::sqrt(r.adjustment.Qxx(t, t)),
-               pitch_sd = std::sqrt(r.adjustment.Qxx(t + 1, t + 1));
+  Eigen::Matrix2d const Q_tilt = r.adjustment.Q(*r.network.tilt_parameter(), 2);
+  double const roll_sd = std::sqrt(Q_tilt(0, 0)), pitch_sd = std::sqrt(Q_tilt(1, 1));
   EXPECT_GT(roll_sd, 3.0 * pitch_sd);
   // The tilt explains a large part of the misfit: the global test statistic falls by half or more.
   Result const level = solve_survey(io::read_project(kExamples + "corrected.yaml"));

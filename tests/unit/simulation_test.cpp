@@ -113,9 +113,8 @@ TEST(Simulation, ConfidenceEllipsoidCoversTheTruth) {
         test::make_synthetic_survey(survey_options(9000 + static_cast<std::uint32_t>(t)));
     Trial const trial = run(syn.survey);
     auto const p = *trial.network.find_point("S1");
-    auto const j = static_cast<Eigen::Index>(*trial.network.points()[p].parameter);
     Eigen::Vector3d const error = trial.network.point_position(trial.adj.x, p) - syn.truth.at("S1");
-    Eigen::Matrix3d const Q = trial.adj.Qxx.block<3, 3>(j, j);
+    Eigen::Matrix3d const Q = trial.adj.Q(*trial.network.points()[p].parameter, 3);
     double const s02 = trial.adj.vtpv / static_cast<double>(trial.adj.dof);
     stats::ConfidenceRegion const known = stats::confidence_region(Q, 0.95, std::nullopt);
     stats::ConfidenceRegion const est = stats::confidence_region(Q * s02, 0.95, trial.adj.dof);

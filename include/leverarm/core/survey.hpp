@@ -57,9 +57,15 @@ struct Pointing {
   std::optional<double> sigma_distance_m;  ///< overrides the instrument's σ for this value
   std::optional<double> sigma_direction_rad;
   std::optional<double> sigma_zenith_rad;
+  std::optional<double> hdist_m;  ///< horizontal distance (Eq. M7a)
+  std::optional<double> dh_m;     ///< height of the target above the trunnion axis (Eq. M7b)
+  std::optional<double> sigma_hdist_m;
+  std::optional<double> sigma_dh_m;
   double prism_constant_m = 0.0;  ///< added to the measured distance (absolute convention, Eq. M9)
   SourceLocation where;
-  [[nodiscard]] bool measured_anything() const { return distance_m || direction_rad || zenith_rad; }
+  [[nodiscard]] bool measured_anything() const {
+    return distance_m || direction_rad || zenith_rad || hdist_m || dh_m;
+  }
 };
 
 /// One instrument set-up.

@@ -1,33 +1,33 @@
 #pragma once
 /// @file
-/// The adjustment's functional and stochastic model (docs/method.md §3–§4): the survey's unknowns
-/// laid out in one parameter vector x, and its measurements as scalar observations l with a priori
-/// σ. Built once from a `Survey`; `linearize` evaluates f(x) and the Jacobian A = ∂f/∂x (Eq. M11).
+/// The adjustment's functional and stochastic model (docs/method.md §2–§3) as a problem of blocks.
 ///
-/// Parameters, in this order (Eq. M12):
-///  - per station: x, y, z [m, marker frame] and orientation ω [rad];
-///  - per unknown point (every target, every marker with a σ): x, y, z [m, marker frame];
-///  - when tilt is `free` or observed: roll, pitch [rad] of the marker frame (Eq. M3).
+/// *Parameter blocks* (Eq. M12), laid out in this order in one parameter vector x:
+///  - per station: x, y, z [m, marker frame] and orientation ω [rad] (dimension 4);
+///  - per unknown point (every target, every marker with a σ): x, y, z [m, marker frame] (3);
+///  - when tilt is `free` or observed: roll, pitch [rad] of the marker frame (Eq. M3) (2).
+///
+/// *Observation blocks*: each has k rows (scalar observations l_i with a priori σ_i), touches at
+/// most kMaxTouched parameter blocks and is linearized into one Jacobian block per touched
+/// parameter block (Eq. M11). A polar observation is a block of one row touching its station,
+/// its point (unless a fixed marker) and the tilt; a weighted marker's drawing coordinates are
+/// one block of 3 rows (Eq. M13); an observed tilt one block of 2 (Eq. M14). The kinds' equations
+/// are in src/model/kinds/, one file each (observation_kind.hpp).
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "leverarm/core/survey.hpp"
+#include "leverarm/model/observation_kind.hpp"
 
 namespace leverarm::model {
 
-enum class ObservationKind {
-  distance,    ///< slant distance [m]
-  direction,   ///< horizontal direction [rad]
-  zenith,      ///< zenith angle [rad]
-  coordinate,  ///< a weighted marker's known coordinate [m] (Eq. M13)
-  tilt,        ///< an observed roll or pitch [rad] (Eq. M14)
-};
-[[nodiscard]] char const* name(ObservationKind kind);
-
-/// One scalar observation.
+/// One scalar observation (a row of an observation block).
 struct Observation {
   ObservationKind kind = ObservationKind::distance;
   std::size_t station = 0;  ///< polar kinds: index into Network::stations
@@ -36,21 +36,17 @@ struct Observation {
   double value = 0.0;       ///< reduced to face one (Eq. M8), prism constant applied (Eq. M9)
   double as_read = 0.0;     ///< the value as written in the file (SI)
   bool face_two = false;
-  double sigma_base = 0.0;   ///< a priori σ without centring [m or rad] (Eq. M10)
-  double centering_m = 0.0;  ///< target-centring σ, turned into an angle at the sight length
+  double sigma_base = 0.0;       ///< a priori σ without centring [m or rad] (Eq. M10)
+  double sigma_angle_rad = 0.0;  ///< dh only: a zenith σ whose effect H·σ_z adds (Eq. M10b)
+  double centering_m = 0.0;      ///< target-centring σ, turned into an angle at the sight length
+  std::size_t block = 0;         ///< index of its observation block
   SourceLocation where;
-  [[nodiscard]] bool polar() const {
-    return kind == ObservationKind::distance || kind == ObservationKind::direction ||
-           kind == ObservationKind::zenith;
-  }
+  [[nodiscard]] bool polar() const { return polar_kind(kind) != nullptr; }
+  [[nodiscard]] bool angular() const { return model::angular(kind); }
   /// +1, or −1 for a face-two zenith angle: residuals are shown in the sense of the value as read,
   /// and z_II = 2π − z runs opposite to the face-one value (Eq. M8).
   [[nodiscard]] double as_read_sign() const {
     return kind == ObservationKind::zenith && face_two ? -1.0 : 1.0;
-  }
-  [[nodiscard]] bool angular() const {
-    return kind == ObservationKind::direction || kind == ObservationKind::zenith ||
-           kind == ObservationKind::tilt;
   }
 };
 
@@ -61,17 +57,19 @@ struct Point {
   Eigen::Vector3d xyz_m = Eigen::Vector3d::Zero();  ///< marker's coordinates, or target's approximation
   bool has_approx = false;                          ///< xyz_m of a target is meaningful
   std::optional<std::size_t> parameter;             ///< index of its x in the parameter vector
+  std::optional<std::size_t> parameter_block;       ///< its parameter block
   SourceLocation where;
 };
 
 struct Station {
   std::string name;
   std::optional<Eigen::Vector3d> approx_m;
-  std::size_t parameter = 0;  ///< index of its x; y, z, ω follow
+  std::size_t parameter = 0;        ///< index of its x; y, z, ω follow
+  std::size_t parameter_block = 0;  ///< its parameter block
   SourceLocation where;
 };
 
-/// What a parameter is, for labels and messages.
+/// What a scalar parameter is, for labels and messages.
 struct ParameterInfo {
   enum class Owner { station, point, tilt };
   Owner owner = Owner::station;
@@ -80,10 +78,38 @@ struct ParameterInfo {
   [[nodiscard]] bool angular() const { return owner == Owner::tilt || component == 3; }
 };
 
+/// A group of consecutive parameters that observations touch together (Eq. M12).
+struct ParameterBlock {
+  ParameterInfo::Owner owner = ParameterInfo::Owner::station;
+  std::size_t index = 0;   ///< station or point index (0 for the tilt)
+  std::size_t offset = 0;  ///< index of its first parameter in x
+  int dim = 0;             ///< 4 station, 3 point, 2 tilt
+};
+
+/// Most rows of one observation block (a marker's three coordinates; later a GNSS baseline).
+inline constexpr int kMaxBlockRows = 3;
+/// Most parameter blocks one observation block touches (station, point, tilt).
+inline constexpr int kMaxTouched = 3;
+/// Largest parameter block (a station: x, y, z, ω).
+inline constexpr int kMaxBlockDim = 4;
+
+/// The static structure of one observation block.
+struct ObservationBlock {
+  std::uint32_t first_row = 0;
+  int rows = 1;
+  int touched = 0;
+  std::array<std::uint32_t, kMaxTouched> parameter_blocks{};
+};
+
+/// ∂f/∂x_b of an observation block's rows for one touched parameter block b: rows × dim(b).
+using JacobianBlock =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxBlockRows, kMaxBlockDim>;
+
 struct Linearization {
   Eigen::VectorXd computed;  ///< f(x)
-  Eigen::MatrixXd J;         ///< A = ∂f/∂x, rows = observations, columns = parameters
   Eigen::VectorXd sigma;     ///< a priori σ at this geometry (Eq. M10)
+  /// Per observation block (same order as Network::blocks), per touched parameter block.
+  std::vector<std::array<JacobianBlock, kMaxTouched>> J;
 };
 
 class Network {
@@ -96,12 +122,17 @@ class Network {
   [[nodiscard]] std::vector<Station> const& stations() const { return stations_; }
   [[nodiscard]] std::vector<Observation> const& observations() const { return observations_; }
   [[nodiscard]] std::vector<ParameterInfo> const& parameters() const { return parameters_; }
+  [[nodiscard]] std::vector<ParameterBlock> const& parameter_blocks() const { return parameter_blocks_; }
+  [[nodiscard]] std::vector<ObservationBlock> const& blocks() const { return blocks_; }
   [[nodiscard]] std::size_t parameter_count() const { return parameters_.size(); }
   [[nodiscard]] MarkerFrame frame() const { return frame_; }
   /// The file's tilt setting: mode and, when observed, the observed roll and pitch.
   [[nodiscard]] Tilt const& tilt_setting() const { return tilt_; }
   [[nodiscard]] std::optional<std::size_t> tilt_parameter() const { return tilt_parameter_; }
+  [[nodiscard]] std::optional<std::size_t> tilt_block() const { return tilt_block_; }
   [[nodiscard]] std::optional<std::size_t> find_point(std::string const& name) const;
+  /// The parameter block that holds parameter j.
+  [[nodiscard]] std::size_t block_of_parameter(std::size_t j) const { return block_of_parameter_[j]; }
 
   /// "station TS2: orientation", "point Reflector: z", "tilt: roll".
   [[nodiscard]] std::string describe(std::size_t parameter) const;
@@ -114,19 +145,33 @@ class Network {
   [[nodiscard]] Eigen::Vector2d tilt(Eigen::VectorXd const& x) const;
   [[nodiscard]] Eigen::Matrix3d level_R_marker(Eigen::VectorXd const& x) const;
 
-  /// f(x), A and σ (Eqs. M5–M14).
+  /// f(x), σ and the Jacobian blocks (Eqs. M5–M14, M11).
   [[nodiscard]] Linearization linearize(Eigen::VectorXd const& x) const;
+  /// f(x) and σ only: what a cost needs (line search, choice of start).
+  [[nodiscard]] Linearization evaluate(Eigen::VectorXd const& x) const;
   /// v = f(x) − l for every observation, angles wrapped into (−π, π] (Eq. M15).
   [[nodiscard]] Eigen::VectorXd residuals(Eigen::VectorXd const& computed) const;
+  /// The dense Jacobian A (n × u) of a linearization: for tests and small problems only.
+  [[nodiscard]] Eigen::MatrixXd dense_jacobian(Linearization const& lin) const;
+  /// Row i of A as a dense vector of length u (zero outside its blocks).
+  [[nodiscard]] Eigen::RowVectorXd jacobian_row(Linearization const& lin, std::size_t i) const;
 
  private:
+  [[nodiscard]] Linearization compute(Eigen::VectorXd const& x, bool with_jacobian) const;
+  std::uint32_t add_block(std::uint32_t first_row, int rows, std::initializer_list<std::size_t> touched);
+
   std::vector<Point> points_;
   std::vector<Station> stations_;
   std::vector<Observation> observations_;
   std::vector<ParameterInfo> parameters_;
+  std::vector<ParameterBlock> parameter_blocks_;
+  std::vector<std::size_t> block_of_parameter_;
+  std::vector<ObservationBlock> blocks_;
+  std::unordered_map<std::string, std::size_t> point_index_;
   MarkerFrame frame_ = MarkerFrame::FRD;
   Tilt tilt_;
   std::optional<std::size_t> tilt_parameter_;
+  std::optional<std::size_t> tilt_block_;
 };
 
 }  // namespace leverarm::model

@@ -1,15 +1,18 @@
 #pragma once
 /// @file
-/// Gauss–Newton adjustment of indirect observations (docs/method.md §5, Eqs. M16–M22), with
-/// Levenberg–Marquardt damping whenever a full step would increase the weighted sum of squares,
-/// and a Cholesky (LDLᵀ) factorization of the Jacobi-scaled normal matrix that detects rank
-/// deficiency and names the undetermined parameters from its null space.
+/// Gauss–Newton adjustment of indirect observations (docs/method.md §3, Eqs. M16–M22), with
+/// shortened steps and Levenberg–Marquardt damping whenever a full step would increase the
+/// weighted sum of squares. The normal equations are built block by block with the points
+/// eliminated (normal_equations.hpp, Eqs. M18a–M18c); rank defects are found in the points' own
+/// factors and in the reduced system's pivots, and named (Eq. M19).
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "leverarm/model/network.hpp"
+#include "leverarm/solve/normal_equations.hpp"
 
 namespace leverarm::solve {
 
@@ -20,9 +23,9 @@ struct SolveOptions {
   /// Converged once max_j |Δx_j| < convergence_m, an angular correction counting as the arc it
   /// sweeps at the survey's longest sight, |Δω|·D_max (Eq. M20).
   double convergence_m = 1e-6;
-  /// A pivot of the Jacobi-scaled normal matrix (unit diagonal) below this marks a rank defect:
-  /// the parameter combination is then determined 1e5 times worse than by its own observations,
-  /// i.e. more than 10 of double precision's 16 digits are lost solving for it (Eq. M19).
+  /// A pivot of the Jacobi-scaled reduced matrix (unit diagonal) below this marks a rank defect:
+  /// the combination is then determined 1e5 times worse than by its own observations, i.e. more
+  /// than 10 of double precision's 16 digits are lost solving for it (Eq. M19).
   double rank_tolerance = 1e-10;
 };
 
@@ -54,12 +57,13 @@ struct Summary {
 };
 
 /// The adjusted state at the last iterate. When `summary.usable()` is false only `summary`, `x`
-/// and the observation-space vectors are meaningful.
+/// and the observation-space vectors are meaningful, and `covariance` is empty.
 struct Adjustment {
   Summary summary;
-  Eigen::VectorXd x;         ///< parameters (Eq. M12), m and rad
-  Eigen::MatrixXd Qxx;       ///< (AᵀPA)⁻¹: the parameters' covariance for σ0 = 1 [m², rad²] (Eq. M21)
-  Eigen::MatrixXd J;         ///< A at x
+  Eigen::VectorXd x;                  ///< parameters (Eq. M12), m and rad
+  /// Qxx = (AᵀPA)⁻¹ for σ0 = 1 [m², rad²] (Eq. M21), blocks on demand.
+  std::shared_ptr<Covariance const> covariance;
+  model::Linearization linearization;  ///< f(x), σ and the Jacobian blocks at x
   Eigen::VectorXd computed;  ///< f(x)
   Eigen::VectorXd residual;  ///< v = f(x) − l (Eq. M15)
   Eigen::VectorXd sigma;     ///< a priori σ_i at x (Eq. M10)
@@ -68,6 +72,11 @@ struct Adjustment {
   double vtpv = 0.0;         ///< Σ p_i v_i²
   Eigen::Index active = 0;   ///< observations with factor > 0
   Eigen::Index dof = 0;      ///< active − unknowns (Eq. M22)
+
+  /// Qxx of `count` consecutive parameters from `first` within one parameter block.
+  [[nodiscard]] Eigen::MatrixXd Q(std::size_t first, std::size_t count) const {
+    return covariance->of_parameters(first, count);
+  }
 };
 
 /// Adjusts `network` from `x0`. `factor` (empty = all 1) scales each observation's weight; 0

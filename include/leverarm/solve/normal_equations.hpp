@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// The Gauss–Newton normal equations N Δx = n (Eq. M17) of a Network, built block by block and
+/// never as a dense n × u Jacobian (docs/method.md §3, Eqs. M18a–M18c, M21a–M21c):
+///
+///  - every point block that shares no observation block with another point block is
+///    *eliminated*: the Householder QR of its own whitened rows [A_p | A_s | b] (A_s: the station
+///    and tilt columns those rows touch) gives R_pp, R_ps, y, and the rest of the triangle, whose
+///    Gram matrix is the point's contribution to the Schur complement (Eq. M18a). Working on the
+///    rows, not on N_pp, keeps a point that is determined very unevenly (a target a few
+///    arc-seconds from the zenith: 1/h across the sight, 1/D along it) at full precision;
+///  - what remains (stations, tilt, points that share observations) is the *reduced* system
+///    S z = s, dense, factorized by a LinearSolver after Jacobi scaling (Eq. M18b);
+///  - points follow by back-substitution, x_p = R_pp⁺ (y − R_ps x_s) (Eq. M18c).
+///
+/// The covariance (Eq. M21) is formed on demand from the reduced inverse and the point factors:
+/// only the blocks that are asked for (Eqs. M21a–M21c).
+
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "leverarm/model/network.hpp"
+#include "leverarm/solve/linear_solver.hpp"
+
+namespace leverarm::solve {
+
+/// Which parameter blocks are eliminated and how the reduced system is laid out. Depends on the
+/// network's structure only: computed once.
+struct Elimination {
+  struct Eliminated {
+    std::size_t parameter_block = 0;
+    std::vector<std::uint32_t> observation_blocks;  ///< the blocks that touch it
+    std::vector<std::uint32_t> reduced_blocks;      ///< reduced parameter blocks those touch
+    std::vector<int> local_offset;                  ///< of each reduced block in the local columns
+    int local_dim = 0;
+  };
+  std::vector<std::optional<std::size_t>> reduced_offset;  ///< per parameter block; empty if eliminated
+  std::vector<int> eliminated_index;                        ///< per parameter block; −1 if reduced
+  std::vector<Eliminated> eliminated;
+  std::vector<std::uint32_t> direct_blocks;  ///< observation blocks that touch no eliminated block
+  std::size_t reduced_dim = 0;
+
+  [[nodiscard]] static Elimination of(model::Network const& network);
+};
+
+/// One eliminated point after its QR: x_p = R⁺ (y − R_ps x_loc) (Eq. M18c).
+struct PointFactor {
+  Eigen::Matrix3d R_pinv = Eigen::Matrix3d::Zero();  ///< V Σ⁺ Uᵀ of R_pp
+  Eigen::MatrixXd R_ps;                              ///< 3 × local_dim
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();
+  Eigen::Vector3d column_norm = Eigen::Vector3d::Zero();  ///< sqrt(diag N_pp), for scaling
+  /// Directions (unit, point coordinates) the point's own rows leave undetermined (Eq. M19a).
+  std::vector<Eigen::Vector3d> null_directions;
+};
+
+/// The normal equations at one linearization, point blocks eliminated.
+struct NormalEquations {
+  Eigen::MatrixXd S;    ///< reduced normal matrix (Schur complement), unscaled
+  Eigen::VectorXd rhs;  ///< reduced right-hand side
+  std::vector<PointFactor> points;  ///< per Elimination::eliminated
+};
+
+/// Builds the normal equations of −(whitened v) ~ (whitened A) Δx with weights `weight`
+/// (p_i = factor_i / σ_i², Eq. M16) and Levenberg–Marquardt damping λ (Eq. M19'): each point's
+/// rows get λ·diag(N_pp), the reduced matrix λ·diag(S).
+[[nodiscard]] NormalEquations build_normal_equations(model::Network const& network, Elimination const& elimination,
+                                                     model::Linearization const& lin, Eigen::VectorXd const& v,
+                                                     Eigen::VectorXd const& weight, double damping = 0.0);
+
+/// Singular values of a point's R_pp below this fraction of its largest are a rank defect of
+/// that point alone (Eq. M19a). R_pp comes from a QR of the rows, accurate to ε·σ_max ≈ 1e-16
+/// σ_max; a target 1″ from the zenith at 2 m has σ_min/σ_max ≈ 5e-8 and is determined.
+inline constexpr double kPointRankTolerance = 1e-12;
+
+/// The parameters' cofactor matrix Qxx = N⁻¹ at the solution (Eq. M21), held as the reduced
+/// inverse and the point factors; blocks are formed when asked for (Eqs. M21a–M21c).
+class Covariance {
+ public:
+  Covariance(model::Network const& network, Elimination elimination, NormalEquations const& normal,
+             Eigen::MatrixXd reduced_inverse);
+
+  /// Q between two parameter blocks (dim_a × dim_b).
+  [[nodiscard]] Eigen::MatrixXd block(std::size_t a, std::size_t b) const;
+  /// Q of `count` consecutive parameters from `first`, all in one parameter block.
+  [[nodiscard]] Eigen::MatrixXd of_parameters(std::size_t first, std::size_t count) const;
+  /// a_i Qxx a_iᵀ: the cofactor of the adjusted observation i (Eq. M29).
+  [[nodiscard]] double observation(model::Linearization const& lin, std::size_t i) const;
+  /// Qxx a_iᵀ restricted to parameter block q (dim_q): how observation i moves block q (Eq. M39).
+  [[nodiscard]] Eigen::VectorXd effect_on(std::size_t q, model::Linearization const& lin, std::size_t i) const;
+  /// The whole Qxx, dense (u × u): for tests and small problems only.
+  [[nodiscard]] Eigen::MatrixXd dense() const;
+
+ private:
+  // Q(q, :) over the reduced parameters (dim_q × m), cached per asked block.
+  Eigen::MatrixXd const& reduced_row(std::size_t q) const;
+  // The network's structure, copied: a Covariance outlives moves of the Network it came from.
+  std::vector<model::ParameterBlock> parameter_blocks_;
+  std::vector<model::ObservationBlock> blocks_;
+  std::vector<std::uint32_t> block_of_row_;
+  Elimination elimination_;
+  Eigen::MatrixXd Qss_;
+  std::vector<Eigen::Matrix3d> Qpp_;    // per eliminated point (Eq. M21b)
+  std::vector<Eigen::MatrixXd> K_;      // R⁺ R_ps per eliminated point (3 × local_dim)
+  std::vector<Eigen::Matrix3d> own_;    // R⁺ R⁺ᵀ per eliminated point
+  std::vector<Eigen::MatrixXd> Qps_;    // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
+  mutable std::map<std::size_t, Eigen::MatrixXd> reduced_rows_;
+};
+
+}  // namespace leverarm::solve

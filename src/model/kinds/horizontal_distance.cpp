@@ -1,0 +1,27 @@
+// Horizontal distance (Eqs. M7a, M10a): what a total station reports as HD, a tape along a
+// level line, or a distance already reduced to the horizontal.
+#include <cmath>
+
+#include "kinds.hpp"
+#include "leverarm/model/network.hpp"
+
+namespace leverarm::model {
+
+Linearized horizontal_distance(Eigen::Vector3d const& d_level) {
+  Linearized out;
+  out.value = std::hypot(d_level.x(), d_level.y());  // Eq. M7a
+  if (out.value > 0.0) out.J_value_d = Eigen::RowVector3d(d_level.x(), d_level.y(), 0.0) / out.value;
+  return out;
+}
+
+namespace kinds {
+namespace {
+// Eq. M10a: σ_H² = σ_base² + c²; the centring acts in the horizontal like for a slant distance.
+double variance(Observation const& o, Eigen::Vector3d const&) {
+  return o.sigma_base * o.sigma_base + o.centering_m * o.centering_m;
+}
+}  // namespace
+PolarKind const kHorizontalDistance{"hdist", false, false, &horizontal_distance, &variance};
+}  // namespace kinds
+
+}  // namespace leverarm::model

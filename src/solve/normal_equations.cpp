@@ -1,0 +1,333 @@
+#include "leverarm/solve/normal_equations.hpp"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+namespace leverarm::solve {
+
+using model::ParameterInfo;
+
+Elimination Elimination::of(model::Network const& network) {
+  auto const& pblocks = network.parameter_blocks();
+  auto const& oblocks = network.blocks();
+  Elimination e;
+  e.eliminated_index.assign(pblocks.size(), -1);
+  e.reduced_offset.assign(pblocks.size(), std::nullopt);
+  // A point block is eliminated unless an observation block touches it together with another
+  // point block (then both stay in the reduced system).
+  std::vector<bool> eliminate(pblocks.size(), false);
+  for (std::size_t b = 0; b < pblocks.size(); ++b) eliminate[b] = pblocks[b].owner == ParameterInfo::Owner::point;
+  for (auto const& ob : oblocks) {
+    int points = 0;
+    for (int t = 0; t < ob.touched; ++t)
+      points += pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]].owner == ParameterInfo::Owner::point;
+    if (points < 2) continue;
+    for (int t = 0; t < ob.touched; ++t) eliminate[ob.parameter_blocks[static_cast<std::size_t>(t)]] = false;
+  }
+  for (std::size_t b = 0; b < pblocks.size(); ++b) {
+    if (eliminate[b]) {
+      e.eliminated_index[b] = static_cast<int>(e.eliminated.size());
+      e.eliminated.push_back({b, {}, {}, {}, 0});
+    } else {
+      e.reduced_offset[b] = e.reduced_dim;
+      e.reduced_dim += static_cast<std::size_t>(pblocks[b].dim);
+    }
+  }
+  for (std::uint32_t k = 0; k < oblocks.size(); ++k) {
+    auto const& ob = oblocks[k];
+    int owner = -1;
+    for (int t = 0; t < ob.touched; ++t) {
+      int const idx = e.eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+      if (idx >= 0) owner = idx;
+    }
+    if (owner < 0) {
+      e.direct_blocks.push_back(k);
+      continue;
+    }
+    Eliminated& el = e.eliminated[static_cast<std::size_t>(owner)];
+    el.observation_blocks.push_back(k);
+    for (int t = 0; t < ob.touched; ++t) {
+      std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
+      if (e.eliminated_index[pb] >= 0) continue;
+      if (std::find(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb) == el.reduced_blocks.end())
+        el.reduced_blocks.push_back(pb);
+    }
+  }
+  for (Eliminated& el : e.eliminated) {
+    std::sort(el.reduced_blocks.begin(), el.reduced_blocks.end());
+    el.local_offset.clear();
+    el.local_dim = 0;
+    for (std::uint32_t pb : el.reduced_blocks) {
+      el.local_offset.push_back(el.local_dim);
+      el.local_dim += pblocks[pb].dim;
+    }
+  }
+  return e;
+}
+
+namespace {
+
+// Adds Bᵀ B (B: rows × local columns, mapped to the reduced system by `offsets`) and Bᵀ b.
+void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B, Eigen::Ref<Eigen::VectorXd const> const& b,
+              std::vector<std::pair<std::size_t, int>> const& segments) {
+  Eigen::MatrixXd const G = B.transpose() * B;
+  Eigen::VectorXd const g = B.transpose() * b;
+  int li = 0;
+  for (auto const& [oi, di] : segments) {
+    int lj = 0;
+    for (auto const& [oj, dj] : segments) {
+      ne.S.block(static_cast<Eigen::Index>(oi), static_cast<Eigen::Index>(oj), di, dj) += G.block(li, lj, di, dj);
+      lj += dj;
+    }
+    ne.rhs.segment(static_cast<Eigen::Index>(oi), di) += g.segment(li, di);
+    li += di;
+  }
+}
+
+}  // namespace
+
+NormalEquations build_normal_equations(model::Network const& network, Elimination const& elimination,
+                                       model::Linearization const& lin, Eigen::VectorXd const& v,
+                                       Eigen::VectorXd const& weight, double damping) {
+  auto const& pblocks = network.parameter_blocks();
+  auto const& oblocks = network.blocks();
+  auto const m = static_cast<Eigen::Index>(elimination.reduced_dim);
+  NormalEquations ne;
+  ne.S = Eigen::MatrixXd::Zero(m, m);
+  ne.rhs = Eigen::VectorXd::Zero(m);
+  ne.points.resize(elimination.eliminated.size());
+  Eigen::VectorXd const root_w = weight.cwiseSqrt();
+
+  // Observation blocks that touch only reduced parameters: their whitened rows go straight in.
+  for (std::uint32_t k : elimination.direct_blocks) {
+    auto const& ob = oblocks[k];
+    std::vector<std::pair<std::size_t, int>> segments;
+    int cols = 0;
+    for (int t = 0; t < ob.touched; ++t) {
+      auto const& pb = pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+      segments.emplace_back(*elimination.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(t)]], pb.dim);
+      cols += pb.dim;
+    }
+    Eigen::MatrixXd B(ob.rows, cols);
+    Eigen::VectorXd b(ob.rows);
+    int c = 0;
+    for (int t = 0; t < ob.touched; ++t) {
+      int const dim = lin.J[k][static_cast<std::size_t>(t)].cols();
+      B.middleCols(c, dim) = lin.J[k][static_cast<std::size_t>(t)];
+      c += dim;
+    }
+    for (int r = 0; r < ob.rows; ++r) {
+      auto const i = static_cast<Eigen::Index>(ob.first_row) + r;
+      B.row(r) *= root_w[i];
+      b[r] = -root_w[i] * v[i];
+    }
+    add_gram(ne, B, b, segments);
+  }
+
+  // Eliminated points (Eq. M18a): QR of [A_p | A_loc | b] over the point's rows.
+  for (std::size_t e = 0; e < elimination.eliminated.size(); ++e) {
+    auto const& el = elimination.eliminated[e];
+    int rows = 0;
+    for (std::uint32_t k : el.observation_blocks) rows += oblocks[k].rows;
+    int const damping_rows = damping > 0.0 ? 3 : 0;
+    int const cols = 3 + el.local_dim + 1;
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows + damping_rows, cols);
+    int r0 = 0;
+    for (std::uint32_t k : el.observation_blocks) {
+      auto const& ob = oblocks[k];
+      for (int t = 0; t < ob.touched; ++t) {
+        std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
+        auto const& J = lin.J[k][static_cast<std::size_t>(t)];
+        int col = 0;
+        if (pb != el.parameter_block) {
+          auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
+          col = 3 + el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())];
+        }
+        M.block(r0, col, ob.rows, J.cols()) = J;
+      }
+      for (int r = 0; r < ob.rows; ++r) {
+        auto const i = static_cast<Eigen::Index>(ob.first_row) + r;
+        M.row(r0 + r) *= root_w[i];
+        M(r0 + r, cols - 1) = -root_w[i] * v[i];
+      }
+      r0 += ob.rows;
+    }
+    PointFactor& pf = ne.points[e];
+    pf.column_norm = M.topLeftCorner(rows, 3).colwise().norm().transpose();
+    if (damping_rows) {
+      for (int j = 0; j < 3; ++j) M(rows + j, j) = std::sqrt(damping) * pf.column_norm[j];
+    }
+    Eigen::HouseholderQR<Eigen::MatrixXd> const qr(M);
+    Eigen::Index const k = std::min<Eigen::Index>(M.rows(), cols);
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(std::max<Eigen::Index>(k, 3), cols);
+    T.topRows(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
+    Eigen::Matrix3d const R_pp = T.topLeftCorner(3, 3);
+    Eigen::JacobiSVD<Eigen::Matrix3d> const svd(R_pp, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Vector3d const sv = svd.singularValues();
+    Eigen::Matrix3d const U = svd.matrixU(), V = svd.matrixV();
+    Eigen::MatrixXd const top = U.transpose() * T.topRightCorner(3, cols - 3);  // rotated [R_ps | y]
+    std::vector<std::pair<std::size_t, int>> segments;
+    for (std::size_t s = 0; s < el.reduced_blocks.size(); ++s)
+      segments.emplace_back(*elimination.reduced_offset[el.reduced_blocks[s]], pblocks[el.reduced_blocks[s]].dim);
+    pf.R_pinv.setZero();
+    for (int j = 0; j < 3; ++j) {
+      if (sv[j] > kPointRankTolerance * sv[0] && sv[0] > 0.0) {
+        pf.R_pinv += V.col(j) * U.col(j).transpose() / sv[j];
+      } else {
+        // Not absorbed by the point: that row's information stays with the reduced parameters.
+        pf.null_directions.push_back(V.col(j));
+        add_gram(ne, top.row(j).head(el.local_dim), top.row(j).tail<1>(), segments);
+      }
+    }
+    pf.R_ps = T.block(0, 3, 3, el.local_dim);
+    pf.y = T.block<3, 1>(0, cols - 1);
+    if (T.rows() > 3) add_gram(ne, T.block(3, 3, T.rows() - 3, el.local_dim), T.block(3, cols - 1, T.rows() - 3, 1), segments);
+  }
+  if (damping > 0.0) ne.S.diagonal() *= 1.0 + damping;
+  return ne;
+}
+
+Covariance::Covariance(model::Network const& network, Elimination elimination, NormalEquations const& normal,
+                       Eigen::MatrixXd reduced_inverse)
+    : parameter_blocks_(network.parameter_blocks()),
+      blocks_(network.blocks()),
+      elimination_(std::move(elimination)),
+      Qss_(std::move(reduced_inverse)) {
+  block_of_row_.reserve(network.observations().size());
+  for (auto const& o : network.observations()) block_of_row_.push_back(static_cast<std::uint32_t>(o.block));
+  std::size_t const count = elimination_.eliminated.size();
+  Qpp_.resize(count);
+  K_.resize(count);
+  own_.resize(count);
+  Qps_.resize(count);
+  for (std::size_t e = 0; e < count; ++e) {
+    auto const& el = elimination_.eliminated[e];
+    PointFactor const& pf = normal.points[e];
+    K_[e] = pf.R_pinv * pf.R_ps;
+    own_[e] = pf.R_pinv * pf.R_pinv.transpose();
+    // Q_ss over the point's local columns (Eq. M21b): Q_pp = R⁺R⁺ᵀ + K Q_loc Kᵀ.
+    Eigen::MatrixXd Q_loc(el.local_dim, el.local_dim);
+    for (std::size_t a = 0; a < el.reduced_blocks.size(); ++a) {
+      for (std::size_t b = 0; b < el.reduced_blocks.size(); ++b) {
+        Q_loc.block(el.local_offset[a], el.local_offset[b], parameter_blocks_[el.reduced_blocks[a]].dim,
+                    parameter_blocks_[el.reduced_blocks[b]].dim) =
+            Qss_.block(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[a]]),
+                       static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[b]]),
+                       parameter_blocks_[el.reduced_blocks[a]].dim, parameter_blocks_[el.reduced_blocks[b]].dim);
+      }
+    }
+    Qps_[e] = -K_[e] * Q_loc;
+    Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();
+  }
+}
+
+Eigen::MatrixXd const& Covariance::reduced_row(std::size_t q) const {
+  auto const it = reduced_rows_.find(q);
+  if (it != reduced_rows_.end()) return it->second;
+  auto const m = static_cast<Eigen::Index>(elimination_.reduced_dim);
+  Eigen::MatrixXd row;
+  if (auto const off = elimination_.reduced_offset[q]) {
+    row = Qss_.middleRows(static_cast<Eigen::Index>(*off), parameter_blocks_[q].dim);
+  } else {
+    // Eq. M21c: Q(p, s) = −K_p Q_ss(loc_p, :).
+    auto const e = static_cast<std::size_t>(elimination_.eliminated_index[q]);
+    auto const& el = elimination_.eliminated[e];
+    row = Eigen::MatrixXd::Zero(3, m);
+    for (std::size_t a = 0; a < el.reduced_blocks.size(); ++a) {
+      int const dim = parameter_blocks_[el.reduced_blocks[a]].dim;
+      row -= K_[e].middleCols(el.local_offset[a], dim) *
+             Qss_.middleRows(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[a]]), dim);
+    }
+  }
+  return reduced_rows_.emplace(q, std::move(row)).first->second;
+}
+
+Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
+  auto const& oa = elimination_.reduced_offset[a];
+  auto const& ob = elimination_.reduced_offset[b];
+  int const da = parameter_blocks_[a].dim, db = parameter_blocks_[b].dim;
+  if (oa && ob) return Qss_.block(static_cast<Eigen::Index>(*oa), static_cast<Eigen::Index>(*ob), da, db);
+  if (!oa && a == b) return Qpp_[static_cast<std::size_t>(elimination_.eliminated_index[a])];
+  // A point and a reduced block its own rows touch: the cached local part.
+  auto local = [&](std::size_t p, std::size_t s) -> std::optional<Eigen::MatrixXd> {
+    auto const e = static_cast<std::size_t>(elimination_.eliminated_index[p]);
+    auto const& el = elimination_.eliminated[e];
+    auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), s);
+    if (it == el.reduced_blocks.end() || *it != s) return std::nullopt;
+    return Qps_[e].middleCols(el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())],
+                              parameter_blocks_[s].dim);
+  };
+  if (ob) {
+    if (auto q = local(a, b)) return *q;
+    return reduced_row(a).middleCols(static_cast<Eigen::Index>(*ob), db);
+  }
+  if (oa) {
+    if (auto q = local(b, a)) return q->transpose();
+    return reduced_row(b).middleCols(static_cast<Eigen::Index>(*oa), da).transpose();
+  }
+  // Two different eliminated points: Q(a, b) = −Q(a, loc_b) K_bᵀ (Eq. M21c).
+  auto const eb = static_cast<std::size_t>(elimination_.eliminated_index[b]);
+  auto const& el = elimination_.eliminated[eb];
+  Eigen::MatrixXd const& row = reduced_row(a);
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(da, db);
+  for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
+    int const dim = parameter_blocks_[el.reduced_blocks[k]].dim;
+    out -= row.middleCols(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[k]]), dim) *
+           K_[eb].middleCols(el.local_offset[k], dim).transpose();
+  }
+  return out;
+}
+
+Eigen::MatrixXd Covariance::of_parameters(std::size_t first, std::size_t count) const {
+  std::size_t b = 0;
+  while (b + 1 < parameter_blocks_.size() && parameter_blocks_[b + 1].offset <= first) ++b;
+  auto const& pb = parameter_blocks_[b];
+  LEVERARM_ASSERT(first + count <= pb.offset + static_cast<std::size_t>(pb.dim), "parameters span two blocks");
+  return block(b, b).block(static_cast<Eigen::Index>(first - pb.offset), static_cast<Eigen::Index>(first - pb.offset),
+                           static_cast<Eigen::Index>(count), static_cast<Eigen::Index>(count));
+}
+
+double Covariance::observation(model::Linearization const& lin, std::size_t i) const {
+  std::uint32_t const k = block_of_row_[i];
+  auto const& ob = blocks_[k];
+  auto const r = static_cast<Eigen::Index>(i - ob.first_row);
+  double q = 0.0;
+  for (int t = 0; t < ob.touched; ++t) {
+    Eigen::RowVectorXd const at = lin.J[k][static_cast<std::size_t>(t)].row(r);
+    for (int u = 0; u < ob.touched; ++u) {
+      Eigen::RowVectorXd const au = lin.J[k][static_cast<std::size_t>(u)].row(r);
+      q += at * block(ob.parameter_blocks[static_cast<std::size_t>(t)], ob.parameter_blocks[static_cast<std::size_t>(u)]) *
+           au.transpose();
+    }
+  }
+  return q;
+}
+
+Eigen::VectorXd Covariance::effect_on(std::size_t q, model::Linearization const& lin, std::size_t i) const {
+  std::uint32_t const k = block_of_row_[i];
+  auto const& ob = blocks_[k];
+  auto const r = static_cast<Eigen::Index>(i - ob.first_row);
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(parameter_blocks_[q].dim);
+  for (int t = 0; t < ob.touched; ++t) {
+    out += block(q, ob.parameter_blocks[static_cast<std::size_t>(t)]) *
+           lin.J[k][static_cast<std::size_t>(t)].row(r).transpose();
+  }
+  return out;
+}
+
+Eigen::MatrixXd Covariance::dense() const {
+  std::size_t u = 0;
+  for (auto const& pb : parameter_blocks_) u += static_cast<std::size_t>(pb.dim);
+  Eigen::MatrixXd Q(static_cast<Eigen::Index>(u), static_cast<Eigen::Index>(u));
+  for (std::size_t a = 0; a < parameter_blocks_.size(); ++a) {
+    for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
+      Q.block(static_cast<Eigen::Index>(parameter_blocks_[a].offset), static_cast<Eigen::Index>(parameter_blocks_[b].offset),
+              parameter_blocks_[a].dim, parameter_blocks_[b].dim) = block(a, b);
+    }
+  }
+  return Q;
+}
+
+}  // namespace leverarm::solve
