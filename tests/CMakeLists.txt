@@ -1,9 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(leverarm_test_support support/synthetic_survey.cpp support/independent_solver.cpp)
+add_library(leverarm_test_support support/independent_solver.cpp)
 target_include_directories(leverarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(leverarm_test_support PUBLIC leverarm::io leverarm::report GTest::gtest
+target_link_libraries(leverarm_test_support PUBLIC leverarm_synthetic leverarm::io leverarm::report GTest::gtest
                       PRIVATE leverarm_warnings leverarm_sanitizers)
 
 # leverarm_test(name source...): one gtest executable, its tests registered with CTest.
@@ -25,7 +25,8 @@ leverarm_test(unit_tests
   unit/stats_test.cpp
   unit/defects_test.cpp
   unit/encodings_test.cpp
-  unit/general_survey_test.cpp)
+  unit/general_survey_test.cpp
+  unit/block_core_test.cpp)
 leverarm_test(paper_tests unit/paper_test.cpp unit/independent_solver_test.cpp)
 leverarm_test(simulation_tests unit/simulation_test.cpp)
 leverarm_test(cli_tests cli/cli_test.cpp)

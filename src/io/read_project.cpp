@@ -238,7 +238,7 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
   p.where = r.where(row);
   std::string const what = "station " + station + " observation";
   // Optional nodes: a missing map key is a "zombie" node that yaml-cpp refuses to rebind.
-  std::optional<YAML::Node> distance, direction, zenith;
+  std::optional<YAML::Node> distance, direction, zenith, hdist, dh;
   if (row.IsScalar()) {
     p.target = r.string(row, what + " target");
   } else if (row.IsSequence()) {
@@ -252,12 +252,16 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
     if (row.size() == 4) distance.emplace(row[1]), direction.emplace(row[2]), zenith.emplace(row[3]);
   } else if (row.IsMap()) {
     r.check_keys(row,
-                 {"target", "distance", "direction", "zenith", "sigma_distance_mm", "sigma_direction_arcsec",
-                  "sigma_zenith_arcsec", "prism_constant_mm"},
+                 {"target", "distance", "direction", "zenith", "hdist", "dh", "sigma_distance_mm",
+                  "sigma_direction_arcsec", "sigma_zenith_arcsec", "sigma_hdist_mm", "sigma_dh_mm",
+                  "prism_constant_mm"},
                  what);
     if (!row["target"]) r.fail(row, what + ": `target` is missing");
     p.target = r.string(row["target"], what + " target");
     distance.emplace(row["distance"]), direction.emplace(row["direction"]), zenith.emplace(row["zenith"]);
+    hdist.emplace(row["hdist"]), dh.emplace(row["dh"]);
+    if (auto n = row["sigma_hdist_mm"]) p.sigma_hdist_m = r.positive(n, what + " sigma_hdist_mm") * kMm;
+    if (auto n = row["sigma_dh_mm"]) p.sigma_dh_m = r.positive(n, what + " sigma_dh_mm") * kMm;
     if (auto n = row["sigma_distance_mm"])
       p.sigma_distance_m = r.positive(n, what + " sigma_distance_mm") * kMm;
     if (auto n = row["sigma_direction_arcsec"])
@@ -282,6 +286,25 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
                          at, distance->Scalar(), kMaxDistance_m / 1000.0));
     }
     p.distance_m = *v;
+  }
+  if (auto v = optional_number(r, hdist, at + ": horizontal distance")) {
+    if (!(*v > 0.0))
+      r.fail(*hdist, fmt::format("{}: hdist (horizontal distance) must be positive metres, got {}", at,
+                                 hdist->Scalar()));
+    if (*v > kMaxDistance_m) {
+      r.fail(*hdist, fmt::format("{}: hdist {} m is beyond any total station's range (at most {} km); "
+                                 "are the units metres?",
+                                 at, hdist->Scalar(), kMaxDistance_m / 1000.0));
+    }
+    p.hdist_m = *v;
+  }
+  if (auto v = optional_number(r, dh, at + ": height difference")) {
+    if (std::abs(*v) > kMaxDistance_m) {
+      r.fail(*dh, fmt::format("{}: dh {} m is beyond any total station's range (at most {} km); "
+                              "are the units metres?",
+                              at, dh->Scalar(), kMaxDistance_m / 1000.0));
+    }
+    p.dh_m = *v;
   }
   if (auto v = optional_number(r, direction, at + ": direction")) {
     if (*v < 0.0 || *v >= circle) {

@@ -38,8 +38,8 @@ void optional_value(YAML::Emitter& out, std::optional<double> const& v, double s
 
 void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
   double const to_unit = from_rad(1.0, unit);
-  bool const extended =
-      p.sigma_distance_m || p.sigma_direction_rad || p.sigma_zenith_rad || p.prism_constant_m != 0.0;
+  bool const extended = p.sigma_distance_m || p.sigma_direction_rad || p.sigma_zenith_rad ||
+                        p.prism_constant_m != 0.0 || p.hdist_m || p.dh_m;
   if (!extended) {
     out << YAML::Flow << YAML::BeginSeq << p.target;
     optional_value(out, p.distance_m, 1.0);
@@ -52,6 +52,10 @@ void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
   if (p.distance_m) out << YAML::Key << "distance" << YAML::Value << num(*p.distance_m);
   if (p.direction_rad) out << YAML::Key << "direction" << YAML::Value << num(*p.direction_rad * to_unit);
   if (p.zenith_rad) out << YAML::Key << "zenith" << YAML::Value << num(*p.zenith_rad * to_unit);
+  if (p.hdist_m) out << YAML::Key << "hdist" << YAML::Value << num(*p.hdist_m);
+  if (p.dh_m) out << YAML::Key << "dh" << YAML::Value << num(*p.dh_m);
+  if (p.sigma_hdist_m) out << YAML::Key << "sigma_hdist_mm" << YAML::Value << num(*p.sigma_hdist_m * kMmPerM);
+  if (p.sigma_dh_m) out << YAML::Key << "sigma_dh_mm" << YAML::Value << num(*p.sigma_dh_m * kMmPerM);
   if (p.sigma_distance_m)
     out << YAML::Key << "sigma_distance_mm" << YAML::Value << num(*p.sigma_distance_m * kMmPerM);
   if (p.sigma_direction_rad) {

@@ -23,11 +23,13 @@ double require_positive_sigma(std::optional<double> override_sigma, std::optiona
 
 }  // namespace
 
-std::uint32_t Network::add_block(std::uint32_t first_row, int rows, std::initializer_list<std::size_t> touched) {
+std::uint32_t Network::add_block(std::uint32_t first_row, int rows,
+                                 std::initializer_list<std::size_t> touched) {
   ObservationBlock b;
   b.first_row = first_row;
   b.rows = rows;
-  for (std::size_t t : touched) b.parameter_blocks[static_cast<std::size_t>(b.touched++)] = static_cast<std::uint32_t>(t);
+  for (std::size_t t : touched)
+    b.parameter_blocks[static_cast<std::size_t>(b.touched++)] = static_cast<std::uint32_t>(t);
   blocks_.push_back(b);
   return static_cast<std::uint32_t>(blocks_.size() - 1);
 }
@@ -123,7 +125,8 @@ Network Network::from_survey(Survey const& survey) {
       base.centering_m = acc.centering_m.value_or(0.0);
       base.where = row.where;
       // σ of a distance-like value: the row's own, or a + b·1e-6·D of the instrument (Eq. M10).
-      auto distance_sigma = [&](std::optional<double> row_sigma, double value, char const* what, char const* key) {
+      auto distance_sigma = [&](std::optional<double> row_sigma, double value, char const* what,
+                                char const* key) {
         double const a = row_sigma ? *row_sigma : acc.distance_m.value_or(0.0);
         double const b = row_sigma ? 0.0 : acc.distance_ppm.value_or(0.0) * 1e-6 * value;
         double const sigma = std::hypot(a, b);
@@ -176,8 +179,8 @@ Network Network::from_survey(Survey const& survey) {
         if (row.sigma_dh_m) {
           o.sigma_base = *row.sigma_dh_m;
         } else {
-          o.sigma_angle_rad = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "height difference",
-                                                     "zenith_arcsec", row.where);
+          o.sigma_angle_rad = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad,
+                                                     "height difference", "zenith_arcsec", row.where);
         }
         add_polar(o);
       }
@@ -296,7 +299,8 @@ Linearization Network::compute(Eigen::VectorXd const& x, bool with_jacobian) con
       if (with_jacobian) {
         JacobianBlock& J = lin.J[b][0];
         J.setZero(block.rows, pb.dim);
-        for (int r = 0; r < block.rows; ++r) J(r, observations_[block.first_row + static_cast<std::uint32_t>(r)].axis) = 1.0;
+        for (int r = 0; r < block.rows; ++r)
+          J(r, observations_[block.first_row + static_cast<std::uint32_t>(r)].axis) = 1.0;
       }
       continue;
     }
@@ -311,7 +315,7 @@ Linearization Network::compute(Eigen::VectorXd const& x, bool with_jacobian) con
     if (!with_jacobian) continue;
     Eigen::RowVector3d const J_value_p = f.J_value_d * R;
     auto& J = lin.J[b];
-    int t = 0;
+    std::size_t t = 0;
     J[t].resize(1, 4);  // station: −∂f/∂p, and ∂f/∂ω
     J[t].leftCols<3>() = -J_value_p;
     J[t](0, 3) = kind.uses_orientation ? 1.0 : 0.0;
@@ -346,8 +350,8 @@ Eigen::MatrixXd Network::dense_jacobian(Linearization const& lin) const {
     ObservationBlock const& block = blocks_[b];
     for (int t = 0; t < block.touched; ++t) {
       ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[static_cast<std::size_t>(t)]];
-      A.block(static_cast<Eigen::Index>(block.first_row), static_cast<Eigen::Index>(pb.offset), block.rows, pb.dim) =
-          lin.J[b][static_cast<std::size_t>(t)];
+      A.block(static_cast<Eigen::Index>(block.first_row), static_cast<Eigen::Index>(pb.offset), block.rows,
+              pb.dim) = lin.J[b][static_cast<std::size_t>(t)];
     }
   }
   return A;
@@ -360,7 +364,8 @@ Eigen::RowVectorXd Network::jacobian_row(Linearization const& lin, std::size_t i
   int const r = static_cast<int>(i - block.first_row);
   for (int t = 0; t < block.touched; ++t) {
     ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[static_cast<std::size_t>(t)]];
-    row.segment(static_cast<Eigen::Index>(pb.offset), pb.dim) = lin.J[o.block][static_cast<std::size_t>(t)].row(r);
+    row.segment(static_cast<Eigen::Index>(pb.offset), pb.dim) =
+        lin.J[o.block][static_cast<std::size_t>(t)].row(r);
   }
   return row;
 }

@@ -150,7 +150,8 @@ std::string text_report(Result const& r) {
     if (!point.parameter) continue;
     auto const j = static_cast<Eigen::Index>(*point.parameter);
     Eigen::Vector3d const xyz = net.point_position(adj.x, p);
-    Eigen::Vector3d const sd = adj.Q(static_cast<std::size_t>(j), 3).diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
+    Eigen::Vector3d const sd =
+        adj.Q(static_cast<std::size_t>(j), 3).diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
     out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}\n", point.name,
                        xyz.x(), xyz.y(), xyz.z(), sd.x(), sd.y(), sd.z());
   }
@@ -158,7 +159,8 @@ std::string text_report(Result const& r) {
   for (std::size_t s = 0; s < net.stations().size(); ++s) {
     auto const j = static_cast<Eigen::Index>(net.stations()[s].parameter);
     Eigen::Vector3d const xyz = net.station_position(adj.x, s);
-    Eigen::Vector3d const sd = adj.Q(static_cast<std::size_t>(j), 3).diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
+    Eigen::Vector3d const sd =
+        adj.Q(static_cast<std::size_t>(j), 3).diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
     out += fmt::format(
         "  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}   orientation {:.6f} {} "
         "± {:.1f}{}\n",
@@ -170,13 +172,13 @@ std::string text_report(Result const& r) {
     auto const j = static_cast<Eigen::Index>(*t);
     Eigen::Vector2d const rp = net.tilt(adj.x);
     int const decimals = r.survey.angle_unit == AngleUnit::rad ? 7 : 5;  // ~0.02" either way
-    out += fmt::format("TILT of the marker frame ({}): roll {:.{}f} ± {:.{}f}, pitch {:.{}f} ± {:.{}f} {}\n",
-                       r.survey.tilt.mode == Tilt::Mode::free ? "free" : "observed",
-                       from_rad(rp[0], r.survey.angle_unit), decimals,
-                       from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(0, 0) * vf), r.survey.angle_unit), decimals,
-                       from_rad(rp[1], r.survey.angle_unit), decimals,
-                       from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(1, 1) * vf), r.survey.angle_unit), decimals,
-                       name(r.survey.angle_unit));
+    out += fmt::format(
+        "TILT of the marker frame ({}): roll {:.{}f} ± {:.{}f}, pitch {:.{}f} ± {:.{}f} {}\n",
+        r.survey.tilt.mode == Tilt::Mode::free ? "free" : "observed", from_rad(rp[0], r.survey.angle_unit),
+        decimals, from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(0, 0) * vf), r.survey.angle_unit),
+        decimals, from_rad(rp[1], r.survey.angle_unit), decimals,
+        from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(1, 1) * vf), r.survey.angle_unit), decimals,
+        name(r.survey.angle_unit));
   }
   out += "\n";
 

@@ -85,7 +85,8 @@ Eigen::VectorXd step(model::Network const& net, Elimination const& elim, Factore
           dxs.segment(static_cast<Eigen::Index>(*elim.reduced_offset[el.reduced_blocks[k]]),
                       pblocks[el.reduced_blocks[k]].dim);
     }
-    dx.segment<3>(static_cast<Eigen::Index>(pblocks[el.parameter_block].offset)) = pf.R_pinv * (pf.y - pf.R_ps * loc);
+    dx.segment<3>(static_cast<Eigen::Index>(pblocks[el.parameter_block].offset)) =
+        pf.R_pinv * (pf.y - pf.R_ps * loc);
   }
   return dx;
 }
@@ -126,7 +127,8 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
         }
         Eigen::Vector3d const moved = -pf.R_pinv * pf.R_ps * loc;
         Eigen::Vector3d scaled_moved;
-        for (int c = 0; c < 3; ++c) scaled_moved[c] = pf.column_norm[c] > 0.0 ? pf.column_norm[c] * moved[c] : moved[c];
+        for (int c = 0; c < 3; ++c)
+          scaled_moved[c] = pf.column_norm[c] > 0.0 ? pf.column_norm[c] * moved[c] : moved[c];
         full.segment<3>(static_cast<Eigen::Index>(pblocks[el.parameter_block].offset)) = scaled_moved;
       }
       if (full.norm() > 0.0) directions.push_back(full / full.norm());
@@ -151,7 +153,8 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
       list += list.empty() ? what : ", " + what;
     }
     std::string line;
-    for (std::string const& owner : order) line += (line.empty() ? "" : "; ") + owner + ": " + by_owner[owner];
+    for (std::string const& owner : order)
+      line += (line.empty() ? "" : "; ") + owner + ": " + by_owner[owner];
     if (!line.empty() && std::find(lines.begin(), lines.end(), line) == lines.end()) {
       lines.push_back(line);
       summary.undetermined_sets.push_back(set);
@@ -220,17 +223,20 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   bool converged = false;
   for (int iteration = 1; iteration <= options.max_iterations && !converged; ++iteration) {
     if (!std::isfinite(state.cost)) {
-      finish(Termination::diverged, fmt::format("the residuals became non-finite at iteration {}", iteration));
+      finish(Termination::diverged,
+             fmt::format("the residuals became non-finite at iteration {}", iteration));
       break;
     }
     Factored const f = factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
     if (!f.ok()) {
       undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
-      finish(Termination::rank_deficient,
-             f.points_determined
-                 ? fmt::format("the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
-                               f.cholesky.smallest_pivot(), options.rank_tolerance)
-                 : "the observations do not determine every unknown point");
+      finish(
+          Termination::rank_deficient,
+          f.points_determined
+              ? fmt::format(
+                    "the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
+                    f.cholesky.smallest_pivot(), options.rank_tolerance)
+              : "the observations do not determine every unknown point");
       break;
     }
     // Gauss–Newton step (Eq. M18). When it raises the cost, first shorter steps along it (the
@@ -246,12 +252,14 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       // A step below the convergence threshold is taken even if rounding raised the cost by a hair:
       // near an exact fit the cost is at the level of rounding noise and cannot decrease reliably.
       bool const negligible = step_size_m(network, dx, sight_m) < options.convergence_m;
-      return std::isfinite(trial.cost) && (negligible || trial.cost <= state.cost * (1.0 + kCostRoundingSlack));
+      return std::isfinite(trial.cost) &&
+             (negligible || trial.cost <= state.cost * (1.0 + kCostRoundingSlack));
     };
     Eigen::VectorXd const gauss_newton = step(network, elim, f);
     double fraction = 1.0;
     if (damping == 0.0) {
-      for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0) accepted = try_step(fraction * gauss_newton);
+      for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0)
+        accepted = try_step(fraction * gauss_newton);
       if (!accepted) damping = kInitialDamping;
     }
     while (!accepted && damping <= kMaxDamping) {
@@ -260,10 +268,12 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       if (!accepted) damping *= 10.0;
     }
     double const size_m = step_size_m(network, dx, sight_m);
-    summary.iterations.push_back({iteration, state.cost, size_m, damping, damping == 0.0 ? fraction * 2.0 : 1.0});
+    summary.iterations.push_back(
+        {iteration, state.cost, size_m, damping, damping == 0.0 ? fraction * 2.0 : 1.0});
     if (!accepted) {
       finish(Termination::diverged,
-             fmt::format("no step reduced the weighted sum of squares {:.6g} at iteration {}", state.cost, iteration));
+             fmt::format("no step reduced the weighted sum of squares {:.6g} at iteration {}", state.cost,
+                         iteration));
       break;
     }
     adj.x += dx;
@@ -274,8 +284,9 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     double const gauss_newton_m = step_size_m(network, gauss_newton, sight_m);
     converged = gauss_newton_m < options.convergence_m;
     if (converged) {
-      finish(Termination::converged, fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m",
-                                                 iteration, gauss_newton_m, options.convergence_m));
+      finish(Termination::converged,
+             fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m", iteration,
+                         gauss_newton_m, options.convergence_m));
     } else if (iteration == options.max_iterations) {
       finish(Termination::max_iterations,
              fmt::format("not converged in {} iterations: the last Gauss-Newton correction {:.2e} m "
@@ -283,7 +294,8 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
                          iteration, gauss_newton_m, options.convergence_m));
     }
   }
-  if (options.max_iterations <= 0) finish(Termination::max_iterations, "max_iterations is 0: nothing was done");
+  if (options.max_iterations <= 0)
+    finish(Termination::max_iterations, "max_iterations is 0: nothing was done");
 
   adj.computed = state.lin.computed;
   adj.residual = state.v;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <optional>
@@ -15,20 +16,29 @@ using model::ObservationKind;
 
 // A pointing's face-one values from one station to one point, averaged over repeated rows
 // (directions as a circular mean).
+// A slant distance and zenith angle also follow from a horizontal distance and a height
+// difference (Eqs. M7a, M7b): D = hypot(H, dh), z = atan2(H, dh).
 struct Polar {
-  double distance_sum = 0.0, zenith_sum = 0.0;
-  int distances = 0, zeniths = 0;
+  double distance_sum = 0.0, zenith_sum = 0.0, hdist_sum = 0.0, dh_sum = 0.0;
+  int distances = 0, zeniths = 0, hdists = 0, dhs = 0;
   std::complex<double> direction_sum{0.0, 0.0};
   [[nodiscard]] std::optional<double> distance() const {
-    return distances ? std::optional(distance_sum / distances) : std::nullopt;
+    if (distances) return distance_sum / distances;
+    if (hdists && dhs) return std::hypot(hdist_sum / hdists, dh_sum / dhs);
+    if (hdists && zeniths && std::sin(zenith_sum / zeniths) > 0.0)
+      return hdist_sum / hdists / std::sin(zenith_sum / zeniths);
+    return std::nullopt;
   }
   [[nodiscard]] std::optional<double> zenith() const {
-    return zeniths ? std::optional(zenith_sum / zeniths) : std::nullopt;
+    if (zeniths) return zenith_sum / zeniths;
+    if (hdists && dhs) return std::atan2(hdist_sum / hdists, dh_sum / dhs);
+    if (distances && dhs) return std::acos(std::clamp(dh_sum / dhs / (distance_sum / distances), -1.0, 1.0));
+    return std::nullopt;
   }
   [[nodiscard]] std::optional<double> direction() const {
     return std::abs(direction_sum) > 0.0 ? std::optional(std::arg(direction_sum)) : std::nullopt;
   }
-  [[nodiscard]] bool full() const { return distances && zeniths && std::abs(direction_sum) > 0.0; }
+  [[nodiscard]] bool full() const { return distance() && zenith() && std::abs(direction_sum) > 0.0; }
 };
 
 // The level-frame vector (Eq. M23) of a pointing at azimuth `azimuth_rad`.
@@ -179,6 +189,8 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     if (o.kind == ObservationKind::distance) pp.distance_sum += o.value, ++pp.distances;
     if (o.kind == ObservationKind::zenith) pp.zenith_sum += o.value, ++pp.zeniths;
     if (o.kind == ObservationKind::direction) pp.direction_sum += std::polar(1.0, o.value);
+    if (o.kind == ObservationKind::hdist) pp.hdist_sum += o.value, ++pp.hdists;
+    if (o.kind == ObservationKind::dh) pp.dh_sum += o.value, ++pp.dhs;
   }
 
   std::vector<std::optional<Pose>> pose(stations.size());

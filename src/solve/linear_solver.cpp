@@ -45,7 +45,8 @@ Eigen::MatrixXd DenseCholesky::inverse() const {
   auto const m = L_.rows();
 #ifdef LEVERARM_HAVE_LAPACKE
   Eigen::MatrixXd inv = L_;
-  if (m > 0) LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), inv.data(), static_cast<lapack_int>(m));
+  if (m > 0)
+    LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), inv.data(), static_cast<lapack_int>(m));
   inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
   return inv;
 #else

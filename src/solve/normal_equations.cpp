@@ -18,11 +18,13 @@ Elimination Elimination::of(model::Network const& network) {
   // A point block is eliminated unless an observation block touches it together with another
   // point block (then both stay in the reduced system).
   std::vector<bool> eliminate(pblocks.size(), false);
-  for (std::size_t b = 0; b < pblocks.size(); ++b) eliminate[b] = pblocks[b].owner == ParameterInfo::Owner::point;
+  for (std::size_t b = 0; b < pblocks.size(); ++b)
+    eliminate[b] = pblocks[b].owner == ParameterInfo::Owner::point;
   for (auto const& ob : oblocks) {
     int points = 0;
     for (int t = 0; t < ob.touched; ++t)
-      points += pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]].owner == ParameterInfo::Owner::point;
+      points +=
+          pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]].owner == ParameterInfo::Owner::point;
     if (points < 2) continue;
     for (int t = 0; t < ob.touched; ++t) eliminate[ob.parameter_blocks[static_cast<std::size_t>(t)]] = false;
   }
@@ -70,7 +72,8 @@ Elimination Elimination::of(model::Network const& network) {
 namespace {
 
 // Adds Bᵀ B (B: rows × local columns, mapped to the reduced system by `offsets`) and Bᵀ b.
-void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B, Eigen::Ref<Eigen::VectorXd const> const& b,
+void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
+              Eigen::Ref<Eigen::VectorXd const> const& b,
               std::vector<std::pair<std::size_t, int>> const& segments) {
   Eigen::MatrixXd const G = B.transpose() * B;
   Eigen::VectorXd const g = B.transpose() * b;
@@ -78,7 +81,8 @@ void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B, E
   for (auto const& [oi, di] : segments) {
     int lj = 0;
     for (auto const& [oj, dj] : segments) {
-      ne.S.block(static_cast<Eigen::Index>(oi), static_cast<Eigen::Index>(oj), di, dj) += G.block(li, lj, di, dj);
+      ne.S.block(static_cast<Eigen::Index>(oi), static_cast<Eigen::Index>(oj), di, dj) +=
+          G.block(li, lj, di, dj);
       lj += dj;
     }
     ne.rhs.segment(static_cast<Eigen::Index>(oi), di) += g.segment(li, di);
@@ -107,14 +111,15 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     int cols = 0;
     for (int t = 0; t < ob.touched; ++t) {
       auto const& pb = pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]];
-      segments.emplace_back(*elimination.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(t)]], pb.dim);
+      segments.emplace_back(*elimination.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(t)]],
+                            pb.dim);
       cols += pb.dim;
     }
     Eigen::MatrixXd B(ob.rows, cols);
     Eigen::VectorXd b(ob.rows);
-    int c = 0;
+    Eigen::Index c = 0;
     for (int t = 0; t < ob.touched; ++t) {
-      int const dim = lin.J[k][static_cast<std::size_t>(t)].cols();
+      auto const dim = lin.J[k][static_cast<std::size_t>(t)].cols();
       B.middleCols(c, dim) = lin.J[k][static_cast<std::size_t>(t)];
       c += dim;
     }
@@ -170,7 +175,8 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     Eigen::MatrixXd const top = U.transpose() * T.topRightCorner(3, cols - 3);  // rotated [R_ps | y]
     std::vector<std::pair<std::size_t, int>> segments;
     for (std::size_t s = 0; s < el.reduced_blocks.size(); ++s)
-      segments.emplace_back(*elimination.reduced_offset[el.reduced_blocks[s]], pblocks[el.reduced_blocks[s]].dim);
+      segments.emplace_back(*elimination.reduced_offset[el.reduced_blocks[s]],
+                            pblocks[el.reduced_blocks[s]].dim);
     pf.R_pinv.setZero();
     for (int j = 0; j < 3; ++j) {
       if (sv[j] > kPointRankTolerance * sv[0] && sv[0] > 0.0) {
@@ -183,7 +189,9 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     }
     pf.R_ps = T.block(0, 3, 3, el.local_dim);
     pf.y = T.block<3, 1>(0, cols - 1);
-    if (T.rows() > 3) add_gram(ne, T.block(3, 3, T.rows() - 3, el.local_dim), T.block(3, cols - 1, T.rows() - 3, 1), segments);
+    if (T.rows() > 3)
+      add_gram(ne, T.block(3, 3, T.rows() - 3, el.local_dim), T.block(3, cols - 1, T.rows() - 3, 1),
+               segments);
   }
   if (damping > 0.0) ne.S.diagonal() *= 1.0 + damping;
   return ne;
@@ -202,6 +210,7 @@ Covariance::Covariance(model::Network const& network, Elimination elimination, N
   K_.resize(count);
   own_.resize(count);
   Qps_.resize(count);
+  Qloc_.resize(count);
   for (std::size_t e = 0; e < count; ++e) {
     auto const& el = elimination_.eliminated[e];
     PointFactor const& pf = normal.points[e];
@@ -215,17 +224,17 @@ Covariance::Covariance(model::Network const& network, Elimination elimination, N
                     parameter_blocks_[el.reduced_blocks[b]].dim) =
             Qss_.block(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[a]]),
                        static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[b]]),
-                       parameter_blocks_[el.reduced_blocks[a]].dim, parameter_blocks_[el.reduced_blocks[b]].dim);
+                       parameter_blocks_[el.reduced_blocks[a]].dim,
+                       parameter_blocks_[el.reduced_blocks[b]].dim);
       }
     }
     Qps_[e] = -K_[e] * Q_loc;
     Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();
+    Qloc_[e] = std::move(Q_loc);
   }
 }
 
-Eigen::MatrixXd const& Covariance::reduced_row(std::size_t q) const {
-  auto const it = reduced_rows_.find(q);
-  if (it != reduced_rows_.end()) return it->second;
+Eigen::MatrixXd Covariance::reduced_row(std::size_t q) const {
   auto const m = static_cast<Eigen::Index>(elimination_.reduced_dim);
   Eigen::MatrixXd row;
   if (auto const off = elimination_.reduced_offset[q]) {
@@ -237,11 +246,12 @@ Eigen::MatrixXd const& Covariance::reduced_row(std::size_t q) const {
     row = Eigen::MatrixXd::Zero(3, m);
     for (std::size_t a = 0; a < el.reduced_blocks.size(); ++a) {
       int const dim = parameter_blocks_[el.reduced_blocks[a]].dim;
-      row -= K_[e].middleCols(el.local_offset[a], dim) *
-             Qss_.middleRows(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[a]]), dim);
+      row -=
+          K_[e].middleCols(el.local_offset[a], dim) *
+          Qss_.middleRows(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[a]]), dim);
     }
   }
-  return reduced_rows_.emplace(q, std::move(row)).first->second;
+  return row;
 }
 
 Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
@@ -270,12 +280,13 @@ Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
   // Two different eliminated points: Q(a, b) = −Q(a, loc_b) K_bᵀ (Eq. M21c).
   auto const eb = static_cast<std::size_t>(elimination_.eliminated_index[b]);
   auto const& el = elimination_.eliminated[eb];
-  Eigen::MatrixXd const& row = reduced_row(a);
+  Eigen::MatrixXd const row = reduced_row(a);
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(da, db);
   for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
     int const dim = parameter_blocks_[el.reduced_blocks[k]].dim;
-    out -= row.middleCols(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[k]]), dim) *
-           K_[eb].middleCols(el.local_offset[k], dim).transpose();
+    out -=
+        row.middleCols(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[k]]), dim) *
+        K_[eb].middleCols(el.local_offset[k], dim).transpose();
   }
   return out;
 }
@@ -284,35 +295,85 @@ Eigen::MatrixXd Covariance::of_parameters(std::size_t first, std::size_t count) 
   std::size_t b = 0;
   while (b + 1 < parameter_blocks_.size() && parameter_blocks_[b + 1].offset <= first) ++b;
   auto const& pb = parameter_blocks_[b];
-  LEVERARM_ASSERT(first + count <= pb.offset + static_cast<std::size_t>(pb.dim), "parameters span two blocks");
-  return block(b, b).block(static_cast<Eigen::Index>(first - pb.offset), static_cast<Eigen::Index>(first - pb.offset),
-                           static_cast<Eigen::Index>(count), static_cast<Eigen::Index>(count));
+  LEVERARM_ASSERT(first + count <= pb.offset + static_cast<std::size_t>(pb.dim),
+                  "parameters span two blocks");
+  return block(b, b).block(static_cast<Eigen::Index>(first - pb.offset),
+                           static_cast<Eigen::Index>(first - pb.offset), static_cast<Eigen::Index>(count),
+                           static_cast<Eigen::Index>(count));
 }
 
 double Covariance::observation(model::Linearization const& lin, std::size_t i) const {
   std::uint32_t const k = block_of_row_[i];
   auto const& ob = blocks_[k];
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
+  int point = -1;
+  for (int t = 0; t < ob.touched; ++t) {
+    int const e = elimination_.eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+    if (e >= 0) point = e;
+  }
+  if (point >= 0) {
+    // a x = a_p R⁺ y + (a_loc − a_p K) x_loc with Cov(y) = I (Eq. M21b): one small quadratic form.
+    auto const e = static_cast<std::size_t>(point);
+    auto const& el = elimination_.eliminated[e];
+    Eigen::RowVector3d a_p = Eigen::RowVector3d::Zero();
+    Eigen::RowVectorXd g = Eigen::RowVectorXd::Zero(el.local_dim);
+    for (int t = 0; t < ob.touched; ++t) {
+      std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
+      auto const& J = lin.J[k][static_cast<std::size_t>(t)];
+      if (pb == el.parameter_block) {
+        a_p = J.row(r);
+        continue;
+      }
+      auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
+      g.segment(el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())], J.cols()) =
+          J.row(r);
+    }
+    g -= a_p * K_[e];
+    return (a_p * own_[e]).dot(a_p) + (g * Qloc_[e]).dot(g);
+  }
   double q = 0.0;
   for (int t = 0; t < ob.touched; ++t) {
-    Eigen::RowVectorXd const at = lin.J[k][static_cast<std::size_t>(t)].row(r);
+    auto const ot = static_cast<Eigen::Index>(
+        *elimination_.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(t)]]);
+    auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
     for (int u = 0; u < ob.touched; ++u) {
-      Eigen::RowVectorXd const au = lin.J[k][static_cast<std::size_t>(u)].row(r);
-      q += at * block(ob.parameter_blocks[static_cast<std::size_t>(t)], ob.parameter_blocks[static_cast<std::size_t>(u)]) *
-           au.transpose();
+      auto const ou = static_cast<Eigen::Index>(
+          *elimination_.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(u)]]);
+      auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
+      q += (Jt.row(r) * Qss_.block(ot, ou, Jt.cols(), Ju.cols())).dot(Ju.row(r));
     }
   }
   return q;
 }
 
-Eigen::VectorXd Covariance::effect_on(std::size_t q, model::Linearization const& lin, std::size_t i) const {
-  std::uint32_t const k = block_of_row_[i];
-  auto const& ob = blocks_[k];
-  auto const r = static_cast<Eigen::Index>(i - ob.first_row);
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(parameter_blocks_[q].dim);
-  for (int t = 0; t < ob.touched; ++t) {
-    out += block(q, ob.parameter_blocks[static_cast<std::size_t>(t)]) *
-           lin.J[k][static_cast<std::size_t>(t)].row(r).transpose();
+Eigen::MatrixXd Covariance::rows_of(std::size_t q) const {
+  std::size_t u = 0;
+  for (auto const& pb : parameter_blocks_) u += static_cast<std::size_t>(pb.dim);
+  int const dq = parameter_blocks_[q].dim;
+  Eigen::MatrixXd out(dq, static_cast<Eigen::Index>(u));
+  // Over the reduced parameters first; each eliminated point then follows as −Q(q, loc_p) Kᵀ,
+  // or Q_pp for q itself (Eqs. M21b, M21c).
+  Eigen::MatrixXd const reduced = reduced_row(q);
+  for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
+    auto const off = static_cast<Eigen::Index>(parameter_blocks_[b].offset);
+    int const dim = parameter_blocks_[b].dim;
+    if (auto const ro = elimination_.reduced_offset[b]) {
+      out.middleCols(off, dim) = reduced.middleCols(static_cast<Eigen::Index>(*ro), dim);
+      continue;
+    }
+    auto const e = static_cast<std::size_t>(elimination_.eliminated_index[b]);
+    if (b == q) {
+      out.middleCols(off, dim) = Qpp_[e];
+      continue;
+    }
+    auto const& el = elimination_.eliminated[e];
+    Eigen::MatrixXd loc(dq, el.local_dim);
+    for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
+      int const d = parameter_blocks_[el.reduced_blocks[k]].dim;
+      loc.middleCols(el.local_offset[k], d) = reduced.middleCols(
+          static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[k]]), d);
+    }
+    out.middleCols(off, dim) = -loc * K_[e].transpose();
   }
   return out;
 }
@@ -323,8 +384,9 @@ Eigen::MatrixXd Covariance::dense() const {
   Eigen::MatrixXd Q(static_cast<Eigen::Index>(u), static_cast<Eigen::Index>(u));
   for (std::size_t a = 0; a < parameter_blocks_.size(); ++a) {
     for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
-      Q.block(static_cast<Eigen::Index>(parameter_blocks_[a].offset), static_cast<Eigen::Index>(parameter_blocks_[b].offset),
-              parameter_blocks_[a].dim, parameter_blocks_[b].dim) = block(a, b);
+      Q.block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
+              static_cast<Eigen::Index>(parameter_blocks_[b].offset), parameter_blocks_[a].dim,
+              parameter_blocks_[b].dim) = block(a, b);
     }
   }
   return Q;

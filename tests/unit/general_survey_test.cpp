@@ -75,7 +75,8 @@ TEST(GeneralSurveys, MarkerToleranceEntersTheLeverArmCovariance) {
     solve::Adjustment adj = solve::adjust(net, solve::initial_values(net).x, {});
     EXPECT_TRUE(adj.summary.usable());
     auto const j = static_cast<Eigen::Index>(*net.points()[*net.find_point("S1")].parameter);
-    return std::make_pair(Eigen::Vector3d(adj.x.segment<3>(j)), Eigen::Matrix3d(adj.Q(static_cast<std::size_t>(j), 3)));
+    return std::make_pair(Eigen::Vector3d(adj.x.segment<3>(j)),
+                          Eigen::Matrix3d(adj.Q(static_cast<std::size_t>(j), 3)));
   };
   for (int t = 0; t < kTrials; ++t) {
     test::SyntheticOptions opt;

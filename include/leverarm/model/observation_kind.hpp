@@ -29,9 +29,9 @@ struct Observation;
 
 /// The observation equation and stochastic model of a polar kind.
 struct PolarKind {
-  char const* name;        ///< as in the JSON `kind`
-  bool angular;            ///< value in radians (residuals wrapped into (−π, π], Eq. M15)
-  bool uses_orientation;   ///< f = g(d) + ω (directions): ∂f/∂ω = 1 (Eq. M11)
+  char const* name;       ///< as in the JSON `kind`
+  bool angular;           ///< value in radians (residuals wrapped into (−π, π], Eq. M15)
+  bool uses_orientation;  ///< f = g(d) + ω (directions): ∂f/∂ω = 1 (Eq. M11)
   /// f(d) and ∂f/∂d, d the level-frame sight [m].
   Linearized (*evaluate)(Eigen::Vector3d const& d_level);
   /// The a priori variance of observation `o` at sight d (Eq. M10): its base σ (instrument or

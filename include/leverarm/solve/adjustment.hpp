@@ -60,18 +60,18 @@ struct Summary {
 /// and the observation-space vectors are meaningful, and `covariance` is empty.
 struct Adjustment {
   Summary summary;
-  Eigen::VectorXd x;                  ///< parameters (Eq. M12), m and rad
+  Eigen::VectorXd x;  ///< parameters (Eq. M12), m and rad
   /// Qxx = (AᵀPA)⁻¹ for σ0 = 1 [m², rad²] (Eq. M21), blocks on demand.
   std::shared_ptr<Covariance const> covariance;
   model::Linearization linearization;  ///< f(x), σ and the Jacobian blocks at x
-  Eigen::VectorXd computed;  ///< f(x)
-  Eigen::VectorXd residual;  ///< v = f(x) − l (Eq. M15)
-  Eigen::VectorXd sigma;     ///< a priori σ_i at x (Eq. M10)
-  Eigen::VectorXd weight;    ///< p_i = factor_i / σ_i² (factor 0: excluded)
-  Eigen::VectorXd factor;    ///< weight factors used (robust estimation, snooping)
-  double vtpv = 0.0;         ///< Σ p_i v_i²
-  Eigen::Index active = 0;   ///< observations with factor > 0
-  Eigen::Index dof = 0;      ///< active − unknowns (Eq. M22)
+  Eigen::VectorXd computed;            ///< f(x)
+  Eigen::VectorXd residual;            ///< v = f(x) − l (Eq. M15)
+  Eigen::VectorXd sigma;               ///< a priori σ_i at x (Eq. M10)
+  Eigen::VectorXd weight;              ///< p_i = factor_i / σ_i² (factor 0: excluded)
+  Eigen::VectorXd factor;              ///< weight factors used (robust estimation, snooping)
+  double vtpv = 0.0;                   ///< Σ p_i v_i²
+  Eigen::Index active = 0;             ///< observations with factor > 0
+  Eigen::Index dof = 0;                ///< active − unknowns (Eq. M22)
 
   /// Qxx of `count` consecutive parameters from `first` within one parameter block.
   [[nodiscard]] Eigen::MatrixXd Q(std::size_t first, std::size_t count) const {

@@ -38,7 +38,7 @@ struct Elimination {
     int local_dim = 0;
   };
   std::vector<std::optional<std::size_t>> reduced_offset;  ///< per parameter block; empty if eliminated
-  std::vector<int> eliminated_index;                        ///< per parameter block; −1 if reduced
+  std::vector<int> eliminated_index;                       ///< per parameter block; −1 if reduced
   std::vector<Eliminated> eliminated;
   std::vector<std::uint32_t> direct_blocks;  ///< observation blocks that touch no eliminated block
   std::size_t reduced_dim = 0;
@@ -58,17 +58,19 @@ struct PointFactor {
 
 /// The normal equations at one linearization, point blocks eliminated.
 struct NormalEquations {
-  Eigen::MatrixXd S;    ///< reduced normal matrix (Schur complement), unscaled
-  Eigen::VectorXd rhs;  ///< reduced right-hand side
+  Eigen::MatrixXd S;                ///< reduced normal matrix (Schur complement), unscaled
+  Eigen::VectorXd rhs;              ///< reduced right-hand side
   std::vector<PointFactor> points;  ///< per Elimination::eliminated
 };
 
 /// Builds the normal equations of −(whitened v) ~ (whitened A) Δx with weights `weight`
 /// (p_i = factor_i / σ_i², Eq. M16) and Levenberg–Marquardt damping λ (Eq. M19'): each point's
 /// rows get λ·diag(N_pp), the reduced matrix λ·diag(S).
-[[nodiscard]] NormalEquations build_normal_equations(model::Network const& network, Elimination const& elimination,
-                                                     model::Linearization const& lin, Eigen::VectorXd const& v,
-                                                     Eigen::VectorXd const& weight, double damping = 0.0);
+[[nodiscard]] NormalEquations build_normal_equations(model::Network const& network,
+                                                     Elimination const& elimination,
+                                                     model::Linearization const& lin,
+                                                     Eigen::VectorXd const& v, Eigen::VectorXd const& weight,
+                                                     double damping = 0.0);
 
 /// Singular values of a point's R_pp below this fraction of its largest are a rank defect of
 /// that point alone (Eq. M19a). R_pp comes from a QR of the rows, accurate to ε·σ_max ≈ 1e-16
@@ -88,25 +90,26 @@ class Covariance {
   [[nodiscard]] Eigen::MatrixXd of_parameters(std::size_t first, std::size_t count) const;
   /// a_i Qxx a_iᵀ: the cofactor of the adjusted observation i (Eq. M29).
   [[nodiscard]] double observation(model::Linearization const& lin, std::size_t i) const;
-  /// Qxx a_iᵀ restricted to parameter block q (dim_q): how observation i moves block q (Eq. M39).
-  [[nodiscard]] Eigen::VectorXd effect_on(std::size_t q, model::Linearization const& lin, std::size_t i) const;
+  /// Q(q, :): the rows of Qxx of parameter block q over all parameters (dim_q × u), for the
+  /// effect of every observation on one block (Eq. M39): Q(q, :) a_iᵀ.
+  [[nodiscard]] Eigen::MatrixXd rows_of(std::size_t q) const;
   /// The whole Qxx, dense (u × u): for tests and small problems only.
   [[nodiscard]] Eigen::MatrixXd dense() const;
 
  private:
-  // Q(q, :) over the reduced parameters (dim_q × m), cached per asked block.
-  Eigen::MatrixXd const& reduced_row(std::size_t q) const;
+  // Q(q, :) over the reduced parameters (dim_q × m).
+  [[nodiscard]] Eigen::MatrixXd reduced_row(std::size_t q) const;
   // The network's structure, copied: a Covariance outlives moves of the Network it came from.
   std::vector<model::ParameterBlock> parameter_blocks_;
   std::vector<model::ObservationBlock> blocks_;
   std::vector<std::uint32_t> block_of_row_;
   Elimination elimination_;
   Eigen::MatrixXd Qss_;
-  std::vector<Eigen::Matrix3d> Qpp_;    // per eliminated point (Eq. M21b)
-  std::vector<Eigen::MatrixXd> K_;      // R⁺ R_ps per eliminated point (3 × local_dim)
-  std::vector<Eigen::Matrix3d> own_;    // R⁺ R⁺ᵀ per eliminated point
-  std::vector<Eigen::MatrixXd> Qps_;    // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
-  mutable std::map<std::size_t, Eigen::MatrixXd> reduced_rows_;
+  std::vector<Eigen::Matrix3d> Qpp_;   // per eliminated point (Eq. M21b)
+  std::vector<Eigen::MatrixXd> K_;     // R⁺ R_ps per eliminated point (3 × local_dim)
+  std::vector<Eigen::Matrix3d> own_;   // R⁺ R⁺ᵀ per eliminated point
+  std::vector<Eigen::MatrixXd> Qps_;   // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
+  std::vector<Eigen::MatrixXd> Qloc_;  // Q_ss over loc_p per eliminated point
 };
 
 }  // namespace leverarm::solve

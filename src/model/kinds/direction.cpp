@@ -2,8 +2,8 @@
 #include <cmath>
 
 #include "kinds.hpp"
-#include "leverarm/model/network.hpp"
 #include "leverarm/core/angle.hpp"
+#include "leverarm/model/network.hpp"
 
 namespace leverarm::model {
 

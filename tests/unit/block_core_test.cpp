@@ -1,0 +1,204 @@
+// The core of blocks (issue 7): the eliminated-points solver against the dense normal equations,
+// the kinds added as one file each (hdist, dh), targets near the zenith, larger networks.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "leverarm/model/network.hpp"
+#include "leverarm/solve/adjustment.hpp"
+#include "leverarm/solve/initial_values.hpp"
+#include "leverarm/solve_survey.hpp"
+#include "support/numdiff.hpp"
+#include "support/synthetic_network.hpp"
+#include "support/synthetic_survey.hpp"
+
+namespace leverarm {
+namespace {
+
+// The dense reference: N = AᵀPA from the dense Jacobian, inverted by a pivoted LDLᵀ, and the
+// redundancy numbers r_i = 1 − p_i a_i N⁻¹ a_iᵀ (Eq. M30) from it. Both sides compute the same
+// quantities by different factorizations; their rounding differs by ~cond·ε ≈ 1e-12 relative
+// for these surveys, so 1e-9 relative leaves three orders of margin.
+constexpr double kDenseAgreement = 1e-9;
+
+struct DenseReference {
+  Eigen::MatrixXd Qxx;
+  Eigen::VectorXd redundancy;
+};
+
+DenseReference dense_reference(model::Network const& net, solve::Adjustment const& adj) {
+  Eigen::MatrixXd const A = net.dense_jacobian(adj.linearization);
+  Eigen::MatrixXd const N = A.transpose() * adj.weight.asDiagonal() * A;
+  DenseReference ref;
+  ref.Qxx = N.ldlt().solve(Eigen::MatrixXd::Identity(N.rows(), N.cols()));
+  ref.redundancy.resize(A.rows());
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    ref.redundancy[i] = 1.0 - adj.weight[i] * A.row(i) * ref.Qxx * A.row(i).transpose();
+  return ref;
+}
+
+double relative(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+
+TEST(BlockCore, EliminatedPointsEqualDenseNormalEquations) {
+  int compared = 0;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    test::SyntheticOptions opt;
+    opt.seed = 700 + seed;
+    opt.stations = 1 + static_cast<int>(seed % 4);
+    opt.sensors = 1 + static_cast<int>(seed % 3);
+    opt.noise = true;
+    opt.tilt = seed % 3 == 0 ? Tilt::Mode::free : (seed % 3 == 1 ? Tilt::Mode::observed : Tilt::Mode::level);
+    opt.roll_rad = 0.01;
+    opt.pitch_rad = -0.02;
+    opt.marker_sigma_m = seed % 2 ? 0.5e-3 : 0.0;
+    test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
+    model::Network const net = model::Network::from_survey(syn.survey);
+    solve::Adjustment const adj = solve::adjust(net, solve::initial_values(net).x, {});
+    ASSERT_TRUE(adj.summary.usable()) << "seed " << seed << ": " << adj.summary.message;
+    DenseReference const ref = dense_reference(net, adj);
+    Eigen::MatrixXd const Q = adj.covariance->dense();
+    for (Eigen::Index j = 0; j < Q.rows(); ++j) {
+      // σ of every parameter, and every covariance relative to the σ of its pair.
+      EXPECT_LT(relative(std::sqrt(Q(j, j)), std::sqrt(ref.Qxx(j, j))), kDenseAgreement)
+          << "seed " << seed << " j " << j;
+      for (Eigen::Index k = 0; k < Q.cols(); ++k) {
+        double const scale = std::sqrt(ref.Qxx(j, j) * ref.Qxx(k, k));
+        EXPECT_LT(std::abs(Q(j, k) - ref.Qxx(j, k)) / scale, kDenseAgreement);
+      }
+    }
+    for (std::size_t i = 0; i < net.observations().size(); ++i) {
+      double const r =
+          1.0 - adj.weight[static_cast<Eigen::Index>(i)] * adj.covariance->observation(adj.linearization, i);
+      EXPECT_LT(std::abs(r - ref.redundancy[static_cast<Eigen::Index>(i)]), kDenseAgreement)
+          << "seed " << seed << " row " << i;
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 12);
+}
+
+TEST(BlockCore, SyntheticNetworkEqualsDenseAndRecoversSigma0) {
+  test::NetworkSize size;
+  size.stations = 12;
+  size.fixed = 60;
+  size.unknown = 15;
+  size.k = 12;
+  size.m = 6;
+  size.side_m = 80.0;
+  Survey const s = test::make_synthetic_network(size);
+  Result const r = solve_survey(s);
+  ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
+  // 12 stations × 18 rows × 3 values, 12·4 + 15·3 unknowns: f = 648 − 93 = 555; σ̂0 of a survey
+  // drawn from its own σ lies within 1 ± 3·sqrt(1/(2f)) = 1 ± 0.09 (3 standard errors).
+  EXPECT_EQ(r.adjustment.dof, 555);
+  EXPECT_NEAR(*r.sigma0, 1.0, 0.09);
+  DenseReference const ref = dense_reference(r.network, r.adjustment);
+  for (std::size_t i = 0; i < r.tests.size(); ++i)
+    EXPECT_LT(std::abs(r.tests[i].redundancy - ref.redundancy[static_cast<Eigen::Index>(i)]),
+              kDenseAgreement);
+  EXPECT_LT(
+      (r.adjustment.covariance->dense() - ref.Qxx).cwiseAbs().maxCoeff() / ref.Qxx.diagonal().maxCoeff(),
+      kDenseAgreement);
+}
+
+// A target straight above or below a station is determined by its distance and zenith angle
+// even though its direction's gradient is 1/h: the rank test must not call it undetermined.
+TEST(BlockCore, TargetsArcSecondsFromTheZenithAreSolved) {
+  for (double offset_arcsec : {1.0, 10.0, 60.0}) {
+    for (double up : {1.0, -1.0}) {
+      test::SyntheticOptions opt;
+      opt.seed = 41;
+      opt.stations = 2;
+      opt.sensors = 1;
+      test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+      Survey& s = syn.survey;
+      // Put the sensor 1.5 m above (or below) station 1, offset_arcsec from its vertical.
+      double const off = 1.5 * std::tan(offset_arcsec * kArcsecond_rad);
+      Eigen::Vector3d const truth = syn.station_truth[0] + Eigen::Vector3d(off * 0.6, off * 0.8, -up * 1.5);
+      std::string const name = s.targets[0].name;
+      syn.truth[name] = truth;
+      s.targets[0].approx_m.reset();
+      for (std::size_t st = 0; st < s.stations.size(); ++st) {
+        for (Pointing& row : s.stations[st].pointings) {
+          if (row.target != name) continue;
+          Eigen::Vector3d const polar =
+              test::exact_polar(s.frame, 0.0, 0.0, syn.station_truth[st], syn.orientation_truth[st], truth);
+          row.distance_m = polar[0];
+          row.direction_rad = polar[1];
+          row.zenith_rad = polar[2];
+        }
+      }
+      s.options.convergence_m = 1e-10;
+      Result const r = solve_survey(s);
+      ASSERT_TRUE(r.usable()) << offset_arcsec << "\" " << (up > 0 ? "above" : "below") << ": "
+                              << r.adjustment.summary.message;
+      auto const p = *r.network.find_point(name);
+      // Exact observations: the solution is the truth to rounding (1e-9 m, as the round trips).
+      EXPECT_LT((r.network.point_position(r.adjustment.x, p) - truth).norm(), 1e-9) << offset_arcsec;
+    }
+  }
+}
+
+// hdist and dh (Eqs. M7a, M7b): their Jacobians against central differences, and a survey that
+// measures them instead of slant distances and zenith angles solves back to its truth.
+TEST(BlockCore, HorizontalDistanceAndHeightDifference) {
+  constexpr double kJacobianTol = 1e-8;  // h = 1e-6 m on 3–12 m sights: truncation ~1e-13, rounding ~1e-10
+  test::SyntheticOptions opt;
+  opt.seed = 5;
+  opt.stations = 2;
+  opt.sensors = 2;
+  test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+  for (std::size_t st = 0; st < syn.survey.stations.size(); ++st) {
+    for (Pointing& row : syn.survey.stations[st].pointings) {
+      Eigen::Vector3d const d = syn.truth.at(row.target) - syn.station_truth[st];  // FRD, level: z down
+      row.hdist_m = std::hypot(d.x(), d.y());
+      row.dh_m = -d.z();
+      row.distance_m.reset();
+      row.zenith_rad.reset();
+    }
+  }
+  syn.survey.options.convergence_m = 1e-10;
+  model::Network const net = model::Network::from_survey(syn.survey);
+  Eigen::VectorXd x = solve::initial_values(net).x;
+  auto f = [&](Eigen::VectorXd const& xx) { return Eigen::VectorXd(net.evaluate(xx).computed); };
+  Eigen::MatrixXd const numeric = test::central_diff(f, x, 1e-6);
+  Eigen::MatrixXd const analytic = net.dense_jacobian(net.linearize(x));
+  for (Eigen::Index i = 0; i < numeric.rows(); ++i) {
+    if (net.observations()[static_cast<std::size_t>(i)].kind == model::ObservationKind::direction) continue;
+    EXPECT_LT((numeric.row(i) - analytic.row(i)).cwiseAbs().maxCoeff(), kJacobianTol) << "row " << i;
+  }
+  Result const r = solve_survey(syn.survey);
+  ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
+  for (SensorResult const& sensor : r.sensors) {
+    EXPECT_LT((sensor.lever_arm_imu_m - (syn.truth.at(sensor.name) - syn.survey.imu.origin_m)).norm(), 1e-9);
+  }
+  // σ_dh defaults to the zenith angle's effect H·σ_z at the current sight (Eq. M10b).
+  for (std::size_t i = 0; i < net.observations().size(); ++i) {
+    auto const& o = net.observations()[i];
+    if (o.kind != model::ObservationKind::dh) continue;
+    double const h = r.adjustment.computed[static_cast<Eigen::Index>(i) - 1];  // its row's hdist
+    EXPECT_NEAR(r.adjustment.sigma[static_cast<Eigen::Index>(i)],
+                h * syn.survey.instrument.zenith_rad.value(), 1e-15);
+  }
+}
+
+TEST(BlockCore, NotConvergedMessageNamesACorrectionAboveTheLimit) {
+  test::SyntheticOptions opt;
+  opt.seed = 3;
+  opt.approximations = false;
+  test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
+  model::Network const net = model::Network::from_survey(syn.survey);
+  solve::SolveOptions options;
+  options.max_iterations = 1;
+  options.convergence_m = 1e-12;
+  Eigen::VectorXd x0 = solve::initial_values(net).x;
+  x0.head<3>() += Eigen::Vector3d(0.05, -0.03, 0.02);
+  solve::Adjustment const adj = solve::adjust(net, x0, options);
+  ASSERT_EQ(adj.summary.termination, solve::Termination::max_iterations);
+  double const printed = std::stod(adj.summary.message.substr(adj.summary.message.find("correction ") + 11));
+  EXPECT_GE(printed, options.convergence_m) << adj.summary.message;
+}
+
+}  // namespace
+}  // namespace leverarm
