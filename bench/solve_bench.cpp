@@ -6,6 +6,7 @@
 #include "leverarm/solve/adjustment.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "support/synthetic_network.hpp"
 #include "support/synthetic_survey.hpp"
 
 namespace {
@@ -22,6 +23,61 @@ void BM_SeedPaperWholeJob(benchmark::State& state) {
 }
 BENCHMARK(BM_SeedPaperWholeJob)->Unit(benchmark::kMicrosecond);
 
+// The whole job on the seed paper without reading the file: model, start, adjust, tests, VCE,
+// lever arm.
+void BM_SeedPaperSolveInProcess(benchmark::State& state) {
+  Survey const survey = io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/corrected.yaml");
+  for (auto _ : state) {
+    Result r = solve_survey(survey);
+    benchmark::DoNotOptimize(r.adjustment.x.data());
+  }
+}
+BENCHMARK(BM_SeedPaperSolveInProcess)->Unit(benchmark::kMicrosecond);
+
+// The synthetic networks of issue 7, (S, F, U, k, m, L): the adjustment alone and the whole job.
+test::NetworkSize network_size(std::int64_t which) {
+  switch (which) {
+    case 0:
+      return {50, 200, 10, 40, 10, 60.0, 7};
+    case 1:
+      return {200, 1000, 200, 40, 10, 300.0, 7};
+    default:
+      return {500, 2000, 1000, 40, 20, 600.0, 7};
+  }
+}
+
+void BM_NetworkAdjust(benchmark::State& state) {
+  Survey const s = test::make_synthetic_network(network_size(state.range(0)));
+  model::Network const net = model::Network::from_survey(s);
+  Eigen::VectorXd const x0 = solve::initial_values(net).x;
+  for (auto _ : state) {
+    solve::Adjustment adj = solve::adjust(net, x0, {});
+    benchmark::DoNotOptimize(adj.x.data());
+  }
+  state.counters["unknowns"] = static_cast<double>(net.parameter_count());
+  state.counters["observations"] = static_cast<double>(net.observations().size());
+}
+BENCHMARK(BM_NetworkAdjust)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+void BM_NetworkWholeJob(benchmark::State& state) {
+  Survey const s = test::make_synthetic_network(network_size(state.range(0)));
+  for (auto _ : state) {
+    Result r = solve_survey(s);
+    benchmark::DoNotOptimize(r.adjustment.x.data());
+  }
+}
+BENCHMARK(BM_NetworkWholeJob)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
+
+// 300 targets seen from 3 stations (each station sees all 40 fixed points and all targets).
+void BM_ThreeHundredTargetsThreeStations(benchmark::State& state) {
+  Survey const s = test::make_synthetic_network({3, 40, 300, 40, 300, 30.0, 11});
+  for (auto _ : state) {
+    Result r = solve_survey(s);
+    benchmark::DoNotOptimize(r.adjustment.x.data());
+  }
+}
+BENCHMARK(BM_ThreeHundredTargetsThreeStations)->Unit(benchmark::kMillisecond);
+
 test::SyntheticSurvey survey_of_size(int stations, int sensors) {
   test::SyntheticOptions opt;
   opt.seed = 99;
@@ -31,7 +87,7 @@ test::SyntheticSurvey survey_of_size(int stations, int sensors) {
   return test::make_synthetic_survey(opt);
 }
 
-// Adjustment alone (dense normal equations) as stations grow: u = 4·stations + 3·sensors
+// Adjustment alone as stations grow: u = 4·stations + 3·sensors
 // unknowns, n = 3·stations·(12 + sensors) observations.
 void BM_AdjustByStations(benchmark::State& state) {
   auto const syn = survey_of_size(static_cast<int>(state.range(0)), 5);
@@ -68,7 +124,7 @@ void BM_Linearize(benchmark::State& state) {
   Eigen::VectorXd const x0 = solve::initial_values(net).x;
   for (auto _ : state) {
     model::Linearization lin = net.linearize(x0);
-    benchmark::DoNotOptimize(lin.J.data());
+    benchmark::DoNotOptimize(lin.computed.data());
   }
 }
 BENCHMARK(BM_Linearize)->Unit(benchmark::kMicrosecond);
