@@ -26,7 +26,8 @@ BENCHMARK(BM_SeedPaperWholeJob)->Unit(benchmark::kMicrosecond);
 // The whole job on the seed paper without reading the file: model, start, adjust, tests, VCE,
 // lever arm.
 void BM_SeedPaperSolveInProcess(benchmark::State& state) {
-  Survey const survey = io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/corrected.yaml");
+  Survey const survey =
+      io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/corrected.yaml");
   for (auto _ : state) {
     Result r = solve_survey(survey);
     benchmark::DoNotOptimize(r.adjustment.x.data());
