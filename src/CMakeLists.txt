@@ -31,6 +31,9 @@ target_link_libraries(leverarm_core
   PRIVATE leverarm_warnings leverarm_sanitizers)
 # The reduced normal matrix is factorized by LAPACK (OpenBLAS) when it is there: blocked kernels
 # for the machine's vector units, several times faster than Eigen's generic build (docs/performance.md).
+if(NOT DEFINED BLA_VENDOR)
+  set(BLA_VENDOR OpenBLAS)
+endif()
 find_package(LAPACK)
 find_path(LEVERARM_LAPACKE_INCLUDE lapacke.h)
 find_library(LEVERARM_LAPACKE_LIBRARY lapacke)

@@ -97,7 +97,7 @@ void compute_sensors(Result& result) {
         for (int k = 0; k < block.touched; ++k) {
           auto const& pb = net.parameter_blocks()[block.parameter_blocks[static_cast<std::size_t>(k)]];
           moved += Q_q.middleCols(static_cast<Eigen::Index>(pb.offset), pb.dim) *
-                   adj.linearization.J[net.observations()[i].block][static_cast<std::size_t>(k)]
+                   adj.linearization->J[net.observations()[i].block][static_cast<std::size_t>(k)]
                        .row(r)
                        .transpose();
         }

@@ -314,7 +314,46 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       adj.covariance = std::make_shared<Covariance const>(network, elim, f.normal, Qss);
     }
   }
-  adj.linearization = std::move(state.lin);
+  adj.linearization = std::make_shared<model::Linearization const>(std::move(state.lin));
+  return adj;
+}
+
+Adjustment reweighted(model::Network const& network, Adjustment const& adjustment,
+                      Eigen::VectorXd const& factor, SolveOptions const& options) {
+  LEVERARM_ASSERT(adjustment.summary.usable(), "reweighting needs a converged adjustment");
+  Elimination const elim = Elimination::of(network);
+  auto const shared = std::make_shared<model::Linearization const>(network.linearize(adjustment.x));
+  model::Linearization const& lin = *shared;
+  Eigen::VectorXd const v0 = network.residuals(lin.computed);
+  Adjustment adj;
+  adj.factor = factor;
+  adj.active = (factor.array() > 0.0).count();
+  adj.dof = adj.active - static_cast<Eigen::Index>(network.parameter_count());
+  Eigen::VectorXd const w = factor.cwiseQuotient(lin.sigma.cwiseProduct(lin.sigma));
+  Factored const f = factorize(network, elim, lin, v0, w, 0.0, options.rank_tolerance);
+  if (!f.ok()) {
+    undetermined_parameters(network, elim, f, options.rank_tolerance, adj.summary);
+    adj.summary.termination = Termination::rank_deficient;
+    adj.summary.message = "the reweighted normal matrix is singular";
+    adj.x = adjustment.x;
+    return adj;
+  }
+  Eigen::VectorXd const dx = step(network, elim, f);
+  adj.x = adjustment.x + dx;
+  adj.summary.iterations.push_back({1, v0.cwiseProduct(v0).dot(w),
+                                    step_size_m(network, dx, longest_sight_m(network, lin.computed)), 0.0,
+                                    1.0});
+  model::Linearization const at = network.evaluate(adj.x);
+  adj.computed = at.computed;
+  adj.residual = network.residuals(at.computed);
+  adj.sigma = lin.sigma;
+  adj.weight = w;
+  adj.vtpv = adj.residual.cwiseProduct(adj.residual).dot(w);
+  adj.summary.termination = Termination::converged;
+  adj.summary.message = "one Gauss-Newton step with new weights";
+  Eigen::MatrixXd const Qss = f.scale.asDiagonal() * f.cholesky.inverse() * f.scale.asDiagonal();
+  adj.covariance = std::make_shared<Covariance const>(network, elim, f.normal, Qss);
+  adj.linearization = shared;
   return adj;
 }
 

@@ -71,12 +71,13 @@ Elimination Elimination::of(model::Network const& network) {
 
 namespace {
 
-// Adds Bᵀ B (B: rows × local columns, mapped to the reduced system by `offsets`) and Bᵀ b.
+// Adds Bᵀ B (B: rows × local columns, mapped to the reduced system by `segments`) and Bᵀ b,
+// both times sign.
 void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
               Eigen::Ref<Eigen::VectorXd const> const& b,
-              std::vector<std::pair<std::size_t, int>> const& segments) {
-  Eigen::MatrixXd const G = B.transpose() * B;
-  Eigen::VectorXd const g = B.transpose() * b;
+              std::vector<std::pair<std::size_t, int>> const& segments, double sign = 1.0) {
+  Eigen::MatrixXd const G = sign * (B.transpose() * B);
+  Eigen::VectorXd const g = sign * (B.transpose() * b);
   int li = 0;
   for (auto const& [oi, di] : segments) {
     int lj = 0;
@@ -104,21 +105,25 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
   ne.points.resize(elimination.eliminated.size());
   Eigen::VectorXd const root_w = weight.cwiseSqrt();
 
-  // Observation blocks that touch only reduced parameters: their whitened rows go straight in.
-  for (std::uint32_t k : elimination.direct_blocks) {
+  // The whitened reduced part of observation block k (its rows × the reduced columns it touches,
+  // `skip` left out) into S and the right-hand side.
+  auto add_reduced_rows = [&](std::uint32_t k, std::optional<std::size_t> skip) {
     auto const& ob = oblocks[k];
     std::vector<std::pair<std::size_t, int>> segments;
-    int cols = 0;
+    Eigen::Index cols = 0;
     for (int t = 0; t < ob.touched; ++t) {
-      auto const& pb = pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]];
-      segments.emplace_back(*elimination.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(t)]],
-                            pb.dim);
-      cols += pb.dim;
+      std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
+      if (skip && pb == *skip) continue;
+      segments.emplace_back(*elimination.reduced_offset[pb], pblocks[pb].dim);
+      cols += pblocks[pb].dim;
     }
+    if (cols == 0) return;
     Eigen::MatrixXd B(ob.rows, cols);
     Eigen::VectorXd b(ob.rows);
     Eigen::Index c = 0;
     for (int t = 0; t < ob.touched; ++t) {
+      std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
+      if (skip && pb == *skip) continue;
       auto const dim = lin.J[k][static_cast<std::size_t>(t)].cols();
       B.middleCols(c, dim) = lin.J[k][static_cast<std::size_t>(t)];
       c += dim;
@@ -129,54 +134,107 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       b[r] = -root_w[i] * v[i];
     }
     add_gram(ne, B, b, segments);
-  }
+  };
+  // Observation blocks that touch only reduced parameters: their whitened rows go straight in.
+  for (std::uint32_t k : elimination.direct_blocks) add_reduced_rows(k, std::nullopt);
 
-  // Eliminated points (Eq. M18a): QR of [A_p | A_loc | b] over the point's rows.
+  // Eliminated points (Eq. M18a).
   for (std::size_t e = 0; e < elimination.eliminated.size(); ++e) {
     auto const& el = elimination.eliminated[e];
     int rows = 0;
     for (std::uint32_t k : el.observation_blocks) rows += oblocks[k].rows;
     int const damping_rows = damping > 0.0 ? 3 : 0;
-    int const cols = 3 + el.local_dim + 1;
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows + damping_rows, cols);
+    // The point's own columns and b first: [A_p | b] = Q [R_pp y; 0 ·].
+    Eigen::MatrixXd Mp = Eigen::MatrixXd::Zero(rows + damping_rows, 4);
     int r0 = 0;
     for (std::uint32_t k : el.observation_blocks) {
       auto const& ob = oblocks[k];
       for (int t = 0; t < ob.touched; ++t) {
-        std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
-        auto const& J = lin.J[k][static_cast<std::size_t>(t)];
-        int col = 0;
-        if (pb != el.parameter_block) {
-          auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
-          col = 3 + el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())];
-        }
-        M.block(r0, col, ob.rows, J.cols()) = J;
+        if (ob.parameter_blocks[static_cast<std::size_t>(t)] == el.parameter_block)
+          Mp.block(r0, 0, ob.rows, 3) = lin.J[k][static_cast<std::size_t>(t)];
       }
       for (int r = 0; r < ob.rows; ++r) {
         auto const i = static_cast<Eigen::Index>(ob.first_row) + r;
-        M.row(r0 + r) *= root_w[i];
-        M(r0 + r, cols - 1) = -root_w[i] * v[i];
+        Mp.row(r0 + r).head<3>() *= root_w[i];
+        Mp(r0 + r, 3) = -root_w[i] * v[i];
       }
       r0 += ob.rows;
     }
     PointFactor& pf = ne.points[e];
-    pf.column_norm = M.topLeftCorner(rows, 3).colwise().norm().transpose();
+    pf.column_norm = Mp.topLeftCorner(rows, 3).colwise().norm().transpose();
     if (damping_rows) {
-      for (int j = 0; j < 3; ++j) M(rows + j, j) = std::sqrt(damping) * pf.column_norm[j];
+      for (int j = 0; j < 3; ++j) Mp(rows + j, j) = std::sqrt(damping) * pf.column_norm[j];
+    }
+    Eigen::HouseholderQR<Eigen::MatrixXd> const qr_p(Mp);
+    Eigen::Index const kp = std::min<Eigen::Index>(Mp.rows(), 4);
+    Eigen::Matrix4d Tp = Eigen::Matrix4d::Zero();
+    Tp.topRows(kp) = qr_p.matrixQR().topRows(kp).triangularView<Eigen::Upper>();
+    Eigen::Matrix3d const R_pp = Tp.topLeftCorner<3, 3>();
+    Eigen::JacobiSVD<Eigen::Matrix3d> const svd_p(R_pp);
+    Eigen::Vector3d const sv_p = svd_p.singularValues();
+    std::vector<std::pair<std::size_t, int>> segments;
+    for (std::size_t s = 0; s < el.reduced_blocks.size(); ++s)
+      segments.emplace_back(*elimination.reduced_offset[el.reduced_blocks[s]],
+                            pblocks[el.reduced_blocks[s]].dim);
+
+    if (sv_p[2] > 0.0 && sv_p[0] <= kExplicitSchurCondition * sv_p[2]) {
+      // A well-conditioned point (Eq. M18a'): R_ps = R_pp⁻ᵀ A_pᵀA_loc accumulated row by row,
+      // S_loc += A_locᵀA_loc − R_psᵀR_ps. Its cancellation is ≈ ε·cond(R_pp)² ≤ 1e-10.
+      Eigen::MatrixXd F = Eigen::MatrixXd::Zero(3, el.local_dim);
+      r0 = 0;
+      for (std::uint32_t k : el.observation_blocks) {
+        auto const& ob = oblocks[k];
+        for (int t = 0; t < ob.touched; ++t) {
+          std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
+          if (pb == el.parameter_block) continue;
+          auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
+          int const col = el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())];
+          auto const& J = lin.J[k][static_cast<std::size_t>(t)];
+          for (int r = 0; r < ob.rows; ++r) {
+            // Mp's point columns are whitened already; J is not.
+            double const root = root_w[static_cast<Eigen::Index>(ob.first_row) + r];
+            F.middleCols(col, J.cols()).noalias() += Mp.row(r0 + r).head<3>().transpose() * (root * J.row(r));
+          }
+        }
+        add_reduced_rows(k, el.parameter_block);
+        r0 += ob.rows;
+      }
+      pf.R_ps = R_pp.transpose().triangularView<Eigen::Lower>().solve(F);
+      pf.y = Tp.block<3, 1>(0, 3);
+      pf.R_pinv = R_pp.triangularView<Eigen::Upper>().solve(Eigen::Matrix3d::Identity());
+      add_gram(ne, pf.R_ps, pf.y, segments, -1.0);
+      continue;
+    }
+
+    // An unevenly determined point: the QR of [A_p | A_loc | b] over its rows keeps full
+    // precision where forming A_locᵀA_loc − R_psᵀR_ps would cancel.
+    int const cols = 3 + el.local_dim + 1;
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows + damping_rows, cols);
+    M.leftCols<3>() = Mp.leftCols<3>();
+    M.col(cols - 1) = Mp.col(3);
+    r0 = 0;
+    for (std::uint32_t k : el.observation_blocks) {
+      auto const& ob = oblocks[k];
+      for (int t = 0; t < ob.touched; ++t) {
+        std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
+        if (pb == el.parameter_block) continue;
+        auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
+        int const col = 3 + el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())];
+        auto const& J = lin.J[k][static_cast<std::size_t>(t)];
+        for (int r = 0; r < ob.rows; ++r)
+          M.block(r0 + r, col, 1, J.cols()) = root_w[static_cast<Eigen::Index>(ob.first_row) + r] * J.row(r);
+      }
+      r0 += ob.rows;
     }
     Eigen::HouseholderQR<Eigen::MatrixXd> const qr(M);
     Eigen::Index const k = std::min<Eigen::Index>(M.rows(), cols);
     Eigen::MatrixXd T = Eigen::MatrixXd::Zero(std::max<Eigen::Index>(k, 3), cols);
     T.topRows(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
-    Eigen::Matrix3d const R_pp = T.topLeftCorner(3, 3);
-    Eigen::JacobiSVD<Eigen::Matrix3d> const svd(R_pp, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d const R_full = T.topLeftCorner(3, 3);
+    Eigen::JacobiSVD<Eigen::Matrix3d> const svd(R_full, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Vector3d const sv = svd.singularValues();
     Eigen::Matrix3d const U = svd.matrixU(), V = svd.matrixV();
     Eigen::MatrixXd const top = U.transpose() * T.topRightCorner(3, cols - 3);  // rotated [R_ps | y]
-    std::vector<std::pair<std::size_t, int>> segments;
-    for (std::size_t s = 0; s < el.reduced_blocks.size(); ++s)
-      segments.emplace_back(*elimination.reduced_offset[el.reduced_blocks[s]],
-                            pblocks[el.reduced_blocks[s]].dim);
     pf.R_pinv.setZero();
     for (int j = 0; j < 3; ++j) {
       if (sv[j] > kPointRankTolerance * sv[0] && sv[0] > 0.0) {
@@ -210,7 +268,6 @@ Covariance::Covariance(model::Network const& network, Elimination elimination, N
   K_.resize(count);
   own_.resize(count);
   Qps_.resize(count);
-  Qloc_.resize(count);
   for (std::size_t e = 0; e < count; ++e) {
     auto const& el = elimination_.eliminated[e];
     PointFactor const& pf = normal.points[e];
@@ -230,7 +287,6 @@ Covariance::Covariance(model::Network const& network, Elimination elimination, N
     }
     Qps_[e] = -K_[e] * Q_loc;
     Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();
-    Qloc_[e] = std::move(Q_loc);
   }
 }
 
@@ -303,44 +359,42 @@ Eigen::MatrixXd Covariance::of_parameters(std::size_t first, std::size_t count) 
 }
 
 double Covariance::observation(model::Linearization const& lin, std::size_t i) const {
+  // Σ_{t,u} a_t Q(t, u) a_uᵀ over the blocks row i touches (Eq. M29), from the cached blocks:
+  // Q_pp (M21b), Q(p, loc_p) (M21c) and Q_ss (M21a). No allocation: this runs per observation.
   std::uint32_t const k = block_of_row_[i];
   auto const& ob = blocks_[k];
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
-  int point = -1;
+  int e = -1;
   for (int t = 0; t < ob.touched; ++t) {
-    int const e = elimination_.eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
-    if (e >= 0) point = e;
-  }
-  if (point >= 0) {
-    // a x = a_p R⁺ y + (a_loc − a_p K) x_loc with Cov(y) = I (Eq. M21b): one small quadratic form.
-    auto const e = static_cast<std::size_t>(point);
-    auto const& el = elimination_.eliminated[e];
-    Eigen::RowVector3d a_p = Eigen::RowVector3d::Zero();
-    Eigen::RowVectorXd g = Eigen::RowVectorXd::Zero(el.local_dim);
-    for (int t = 0; t < ob.touched; ++t) {
-      std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
-      auto const& J = lin.J[k][static_cast<std::size_t>(t)];
-      if (pb == el.parameter_block) {
-        a_p = J.row(r);
-        continue;
-      }
-      auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
-      g.segment(el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())], J.cols()) =
-          J.row(r);
-    }
-    g -= a_p * K_[e];
-    return (a_p * own_[e]).dot(a_p) + (g * Qloc_[e]).dot(g);
+    int const idx = elimination_.eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+    if (idx >= 0) e = idx;
   }
   double q = 0.0;
   for (int t = 0; t < ob.touched; ++t) {
-    auto const ot = static_cast<Eigen::Index>(
-        *elimination_.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(t)]]);
+    std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
     auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
+    auto const ot = elimination_.reduced_offset[bt];
+    if (!ot) {  // the eliminated point itself
+      auto const ee = static_cast<std::size_t>(e);
+      q += (Jt.row(r) * Qpp_[ee]).dot(Jt.row(r));
+      auto const& el = elimination_.eliminated[ee];
+      for (int u = 0; u < ob.touched; ++u) {
+        std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
+        if (bu == bt) continue;
+        auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
+        auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), bu);
+        int const col = el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())];
+        q += 2.0 * (Jt.row(r) * Qps_[ee].middleCols(col, Ju.cols())).dot(Ju.row(r));
+      }
+      continue;
+    }
     for (int u = 0; u < ob.touched; ++u) {
-      auto const ou = static_cast<Eigen::Index>(
-          *elimination_.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(u)]]);
+      auto const ou = elimination_.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(u)]];
+      if (!ou) continue;
       auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
-      q += (Jt.row(r) * Qss_.block(ot, ou, Jt.cols(), Ju.cols())).dot(Ju.row(r));
+      q += (Jt.row(r) *
+            Qss_.block(static_cast<Eigen::Index>(*ot), static_cast<Eigen::Index>(*ou), Jt.cols(), Ju.cols()))
+               .dot(Ju.row(r));
     }
   }
   return q;

@@ -206,8 +206,11 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
       largest_change = std::max(largest_change, std::abs(estimate - 1.0));
       for (std::size_t i : components[g].members) factor[static_cast<Eigen::Index>(i)] /= estimate;
     }
-    if (largest_change < kVceTolerance) break;
-    solve::Adjustment next = solve::adjust(network, current.x, options, factor);
+    // Done when the weights have settled and the last reweighted step was negligible (Eq. M20).
+    bool const settled = current.summary.iterations.empty() ||
+                         current.summary.iterations.back().max_correction_m < options.convergence_m;
+    if (largest_change < kVceTolerance && settled) break;
+    solve::Adjustment next = solve::reweighted(network, current, factor, options);
     if (!next.summary.usable()) break;
     current = std::move(next);
   }

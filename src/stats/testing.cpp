@@ -64,7 +64,7 @@ std::vector<ObservationTest> test_observations(solve::Adjustment const& adj, Tes
     ObservationTest& t = tests[static_cast<std::size_t>(i)];
     double const sigma2 = adj.sigma[i] * adj.sigma[i];
     // a_i Qxx a_iᵀ: the variance of the adjusted observation (Eq. M29).
-    double const qll_hat = adj.covariance->observation(adj.linearization, static_cast<std::size_t>(i));
+    double const qll_hat = adj.covariance->observation(*adj.linearization, static_cast<std::size_t>(i));
     if (adj.factor[i] <= 0.0) {
       // Excluded: the predicted residual's cofactor is σ_i² + a_i Qxx a_iᵀ (Eq. M35).
       t.control = Control::excluded;

@@ -28,7 +28,7 @@ struct DenseReference {
 };
 
 DenseReference dense_reference(model::Network const& net, solve::Adjustment const& adj) {
-  Eigen::MatrixXd const A = net.dense_jacobian(adj.linearization);
+  Eigen::MatrixXd const A = net.dense_jacobian(*adj.linearization);
   Eigen::MatrixXd const N = A.transpose() * adj.weight.asDiagonal() * A;
   DenseReference ref;
   ref.Qxx = N.ldlt().solve(Eigen::MatrixXd::Identity(N.rows(), N.cols()));
@@ -69,7 +69,7 @@ TEST(BlockCore, EliminatedPointsEqualDenseNormalEquations) {
     }
     for (std::size_t i = 0; i < net.observations().size(); ++i) {
       double const r =
-          1.0 - adj.weight[static_cast<Eigen::Index>(i)] * adj.covariance->observation(adj.linearization, i);
+          1.0 - adj.weight[static_cast<Eigen::Index>(i)] * adj.covariance->observation(*adj.linearization, i);
       EXPECT_LT(std::abs(r - ref.redundancy[static_cast<Eigen::Index>(i)]), kDenseAgreement)
           << "seed " << seed << " row " << i;
     }

@@ -63,21 +63,30 @@ struct Adjustment {
   Eigen::VectorXd x;  ///< parameters (Eq. M12), m and rad
   /// Qxx = (AᵀPA)⁻¹ for σ0 = 1 [m², rad²] (Eq. M21), blocks on demand.
   std::shared_ptr<Covariance const> covariance;
-  model::Linearization linearization;  ///< f(x), σ and the Jacobian blocks at x
-  Eigen::VectorXd computed;            ///< f(x)
-  Eigen::VectorXd residual;            ///< v = f(x) − l (Eq. M15)
-  Eigen::VectorXd sigma;               ///< a priori σ_i at x (Eq. M10)
-  Eigen::VectorXd weight;              ///< p_i = factor_i / σ_i² (factor 0: excluded)
-  Eigen::VectorXd factor;              ///< weight factors used (robust estimation, snooping)
-  double vtpv = 0.0;                   ///< Σ p_i v_i²
-  Eigen::Index active = 0;             ///< observations with factor > 0
-  Eigen::Index dof = 0;                ///< active − unknowns (Eq. M22)
+  /// f(x), σ and the Jacobian blocks at x (shared: copies of an adjustment share it).
+  std::shared_ptr<model::Linearization const> linearization;
+  Eigen::VectorXd computed;  ///< f(x)
+  Eigen::VectorXd residual;  ///< v = f(x) − l (Eq. M15)
+  Eigen::VectorXd sigma;     ///< a priori σ_i at x (Eq. M10)
+  Eigen::VectorXd weight;    ///< p_i = factor_i / σ_i² (factor 0: excluded)
+  Eigen::VectorXd factor;    ///< weight factors used (robust estimation, snooping)
+  double vtpv = 0.0;         ///< Σ p_i v_i²
+  Eigen::Index active = 0;   ///< observations with factor > 0
+  Eigen::Index dof = 0;      ///< active − unknowns (Eq. M22)
 
   /// Qxx of `count` consecutive parameters from `first` within one parameter block.
   [[nodiscard]] Eigen::MatrixXd Q(std::size_t first, std::size_t count) const {
     return covariance->of_parameters(first, count);
   }
 };
+
+/// One Gauss–Newton step of a usable adjustment with new weight factors: linearized at its x,
+/// factorized with the new weights, stepped; residuals at the new x and the covariance of that
+/// factorization. Iterated with the weights (Förstner's variance components, Eq. M46), the
+/// steps and the weights converge together to the nested iteration's fixed point at a fraction
+/// of its cost. `summary.iterations` holds the step (its size in the sense of Eq. M20).
+[[nodiscard]] Adjustment reweighted(model::Network const& network, Adjustment const& adjustment,
+                                    Eigen::VectorXd const& factor, SolveOptions const& options);
 
 /// Adjusts `network` from `x0`. `factor` (empty = all 1) scales each observation's weight; 0
 /// removes it. Never throws for numerical reasons: the outcome is in the Summary.

@@ -77,6 +77,11 @@ struct NormalEquations {
 /// σ_max; a target 1″ from the zenith at 2 m has σ_min/σ_max ≈ 5e-8 and is determined.
 inline constexpr double kPointRankTolerance = 1e-12;
 
+/// A point whose R_pp has a condition number up to this is eliminated by the explicit Schur
+/// complement S_loc += A_locᵀA_loc − R_psᵀR_ps (Eq. M18a'), whose cancellation error is
+/// ≈ ε·cond² ≤ 1e-10 relative; a worse one by the QR of all its columns (Eq. M18a).
+inline constexpr double kExplicitSchurCondition = 1e3;
+
 /// The parameters' cofactor matrix Qxx = N⁻¹ at the solution (Eq. M21), held as the reduced
 /// inverse and the point factors; blocks are formed when asked for (Eqs. M21a–M21c).
 class Covariance {
@@ -105,11 +110,10 @@ class Covariance {
   std::vector<std::uint32_t> block_of_row_;
   Elimination elimination_;
   Eigen::MatrixXd Qss_;
-  std::vector<Eigen::Matrix3d> Qpp_;   // per eliminated point (Eq. M21b)
-  std::vector<Eigen::MatrixXd> K_;     // R⁺ R_ps per eliminated point (3 × local_dim)
-  std::vector<Eigen::Matrix3d> own_;   // R⁺ R⁺ᵀ per eliminated point
-  std::vector<Eigen::MatrixXd> Qps_;   // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
-  std::vector<Eigen::MatrixXd> Qloc_;  // Q_ss over loc_p per eliminated point
+  std::vector<Eigen::Matrix3d> Qpp_;  // per eliminated point (Eq. M21b)
+  std::vector<Eigen::MatrixXd> K_;    // R⁺ R_ps per eliminated point (3 × local_dim)
+  std::vector<Eigen::Matrix3d> own_;  // R⁺ R⁺ᵀ per eliminated point
+  std::vector<Eigen::MatrixXd> Qps_;  // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
 };
 
 }  // namespace leverarm::solve
