@@ -17,7 +17,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)            # Boost.Math is header-only
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
+find_package(RapidJSON REQUIRED)            # the result JSON's streaming writer
+find_package(nlohmann_json 3 REQUIRED)       # the tests' independent JSON parser
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(src)

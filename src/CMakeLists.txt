@@ -54,7 +54,7 @@ add_library(leverarm_io
   io/write_file.cpp)
 add_library(leverarm::io ALIAS leverarm_io)
 target_link_libraries(leverarm_io
-  PUBLIC leverarm::core nlohmann_json::nlohmann_json
+  PUBLIC leverarm::core
   PRIVATE yaml-cpp leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.

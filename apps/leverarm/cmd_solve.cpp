@@ -36,7 +36,7 @@ int run_solve(SolveArgs const& args) {
   std::string const report = report::text_report(result);
   bool const json_to_stdout = args.json == "-";
   if (!args.json.empty()) {
-    std::string const json = io::result_to_json(result).dump(2) + "\n";
+    std::string const json = io::result_to_json(result);
     if (json_to_stdout) {
       std::cout << json;
     } else {

@@ -1,6 +1,11 @@
 #include "leverarm/io/result_json.hpp"
 
+#include <rapidjson/prettywriter.h>
+#include <rapidjson/stringbuffer.h>
+
 #include <cmath>
+#include <optional>
+#include <string_view>
 
 #include "leverarm/version.hpp"
 
@@ -8,24 +13,68 @@ namespace leverarm::io {
 
 namespace {
 
-using nlohmann::json;
+// A thin layer over RapidJSON's PrettyWriter: keys, numbers (non-finite as null), optionals,
+// vectors and matrices, all written in order as they come.
+class Json {
+ public:
+  Json() : writer_(buffer_) {
+    writer_.SetIndent(' ', 2);
+    writer_.SetFormatOptions(rapidjson::kFormatSingleLineArray);
+  }
+  Json& key(std::string_view k) {
+    writer_.Key(k.data(), static_cast<rapidjson::SizeType>(k.size()));
+    return *this;
+  }
+  void number(double v) {
+    if (std::isfinite(v)) {
+      writer_.Double(v);
+    } else {
+      writer_.Null();
+    }
+  }
+  void integer(std::int64_t v) { writer_.Int64(v); }
+  void boolean(bool v) { writer_.Bool(v); }
+  void null() { writer_.Null(); }
+  void string(std::string_view s) { writer_.String(s.data(), static_cast<rapidjson::SizeType>(s.size())); }
+  void optional(std::optional<double> const& v) { v ? number(*v) : null(); }
+  void vec(Eigen::Vector3d const& v) {
+    writer_.StartArray();
+    for (int k = 0; k < 3; ++k) number(v[k]);
+    writer_.EndArray();
+  }
+  void mat(Eigen::Matrix3d const& m) {
+    writer_.StartArray();
+    for (int r = 0; r < 3; ++r) vec(m.row(r).transpose());
+    writer_.EndArray();
+  }
+  void begin_object() { writer_.StartObject(); }
+  void end_object() { writer_.EndObject(); }
+  void begin_array() { writer_.StartArray(); }
+  void end_array() { writer_.EndArray(); }
+  std::string text() const { return std::string(buffer_.GetString(), buffer_.GetSize()) + "\n"; }
 
-json vec(Eigen::Vector3d const& v) { return json::array({v.x(), v.y(), v.z()}); }
-json mat(Eigen::Matrix3d const& m) {
-  json rows = json::array();
-  for (int r = 0; r < 3; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2)}));
-  return rows;
+ private:
+  rapidjson::StringBuffer buffer_;
+  rapidjson::PrettyWriter<rapidjson::StringBuffer> writer_;
+};
+
+void ellipse(Json& j, stats::Ellipse2D const& e, AngleUnit unit) {
+  j.begin_object();
+  j.key("semi_major").number(e.semi_major_m);
+  j.key("semi_minor").number(e.semi_minor_m);
+  j.key("angle").number(from_rad(e.angle_rad, unit));
+  j.end_object();
 }
-json optional_number(std::optional<double> const& v) { return v ? json(*v) : json(nullptr); }
 
-json ellipse(stats::Ellipse2D const& e, AngleUnit unit) {
-  return {
-      {"semi_major", e.semi_major_m}, {"semi_minor", e.semi_minor_m}, {"angle", from_rad(e.angle_rad, unit)}};
+void strings(Json& j, std::vector<std::string> const& list) {
+  j.begin_array();
+  for (auto const& s : list) j.string(s);
+  j.end_array();
 }
 
 }  // namespace
 
-json result_to_json(Result const& result) {
+std::string result_to_json(Result const& result) {
   Survey const& survey = result.survey;
   model::Network const& net = result.network;
   solve::Adjustment const& adj = result.adjustment;
@@ -33,167 +82,209 @@ json result_to_json(Result const& result) {
   double const vf = result.variance_factor();
   bool const usable = result.usable();
 
-  json out;
-  out["format"] = "leverarm-result/1";
-  out["program"] = {{"name", "leverarm"}, {"version", kVersion}};
-  out["input"] = survey.source;
-  out["angle_unit"] = std::string(name(unit));
-  out["frame"] = std::string(name(survey.frame));
-  out["converged"] = usable;
-  out["termination"] = solve::name(adj.summary.termination);
-  out["message"] = adj.summary.message;
-  out["iterations"] = adj.summary.iterations.size();
-  out["observations"] = adj.active;
-  out["observations_total"] = net.observations().size();
-  out["unknowns"] = net.parameter_count();
-  out["dof"] = adj.dof;
-  out["sigma0"] = optional_number(result.sigma0);
-  out["global_test"] = {{"statistic", result.global.statistic},   {"lower", result.global.lower},
-                        {"upper", result.global.upper},           {"passed", result.global.passed},
-                        {"applicable", result.global.applicable}, {"alpha", result.global.alpha}};
+  Json j;
+  j.begin_object();
+  j.key("format").string("leverarm-result/1");
+  j.key("program").begin_object();
+  j.key("name").string("leverarm");
+  j.key("version").string(kVersion);
+  j.end_object();
+  j.key("input").string(survey.source);
+  j.key("angle_unit").string(name(unit));
+  j.key("frame").string(name(survey.frame));
+  j.key("converged").boolean(usable);
+  j.key("termination").string(solve::name(adj.summary.termination));
+  j.key("message").string(adj.summary.message);
+  j.key("iterations").integer(static_cast<std::int64_t>(adj.summary.iterations.size()));
+  j.key("observations").integer(adj.active);
+  j.key("observations_total").integer(static_cast<std::int64_t>(net.observations().size()));
+  j.key("unknowns").integer(static_cast<std::int64_t>(net.parameter_count()));
+  j.key("dof").integer(adj.dof);
+  j.key("sigma0").optional(result.sigma0);
+  j.key("global_test").begin_object();
+  j.key("statistic").number(result.global.statistic);
+  j.key("lower").number(result.global.lower);
+  j.key("upper").number(result.global.upper);
+  j.key("passed").boolean(result.global.passed);
+  j.key("applicable").boolean(result.global.applicable);
+  j.key("alpha").number(result.global.alpha);
+  j.end_object();
   {
     Options const& o = survey.options;
-    out["tests"] = {{"alpha", o.alpha},
-                    {"power", o.power},
-                    {"w_critical", stats::w_critical(o.alpha)},
-                    {"tau_critical", optional_number(stats::tau_critical(o.alpha, adj.dof))},
-                    {"delta0", stats::noncentrality(o.alpha, o.power)}};
+    j.key("tests").begin_object();
+    j.key("alpha").number(o.alpha);
+    j.key("power").number(o.power);
+    j.key("w_critical").number(stats::w_critical(o.alpha));
+    j.key("tau_critical").optional(stats::tau_critical(o.alpha, adj.dof));
+    j.key("delta0").number(stats::noncentrality(o.alpha, o.power));
+    j.end_object();
   }
+  j.key("estimator").string(name(survey.options.estimator));
   if (!usable) {
-    out["undetermined"] = adj.summary.undetermined;
-    out["problems"] = result.problems;
-    return out;
+    j.key("undetermined");
+    strings(j, adj.summary.undetermined);
+    j.key("problems");
+    strings(j, result.problems);
+    j.end_object();
+    return j.text();
   }
 
-  json points = json::object();
+  j.key("points").begin_object();
   for (std::size_t p = 0; p < net.points().size(); ++p) {
     auto const& point = net.points()[p];
     if (!point.parameter) continue;
-    auto const j = static_cast<Eigen::Index>(*point.parameter);
-    Eigen::Matrix3d const q = adj.Q(static_cast<std::size_t>(j), 3);
+    Eigen::Matrix3d const q = adj.Q(*point.parameter, 3);
     Eigen::Vector3d const sd_apriori = q.diagonal().cwiseSqrt();
-    points[point.name] = {{"xyz", vec(net.point_position(adj.x, p))},
-                          {"sd", vec(sd_apriori * std::sqrt(vf))},
-                          {"sd_apriori", vec(sd_apriori)},
-                          {"cov", mat(q * vf)},
-                          {"role", point.role == model::Point::Role::target ? "target" : "marker"}};
+    j.key(point.name).begin_object();
+    j.key("xyz").vec(net.point_position(adj.x, p));
+    j.key("sd").vec(sd_apriori * std::sqrt(vf));
+    j.key("sd_apriori").vec(sd_apriori);
+    j.key("cov").mat(q * vf);
+    j.key("role").string(point.role == model::Point::Role::target ? "target" : "marker");
+    j.end_object();
   }
-  out["points"] = points;
+  j.end_object();
 
-  json stations = json::object();
+  j.key("stations").begin_object();
   for (std::size_t s = 0; s < net.stations().size(); ++s) {
-    auto const j = static_cast<Eigen::Index>(net.stations()[s].parameter);
-    Eigen::Vector3d const sd = adj.Q(static_cast<std::size_t>(j), 3).diagonal().cwiseSqrt() * std::sqrt(vf);
-    stations[net.stations()[s].name] = {
-        {"xyz", vec(net.station_position(adj.x, s))},
-        {"sd", vec(sd)},
-        {"orientation", from_rad(net.orientation(adj.x, s), unit)},
-        {"orientation_sd", from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 4)(3, 3) * vf), unit)}};
+    Eigen::Matrix4d const q = adj.Q(net.stations()[s].parameter, 4);
+    j.key(net.stations()[s].name).begin_object();
+    j.key("xyz").vec(net.station_position(adj.x, s));
+    j.key("sd").vec(q.diagonal().head<3>().cwiseSqrt() * std::sqrt(vf));
+    j.key("orientation").number(from_rad(net.orientation(adj.x, s), unit));
+    j.key("orientation_sd").number(from_rad(std::sqrt(q(3, 3) * vf), unit));
+    j.end_object();
   }
-  out["stations"] = stations;
+  j.end_object();
 
   if (auto const t = net.tilt_parameter()) {
-    auto const j = static_cast<Eigen::Index>(*t);
     Eigen::Vector2d const rp = net.tilt(adj.x);
-    out["tilt"] = {{"roll", from_rad(rp[0], unit)},
-                   {"pitch", from_rad(rp[1], unit)},
-                   {"roll_sd", from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(0, 0) * vf), unit)},
-                   {"pitch_sd", from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(1, 1) * vf), unit)},
-                   {"mode", survey.tilt.mode == Tilt::Mode::free ? "free" : "observed"}};
+    Eigen::Matrix2d const q = adj.Q(*t, 2);
+    j.key("tilt").begin_object();
+    j.key("roll").number(from_rad(rp[0], unit));
+    j.key("pitch").number(from_rad(rp[1], unit));
+    j.key("roll_sd").number(from_rad(std::sqrt(q(0, 0) * vf), unit));
+    j.key("pitch_sd").number(from_rad(std::sqrt(q(1, 1) * vf), unit));
+    j.key("mode").string(survey.tilt.mode == Tilt::Mode::free ? "free" : "observed");
+    j.end_object();
   }
 
+  // The fields that name an observation; the caller closes the object.
   auto observation_ref = [&](std::size_t i) {
     auto const& o = net.observations()[i];
-    json ref = {{"index", i},
-                {"kind", model::name(o.kind)},
-                {"target", net.points()[o.point].name},
-                {"line", o.where.line}};
-    ref["station"] = o.polar() ? json(net.stations()[o.station].name) : json(nullptr);
-    return ref;
+    j.begin_object();
+    j.key("index").integer(static_cast<std::int64_t>(i));
+    j.key("kind").string(model::name(o.kind));
+    j.key("target").string(net.points()[o.point].name);
+    j.key("line").integer(o.where.line);
+    j.key("station");
+    o.polar() ? j.string(net.stations()[o.station].name) : j.null();
   };
 
-  json sensors = json::object();
+  j.key("sensors").begin_object();
   for (SensorResult const& s : result.sensors) {
-    json js = {{"point", net.points()[s.point].name},
-               {"lever_arm", vec(s.lever_arm_imu_m)},
-               {"sd", vec(s.cov_apriori_imu.diagonal().cwiseSqrt() * std::sqrt(vf))},
-               {"sd_apriori", vec(s.cov_apriori_imu.diagonal().cwiseSqrt())},
-               {"cov", mat(s.cov_apriori_imu * vf)},
-               {"mdb_effect", vec(s.mdb_effect_imu_m)}};
-    js["mdb_effect_observation"] =
-        s.mdb_effect_observation ? observation_ref(*s.mdb_effect_observation) : json(nullptr);
-    json uncontrolled = json::array();
-    for (std::size_t i : s.uncontrolled_observations) uncontrolled.push_back(observation_ref(i));
-    js["uncontrolled_observations"] = uncontrolled;
-    js["ellipsoid"] = {{"level", s.region.level},
-                       {"basis", s.region.posterior ? "a posteriori, F(3, dof)" : "a priori, chi-square(3)"},
-                       {"scale", s.region.scale},
-                       {"semi_axes", vec(s.region.semi_axes_m)},
-                       {"axes", mat(s.region.axes.transpose())}};
-    js["ellipses_1sigma"] = {{"plan_xy", ellipse(s.region.plan, unit)},
-                             {"side_xz", ellipse(s.region.side, unit)}};
-    sensors[s.name] = js;
+    j.key(s.name).begin_object();
+    j.key("point").string(net.points()[s.point].name);
+    j.key("lever_arm").vec(s.lever_arm_imu_m);
+    j.key("sd").vec(s.cov_apriori_imu.diagonal().cwiseSqrt() * std::sqrt(vf));
+    j.key("sd_apriori").vec(s.cov_apriori_imu.diagonal().cwiseSqrt());
+    j.key("cov").mat(s.cov_apriori_imu * vf);
+    j.key("mdb_effect").vec(s.mdb_effect_imu_m);
+    j.key("mdb_effect_observation");
+    if (s.mdb_effect_observation) {
+      observation_ref(*s.mdb_effect_observation);
+      j.end_object();
+    } else {
+      j.null();
+    }
+    j.key("uncontrolled_observations").begin_array();
+    for (std::size_t i : s.uncontrolled_observations) {
+      observation_ref(i);
+      j.end_object();
+    }
+    j.end_array();
+    j.key("ellipsoid").begin_object();
+    j.key("level").number(s.region.level);
+    j.key("basis").string(s.region.posterior ? "a posteriori, F(3, dof)" : "a priori, chi-square(3)");
+    j.key("scale").number(s.region.scale);
+    j.key("semi_axes").vec(s.region.semi_axes_m);
+    j.key("axes").mat(s.region.axes.transpose());
+    j.end_object();
+    j.key("ellipses_1sigma").begin_object();
+    j.key("plan_xy");
+    ellipse(j, s.region.plan, unit);
+    j.key("side_xz");
+    ellipse(j, s.region.side, unit);
+    j.end_object();
+    j.end_object();
   }
-  out["sensors"] = sensors;
-  out["imu"] = {{"origin", vec(survey.imu.origin_m)},
-                {"rpy", vec(survey.imu.rpy_rad.unaryExpr([&](double a) { return from_rad(a, unit); }))}};
+  j.end_object();
+  j.key("imu").begin_object();
+  j.key("origin").vec(survey.imu.origin_m);
+  j.key("rpy").vec(survey.imu.rpy_rad.unaryExpr([&](double a) { return from_rad(a, unit); }));
+  j.end_object();
 
-  json residuals = json::array();
+  j.key("residuals").begin_array();
   for (std::size_t i = 0; i < net.observations().size(); ++i) {
     auto const& o = net.observations()[i];
     auto const& t = result.tests[i];
     auto const ii = static_cast<Eigen::Index>(i);
     double const to_file = o.angular() ? from_rad(1.0, unit) : 1.0;
     double const sign = o.as_read_sign();
-    json row = observation_ref(i);
-    row["observed"] = o.as_read * to_file;
-    row["residual"] = sign * adj.residual[ii] * to_file;
-    row["sigma"] = adj.sigma[ii] * to_file;
-    row["redundancy"] = t.redundancy;
-    row["w"] = t.w ? json(sign * *t.w) : json(nullptr);
-    row["tau"] = t.tau ? json(sign * *t.tau) : json(nullptr);
-    row["mdb"] = t.mdb ? json(*t.mdb * to_file) : json(nullptr);
-    row["outlier"] = t.outlier;
-    row["control"] = stats::name(t.control);
-    row["removed"] = adj.factor[ii] <= 0.0;
-    row["weight_factor"] = adj.factor[ii];
-    row["face"] = o.face_two ? 2 : 1;
-    if (o.kind == model::ObservationKind::coordinate) row["axis"] = std::string(1, "xyz"[o.axis]);
-    if (o.kind == model::ObservationKind::tilt) row["axis"] = o.axis == 0 ? "roll" : "pitch";
-    residuals.push_back(row);
+    observation_ref(i);
+    j.key("observed").number(o.as_read * to_file);
+    j.key("residual").number(sign * adj.residual[ii] * to_file);
+    j.key("sigma").number(adj.sigma[ii] * to_file);
+    j.key("redundancy").number(t.redundancy);
+    j.key("w").optional(t.w ? std::optional(sign * *t.w) : std::nullopt);
+    j.key("tau").optional(t.tau ? std::optional(sign * *t.tau) : std::nullopt);
+    j.key("mdb").optional(t.mdb ? std::optional(*t.mdb * to_file) : std::nullopt);
+    j.key("outlier").boolean(t.outlier);
+    j.key("control").string(stats::name(t.control));
+    j.key("removed").boolean(adj.factor[ii] <= 0.0);
+    j.key("weight_factor").number(adj.factor[ii]);
+    j.key("face").integer(o.face_two ? 2 : 1);
+    if (o.kind == model::ObservationKind::coordinate) j.key("axis").string(std::string(1, "xyz"[o.axis]));
+    if (o.kind == model::ObservationKind::tilt) j.key("axis").string(o.axis == 0 ? "roll" : "pitch");
+    j.end_object();
   }
-  out["residuals"] = residuals;
+  j.end_array();
 
-  json snooping = json::array();
+  j.key("snooping").begin_array();
   for (SnoopingStep const& step : result.snooping) {
-    json js = observation_ref(step.observation);
-    js["w"] = step.w * net.observations()[step.observation].as_read_sign();
-    js["critical"] = step.critical;
-    snooping.push_back(js);
+    observation_ref(step.observation);
+    j.key("w").number(step.w * net.observations()[step.observation].as_read_sign());
+    j.key("critical").number(step.critical);
+    j.end_object();
   }
-  out["snooping"] = snooping;
-  out["estimator"] = name(survey.options.estimator);
+  j.end_array();
   if (result.robust.used) {
-    json scales = json::object();
-    for (auto const& [group, s] : result.robust.scales) scales[group] = s;
-    out["robust"] = {{"k", result.robust.k},
-                     {"iterations", result.robust.iterations},
-                     {"converged", result.robust.converged},
-                     {"message", result.robust.message},
-                     {"scales", scales}};
+    j.key("robust").begin_object();
+    j.key("k").number(result.robust.k);
+    j.key("iterations").integer(result.robust.iterations);
+    j.key("converged").boolean(result.robust.converged);
+    j.key("message").string(result.robust.message);
+    j.key("scales").begin_object();
+    for (auto const& [group, s] : result.robust.scales) j.key(group).number(s);
+    j.end_object();
+    j.end_object();
   }
-  json vce = json::array();
+  j.key("variance_components").begin_array();
   for (auto const& c : result.variance_components) {
-    vce.push_back({{"group", c.group},
-                   {"redundancy", c.redundancy},
-                   {"factor", optional_number(c.factor)},
-                   {"factor_sd", optional_number(c.factor_sd)},
-                   {"realistic", c.realistic},
-                   {"verdict", c.verdict}});
+    j.begin_object();
+    j.key("group").string(c.group);
+    j.key("redundancy").number(c.redundancy);
+    j.key("factor").optional(c.factor);
+    j.key("factor_sd").optional(c.factor_sd);
+    j.key("realistic").boolean(c.realistic);
+    j.key("verdict").string(c.verdict);
+    j.end_object();
   }
-  out["variance_components"] = vce;
-  out["warnings"] = result.warnings;
-  return out;
+  j.end_array();
+  j.key("warnings");
+  strings(j, result.warnings);
+  j.end_object();
+  return j.text();
 }
 
 }  // namespace leverarm::io

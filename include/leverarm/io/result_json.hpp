@@ -4,13 +4,16 @@
 /// project's angle_unit; residuals in the sense of the value as read (face two included). Every
 /// field of the schema is written; fields beyond it (program, snooping, robust, variance
 /// components, confidence regions, per-row details) extend it without changing its meaning.
+/// Written by RapidJSON's streaming writer (no document is built: docs/performance.md); numbers
+/// as the shortest text that reads back to the same double, non-finite numbers as null.
 
-#include <nlohmann/json.hpp>
+#include <string>
 
 #include "leverarm/solve_survey.hpp"
 
 namespace leverarm::io {
 
-[[nodiscard]] nlohmann::json result_to_json(Result const& result);
+/// The JSON text, indented by 2, with a final newline.
+[[nodiscard]] std::string result_to_json(Result const& result);
 
 }  // namespace leverarm::io
