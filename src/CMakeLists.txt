@@ -50,12 +50,13 @@ endif()
 add_library(leverarm_io
   io/read_project.cpp
   io/result_json.cpp
+  io/yaml_tree.cpp
   io/write_project.cpp
   io/write_file.cpp)
 add_library(leverarm::io ALIAS leverarm_io)
 target_link_libraries(leverarm_io
   PUBLIC leverarm::core
-  PRIVATE yaml-cpp leverarm_warnings leverarm_sanitizers)
+  PRIVATE yaml yaml-cpp leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
 add_library(leverarm_report report/text_report.cpp)

@@ -1,13 +1,14 @@
 #include "leverarm/io/read_project.hpp"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include "yaml_tree.hpp"
 
 namespace leverarm::io {
 
@@ -52,17 +53,13 @@ class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
-  SourceLocation where(YAML::Node const& node) const {
-    YAML::Mark const mark = node.Mark();
-    if (mark.is_null()) return {source_, 0, 0};
-    return {source_, mark.line + 1, mark.column + 1};
-  }
+  SourceLocation where(yaml::Node const& node) const { return {source_, node.line(), node.column()}; }
 
-  [[noreturn]] void fail(YAML::Node const& node, std::string const& message) const {
+  [[noreturn]] void fail(yaml::Node const& node, std::string const& message) const {
     throw InputError(where(node), message);
   }
 
-  static std::string text_of(YAML::Node const& node) {
+  static std::string text_of(yaml::Node const& node) {
     if (node.IsScalar()) return node.Scalar();
     if (node.IsNull()) return "~";
     if (node.IsSequence()) return "a list";
@@ -70,16 +67,16 @@ class Reader {
     return "nothing";
   }
 
-  void require_map(YAML::Node const& node, std::string const& what) const {
+  void require_map(yaml::Node const& node, std::string const& what) const {
     if (!node.IsMap())
       fail(node, fmt::format("{} must be a mapping of keys to values, not {}", what, text_of(node)));
   }
 
-  void check_keys(YAML::Node const& map, std::vector<std::string> const& allowed,
+  void check_keys(yaml::Node const& map, std::vector<std::string> const& allowed,
                   std::string const& what) const {
     std::set<std::string> seen;
-    for (auto const& item : map) {
-      std::string const key = item.first.as<std::string>();
+    for (auto const& item : map.entries()) {
+      std::string const key = item.first.Scalar();
       if (!seen.insert(key).second) fail(item.first, fmt::format("{}: key '{}' appears twice", what, key));
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::string const hint = did_you_mean(key, allowed);
@@ -91,7 +88,7 @@ class Reader {
     }
   }
 
-  double number(YAML::Node const& node, std::string const& what) const {
+  double number(yaml::Node const& node, std::string const& what) const {
     if (!node.IsScalar()) fail(node, fmt::format("{}: expected a number, got {}", what, text_of(node)));
     std::string const& s = node.Scalar();
     std::size_t used = 0;
@@ -107,32 +104,32 @@ class Reader {
     return value;
   }
 
-  double positive(YAML::Node const& node, std::string const& what) const {
+  double positive(yaml::Node const& node, std::string const& what) const {
     double const v = number(node, what);
     if (!(v > 0.0)) fail(node, fmt::format("{}: must be greater than 0, got {}", what, node.Scalar()));
     return v;
   }
 
-  double non_negative(YAML::Node const& node, std::string const& what) const {
+  double non_negative(yaml::Node const& node, std::string const& what) const {
     double const v = number(node, what);
     if (v < 0.0) fail(node, fmt::format("{}: must not be negative, got {}", what, node.Scalar()));
     return v;
   }
 
-  double fraction(YAML::Node const& node, std::string const& what) const {
+  double fraction(yaml::Node const& node, std::string const& what) const {
     double const v = number(node, what);
     if (!(v > 0.0 && v < 1.0))
       fail(node, fmt::format("{}: must lie strictly between 0 and 1, got {}", what, node.Scalar()));
     return v;
   }
 
-  std::string string(YAML::Node const& node, std::string const& what) const {
+  std::string string(yaml::Node const& node, std::string const& what) const {
     if (!node.IsScalar() || node.Scalar().empty())
       fail(node, fmt::format("{}: expected a name, got {}", what, text_of(node)));
     return node.Scalar();
   }
 
-  Eigen::Vector3d vec3(YAML::Node const& node, std::string const& what) const {
+  Eigen::Vector3d vec3(yaml::Node const& node, std::string const& what) const {
     if (!node.IsSequence() || node.size() != 3) {
       std::string const got = node.IsSequence() ? fmt::format("a list of {}", node.size()) : text_of(node);
       fail(node, fmt::format("{}: expected three numbers [x, y, z] in metres, got {}", what, got));
@@ -158,26 +155,27 @@ constexpr double kMm = 1e-3;
 // vehicle survey are local. Beyond them the file is wrong (units?), not the survey.
 constexpr double kMaxDistance_m = 1e5;
 
-AngleUnit read_angle_unit(Reader const& r, YAML::Node const& root) {
-  YAML::Node const node = root["angle_unit"];
+AngleUnit read_angle_unit(Reader const& r, yaml::Node const& root) {
+  yaml::Node const& node = root["angle_unit"];
   if (!node) r.fail(root, "angle_unit is missing: add `angle_unit: deg` (or gon, rad) for the file's angles");
   auto const unit = parse_angle_unit(r.string(node, "angle_unit"));
   if (!unit) r.fail(node, fmt::format("angle_unit: '{}' is not deg, gon or rad", node.Scalar()));
   return *unit;
 }
 
-Accuracy read_accuracy(Reader const& r, YAML::Node const& node, std::string const& what) {
+Accuracy read_accuracy(Reader const& r, yaml::Node const& node, std::string const& what) {
   r.require_map(node, what);
   r.check_keys(node, {"distance_mm", "distance_ppm", "direction_arcsec", "zenith_arcsec", "centering_mm"},
                what);
   Accuracy a;
-  if (auto n = node["distance_mm"]) a.distance_m = r.non_negative(n, what + ".distance_mm") * kMm;
-  if (auto n = node["distance_ppm"]) a.distance_ppm = r.non_negative(n, what + ".distance_ppm");
-  if (auto n = node["direction_arcsec"])
+  if (auto const& n = node["distance_mm"]; n) a.distance_m = r.non_negative(n, what + ".distance_mm") * kMm;
+  if (auto const& n = node["distance_ppm"]; n) a.distance_ppm = r.non_negative(n, what + ".distance_ppm");
+  if (auto const& n = node["direction_arcsec"]; n)
     a.direction_rad = r.non_negative(n, what + ".direction_arcsec") * kArcsecond_rad;
-  if (auto n = node["zenith_arcsec"])
+  if (auto const& n = node["zenith_arcsec"]; n)
     a.zenith_rad = r.non_negative(n, what + ".zenith_arcsec") * kArcsecond_rad;
-  if (auto n = node["centering_mm"]) a.centering_m = r.non_negative(n, what + ".centering_mm") * kMm;
+  if (auto const& n = node["centering_mm"]; n)
+    a.centering_m = r.non_negative(n, what + ".centering_mm") * kMm;
   bool const all_zero = a.distance_m.value_or(0.0) == 0.0 && a.distance_ppm.value_or(0.0) == 0.0 &&
                         a.direction_rad.value_or(0.0) == 0.0 && a.zenith_rad.value_or(0.0) == 0.0 &&
                         a.centering_m.value_or(0.0) == 0.0;
@@ -186,24 +184,25 @@ Accuracy read_accuracy(Reader const& r, YAML::Node const& node, std::string cons
   return a;
 }
 
-void read_markers(Reader const& r, YAML::Node const& node, Survey& survey) {
+void read_markers(Reader const& r, yaml::Node const& node, Survey& survey) {
   r.require_map(node, "markers");
-  for (auto const& item : node) {
+  for (auto const& item : node.entries()) {
     Marker m;
     m.name = r.string(item.first, "marker name");
     m.where = r.where(item.first);
     std::string const what = "marker " + m.name;
-    YAML::Node const value = item.second;
+    yaml::Node const& value = item.second;
     if (value.IsSequence()) {
       m.xyz_m = r.vec3(value, what);
     } else if (value.IsMap()) {
       r.check_keys(value, {"xyz", "sigma_mm"}, what);
       if (!value["xyz"]) r.fail(value, what + ": `xyz: [x, y, z]` is missing");
       m.xyz_m = r.vec3(value["xyz"], what + " xyz");
-      if (YAML::Node const s = value["sigma_mm"]) {
+      if (auto const& s = value["sigma_mm"]; s) {
         if (s.IsSequence()) {
           if (s.size() != 3) r.fail(s, what + ": sigma_mm is one number or three [sx, sy, sz]");
-          for (int k = 0; k < 3; ++k) m.sigma_m[k] = r.positive(s[k], what + " sigma_mm") * kMm;
+          for (int k = 0; k < 3; ++k)
+            m.sigma_m[k] = r.positive(s[static_cast<std::size_t>(k)], what + " sigma_mm") * kMm;
         } else {
           m.sigma_m.setConstant(r.positive(s, what + " sigma_mm") * kMm);
         }
@@ -216,9 +215,9 @@ void read_markers(Reader const& r, YAML::Node const& node, Survey& survey) {
   }
 }
 
-void read_targets(Reader const& r, YAML::Node const& node, Survey& survey) {
+void read_targets(Reader const& r, yaml::Node const& node, Survey& survey) {
   r.require_map(node, "targets");
-  for (auto const& item : node) {
+  for (auto const& item : node.entries()) {
     Target t;
     t.name = r.string(item.first, "target name");
     t.where = r.where(item.first);
@@ -227,18 +226,18 @@ void read_targets(Reader const& r, YAML::Node const& node, Survey& survey) {
   }
 }
 
-std::optional<double> optional_number(Reader const& r, std::optional<YAML::Node> const& node,
-                                      std::string const& what) {
+std::optional<double> optional_number(Reader const& r, yaml::Node const* node, std::string const& what) {
   if (!node || !*node || node->IsNull()) return std::nullopt;
   return r.number(*node, what);
 }
 
-Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, std::string const& station) {
+Pointing read_pointing(Reader const& r, yaml::Node const& row, AngleUnit unit, std::string const& station) {
   Pointing p;
   p.where = r.where(row);
   std::string const what = "station " + station + " observation";
   // Optional nodes: a missing map key is a "zombie" node that yaml-cpp refuses to rebind.
-  std::optional<YAML::Node> distance, direction, zenith, hdist, dh;
+  yaml::Node const *distance = nullptr, *direction = nullptr, *zenith = nullptr, *hdist = nullptr,
+                   *dh = nullptr;
   if (row.IsScalar()) {
     p.target = r.string(row, what + " target");
   } else if (row.IsSequence()) {
@@ -249,7 +248,7 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
                          what, row.size()));
     }
     p.target = r.string(row[0], what + " target");
-    if (row.size() == 4) distance.emplace(row[1]), direction.emplace(row[2]), zenith.emplace(row[3]);
+    if (row.size() == 4) distance = &row[1], direction = &row[2], zenith = &row[3];
   } else if (row.IsMap()) {
     r.check_keys(row,
                  {"target", "distance", "direction", "zenith", "hdist", "dh", "sigma_distance_mm",
@@ -258,17 +257,18 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
                  what);
     if (!row["target"]) r.fail(row, what + ": `target` is missing");
     p.target = r.string(row["target"], what + " target");
-    distance.emplace(row["distance"]), direction.emplace(row["direction"]), zenith.emplace(row["zenith"]);
-    hdist.emplace(row["hdist"]), dh.emplace(row["dh"]);
-    if (auto n = row["sigma_hdist_mm"]) p.sigma_hdist_m = r.positive(n, what + " sigma_hdist_mm") * kMm;
-    if (auto n = row["sigma_dh_mm"]) p.sigma_dh_m = r.positive(n, what + " sigma_dh_mm") * kMm;
-    if (auto n = row["sigma_distance_mm"])
+    distance = &row["distance"], direction = &row["direction"], zenith = &row["zenith"];
+    hdist = &row["hdist"], dh = &row["dh"];
+    if (auto const& n = row["sigma_hdist_mm"]; n)
+      p.sigma_hdist_m = r.positive(n, what + " sigma_hdist_mm") * kMm;
+    if (auto const& n = row["sigma_dh_mm"]; n) p.sigma_dh_m = r.positive(n, what + " sigma_dh_mm") * kMm;
+    if (auto const& n = row["sigma_distance_mm"]; n)
       p.sigma_distance_m = r.positive(n, what + " sigma_distance_mm") * kMm;
-    if (auto n = row["sigma_direction_arcsec"])
+    if (auto const& n = row["sigma_direction_arcsec"]; n)
       p.sigma_direction_rad = r.positive(n, what + " sigma_direction_arcsec") * kArcsecond_rad;
-    if (auto n = row["sigma_zenith_arcsec"])
+    if (auto const& n = row["sigma_zenith_arcsec"]; n)
       p.sigma_zenith_rad = r.positive(n, what + " sigma_zenith_arcsec") * kArcsecond_rad;
-    if (auto n = row["prism_constant_mm"])
+    if (auto const& n = row["prism_constant_mm"]; n)
       p.prism_constant_m = r.number(n, what + " prism_constant_mm") * kMm;
   } else {
     r.fail(row, what + ": expected [target, slant_distance, direction, zenith]");
@@ -323,10 +323,10 @@ Pointing read_pointing(Reader const& r, YAML::Node const& row, AngleUnit unit, s
   return p;
 }
 
-void read_stations(Reader const& r, YAML::Node const& node, AngleUnit unit, Survey& survey) {
+void read_stations(Reader const& r, yaml::Node const& node, AngleUnit unit, Survey& survey) {
   if (!node.IsSequence()) r.fail(node, "stations must be a list of set-ups (- name: ...)");
   std::set<std::string> names;
-  for (YAML::Node const& st : node) {
+  for (yaml::Node const& st : node.items()) {
     r.require_map(st, "a station");
     r.check_keys(st, {"name", "approx", "instrument", "observations"}, "station");
     Setup s;
@@ -335,20 +335,21 @@ void read_stations(Reader const& r, YAML::Node const& node, AngleUnit unit, Surv
     s.name = r.string(st["name"], "station name");
     if (!names.insert(s.name).second)
       r.fail(st["name"], fmt::format("station name '{}' is used twice", s.name));
-    if (auto a = st["approx"]) s.approx_m = r.vec3(a, "station " + s.name + " approx");
-    if (auto i = st["instrument"]) s.accuracy = read_accuracy(r, i, "station " + s.name + " instrument");
-    YAML::Node const rows = st["observations"];
+    if (auto const& a = st["approx"]; a) s.approx_m = r.vec3(a, "station " + s.name + " approx");
+    if (auto const& i = st["instrument"]; i)
+      s.accuracy = read_accuracy(r, i, "station " + s.name + " instrument");
+    yaml::Node const& rows = st["observations"];
     if (!rows || !rows.IsSequence() || rows.size() == 0) {
       r.fail(rows ? rows : st,
              fmt::format("station {}: `observations` must be a non-empty list of rows", s.name));
     }
-    for (YAML::Node const& row : rows) s.pointings.push_back(read_pointing(r, row, unit, s.name));
+    for (yaml::Node const& row : rows.items()) s.pointings.push_back(read_pointing(r, row, unit, s.name));
     survey.stations.push_back(s);
   }
   if (survey.stations.empty()) r.fail(node, "stations: at least one station is needed");
 }
 
-Tilt read_tilt(Reader const& r, YAML::Node const& node, AngleUnit unit) {
+Tilt read_tilt(Reader const& r, yaml::Node const& node, AngleUnit unit) {
   Tilt t;
   t.where = r.where(node);
   if (node.IsScalar()) {
@@ -373,22 +374,23 @@ Tilt read_tilt(Reader const& r, YAML::Node const& node, AngleUnit unit) {
   return t;
 }
 
-Imu read_imu(Reader const& r, YAML::Node const& node, AngleUnit unit) {
+Imu read_imu(Reader const& r, yaml::Node const& node, AngleUnit unit) {
   r.require_map(node, "imu");
   r.check_keys(node, {"origin", "rpy"}, "imu");
   Imu imu;
-  if (auto o = node["origin"]) imu.origin_m = r.vec3(o, "imu origin");
-  if (auto a = node["rpy"]) {
+  if (auto const& o = node["origin"]; o) imu.origin_m = r.vec3(o, "imu origin");
+  if (auto const& a = node["rpy"]; a) {
     if (!a.IsSequence() || a.size() != 3)
       r.fail(a, fmt::format("imu rpy: expected [roll, pitch, yaw] in {}", name(unit)));
-    for (int k = 0; k < 3; ++k) imu.rpy_rad[k] = to_rad(r.number(a[k], "imu rpy"), unit);
+    for (int k = 0; k < 3; ++k)
+      imu.rpy_rad[k] = to_rad(r.number(a[static_cast<std::size_t>(k)], "imu rpy"), unit);
   }
   return imu;
 }
 
-void read_sensors(Reader const& r, YAML::Node const& node, Survey& survey) {
+void read_sensors(Reader const& r, yaml::Node const& node, Survey& survey) {
   r.require_map(node, "sensors");
-  for (auto const& item : node) {
+  for (auto const& item : node.entries()) {
     Sensor s;
     s.name = r.string(item.first, "sensor name");
     s.where = r.where(item.first);
@@ -398,19 +400,19 @@ void read_sensors(Reader const& r, YAML::Node const& node, Survey& survey) {
     if (!item.second["point"])
       r.fail(item.second, what + ": `point` is missing (the target or marker it sits on)");
     s.point = r.string(item.second["point"], what + " point");
-    if (auto o = item.second["offset"]) s.offset_imu_m = r.vec3(o, what + " offset");
+    if (auto const& o = item.second["offset"]; o) s.offset_imu_m = r.vec3(o, what + " offset");
     survey.sensors.push_back(s);
   }
 }
 
-Options read_options(Reader const& r, YAML::Node const& node) {
+Options read_options(Reader const& r, yaml::Node const& node) {
   r.require_map(node, "options");
   r.check_keys(node,
                {"estimator", "alpha", "alpha_global", "power", "convergence_mm", "max_iterations",
                 "confidence", "huber_k", "danish_k"},
                "options");
   Options o;
-  if (auto n = node["estimator"]) {
+  if (auto const& n = node["estimator"]; n) {
     std::string const e = r.string(n, "options estimator");
     if (e == "lsq")
       o.estimator = Estimator::lsq;
@@ -423,14 +425,15 @@ Options read_options(Reader const& r, YAML::Node const& node) {
     else
       r.fail(n, fmt::format("options estimator: '{}' is not lsq, snooping, huber or danish", e));
   }
-  if (auto n = node["alpha"]) o.alpha = r.fraction(n, "options alpha");
-  if (auto n = node["alpha_global"]) o.alpha_global = r.fraction(n, "options alpha_global");
-  if (auto n = node["power"]) o.power = r.fraction(n, "options power");
-  if (auto n = node["confidence"]) o.confidence = r.fraction(n, "options confidence");
-  if (auto n = node["convergence_mm"]) o.convergence_m = r.positive(n, "options convergence_mm") * kMm;
-  if (auto n = node["huber_k"]) o.huber_k = r.positive(n, "options huber_k");
-  if (auto n = node["danish_k"]) o.danish_k = r.positive(n, "options danish_k");
-  if (auto n = node["max_iterations"]) {
+  if (auto const& n = node["alpha"]; n) o.alpha = r.fraction(n, "options alpha");
+  if (auto const& n = node["alpha_global"]; n) o.alpha_global = r.fraction(n, "options alpha_global");
+  if (auto const& n = node["power"]; n) o.power = r.fraction(n, "options power");
+  if (auto const& n = node["confidence"]; n) o.confidence = r.fraction(n, "options confidence");
+  if (auto const& n = node["convergence_mm"]; n)
+    o.convergence_m = r.positive(n, "options convergence_mm") * kMm;
+  if (auto const& n = node["huber_k"]; n) o.huber_k = r.positive(n, "options huber_k");
+  if (auto const& n = node["danish_k"]; n) o.danish_k = r.positive(n, "options danish_k");
+  if (auto const& n = node["max_iterations"]; n) {
     double const v = r.number(n, "options max_iterations");
     if (v < 1.0 || v > 10000.0 || v != std::floor(v))
       r.fail(n, "options max_iterations: a whole number from 1 to 10000");
@@ -439,7 +442,7 @@ Options read_options(Reader const& r, YAML::Node const& node) {
   return o;
 }
 
-void check_names(Reader const& r, YAML::Node const& root, Survey const& survey) {
+void check_names(Reader const& r, yaml::Node const& root, Survey const& survey) {
   std::set<std::string> names;
   for (Marker const& m : survey.markers) {
     if (!names.insert(m.name).second)
@@ -476,46 +479,34 @@ void check_names(Reader const& r, YAML::Node const& root, Survey const& survey) 
 }  // namespace
 
 namespace {
-Survey parse_root(Reader const& r, YAML::Node const& root, std::string const& source_name);
+Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name);
 }  // namespace
 
 Survey parse_project(std::string const& text, std::string const& source_name) {
   Reader const r(source_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (YAML::ParserException const& e) {
-    throw InputError({source_name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
-  }
+  yaml::Node const root = yaml::parse(text, source_name);
   if (!root.IsMap())
     throw InputError({source_name, 1, 1},
                      "a project file is a YAML mapping starting with `format: leverarm/1`");
-  try {
-    return parse_root(r, root, source_name);
-  } catch (YAML::Exception const& e) {
-    // A yaml-cpp error past parsing (a value of an unexpected shape): still the file's fault.
-    throw InputError(
-        {source_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
-        "cannot read this value: " + e.msg);
-  }
+  return parse_root(r, root, source_name);
 }
 
 namespace {
-Survey parse_root(Reader const& r, YAML::Node const& root, std::string const& source_name) {
+Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name) {
   r.check_keys(root,
                {"format", "title", "angle_unit", "frame", "instrument", "markers", "targets", "stations",
                 "tilt", "imu", "sensors", "options"},
                "project");
   if (!root["format"]) r.fail(root, "`format: leverarm/1` is missing");
-  if (root["format"].as<std::string>("") != "leverarm/1") {
+  if (!root["format"].IsScalar() || root["format"].Scalar() != "leverarm/1") {
     r.fail(root["format"],
            fmt::format("format '{}' is not supported: expected leverarm/1", Reader::text_of(root["format"])));
   }
   Survey survey;
   survey.source = source_name;
-  if (auto t = root["title"]) survey.title = Reader::text_of(t);
+  if (auto const& t = root["title"]; t) survey.title = Reader::text_of(t);
   survey.angle_unit = read_angle_unit(r, root);
-  if (auto f = root["frame"]) {
+  if (auto const& f = root["frame"]; f) {
     auto const frame = parse_marker_frame(r.string(f, "frame"));
     if (!frame) r.fail(f, fmt::format("frame: '{}' is not FRD or FLU", f.Scalar()));
     survey.frame = *frame;
@@ -527,15 +518,15 @@ Survey parse_root(Reader const& r, YAML::Node const& root, std::string const& so
   survey.instrument = read_accuracy(r, root["instrument"], "instrument");
   if (!root["markers"]) r.fail(root, "markers are missing: the reference points with known coordinates");
   read_markers(r, root["markers"], survey);
-  if (auto t = root["targets"]) {
+  if (auto const& t = root["targets"]; t) {
     if (!t.IsNull()) read_targets(r, t, survey);
   }
   if (!root["stations"]) r.fail(root, "stations are missing: at least one set-up with observations");
   read_stations(r, root["stations"], survey.angle_unit, survey);
-  if (auto t = root["tilt"]) survey.tilt = read_tilt(r, t, survey.angle_unit);
-  if (auto i = root["imu"]) survey.imu = read_imu(r, i, survey.angle_unit);
-  if (auto s = root["sensors"]) read_sensors(r, s, survey);
-  if (auto o = root["options"]) survey.options = read_options(r, o);
+  if (auto const& t = root["tilt"]; t) survey.tilt = read_tilt(r, t, survey.angle_unit);
+  if (auto const& i = root["imu"]; i) survey.imu = read_imu(r, i, survey.angle_unit);
+  if (auto const& s = root["sensors"]; s) read_sensors(r, s, survey);
+  if (auto const& o = root["options"]; o) survey.options = read_options(r, o);
   check_names(r, root, survey);
   return survey;
 }

@@ -1,0 +1,163 @@
+#include "yaml_tree.hpp"
+
+#include <yaml.h>
+
+#include <map>
+#include <memory>
+
+namespace leverarm::io::yaml {
+
+namespace {
+Node const kAbsent{};
+}  // namespace
+
+Node const& Node::operator[](std::size_t index) const {
+  return IsSequence() && index < items_.size() ? items_[index] : kAbsent;
+}
+
+Node const& Node::operator[](std::string_view key) const {
+  if (!IsMap()) return kAbsent;
+  for (auto const& [k, v] : entries_) {
+    if (k.IsScalar() && k.text_ == key) return v;
+  }
+  return kAbsent;
+}
+
+class Builder {
+ public:
+  Builder(std::string const& text, std::string source) : source_(std::move(source)) {
+    yaml_parser_initialize(&parser_);
+    yaml_parser_set_input_string(&parser_, reinterpret_cast<unsigned char const*>(text.data()), text.size());
+  }
+  ~Builder() { yaml_parser_delete(&parser_); }
+  Builder(Builder const&) = delete;
+  Builder& operator=(Builder const&) = delete;
+
+  Node document() {
+    Event e = next();  // stream start
+    e = next();
+    if (e.get().type == YAML_STREAM_END_EVENT) {
+      Node empty;
+      empty.kind_ = Node::Kind::null;
+      empty.line_ = empty.column_ = 1;
+      return empty;
+    }
+    // e is the document start.
+    Node root = node(next());
+    next();  // document end
+    Event after = next();
+    if (after.get().type == YAML_DOCUMENT_START_EVENT) {
+      throw InputError({source_, static_cast<int>(after.get().start_mark.line) + 1,
+                        static_cast<int>(after.get().start_mark.column) + 1},
+                       "a second YAML document starts here: a project file holds one (remove the `---` and "
+                       "what follows, or split the file)");
+    }
+    return root;
+  }
+
+ private:
+  // One parsed event, freed when it goes out of scope.
+  class Event {
+   public:
+    Event() = default;
+    explicit Event(yaml_event_t e) : e_(e), owned_(true) {}
+    Event(Event&& o) noexcept : e_(o.e_), owned_(o.owned_) { o.owned_ = false; }
+    Event& operator=(Event&& o) noexcept {
+      if (this != &o) {
+        if (owned_) yaml_event_delete(&e_);
+        e_ = o.e_;
+        owned_ = o.owned_;
+        o.owned_ = false;
+      }
+      return *this;
+    }
+    Event(Event const&) = delete;
+    Event& operator=(Event const&) = delete;
+    ~Event() {
+      if (owned_) yaml_event_delete(&e_);
+    }
+    [[nodiscard]] yaml_event_t const& get() const { return e_; }
+
+   private:
+    yaml_event_t e_{};
+    bool owned_ = false;
+  };
+
+  Event next() {
+    yaml_event_t e;
+    if (!yaml_parser_parse(&parser_, &e)) {
+      std::string message = "YAML syntax error: ";
+      message += parser_.problem ? parser_.problem : "malformed YAML";
+      if (parser_.context) message += std::string(" (") + parser_.context + ")";
+      throw InputError({source_, static_cast<int>(parser_.problem_mark.line) + 1,
+                        static_cast<int>(parser_.problem_mark.column) + 1},
+                       message);
+    }
+    return Event(e);
+  }
+
+  Node node(Event e) {
+    yaml_event_t const& ev = e.get();
+    Node n;
+    n.line_ = static_cast<int>(ev.start_mark.line) + 1;
+    n.column_ = static_cast<int>(ev.start_mark.column) + 1;
+    char const* anchor = nullptr;
+    switch (ev.type) {
+      case YAML_ALIAS_EVENT: {
+        auto const it = anchors_.find(reinterpret_cast<char const*>(ev.data.alias.anchor));
+        if (it == anchors_.end())
+          throw InputError({source_, n.line_, n.column_},
+                           "YAML alias to an anchor that is not defined before it");
+        Node copy = it->second;
+        copy.line_ = n.line_;  // an error inside is reported where the alias is used
+        copy.column_ = n.column_;
+        return copy;
+      }
+      case YAML_SCALAR_EVENT: {
+        n.text_.assign(reinterpret_cast<char const*>(ev.data.scalar.value), ev.data.scalar.length);
+        bool const plain = ev.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+        bool const null_text =
+            n.text_.empty() || n.text_ == "~" || n.text_ == "null" || n.text_ == "Null" || n.text_ == "NULL";
+        n.kind_ = plain && null_text ? Node::Kind::null : Node::Kind::scalar;
+        anchor = reinterpret_cast<char const*>(ev.data.scalar.anchor);
+        break;
+      }
+      case YAML_SEQUENCE_START_EVENT: {
+        n.kind_ = Node::Kind::sequence;
+        anchor = reinterpret_cast<char const*>(ev.data.sequence_start.anchor);
+        std::string const name = anchor ? anchor : "";
+        for (Event child = next(); child.get().type != YAML_SEQUENCE_END_EVENT; child = next())
+          n.items_.push_back(node(std::move(child)));
+        if (!name.empty()) anchors_[name] = n;
+        return n;
+      }
+      case YAML_MAPPING_START_EVENT: {
+        n.kind_ = Node::Kind::map;
+        anchor = reinterpret_cast<char const*>(ev.data.mapping_start.anchor);
+        std::string const name = anchor ? anchor : "";
+        for (Event key = next(); key.get().type != YAML_MAPPING_END_EVENT; key = next()) {
+          Node k = node(std::move(key));
+          Node v = node(next());
+          n.entries_.emplace_back(std::move(k), std::move(v));
+        }
+        if (!name.empty()) anchors_[name] = n;
+        return n;
+      }
+      default:
+        throw InputError({source_, n.line_, n.column_}, "YAML: unexpected structure here");
+    }
+    if (anchor) anchors_[anchor] = n;
+    return n;
+  }
+
+  yaml_parser_t parser_{};
+  std::string source_;
+  std::map<std::string, Node> anchors_;
+};
+
+Node parse(std::string const& text, std::string const& source_name) {
+  Builder builder(text, source_name);
+  return builder.document();
+}
+
+}  // namespace leverarm::io::yaml
