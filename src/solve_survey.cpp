@@ -83,7 +83,7 @@ void compute_sensors(Result& result) {
         result.imu_R_marker * (net.point_position(adj.x, *p) - survey.imu.origin_m) + sensor.offset_imu_m;
     if (auto const q = net.points()[*p].parameter_block) {
       Eigen::Matrix3d const cov_marker = adj.covariance->block(*q, *q);
-      Eigen::MatrixXd const Q_q = adj.covariance->rows_of(*q);  // Q(q, :), 3 × u
+      Eigen::Matrix<double, 3, Eigen::Dynamic> const Q_q = adj.covariance->rows_of(*q);        // Q(q, :)
       s.cov_apriori_imu = result.imu_R_marker * cov_marker * result.imu_R_marker.transpose();  // Eq. M38
       // Eq. M39: a blunder ∇_i in observation i moves x by Qxx a_iᵀ p_i ∇_i.
       double largest = -1.0;
@@ -94,12 +94,12 @@ void compute_sensors(Result& result) {
         auto const& block = net.blocks()[net.observations()[i].block];
         auto const r = static_cast<Eigen::Index>(i - block.first_row);
         Eigen::Vector3d moved = Eigen::Vector3d::Zero();
+        auto const& J = adj.linearization->J[net.observations()[i].block];
         for (int k = 0; k < block.touched; ++k) {
           auto const& pb = net.parameter_blocks()[block.parameter_blocks[static_cast<std::size_t>(k)]];
-          moved += Q_q.middleCols(static_cast<Eigen::Index>(pb.offset), pb.dim) *
-                   adj.linearization->J[net.observations()[i].block][static_cast<std::size_t>(k)]
-                       .row(r)
-                       .transpose();
+          auto const& Jk = J[static_cast<std::size_t>(k)];
+          for (int c = 0; c < pb.dim; ++c)
+            moved += Q_q.col(static_cast<Eigen::Index>(pb.offset) + c) * Jk(r, c);
         }
         Eigen::Vector3d const shift_per_unit = result.imu_R_marker * moved * adj.weight[ii];
         if (t.control == stats::Control::uncontrolled) {

@@ -107,33 +107,28 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
 
   // The whitened reduced part of observation block k (its rows × the reduced columns it touches,
   // `skip` left out) into S and the right-hand side.
+  // The reduced part of observation block k (its rows × the reduced blocks it touches, `skip`
+  // left out), p_i·a_tᵀa_u and p_i·a_tᵀ(−v_i), accumulated in place: this runs per observation.
   auto add_reduced_rows = [&](std::uint32_t k, std::optional<std::size_t> skip) {
     auto const& ob = oblocks[k];
-    std::vector<std::pair<std::size_t, int>> segments;
-    Eigen::Index cols = 0;
-    for (int t = 0; t < ob.touched; ++t) {
-      std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
-      if (skip && pb == *skip) continue;
-      segments.emplace_back(*elimination.reduced_offset[pb], pblocks[pb].dim);
-      cols += pblocks[pb].dim;
-    }
-    if (cols == 0) return;
-    Eigen::MatrixXd B(ob.rows, cols);
-    Eigen::VectorXd b(ob.rows);
-    Eigen::Index c = 0;
-    for (int t = 0; t < ob.touched; ++t) {
-      std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
-      if (skip && pb == *skip) continue;
-      auto const dim = lin.J[k][static_cast<std::size_t>(t)].cols();
-      B.middleCols(c, dim) = lin.J[k][static_cast<std::size_t>(t)];
-      c += dim;
-    }
     for (int r = 0; r < ob.rows; ++r) {
       auto const i = static_cast<Eigen::Index>(ob.first_row) + r;
-      B.row(r) *= root_w[i];
-      b[r] = -root_w[i] * v[i];
+      double const w = weight[i];
+      for (int t = 0; t < ob.touched; ++t) {
+        std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
+        if (skip && bt == *skip) continue;
+        auto const ot = static_cast<Eigen::Index>(*elimination.reduced_offset[bt]);
+        auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
+        ne.rhs.segment(ot, Jt.cols()).noalias() -= (w * v[i]) * Jt.row(r).transpose();
+        for (int u = 0; u < ob.touched; ++u) {
+          std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
+          if (skip && bu == *skip) continue;
+          auto const ou = static_cast<Eigen::Index>(*elimination.reduced_offset[bu]);
+          auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
+          ne.S.block(ot, ou, Jt.cols(), Ju.cols()).noalias() += (w * Jt.row(r).transpose()) * Ju.row(r);
+        }
+      }
     }
-    add_gram(ne, B, b, segments);
   };
   // Observation blocks that touch only reduced parameters: their whitened rows go straight in.
   for (std::uint32_t k : elimination.direct_blocks) add_reduced_rows(k, std::nullopt);
