@@ -139,43 +139,46 @@ std::string component_words(std::vector<int> const& components, bool station) {
   return words;
 }
 
-// Failure in plain words (exit 3). For a rank defect, the null space of the normal matrix says
-// *what* is undetermined (Eq. M19); counts of what the owner was observed by only say *why*.
-std::vector<std::string> explain_failure(model::Network const& net, solve::Summary const& summary,
-                                         std::vector<std::string> const& hints) {
-  std::vector<std::string> out;
-  if (summary.termination != solve::Termination::rank_deficient) {
-    out.push_back(summary.message);
-    out.insert(out.end(), hints.begin(), hints.end());
-    return out;
-  }
-  using Owner = model::ParameterInfo::Owner;
-  std::vector<std::pair<std::pair<Owner, std::size_t>, std::vector<int>>> owners;
-  for (auto const& set : summary.undetermined_sets) {
-    for (std::size_t j : set) {
-      auto const& info = net.parameters()[j];
-      auto const key = std::make_pair(info.owner, info.index);
-      auto it = std::find_if(owners.begin(), owners.end(), [&](auto const& o) { return o.first == key; });
-      if (it == owners.end()) it = owners.insert(owners.end(), {key, {}});
-      if (std::find(it->second.begin(), it->second.end(), info.component) == it->second.end()) {
-        it->second.push_back(info.component);
-      }
+using Owner = model::ParameterInfo::Owner;
+using OwnerKey = std::pair<Owner, std::size_t>;
+// At most this many undetermined stations or points are named one by one; the rest are counted.
+constexpr std::size_t kNamedOwners = 5;
+
+// Undetermined owners in plain words. What is undetermined comes from the caller (the null space,
+// Eq. M19, or the counts, Eq. M19b); one pass over the observations says why.
+std::vector<std::string> explain_owners(model::Network const& net,
+                                        std::vector<std::pair<OwnerKey, std::vector<int>>> owners) {
+  struct PointCounts {
+    int directions = 0, zeniths = 0, distances = 0, others = 0;
+    std::size_t stations = 0;
+    std::optional<std::size_t> last_station;  // observations come station by station
+  };
+  std::vector<std::vector<Eigen::Vector3d>> markers_seen(net.stations().size());
+  std::vector<PointCounts> counts(net.points().size());
+  for (auto const& o : net.observations()) {
+    if (!o.polar()) continue;
+    if (o.kind == model::ObservationKind::direction &&
+        net.points()[o.point].role != model::Point::Role::target) {
+      auto& seen = markers_seen[o.station];
+      Eigen::Vector3d const m = net.points()[o.point].xyz_m;
+      if (std::none_of(seen.begin(), seen.end(), [&](auto const& q) { return (q - m).norm() < 1e-6; }))
+        seen.push_back(m);
     }
+    PointCounts& c = counts[o.point];
+    c.directions += o.kind == model::ObservationKind::direction;
+    c.zeniths += o.kind == model::ObservationKind::zenith;
+    c.distances += o.kind == model::ObservationKind::distance;
+    c.others += o.kind == model::ObservationKind::hdist || o.kind == model::ObservationKind::dh;
+    if (c.last_station != o.station) ++c.stations, c.last_station = o.station;
   }
+  std::vector<std::string> out;
+  std::size_t stations = 0, points = 0;
   for (auto& [key, components] : owners) {
     std::sort(components.begin(), components.end());
     auto const [owner, index] = key;
     if (owner == Owner::station) {
-      // Markers (points of known position) this station sees with a direction.
-      std::vector<Eigen::Vector3d> seen;
-      for (auto const& o : net.observations()) {
-        if (o.kind != model::ObservationKind::direction || o.station != index) continue;
-        if (net.points()[o.point].role == model::Point::Role::target) continue;
-        Eigen::Vector3d const m = net.points()[o.point].xyz_m;
-        if (std::none_of(seen.begin(), seen.end(), [&](auto const& q) { return (q - m).norm() < 1e-6; })) {
-          seen.push_back(m);
-        }
-      }
+      if (++stations > kNamedOwners) continue;
+      auto const& seen = markers_seen[index];
       std::string reason;
       if (seen.empty()) {
         reason = "it sees no marker with a direction";
@@ -188,40 +191,87 @@ std::vector<std::string> explain_failure(model::Network const& net, solve::Summa
       out.push_back(fmt::format("station {}: its {} {} not determined: {}", net.stations()[index].name, what,
                                 what.find(" and ") != std::string::npos ? "are" : "is", reason));
     } else if (owner == Owner::point) {
-      int directions = 0, zeniths = 0, distances = 0;
-      std::vector<std::size_t> stations;
-      for (auto const& o : net.observations()) {
-        if (!o.polar() || o.point != index) continue;
-        directions += o.kind == model::ObservationKind::direction;
-        zeniths += o.kind == model::ObservationKind::zenith;
-        distances += o.kind == model::ObservationKind::distance;
-        if (std::find(stations.begin(), stations.end(), o.station) == stations.end())
-          stations.push_back(o.station);
-      }
+      if (++points > kNamedOwners) continue;
+      PointCounts const& c = counts[index];
       out.push_back(fmt::format(
           "point {}: its {} is not determined: it has {} direction{}, {} zenith angle{} and {} distance{} "
-          "from {} "
-          "station{}; it needs a distance, direction and zenith angle from one station, or directions and "
-          "zenith angles from two",
-          net.points()[index].name, component_words(components, false), directions,
-          directions == 1 ? "" : "s", zeniths, zeniths == 1 ? "" : "s", distances, distances == 1 ? "" : "s",
-          stations.size(), stations.size() == 1 ? "" : "s"));
+          "from {} station{}; it needs a distance, direction and zenith angle from one station, or "
+          "directions and zenith angles from two",
+          net.points()[index].name, component_words(components, false), c.directions,
+          c.directions == 1 ? "" : "s", c.zeniths, c.zeniths == 1 ? "" : "s", c.distances + c.others,
+          c.distances + c.others == 1 ? "" : "s", c.stations, c.stations == 1 ? "" : "s"));
     } else {
       std::string const what = components.size() == 2 ? "roll and pitch are"
                                : components[0] == 0   ? "roll is"
                                                       : "pitch is";
       out.push_back(fmt::format(
           "tilt: the marker frame's {} not determined by the markers: a rotation about {} changes no "
-          "observation "
-          "(markers in one line along an axis leave the rotation about it free); observe the tilt "
-          "(`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
+          "observation (markers in one line along an axis leave the rotation about it free); observe the "
+          "tilt (`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
           what,
           components.size() == 2 ? "a horizontal axis"
           : components[0] == 0   ? "the x axis"
                                  : "the y axis"));
     }
   }
+  if (stations > kNamedOwners)
+    out.push_back(fmt::format("... and {} more stations", stations - kNamedOwners));
+  if (points > kNamedOwners) out.push_back(fmt::format("... and {} more points", points - kNamedOwners));
+  return out;
+}
+
+// Failure in plain words (exit 3). For a rank defect, the null space of the normal matrix says
+// *what* is undetermined (Eq. M19); counts of what the owner was observed by only say *why*.
+std::vector<std::string> explain_failure(model::Network const& net, solve::Summary const& summary,
+                                         std::vector<std::string> const& hints) {
+  std::vector<std::string> out;
+  if (summary.termination != solve::Termination::rank_deficient) {
+    out.push_back(summary.message);
+    out.insert(out.end(), hints.begin(), hints.end());
+    return out;
+  }
+  std::vector<std::pair<OwnerKey, std::vector<int>>> owners;
+  for (auto const& set : summary.undetermined_sets) {
+    for (std::size_t j : set) {
+      auto const& info = net.parameters()[j];
+      auto const key = std::make_pair(info.owner, info.index);
+      auto it = std::find_if(owners.begin(), owners.end(), [&](auto const& o) { return o.first == key; });
+      if (it == owners.end()) it = owners.insert(owners.end(), {key, {}});
+      if (std::find(it->second.begin(), it->second.end(), info.component) == it->second.end()) {
+        it->second.push_back(info.component);
+      }
+    }
+  }
+  out = explain_owners(net, std::move(owners));
   for (auto const& h : hints) out.push_back("hint: " + h);
+  return out;
+}
+
+// Counts before any numerics (Eq. M19b): a station's four parameters appear only in its own
+// observations and its orientation only in its directions; a point's three only in the
+// observations of it. Fewer than that is a defect no adjustment can mend, found in O(n), so that
+// a hopeless file (200 000 one-row stations) is refused at once.
+std::vector<std::pair<OwnerKey, std::vector<int>>> counted_defects(model::Network const& net) {
+  std::vector<int> station_rows(net.stations().size(), 0), station_directions(net.stations().size(), 0);
+  std::vector<int> point_rows(net.points().size(), 0);
+  for (auto const& o : net.observations()) {
+    if (o.polar()) {
+      ++station_rows[o.station];
+      station_directions[o.station] += o.kind == model::ObservationKind::direction;
+    }
+    if (o.kind != model::ObservationKind::tilt) ++point_rows[o.point];
+  }
+  std::vector<std::pair<OwnerKey, std::vector<int>>> out;
+  for (std::size_t s = 0; s < net.stations().size(); ++s) {
+    if (station_rows[s] < 4) {
+      out.push_back({{Owner::station, s}, {0, 1, 2, 3}});
+    } else if (station_directions[s] == 0) {
+      out.push_back({{Owner::station, s}, {3}});
+    }
+  }
+  for (std::size_t p = 0; p < net.points().size(); ++p) {
+    if (net.points()[p].parameter && point_rows[p] < 3) out.push_back({{Owner::point, p}, {0, 1, 2}});
+  }
   return out;
 }
 
@@ -287,11 +337,23 @@ void reliability_warnings(Result& result) {
 
 }  // namespace
 
-Result solve_survey(Survey const& survey) {
-  Result result{survey, model::Network::from_survey(survey), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+Result solve_survey(Survey survey_in) {
+  model::Network network = model::Network::from_survey(survey_in);
+  Result result{std::move(survey_in), std::move(network), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Survey const& survey = result.survey;
   Options const& options = survey.options;
   solve::SolveOptions const solve_opts = solve_options(options);
   stats::TestingOptions const testing{options.alpha_global, options.alpha, options.power};
+  if (auto defects = counted_defects(result.network); !defects.empty()) {
+    result.adjustment.summary.termination = solve::Termination::rank_deficient;
+    result.adjustment.summary.message =
+        "the observations cannot determine every unknown: some have fewer observations than unknowns";
+    result.problems = explain_owners(result.network, std::move(defects));
+    result.adjustment.active = static_cast<Eigen::Index>(result.network.observations().size());
+    result.adjustment.dof =
+        result.adjustment.active - static_cast<Eigen::Index>(result.network.parameter_count());
+    return result;
+  }
 
   // Two starts when the file gives approximations: as given, and the closed form alone. The one
   // with the smaller weighted sum of squares starts the iteration, so that a bad approximation

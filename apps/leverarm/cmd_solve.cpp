@@ -31,7 +31,7 @@ int run_solve(SolveArgs const& args) {
       if (*args.estimator == name(e)) survey.options.estimator = e;
     }
   }
-  Result const result = solve_survey(survey);
+  Result const result = solve_survey(std::move(survey));
 
   std::string const report = report::text_report(result);
   bool const json_to_stdout = args.json == "-";
@@ -45,7 +45,11 @@ int run_solve(SolveArgs const& args) {
   }
   if (!args.quiet) (json_to_stdout ? std::cerr : std::cout) << report;
   if (!result.usable()) {
-    std::cerr << "leverarm: no usable solution (exit 3); see the report above\n";
+    if (args.quiet) {
+      for (std::string const& problem : result.problems) std::cerr << "  - " << problem << "\n";
+    }
+    std::cerr << "leverarm: no usable solution (exit 3)" << (args.quiet ? "" : "; see the report above")
+              << "\n";
   }
   return result.exit_code();
 }

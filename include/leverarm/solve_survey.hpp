@@ -67,6 +67,6 @@ struct Result {
 /// Runs the whole job. Throws InputError for input the model rejects (unknown names, ...);
 /// numerical failure is a Result whose usable() is false, with the reason in `problems` or in
 /// the adjustment's summary.
-[[nodiscard]] Result solve_survey(Survey const& survey);
+[[nodiscard]] Result solve_survey(Survey survey);
 
 }  // namespace leverarm

@@ -202,3 +202,44 @@ TEST(BlockCore, NotConvergedMessageNamesACorrectionAboveTheLimit) {
 
 }  // namespace
 }  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+// A hopeless file is refused by counting before any numerics (Eq. M19b), naming five stations and
+// counting the rest, instead of building a normal matrix of 80 000 unknowns.
+TEST(BlockCore, HopelessSurveyIsRefusedByCounting) {
+  Survey s;
+  s.source = "hopeless";
+  s.angle_unit = AngleUnit::deg;
+  s.instrument.distance_m = 1e-3;
+  s.instrument.direction_rad = s.instrument.zenith_rad = kArcsecond_rad;
+  s.markers.push_back({"A", Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), {}});
+  s.markers.push_back({"B", Eigen::Vector3d(1.0, 0.0, 0.0), Eigen::Vector3d::Zero(), {}});
+  constexpr int kStations = 20000;
+  for (int i = 0; i < kStations; ++i) {
+    leverarm::Setup setup;
+    setup.name = "S" + std::to_string(i);
+    Pointing row;
+    row.target = "A";
+    row.distance_m = 10.0;
+    row.direction_rad = 0.2;
+    row.zenith_rad = 1.6;
+    setup.pointings.push_back(row);
+    s.stations.push_back(std::move(setup));
+  }
+  Result const r = solve_survey(s);
+  EXPECT_FALSE(r.usable());
+  EXPECT_EQ(r.exit_code(), 3);
+  EXPECT_EQ(r.adjustment.summary.termination, solve::Termination::rank_deficient);
+  ASSERT_EQ(r.problems.size(), 6u);
+  EXPECT_NE(
+      r.problems[0].find("station S0: its position and orientation are not determined: it sees one marker"),
+      std::string::npos)
+      << r.problems[0];
+  EXPECT_EQ(r.problems[5], "... and 19995 more stations");
+  EXPECT_EQ(r.adjustment.dof, 3 * kStations - 4 * kStations);
+}
+
+}  // namespace
+}  // namespace leverarm
