@@ -32,6 +32,12 @@ constexpr double kMaxDamping = 1e10;
 constexpr double kMinStepFraction = 1.0 / 64.0;
 // A step is accepted when it does not raise the cost beyond rounding: cost·(1 + 1e-12) is ~1e4 ulp.
 constexpr double kCostRoundingSlack = 1e-12;
+// The weights' σ are renewed at the solution until no σ changes by more than this fraction
+// (Eq. M20'): 1e-9 of a σ moves a lever arm by far less than a nanometre.
+constexpr double kSigmaTolerance = 1e-9;
+// ... and at once, while iterating, when one has changed by more than this fraction: weights 0.1 %
+// off move the solution by 0.1 % of its precision, and near the solution σ changes far less.
+constexpr double kSigmaRenew = 1e-3;
 // A null-space direction (unit vector) involves a parameter when its component exceeds this; a
 // component of 0.1 carries 1 % of the direction's squared length.
 constexpr double kNullComponent = 0.1;
@@ -203,11 +209,17 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     Eigen::VectorXd v, w;
     double cost = 0.0;
   };
+  // The σ the weights use (Eq. M20'): held while Gauss–Newton iterates, so that every step
+  // minimises one cost, and renewed at its solution until σ(x̂) no longer changes. Weights that
+  // followed each iterate (the centring term c/h of a direction) made the iteration circle around
+  // a blunder's large residual instead of converging.
+  Eigen::VectorXd sigma_fixed;
   auto evaluate = [&](Eigen::VectorXd const& x, bool with_jacobian) {
     State s;
     s.lin = with_jacobian ? network.linearize(x) : network.evaluate(x);
     s.v = network.residuals(s.lin.computed);
-    s.w = adj.factor.cwiseQuotient(s.lin.sigma.cwiseProduct(s.lin.sigma));
+    if (sigma_fixed.size() == 0) sigma_fixed = s.lin.sigma;
+    s.w = adj.factor.cwiseQuotient(sigma_fixed.cwiseProduct(sigma_fixed));
     s.cost = s.v.cwiseProduct(s.v).dot(s.w);
     return s;
   };
@@ -283,6 +295,17 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     // far from the solution (Eq. M20).
     double const gauss_newton_m = step_size_m(network, gauss_newton, sight_m);
     converged = gauss_newton_m < options.convergence_m;
+    {
+      // Renew the weights (Eq. M20'): at once while they are far from the iterate's (the start was
+      // far off), and at the solution until they are the solution's.
+      double const change = (state.lin.sigma - sigma_fixed).cwiseQuotient(sigma_fixed).cwiseAbs().maxCoeff();
+      if (change > kSigmaRenew || (converged && change > kSigmaTolerance)) {
+        sigma_fixed = state.lin.sigma;
+        state.w = adj.factor.cwiseQuotient(sigma_fixed.cwiseProduct(sigma_fixed));
+        state.cost = state.v.cwiseProduct(state.v).dot(state.w);
+        converged = false;
+      }
+    }
     if (converged) {
       finish(Termination::converged,
              fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m", iteration,
@@ -299,7 +322,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
 
   adj.computed = state.lin.computed;
   adj.residual = state.v;
-  adj.sigma = state.lin.sigma;
+  adj.sigma = sigma_fixed;
   adj.weight = state.w;
   adj.vtpv = state.cost;
   if (converged) {

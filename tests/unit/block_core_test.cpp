@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "leverarm/io/read_project.hpp"
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve/adjustment.hpp"
 #include "leverarm/solve/initial_values.hpp"
@@ -239,6 +240,58 @@ TEST(BlockCore, HopelessSurveyIsRefusedByCounting) {
       << r.problems[0];
   EXPECT_EQ(r.problems[5], "... and 19995 more stations");
   EXPECT_EQ(r.adjustment.dof, 3 * kStations - 4 * kStations);
+}
+
+}  // namespace
+}  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+// One 1-gon direction blunder in any row of the van example converges (σ held during the
+// Gauss–Newton iterations, renewed at the solution: Eq. M20'), is the largest |w| of least
+// squares and the first observation data snooping removes. With σ following every iterate, 10
+// of these 30 rows did not converge.
+TEST(BlockCore, DirectionBlunderInAnyVanRowIsFoundNotFatal) {
+  Survey const base = io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
+  int rows = 0;
+  for (std::size_t st = 0; st < base.stations.size(); ++st) {
+    for (std::size_t k = 0; k < base.stations[st].pointings.size(); ++k) {
+      if (!base.stations[st].pointings[k].direction_rad) continue;
+      Survey s = base;
+      double& direction = *s.stations[st].pointings[k].direction_rad;
+      direction = wrap_two_pi(direction + kPi / 200.0);  // 1 gon
+      for (Estimator e : {Estimator::lsq, Estimator::snooping}) {
+        s.options.estimator = e;
+        Result const r = solve_survey(s);
+        ASSERT_TRUE(r.usable()) << "row " << k << " of " << s.stations[st].name << ": "
+                                << r.adjustment.summary.message;
+        EXPECT_EQ(r.exit_code(), 1);
+        // The blundered observation: the direction of that row.
+        std::optional<std::size_t> blunder;
+        for (std::size_t i = 0; i < r.network.observations().size(); ++i) {
+          auto const& o = r.network.observations()[i];
+          if (o.kind == model::ObservationKind::direction &&
+              o.where.line == s.stations[st].pointings[k].where.line)
+            blunder = i;
+        }
+        ASSERT_TRUE(blunder.has_value());
+        if (e == Estimator::snooping) {
+          ASSERT_FALSE(r.snooping.empty());
+          EXPECT_EQ(r.snooping.front().observation, *blunder) << s.stations[st].name << " row " << k;
+        } else {
+          std::size_t worst = 0;
+          for (std::size_t i = 0; i < r.tests.size(); ++i) {
+            if (r.tests[i].w && (!r.tests[worst].w || std::abs(*r.tests[i].w) > std::abs(*r.tests[worst].w)))
+              worst = i;
+          }
+          EXPECT_EQ(worst, *blunder) << s.stations[st].name << " row " << k;
+        }
+      }
+      ++rows;
+    }
+  }
+  EXPECT_EQ(rows, 30);
 }
 
 }  // namespace
