@@ -276,14 +276,7 @@ Linearization Network::compute(Eigen::VectorXd const& x, bool with_jacobian) con
   lin.sigma.resize(n);
   if (with_jacobian) lin.J.resize(blocks_.size());
 
-  Eigen::Vector2d const rp = tilt(x);
-  Eigen::Matrix3d const R = leverarm::level_R_marker(frame_, rp[0], rp[1]);
-  Eigen::Matrix3d dR_droll = Eigen::Matrix3d::Zero(), dR_dpitch = Eigen::Matrix3d::Zero();
-  if (tilt_parameter_) {
-    dR_droll = d_level_R_marker_d_roll(frame_, rp[0], rp[1]);
-    dR_dpitch = d_level_R_marker_d_pitch(frame_, rp[0], rp[1]);
-  }
-
+  Rotations const rotations = rotations_at(x);
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     ObservationBlock const& block = blocks_[b];
     Observation const& first = observations_[block.first_row];
@@ -304,33 +297,58 @@ Linearization Network::compute(Eigen::VectorXd const& x, bool with_jacobian) con
       }
       continue;
     }
-    // A polar observation (Eq. M4, M11): d = R·(p − s).
-    PolarKind const& kind = *polar_kind(first.kind);
-    Eigen::Vector3d const delta_marker = point_position(x, first.point) - station_position(x, first.station);
-    Eigen::Vector3d const d_level = R * delta_marker;
-    Linearized f = kind.evaluate(d_level);
-    if (kind.uses_orientation) f.value = wrap_two_pi(f.value + orientation(x, first.station));  // Eq. M6
-    lin.computed[i0] = f.value;
-    lin.sigma[i0] = std::sqrt(kind.variance(first, d_level));
-    if (!with_jacobian) continue;
-    Eigen::RowVector3d const J_value_p = f.J_value_d * R;
-    auto& J = lin.J[b];
-    std::size_t t = 0;
-    J[t].resize(1, 4);  // station: −∂f/∂p, and ∂f/∂ω
-    J[t].leftCols<3>() = -J_value_p;
-    J[t](0, 3) = kind.uses_orientation ? 1.0 : 0.0;
-    ++t;
-    if (points_[first.point].parameter_block) {
-      J[t] = J_value_p;
-      ++t;
-    }
-    if (tilt_block_) {
-      J[t].resize(1, 2);
-      J[t](0, 0) = f.J_value_d * (dR_droll * delta_marker);
-      J[t](0, 1) = f.J_value_d * (dR_dpitch * delta_marker);
-    }
+    auto const [value, sigma] = polar(x, first, rotations, with_jacobian ? &lin.J[b] : nullptr);
+    lin.computed[i0] = value;
+    lin.sigma[i0] = sigma;
   }
   return lin;
+}
+
+Network::Rotations Network::rotations_at(Eigen::VectorXd const& x) const {
+  Eigen::Vector2d const rp = tilt(x);
+  Rotations r{leverarm::level_R_marker(frame_, rp[0], rp[1]), Eigen::Matrix3d::Zero(),
+              Eigen::Matrix3d::Zero()};
+  if (tilt_parameter_) {
+    r.dR_droll = d_level_R_marker_d_roll(frame_, rp[0], rp[1]);
+    r.dR_dpitch = d_level_R_marker_d_pitch(frame_, rp[0], rp[1]);
+  }
+  return r;
+}
+
+std::pair<double, double> Network::polar(Eigen::VectorXd const& x, Observation const& o, Rotations const& rot,
+                                         std::array<JacobianBlock, kMaxTouched>* J) const {
+  // A polar observation (Eqs. M4, M11): d = R·(p − s).
+  PolarKind const& kind = *polar_kind(o.kind);
+  Eigen::Vector3d const delta_marker = point_position(x, o.point) - station_position(x, o.station);
+  Eigen::Vector3d const d_level = rot.R * delta_marker;
+  Linearized f = kind.evaluate(d_level);
+  if (kind.uses_orientation) f.value = wrap_two_pi(f.value + orientation(x, o.station));  // Eq. M6
+  double const sigma = std::sqrt(kind.variance(o, d_level));
+  if (!J) return {f.value, sigma};
+  Eigen::RowVector3d const J_value_p = f.J_value_d * rot.R;
+  std::size_t t = 0;
+  (*J)[t].resize(1, 4);  // station: −∂f/∂p, and ∂f/∂ω
+  (*J)[t].leftCols<3>() = -J_value_p;
+  (*J)[t](0, 3) = kind.uses_orientation ? 1.0 : 0.0;
+  ++t;
+  if (points_[o.point].parameter_block) {
+    (*J)[t] = J_value_p;
+    ++t;
+  }
+  if (tilt_block_) {
+    (*J)[t].resize(1, 2);
+    (*J)[t](0, 0) = f.J_value_d * (rot.dR_droll * delta_marker);
+    (*J)[t](0, 1) = f.J_value_d * (rot.dR_dpitch * delta_marker);
+  }
+  return {f.value, sigma};
+}
+
+std::array<JacobianBlock, kMaxTouched> Network::polar_jacobian(Eigen::VectorXd const& x,
+                                                               std::size_t i) const {
+  LEVERARM_ASSERT(observations_[i].polar(), "polar_jacobian of a parameter observation");
+  std::array<JacobianBlock, kMaxTouched> J;
+  static_cast<void>(polar(x, observations_[i], rotations_at(x), &J));
+  return J;
 }
 
 Eigen::VectorXd Network::residuals(Eigen::VectorXd const& computed) const {

@@ -61,9 +61,14 @@ Eigen::MatrixXd scaled(Eigen::MatrixXd const& S, Eigen::VectorXd const& scale) {
 }
 
 Factored factorize(model::Network const& net, Elimination const& elim, model::Linearization const& lin,
-                   Eigen::VectorXd const& v, Eigen::VectorXd const& w, double damping, double tolerance) {
+                   Eigen::VectorXd const& v, Eigen::VectorXd const& w, double damping, double tolerance,
+                   std::vector<Curvature> const* curvature = nullptr) {
   Factored f;
-  f.normal = build_normal_equations(net, elim, lin, v, w, damping);
+  f.normal = build_normal_equations(net, elim, lin, v, w, damping, curvature);
+  if (!f.normal.positive) {
+    f.points_determined = false;
+    return f;
+  }
   f.scale = (f.normal.S.diagonal() / (1.0 + damping)).unaryExpr([](double d) {
     return d > 0.0 ? 1.0 / std::sqrt(d) : 0.0;
   });
@@ -168,6 +173,62 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
   }
 }
 
+// When a residual exceeds this many σ, every row gets its second-order term p_i v_i ∇²f_i
+// (Eq. M19''): Gauss–Newton drops it, which is harmless for residuals of a few σ but makes it
+// converge only linearly (halving the error per iteration) around a blunder of thousands of σ.
+constexpr double kLargeResidual = 30.0;
+// Central-difference step for ∇²f_i from the analytic Jacobian [m or rad]: truncation ~h²·|∇⁴f|,
+// rounding ~ε·|∇f|/h, both below 1e-8 relative on sights of 1–100 m; the term only shapes the
+// step, never the solution.
+constexpr double kCurvatureStep = 1e-5;
+
+std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorXd const& x,
+                                       Eigen::VectorXd const& v, Eigen::VectorXd const& w) {
+  std::vector<Curvature> out;
+  // Only when a residual is large; then every row's term, since a partial Hessian can be worse
+  // than none (the seed paper as printed: its 20 large rows alone triple the step, all 57 shorten it).
+  bool large = false;
+  for (Eigen::Index i = 0; i < v.size() && !large; ++i)
+    large = net.observations()[static_cast<std::size_t>(i)].polar() &&
+            std::abs(v[i]) * std::sqrt(w[i]) > kLargeResidual;
+  if (!large) return out;
+  auto const& pblocks = net.parameter_blocks();
+  for (std::size_t i = 0; i < net.observations().size(); ++i) {
+    auto const ii = static_cast<Eigen::Index>(i);
+    model::Observation const& o = net.observations()[i];
+    if (!o.polar() || w[ii] == 0.0) continue;
+    model::ObservationBlock const& ob = net.blocks()[o.block];
+    std::vector<std::size_t> params;
+    for (int t = 0; t < ob.touched; ++t) {
+      auto const& pb = pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+      for (int c = 0; c < pb.dim; ++c) params.push_back(pb.offset + static_cast<std::size_t>(c));
+    }
+    auto stacked = [&](Eigen::VectorXd const& at) {
+      Eigen::Matrix<double, 9, 1> g = Eigen::Matrix<double, 9, 1>::Zero();
+      auto const J = net.polar_jacobian(at, i);
+      int row = 0;
+      for (int t = 0; t < ob.touched; ++t) {
+        g.segment(row, J[static_cast<std::size_t>(t)].cols()) =
+            J[static_cast<std::size_t>(t)].row(0).transpose();
+        row += static_cast<int>(J[static_cast<std::size_t>(t)].cols());
+      }
+      return g;
+    };
+    Curvature c;
+    c.block = static_cast<std::uint32_t>(o.block);
+    for (std::size_t j = 0; j < params.size(); ++j) {
+      Eigen::VectorXd plus = x, minus = x;
+      plus[static_cast<Eigen::Index>(params[j])] += kCurvatureStep;
+      minus[static_cast<Eigen::Index>(params[j])] -= kCurvatureStep;
+      c.H.col(static_cast<Eigen::Index>(j)) = (stacked(plus) - stacked(minus)) / (2.0 * kCurvatureStep);
+    }
+    c.H = 0.5 * (c.H + c.H.transpose()).eval();
+    c.H *= w[ii] * v[ii];
+    out.push_back(c);
+  }
+  return out;
+}
+
 // Longest computed sight, the length that turns an angular correction into metres (Eq. M20).
 double longest_sight_m(model::Network const& network, Eigen::VectorXd const& computed) {
   double longest = 1.0;  // at least 1 m, so that tiny networks do not relax the rule
@@ -267,9 +328,21 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       return std::isfinite(trial.cost) &&
              (negligible || trial.cost <= state.cost * (1.0 + kCostRoundingSlack));
     };
-    Eigen::VectorXd const gauss_newton = step(network, elim, f);
+    Eigen::VectorXd gauss_newton = step(network, elim, f);
     double fraction = 1.0;
-    if (damping == 0.0) {
+    // Around a large residual, first the Newton step with its second-order terms (Eq. M19'').
+    if (std::vector<Curvature> const curvature = curvature_terms(network, adj.x, state.v, state.w);
+        !curvature.empty() && damping == 0.0) {
+      Factored const newton = factorize(network, elim, state.lin, state.v, state.w, 0.0, 0.0, &curvature);
+      if (newton.ok()) {
+        Eigen::VectorXd const newton_step = step(network, elim, newton);
+        if (try_step(newton_step)) {
+          accepted = true;
+          gauss_newton = newton_step;
+        }
+      }
+    }
+    if (damping == 0.0 && !accepted) {
       for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0)
         accepted = try_step(fraction * gauss_newton);
       if (!accepted) damping = kInitialDamping;

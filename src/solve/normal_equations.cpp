@@ -1,9 +1,11 @@
 #include "leverarm/solve/normal_equations.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace leverarm::solve {
 
@@ -95,9 +97,20 @@ void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
 
 NormalEquations build_normal_equations(model::Network const& network, Elimination const& elimination,
                                        model::Linearization const& lin, Eigen::VectorXd const& v,
-                                       Eigen::VectorXd const& weight, double damping) {
+                                       Eigen::VectorXd const& weight, double damping,
+                                       std::vector<Curvature> const* curvature) {
   auto const& pblocks = network.parameter_blocks();
   auto const& oblocks = network.blocks();
+  std::unordered_map<std::uint32_t, std::vector<Curvature const*>> curved;
+  if (curvature) {
+    for (Curvature const& c : *curvature) curved[c.block].push_back(&c);
+  }
+  // Offset of touched block t in a Curvature's stacked parameters.
+  auto stacked_offset = [&](model::ObservationBlock const& ob, int t) {
+    int offset = 0;
+    for (int u = 0; u < t; ++u) offset += pblocks[ob.parameter_blocks[static_cast<std::size_t>(u)]].dim;
+    return offset;
+  };
   auto const m = static_cast<Eigen::Index>(elimination.reduced_dim);
   NormalEquations ne;
   ne.S = Eigen::MatrixXd::Zero(m, m);
@@ -132,6 +145,26 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
   };
   // Observation blocks that touch only reduced parameters: their whitened rows go straight in.
   for (std::uint32_t k : elimination.direct_blocks) add_reduced_rows(k, std::nullopt);
+  // Second-order terms of blocks that touch only reduced parameters (Eq. M19'').
+  for (auto const& [k, terms] : curved) {
+    auto const& ob = oblocks[k];
+    bool direct = true;
+    for (int t = 0; t < ob.touched; ++t)
+      direct &= elimination.eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]] < 0;
+    if (!direct) continue;
+    for (Curvature const* c : terms) {
+      for (int t = 0; t < ob.touched; ++t) {
+        std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
+        for (int u = 0; u < ob.touched; ++u) {
+          std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
+          ne.S.block(static_cast<Eigen::Index>(*elimination.reduced_offset[bt]),
+                     static_cast<Eigen::Index>(*elimination.reduced_offset[bu]), pblocks[bt].dim,
+                     pblocks[bu].dim) +=
+              c->H.block(stacked_offset(ob, t), stacked_offset(ob, u), pblocks[bt].dim, pblocks[bu].dim);
+        }
+      }
+    }
+  }
 
   // Eliminated points (Eq. M18a).
   for (std::size_t e = 0; e < elimination.eliminated.size(); ++e) {
@@ -172,7 +205,9 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       segments.emplace_back(*elimination.reduced_offset[el.reduced_blocks[s]],
                             pblocks[el.reduced_blocks[s]].dim);
 
-    if (sv_p[2] > 0.0 && sv_p[0] <= kExplicitSchurCondition * sv_p[2]) {
+    bool const point_curved = std::any_of(el.observation_blocks.begin(), el.observation_blocks.end(),
+                                          [&](std::uint32_t k) { return curved.count(k) > 0; });
+    if (point_curved || (sv_p[2] > 0.0 && sv_p[0] <= kExplicitSchurCondition * sv_p[2])) {
       // A well-conditioned point (Eq. M18a'): R_ps = R_pp⁻ᵀ A_pᵀA_loc accumulated row by row,
       // S_loc += A_locᵀA_loc − R_psᵀR_ps. Its cancellation is ≈ ε·cond(R_pp)² ≤ 1e-10.
       Eigen::MatrixXd F = Eigen::MatrixXd::Zero(3, el.local_dim);
@@ -194,10 +229,64 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
         add_reduced_rows(k, el.parameter_block);
         r0 += ob.rows;
       }
-      pf.R_ps = R_pp.transpose().triangularView<Eigen::Lower>().solve(F);
-      pf.y = Tp.block<3, 1>(0, 3);
-      pf.R_pinv = R_pp.triangularView<Eigen::Upper>().solve(Eigen::Matrix3d::Identity());
-      add_gram(ne, pf.R_ps, pf.y, segments, -1.0);
+      if (!point_curved) {
+        pf.R_ps = R_pp.transpose().triangularView<Eigen::Lower>().solve(F);
+        pf.y = Tp.block<3, 1>(0, 3);
+        pf.R_pinv = R_pp.triangularView<Eigen::Upper>().solve(Eigen::Matrix3d::Identity());
+        add_gram(ne, pf.R_ps, pf.y, segments, -1.0);
+        continue;
+      }
+      // Newton (Eq. M19''): N_pp, N_p,loc and S_loc get the second-order terms; the point is
+      // eliminated in normal form, S_loc −= N_loc,p N_pp⁻¹ N_p,loc.
+      Eigen::Matrix3d N_pp = R_pp.transpose() * R_pp;
+      Eigen::Vector3d const g_p = R_pp.transpose() * Tp.block<3, 1>(0, 3);
+      for (std::uint32_t k : el.observation_blocks) {
+        auto const it = curved.find(k);
+        if (it == curved.end()) continue;
+        auto const& ob = oblocks[k];
+        for (Curvature const* c : it->second) {
+          for (int t = 0; t < ob.touched; ++t) {
+            std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
+            auto local_col = [&](std::uint32_t pb) {
+              auto const pos = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
+              return el.local_offset[static_cast<std::size_t>(pos - el.reduced_blocks.begin())];
+            };
+            for (int u = 0; u < ob.touched; ++u) {
+              std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
+              auto const Hb =
+                  c->H.block(stacked_offset(ob, t), stacked_offset(ob, u), pblocks[bt].dim, pblocks[bu].dim);
+              if (bt == el.parameter_block && bu == el.parameter_block) {
+                N_pp += Hb;
+              } else if (bt == el.parameter_block) {
+                F.middleCols(local_col(bu), pblocks[bu].dim) += Hb;
+              } else if (bu != el.parameter_block) {
+                ne.S.block(static_cast<Eigen::Index>(*elimination.reduced_offset[bt]),
+                           static_cast<Eigen::Index>(*elimination.reduced_offset[bu]), pblocks[bt].dim,
+                           pblocks[bu].dim) += Hb;
+              }
+            }
+          }
+        }
+      }
+      Eigen::LLT<Eigen::Matrix3d> const llt(N_pp);
+      if (llt.info() != Eigen::Success || llt.matrixLLT().diagonal().minCoeff() <= 0.0) {
+        ne.positive = false;
+        continue;
+      }
+      pf.R_pinv = llt.solve(Eigen::Matrix3d::Identity());
+      pf.R_ps = F;
+      pf.y = g_p;
+      Eigen::MatrixXd const G = F.transpose() * pf.R_pinv * F;
+      Eigen::VectorXd const g = F.transpose() * (pf.R_pinv * g_p);
+      for (std::size_t a = 0; a < segments.size(); ++a) {
+        for (std::size_t b = 0; b < segments.size(); ++b) {
+          ne.S.block(static_cast<Eigen::Index>(segments[a].first),
+                     static_cast<Eigen::Index>(segments[b].first), segments[a].second, segments[b].second) -=
+              G.block(el.local_offset[a], el.local_offset[b], segments[a].second, segments[b].second);
+        }
+        ne.rhs.segment(static_cast<Eigen::Index>(segments[a].first), segments[a].second) -=
+            g.segment(el.local_offset[a], segments[a].second);
+      }
       continue;
     }
 

@@ -153,11 +153,22 @@ class Network {
   [[nodiscard]] Eigen::VectorXd residuals(Eigen::VectorXd const& computed) const;
   /// The dense Jacobian A (n × u) of a linearization: for tests and small problems only.
   [[nodiscard]] Eigen::MatrixXd dense_jacobian(Linearization const& lin) const;
+  /// The Jacobian blocks of polar observation i alone at x (for second derivatives, Eq. M19'').
+  [[nodiscard]] std::array<JacobianBlock, kMaxTouched> polar_jacobian(Eigen::VectorXd const& x,
+                                                                      std::size_t i) const;
   /// Row i of A as a dense vector of length u (zero outside its blocks).
   [[nodiscard]] Eigen::RowVectorXd jacobian_row(Linearization const& lin, std::size_t i) const;
 
  private:
   [[nodiscard]] Linearization compute(Eigen::VectorXd const& x, bool with_jacobian) const;
+  // level_R_marker and its derivatives by roll and pitch at x (Eqs. M3, M4).
+  struct Rotations {
+    Eigen::Matrix3d R, dR_droll, dR_dpitch;
+  };
+  [[nodiscard]] Rotations rotations_at(Eigen::VectorXd const& x) const;
+  // Value and σ of polar observation o at x, and its Jacobian blocks when J is given.
+  std::pair<double, double> polar(Eigen::VectorXd const& x, Observation const& o, Rotations const& rotations,
+                                  std::array<JacobianBlock, kMaxTouched>* J) const;
   std::uint32_t add_block(std::uint32_t first_row, int rows, std::initializer_list<std::size_t> touched);
 
   std::vector<Point> points_;

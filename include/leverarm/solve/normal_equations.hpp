@@ -56,8 +56,17 @@ struct PointFactor {
   std::vector<Eigen::Vector3d> null_directions;
 };
 
+/// The second-order term p_i v_i ∇²f_i of one observation row (Eq. M19''), over the parameters
+/// of the blocks its observation block touches, stacked in that order (at most 4 + 3 + 2).
+struct Curvature {
+  std::uint32_t block = 0;
+  Eigen::Matrix<double, 9, 9> H = Eigen::Matrix<double, 9, 9>::Zero();
+};
+
 /// The normal equations at one linearization, point blocks eliminated.
 struct NormalEquations {
+  /// False when a curvature term made a point's block indefinite (the Newton step is then not used).
+  bool positive = true;
   Eigen::MatrixXd S;                ///< reduced normal matrix (Schur complement), unscaled
   Eigen::VectorXd rhs;              ///< reduced right-hand side
   std::vector<PointFactor> points;  ///< per Elimination::eliminated
@@ -65,12 +74,15 @@ struct NormalEquations {
 
 /// Builds the normal equations of −(whitened v) ~ (whitened A) Δx with weights `weight`
 /// (p_i = factor_i / σ_i², Eq. M16) and Levenberg–Marquardt damping λ (Eq. M19'): each point's
-/// rows get λ·diag(N_pp), the reduced matrix λ·diag(S).
+/// rows get λ·diag(N_pp), the reduced matrix λ·diag(S). With `curvature`, the matrix is the
+/// Newton Hessian JᵀPJ + Σ p_i v_i ∇²f_i (Eq. M19''); the points it touches are then eliminated in
+/// normal form, x_p = N_pp⁻¹ (g_p − N_p,loc x_loc), held in PointFactor's R⁺, y and R_ps.
 [[nodiscard]] NormalEquations build_normal_equations(model::Network const& network,
                                                      Elimination const& elimination,
                                                      model::Linearization const& lin,
                                                      Eigen::VectorXd const& v, Eigen::VectorXd const& weight,
-                                                     double damping = 0.0);
+                                                     double damping = 0.0,
+                                                     std::vector<Curvature> const* curvature = nullptr);
 
 /// Singular values of a point's R_pp below this fraction of its largest are a rank defect of
 /// that point alone (Eq. M19a). R_pp comes from a QR of the rows, accurate to ε·σ_max ≈ 1e-16
