@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -139,6 +140,9 @@ std::string component_words(std::vector<int> const& components, bool station) {
   return words;
 }
 
+// A free tilt known to worse than this (3 degrees) from the markers alone is too weak to linearize.
+constexpr double kWeakTilt_rad = 0.05;
+
 using Owner = model::ParameterInfo::Owner;
 using OwnerKey = std::pair<Owner, std::size_t>;
 // At most this many undetermined stations or points are named one by one; the rest are counted.
@@ -245,6 +249,31 @@ std::vector<std::string> explain_failure(model::Network const& net, solve::Summa
   out = explain_owners(net, std::move(owners));
   for (auto const& h : hints) out.push_back("hint: " + h);
   return out;
+}
+
+// Why a free-tilt adjustment may not converge: markers close to one line leave the roll about it
+// determined only by their small offsets from the line. With distance σ_D, n markers and an RMS
+// offset e, the roll is known to about σ_D / (e·sqrt(n)) (Eq. M25''); beyond a few degrees the
+// linearization is meaningless and the iteration wanders.
+std::optional<std::string> weak_tilt_hint(Survey const& survey) {
+  if (survey.tilt.mode != Tilt::Mode::free || survey.markers.size() < 2) return std::nullopt;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (Marker const& m : survey.markers) mean += m.xyz_m;
+  mean /= static_cast<double>(survey.markers.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (Marker const& m : survey.markers) scatter += (m.xyz_m - mean) * (m.xyz_m - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> const eig(scatter /
+                                                           static_cast<double>(survey.markers.size()));
+  double const offset_m = std::sqrt(std::max(eig.eigenvalues()[1], 0.0));  // RMS distance from the best line
+  double const sigma_m = std::max(survey.instrument.distance_m.value_or(1e-3), 1e-4);
+  double const roll_sd_rad =
+      sigma_m / (std::max(offset_m, 1e-9) * std::sqrt(static_cast<double>(survey.markers.size())));
+  if (roll_sd_rad < kWeakTilt_rad) return std::nullopt;
+  return fmt::format(
+      "tilt: the markers lie within {:.1f} mm (RMS) of one line, so with {:.1f} mm distances the "
+      "rotation about that line is determined only to about {:.0f} degrees and the iteration cannot "
+      "settle; observe the tilt (`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
+      offset_m * 1e3, sigma_m * 1e3, std::min(roll_sd_rad, kPi) * 180.0 / kPi);
 }
 
 // Counts before any numerics (Eq. M19b): a station's four parameters appear only in its own
@@ -372,7 +401,12 @@ Result solve_survey(Survey survey_in) {
   solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
   if (!adj.summary.usable()) {
     result.adjustment = std::move(adj);
-    result.problems = explain_failure(result.network, result.adjustment.summary, start.problems);
+    std::vector<std::string> hints = start.problems;
+    if (auto const weak = weak_tilt_hint(survey);
+        weak && !result.adjustment.summary.usable() &&
+        result.adjustment.summary.termination != solve::Termination::rank_deficient)
+      hints.insert(hints.begin(), *weak);
+    result.problems = explain_failure(result.network, result.adjustment.summary, hints);
     return result;
   }
   if (adj.summary.usable()) {

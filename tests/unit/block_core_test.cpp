@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/model/network.hpp"
@@ -308,6 +309,53 @@ TEST(BlockCore, DirectionBlunderInAnyVanRowIsFoundNotFatal) {
     }
   }
   EXPECT_EQ(rows, 30);
+}
+
+}  // namespace
+}  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+// Free tilt with markers within ±1 mm of a line: the roll about the line is known to tens of
+// degrees only. Each survey converges to its minimum or is refused naming that reason.
+TEST(BlockCore, FreeTiltWithMarkersNearlyInALineConvergesOrSaysWhy) {
+  int refused = 0;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    test::SyntheticOptions opt;
+    opt.seed = seed;
+    opt.stations = 2;
+    opt.tilt = Tilt::Mode::free;
+    opt.roll_rad = 0.02;
+    opt.pitch_rad = -0.01;
+    test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> off(-1e-3, 1e-3);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (auto& m : syn.survey.markers) {
+      m.xyz_m.y() = off(rng);
+      m.xyz_m.z() = off(rng);
+      syn.truth[m.name] = m.xyz_m;
+    }
+    for (std::size_t st = 0; st < syn.survey.stations.size(); ++st) {
+      for (Pointing& row : syn.survey.stations[st].pointings) {
+        Eigen::Vector3d const p =
+            test::exact_polar(syn.survey.frame, opt.roll_rad, opt.pitch_rad, syn.station_truth[st],
+                              syn.orientation_truth[st], syn.truth.at(row.target));
+        if (row.distance_m) row.distance_m = p[0] + 1e-3 * noise(rng);
+        if (row.direction_rad) row.direction_rad = p[1] + kArcsecond_rad * noise(rng);
+        if (row.zenith_rad) row.zenith_rad = p[2] + kArcsecond_rad * noise(rng);
+      }
+    }
+    Result const r = solve_survey(syn.survey);
+    if (r.usable()) continue;
+    ++refused;
+    std::string all;
+    for (auto const& p : r.problems) all += p + "\n";
+    EXPECT_NE(all.find("the markers lie within"), std::string::npos) << all;
+    EXPECT_NE(all.find("observe the tilt"), std::string::npos) << all;
+  }
+  EXPECT_GT(refused, 0);  // the case the hint is for does occur
 }
 
 }  // namespace
