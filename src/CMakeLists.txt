@@ -5,6 +5,7 @@ configure_file(${PROJECT_SOURCE_DIR}/include/leverarm/version.hpp.in
 add_library(leverarm_core
   core/angle.cpp
   core/error.cpp
+  core/findings.cpp
   core/frames.cpp
   core/survey.cpp
   model/network.cpp
@@ -49,7 +50,6 @@ endif()
 # leverarm::io: the project-file reader, JSON, atomic output files.
 add_library(leverarm_io
   io/read_project.cpp
-  io/result_json.cpp
   io/yaml_tree.cpp
   io/write_project.cpp
   io/write_file.cpp)
@@ -59,7 +59,7 @@ target_link_libraries(leverarm_io
   PRIVATE yaml yaml-cpp leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
-add_library(leverarm_report report/text_report.cpp)
+add_library(leverarm_report report/findings.cpp report/result_json.cpp report/text_report.cpp)
 add_library(leverarm::report ALIAS leverarm_report)
 target_link_libraries(leverarm_report
   PUBLIC leverarm::core

@@ -52,9 +52,13 @@ solve::Adjustment snoop(Result& result, solve::Adjustment adj, solve::SolveOptio
     factor[static_cast<Eigen::Index>(*worst)] = 0.0;
     solve::Adjustment next = solve::adjust(result.network, adj.x, options, factor);
     if (!next.summary.usable()) {
-      result.warnings.push_back(fmt::format(
-          "data snooping stopped: removing observation #{} (|w| = {:.1f}) would leave the adjustment {}",
-          *worst + 1, std::abs(*tests[*worst].w), solve::name(next.summary.termination)));
+      result.findings.push_back({FindingKind::snooping_stopped,
+                                 Finding::Subject::none,
+                                 0,
+                                 {},
+                                 {*worst},
+                                 {{"w", std::abs(*tests[*worst].w)}},
+                                 solve::name(next.summary.termination)});
       return adj;
     }
     result.snooping.push_back({*worst, *tests[*worst].w, critical});
@@ -123,23 +127,6 @@ void compute_sensors(Result& result) {
   }
 }
 
-// What the components of one owner are called in a sentence: "orientation", "position (x, z)".
-std::string component_words(std::vector<int> const& components, bool station) {
-  std::string axes;
-  bool orientation = false;
-  for (int c : components) {
-    if (c == 3) {
-      orientation = true;
-    } else {
-      axes += (axes.empty() ? "" : ", ") + std::string(1, "xyz"[c]);
-    }
-  }
-  std::string words;
-  if (!axes.empty()) words = axes.size() == 7 ? "position" : "position (" + axes + ")";
-  if (orientation && station) words += words.empty() ? "orientation" : " and orientation";
-  return words;
-}
-
 // A free tilt known to worse than this (3 degrees) from the markers alone is too weak to linearize.
 constexpr double kWeakTilt_rad = 0.05;
 
@@ -148,13 +135,13 @@ using OwnerKey = std::pair<Owner, std::size_t>;
 // At most this many undetermined stations or points are named one by one; the rest are counted.
 constexpr std::size_t kNamedOwners = 5;
 
-// Undetermined owners in plain words. What is undetermined comes from the caller (the null space,
-// Eq. M19, or the counts, Eq. M19b); one pass over the observations says why.
-std::vector<std::string> explain_owners(model::Network const& net,
-                                        std::vector<std::pair<OwnerKey, std::vector<int>>> owners) {
+// Undetermined owners as findings. What is undetermined comes from the caller (the null space,
+// Eq. M19, or the counts, Eq. M19b); one pass over the observations adds why (markers seen,
+// what the point was observed by).
+std::vector<Finding> undetermined_findings(model::Network const& net,
+                                           std::vector<std::pair<OwnerKey, std::vector<int>>> owners) {
   struct PointCounts {
-    int directions = 0, zeniths = 0, distances = 0, others = 0;
-    std::size_t stations = 0;
+    double directions = 0, zeniths = 0, distances = 0, stations = 0;
     std::optional<std::size_t> last_station;  // observations come station by station
   };
   std::vector<std::vector<Eigen::Vector3d>> markers_seen(net.stations().size());
@@ -171,83 +158,67 @@ std::vector<std::string> explain_owners(model::Network const& net,
     PointCounts& c = counts[o.point];
     c.directions += o.kind == model::ObservationKind::direction;
     c.zeniths += o.kind == model::ObservationKind::zenith;
-    c.distances += o.kind == model::ObservationKind::distance;
-    c.others += o.kind == model::ObservationKind::hdist || o.kind == model::ObservationKind::dh;
+    c.distances += o.kind == model::ObservationKind::distance || o.kind == model::ObservationKind::hdist ||
+                   o.kind == model::ObservationKind::dh;
     if (c.last_station != o.station) ++c.stations, c.last_station = o.station;
   }
-  std::vector<std::string> out;
+  std::vector<Finding> out;
   std::size_t stations = 0, points = 0;
   for (auto& [key, components] : owners) {
     std::sort(components.begin(), components.end());
     auto const [owner, index] = key;
+    Finding f{FindingKind::undetermined, Finding::Subject::tilt, index, components, {}, {}, {}};
     if (owner == Owner::station) {
       if (++stations > kNamedOwners) continue;
-      auto const& seen = markers_seen[index];
-      std::string reason;
-      if (seen.empty()) {
-        reason = "it sees no marker with a direction";
-      } else if (seen.size() == 1) {
-        reason = "it sees one marker (or several at the same place); it needs two at different places";
-      } else {
-        reason = "its markers do not fix it (are they in one line with the station?)";
-      }
-      std::string const what = component_words(components, true);
-      out.push_back(fmt::format("station {}: its {} {} not determined: {}", net.stations()[index].name, what,
-                                what.find(" and ") != std::string::npos ? "are" : "is", reason));
+      f.subject = Finding::Subject::station;
+      f.values = {{"markers_seen", static_cast<double>(markers_seen[index].size())}};
     } else if (owner == Owner::point) {
       if (++points > kNamedOwners) continue;
       PointCounts const& c = counts[index];
-      out.push_back(fmt::format(
-          "point {}: its {} is not determined: it has {} direction{}, {} zenith angle{} and {} distance{} "
-          "from {} station{}; it needs a distance, direction and zenith angle from one station, or "
-          "directions and zenith angles from two",
-          net.points()[index].name, component_words(components, false), c.directions,
-          c.directions == 1 ? "" : "s", c.zeniths, c.zeniths == 1 ? "" : "s", c.distances + c.others,
-          c.distances + c.others == 1 ? "" : "s", c.stations, c.stations == 1 ? "" : "s"));
-    } else {
-      std::string const what = components.size() == 2 ? "roll and pitch are"
-                               : components[0] == 0   ? "roll is"
-                                                      : "pitch is";
-      out.push_back(fmt::format(
-          "tilt: the marker frame's {} not determined by the markers: a rotation about {} changes no "
-          "observation (markers in one line along an axis leave the rotation about it free); observe the "
-          "tilt (`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
-          what,
-          components.size() == 2 ? "a horizontal axis"
-          : components[0] == 0   ? "the x axis"
-                                 : "the y axis"));
+      f.subject = Finding::Subject::point;
+      f.values = {{"directions", c.directions},
+                  {"zeniths", c.zeniths},
+                  {"distances", c.distances},
+                  {"stations", c.stations}};
     }
+    out.push_back(std::move(f));
   }
   if (stations > kNamedOwners)
-    out.push_back(fmt::format("... and {} more stations", stations - kNamedOwners));
-  if (points > kNamedOwners) out.push_back(fmt::format("... and {} more points", points - kNamedOwners));
+    out.push_back({FindingKind::undetermined,
+                   Finding::Subject::more_stations,
+                   stations - kNamedOwners,
+                   {},
+                   {},
+                   {},
+                   {}});
+  if (points > kNamedOwners)
+    out.push_back(
+        {FindingKind::undetermined, Finding::Subject::more_points, points - kNamedOwners, {}, {}, {}, {}});
   return out;
 }
 
-// Failure in plain words (exit 3). For a rank defect, the null space of the normal matrix says
-// *what* is undetermined (Eq. M19); counts of what the owner was observed by only say *why*.
-std::vector<std::string> explain_failure(model::Network const& net, solve::Summary const& summary,
-                                         std::vector<std::string> const& hints) {
-  std::vector<std::string> out;
+// Why there is no usable solution. For a rank defect, the null space of the normal matrix says
+// *what* is undetermined (Eq. M19); otherwise the adjustment's own message.
+std::vector<Finding> failure_findings(model::Network const& net, solve::Summary const& summary,
+                                      std::vector<Finding> const& hints) {
+  std::vector<Finding> out;
   if (summary.termination != solve::Termination::rank_deficient) {
-    out.push_back(summary.message);
-    out.insert(out.end(), hints.begin(), hints.end());
-    return out;
-  }
-  std::vector<std::pair<OwnerKey, std::vector<int>>> owners;
-  for (auto const& set : summary.undetermined_sets) {
-    for (std::size_t j : set) {
-      auto const& info = net.parameters()[j];
-      auto const key = std::make_pair(info.owner, info.index);
-      auto it = std::find_if(owners.begin(), owners.end(), [&](auto const& o) { return o.first == key; });
-      if (it == owners.end()) it = owners.insert(owners.end(), {key, {}});
-      if (std::find(it->second.begin(), it->second.end(), info.component) == it->second.end()) {
-        it->second.push_back(info.component);
+    out.push_back({FindingKind::not_converged, Finding::Subject::none, 0, {}, {}, {}, summary.message});
+  } else {
+    std::vector<std::pair<OwnerKey, std::vector<int>>> owners;
+    for (auto const& set : summary.undetermined_sets) {
+      for (std::size_t j : set) {
+        auto const& info = net.parameters()[j];
+        auto const key = std::make_pair(info.owner, info.index);
+        auto it = std::find_if(owners.begin(), owners.end(), [&](auto const& o) { return o.first == key; });
+        if (it == owners.end()) it = owners.insert(owners.end(), {key, {}});
+        if (std::find(it->second.begin(), it->second.end(), info.component) == it->second.end())
+          it->second.push_back(info.component);
       }
     }
+    out = undetermined_findings(net, std::move(owners));
   }
-  out = explain_owners(net, std::move(owners));
-  for (auto const& h : hints) out.push_back("hint: " + h);
+  out.insert(out.end(), hints.begin(), hints.end());
   return out;
 }
 
@@ -255,7 +226,7 @@ std::vector<std::string> explain_failure(model::Network const& net, solve::Summa
 // determined only by their small offsets from the line. With distance σ_D, n markers and an RMS
 // offset e, the roll is known to about σ_D / (e·sqrt(n)) (Eq. M25''); beyond a few degrees the
 // linearization is meaningless and the iteration wanders.
-std::optional<std::string> weak_tilt_hint(Survey const& survey) {
+std::optional<Finding> weak_tilt(Survey const& survey) {
   if (survey.tilt.mode != Tilt::Mode::free || survey.markers.size() < 2) return std::nullopt;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (Marker const& m : survey.markers) mean += m.xyz_m;
@@ -269,11 +240,13 @@ std::optional<std::string> weak_tilt_hint(Survey const& survey) {
   double const roll_sd_rad =
       sigma_m / (std::max(offset_m, 1e-9) * std::sqrt(static_cast<double>(survey.markers.size())));
   if (roll_sd_rad < kWeakTilt_rad) return std::nullopt;
-  return fmt::format(
-      "tilt: the markers lie within {:.1f} mm (RMS) of one line, so with {:.1f} mm distances the "
-      "rotation about that line is determined only to about {:.0f} degrees and the iteration cannot "
-      "settle; observe the tilt (`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
-      offset_m * 1e3, sigma_m * 1e3, std::min(roll_sd_rad, kPi) * 180.0 / kPi);
+  return Finding{FindingKind::weak_tilt,
+                 Finding::Subject::tilt,
+                 0,
+                 {0, 1},
+                 {},
+                 {{"offset_m", offset_m}, {"sigma_m", sigma_m}, {"roll_sd_rad", roll_sd_rad}},
+                 {}};
 }
 
 // Counts before any numerics (Eq. M19b): a station's four parameters appear only in its own
@@ -304,8 +277,8 @@ std::vector<std::pair<OwnerKey, std::vector<int>>> counted_defects(model::Networ
   return out;
 }
 
-// Plain-language findings on what the tests cannot see (Eq. M34).
-void reliability_warnings(Result& result) {
+// Findings on what the tests cannot see (Eq. M34) and on too many failing tests.
+void reliability_findings(Result& result) {
   model::Network const& net = result.network;
   std::vector<std::vector<std::size_t>> uncontrolled(net.points().size());
   std::vector<std::size_t> poorly;
@@ -316,23 +289,9 @@ void reliability_warnings(Result& result) {
     if (result.tests[i].control == stats::Control::poorly_controlled) poorly.push_back(i);
   }
   for (std::size_t p = 0; p < net.points().size(); ++p) {
-    if (uncontrolled[p].empty()) continue;
-    std::string list;
-    for (std::size_t i : uncontrolled[p]) {
-      auto const& o = net.observations()[i];
-      list += fmt::format("{}#{} {} from {}", list.empty() ? "" : ", ", i + 1, model::name(o.kind),
-                          net.stations()[o.station].name);
-    }
-    bool const is_target = net.points()[p].role == model::Point::Role::target;
-    result.warnings.push_back(fmt::format(
-        "{} {}: {} observation{} ({}) {} redundancy 0: a blunder there would be invisible to every test and "
-        "would move {} by its full effect. {}",
-        is_target ? "target" : "marker", net.points()[p].name, uncontrolled[p].size(),
-        uncontrolled[p].size() == 1 ? "" : "s", list, uncontrolled[p].size() == 1 ? "has" : "have",
-        is_target ? "its position and lever arm" : "the solution",
-        is_target ? "To control it, observe it from a second station, or measure it again in face two "
-                    "(each repeated pointing gives the tests something to compare)."
-                  : "Observe it from a second station or repeat the pointing."));
+    if (!uncontrolled[p].empty())
+      result.findings.push_back(
+          {FindingKind::uncontrolled, Finding::Subject::point, p, {}, uncontrolled[p], {}, {}});
   }
   std::size_t flagged = 0, testable = 0;
   for (auto const& t : result.tests) {
@@ -341,27 +300,21 @@ void reliability_warnings(Result& result) {
     if (t.outlier) ++flagged;
   }
   flagged += result.snooping.size();
+  std::size_t const tested = testable + result.snooping.size();
   // A handful of blunders is plausible; a tenth of all observations failing is a model error.
-  if (testable > 0 && 10 * flagged > testable + result.snooping.size()) {
-    result.warnings.push_back(fmt::format(
-        "{} of {} tested observations fail the w-test: that many blunders are unlikely. It points at a model "
-        "error: a priori standard deviations too small (see the variance components), a tilted casing "
-        "(try `tilt: free`) or marker coordinates off (give them a `sigma_mm`).",
-        flagged, testable + result.snooping.size()));
+  if (testable > 0 && 10 * flagged > tested) {
+    result.findings.push_back(
+        {FindingKind::many_outliers,
+         Finding::Subject::none,
+         0,
+         {},
+         {},
+         {{"flagged", static_cast<double>(flagged)}, {"tested", static_cast<double>(tested)}},
+         {}});
   }
-  if (!poorly.empty()) {
-    std::string list;
-    for (std::size_t i : poorly) {
-      auto const& o = net.observations()[i];
-      list += fmt::format("{}#{} {}", list.empty() ? "" : ", ", i + 1, model::name(o.kind));
-      if (o.polar())
-        list += fmt::format(" {} -> {}", net.stations()[o.station].name, net.points()[o.point].name);
-    }
-    result.warnings.push_back(fmt::format(
-        "{} observation{} poorly controlled (redundancy below {}: a blunder there shows in its residual at "
-        "less than a tenth of its size): {}.",
-        poorly.size(), poorly.size() == 1 ? " is" : "s are", stats::kPoorlyControlled, list));
-  }
+  if (!poorly.empty())
+    result.findings.push_back(
+        {FindingKind::poorly_controlled, Finding::Subject::none, 0, {}, poorly, {}, {}});
 }
 
 }  // namespace
@@ -377,7 +330,7 @@ Result solve_survey(Survey survey_in) {
     result.adjustment.summary.termination = solve::Termination::rank_deficient;
     result.adjustment.summary.message =
         "the observations cannot determine every unknown: some have fewer observations than unknowns";
-    result.problems = explain_owners(result.network, std::move(defects));
+    result.problems = undetermined_findings(result.network, std::move(defects));
     result.adjustment.active = static_cast<Eigen::Index>(result.network.observations().size());
     result.adjustment.dof =
         result.adjustment.active - static_cast<Eigen::Index>(result.network.parameter_count());
@@ -401,12 +354,12 @@ Result solve_survey(Survey survey_in) {
   solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
   if (!adj.summary.usable()) {
     result.adjustment = std::move(adj);
-    std::vector<std::string> hints = start.problems;
-    if (auto const weak = weak_tilt_hint(survey);
+    std::vector<Finding> hints = start.problems;
+    if (auto const weak = weak_tilt(survey);
         weak && !result.adjustment.summary.usable() &&
         result.adjustment.summary.termination != solve::Termination::rank_deficient)
       hints.insert(hints.begin(), *weak);
-    result.problems = explain_failure(result.network, result.adjustment.summary, hints);
+    result.problems = failure_findings(result.network, result.adjustment.summary, hints);
     return result;
   }
   if (adj.summary.usable()) {
@@ -419,7 +372,7 @@ Result solve_survey(Survey survey_in) {
   }
   result.adjustment = std::move(adj);
   if (!result.adjustment.summary.usable()) {
-    result.problems = explain_failure(result.network, result.adjustment.summary, {});
+    result.problems = failure_findings(result.network, result.adjustment.summary, {});
     return result;
   }
 
@@ -436,7 +389,7 @@ Result solve_survey(Survey survey_in) {
         result.tests[i].outlier = true;
     }
   }
-  reliability_warnings(result);
+  reliability_findings(result);
   if (a.dof > 0) result.variance_components = stats::variance_components(result.network, a, solve_opts);
   compute_sensors(result);
   return result;

@@ -5,8 +5,9 @@
 
 #include "commands.hpp"
 #include "leverarm/io/read_project.hpp"
-#include "leverarm/io/result_json.hpp"
 #include "leverarm/io/write_file.hpp"
+#include "leverarm/report/findings.hpp"
+#include "leverarm/report/result_json.hpp"
 #include "leverarm/report/text_report.hpp"
 #include "leverarm/solve_survey.hpp"
 
@@ -36,7 +37,7 @@ int run_solve(SolveArgs const& args) {
   std::string const report = report::text_report(result);
   bool const json_to_stdout = args.json == "-";
   if (!args.json.empty()) {
-    std::string const json = io::result_to_json(result);
+    std::string const json = report::result_to_json(result);
     if (json_to_stdout) {
       std::cout << json;
     } else {
@@ -46,7 +47,8 @@ int run_solve(SolveArgs const& args) {
   if (!args.quiet) (json_to_stdout ? std::cerr : std::cout) << report;
   if (!result.usable()) {
     if (args.quiet) {
-      for (std::string const& problem : result.problems) std::cerr << "  - " << problem << "\n";
+      for (std::string const& problem : report::describe(result.problems, result.network))
+        std::cerr << "  - " << problem << "\n";
     }
     std::cerr << "leverarm: no usable solution (exit 3)" << (args.quiet ? "" : "; see the report above")
               << "\n";

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "leverarm/core/findings.hpp"
 #include "leverarm/core/survey.hpp"
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve/adjustment.hpp"
@@ -43,8 +44,9 @@ struct SnoopingStep {
 struct Result {
   Survey survey;
   model::Network network;
-  /// When there is no usable solution: what is undetermined or why it failed, in plain words.
-  std::vector<std::string> problems;
+  /// When there is no usable solution: what is undetermined or why it failed (report/findings.hpp
+  /// words them).
+  std::vector<Finding> problems;
   solve::Adjustment adjustment;
   std::optional<double> sigma0;  ///< a posteriori, empty at zero redundancy
   stats::GlobalTest global;
@@ -53,7 +55,7 @@ struct Result {
   stats::RobustSummary robust;  ///< filled for huber and danish
   std::vector<stats::VarianceComponent> variance_components;
   std::vector<SensorResult> sensors;
-  std::vector<std::string> warnings;  ///< plain-language findings for the report
+  std::vector<Finding> findings;  ///< what the tests cannot see, model errors, snooping's stops
   Eigen::Matrix3d imu_R_marker = Eigen::Matrix3d::Identity();
 
   [[nodiscard]] bool usable() const { return adjustment.summary.usable(); }

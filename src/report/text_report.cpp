@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "leverarm/report/findings.hpp"
 #include "leverarm/version.hpp"
 
 namespace leverarm::report {
@@ -43,10 +44,11 @@ std::string failure_report(Result const& r) {
   std::string out;
   header(out, r);
   out += "NO USABLE SOLUTION: " + r.adjustment.summary.message + "\n";
-  for (auto const& p : r.problems) out += "  - " + p + "\n";
-  if (!r.adjustment.summary.undetermined.empty()) {
+  for (auto const& p : describe(r.problems, r.network)) out += "  - " + p + "\n";
+  if (!r.adjustment.summary.undetermined_sets.empty()) {
     out += "  parameters that can change together without changing any observation:\n";
-    for (auto const& line : r.adjustment.summary.undetermined) out += "    " + line + "\n";
+    for (auto const& line : undetermined_lines(r.adjustment.summary.undetermined_sets, r.network))
+      out += "    " + line + "\n";
   }
   return out;
 }
@@ -214,9 +216,9 @@ std::string text_report(Result const& r) {
     }
     out += "\n";
   }
-  if (!r.warnings.empty()) {
+  if (!r.findings.empty()) {
     out += "WARNINGS\n";
-    for (auto const& w : r.warnings) out += "  - " + w + "\n";
+    for (auto const& w : describe(r.findings, r.network)) out += "  - " + w + "\n";
     out += "\n";
   }
   if (!r.variance_components.empty()) {

@@ -145,31 +145,16 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
       if (full.norm() > 0.0) directions.push_back(full / full.norm());
     }
   }
-  std::vector<std::string>& lines = summary.undetermined;
-  lines.clear();
+  // Each direction as the set of parameters it involves (report/ words them); a set is kept once.
   summary.undetermined_sets.clear();
   for (Eigen::VectorXd const& direction : directions) {
-    // Group the involved parameters by owner: "point Reflector: x, z".
-    std::map<std::string, std::string> by_owner;
-    std::vector<std::string> order;
     std::vector<std::size_t> set;
     for (Eigen::Index j = 0; j < direction.size(); ++j) {
-      if (std::abs(direction[j]) < kNullComponent) continue;
-      set.push_back(static_cast<std::size_t>(j));
-      std::string const label = net.describe(static_cast<std::size_t>(j));
-      auto const colon = label.find(": ");
-      std::string const owner = label.substr(0, colon), what = label.substr(colon + 2);
-      if (!by_owner.count(owner)) order.push_back(owner);
-      std::string& list = by_owner[owner];
-      list += list.empty() ? what : ", " + what;
+      if (std::abs(direction[j]) >= kNullComponent) set.push_back(static_cast<std::size_t>(j));
     }
-    std::string line;
-    for (std::string const& owner : order)
-      line += (line.empty() ? "" : "; ") + owner + ": " + by_owner[owner];
-    if (!line.empty() && std::find(lines.begin(), lines.end(), line) == lines.end()) {
-      lines.push_back(line);
-      summary.undetermined_sets.push_back(set);
-    }
+    auto& sets = summary.undetermined_sets;
+    if (!set.empty() && std::find(sets.begin(), sets.end(), set) == sets.end())
+      sets.push_back(std::move(set));
   }
 }
 

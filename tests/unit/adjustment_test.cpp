@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "leverarm/model/network.hpp"
+#include "leverarm/report/findings.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "support/synthetic_survey.hpp"
@@ -146,11 +147,11 @@ TEST(Adjustment, TargetSeenOnceByDirectionIsUndetermined) {
   Eigen::VectorXd x = solve::initial_values(net).x;
   solve::Adjustment const adj = solve::adjust(net, x, {});
   EXPECT_EQ(adj.summary.termination, solve::Termination::rank_deficient);
-  ASSERT_FALSE(adj.summary.undetermined.empty());
+  std::vector<std::string> const lines = report::undetermined_lines(adj.summary.undetermined_sets, net);
+  ASSERT_FALSE(lines.empty());
   bool names_target = false;
-  for (auto const& line : adj.summary.undetermined)
-    names_target |= line.find("point S1") != std::string::npos;
-  EXPECT_TRUE(names_target) << adj.summary.undetermined.front();
+  for (auto const& line : lines) names_target |= line.find("point S1") != std::string::npos;
+  EXPECT_TRUE(names_target) << lines.front();
   Result const r = solve_survey(syn.survey);
   EXPECT_FALSE(r.usable());
   EXPECT_EQ(r.exit_code(), 3);
@@ -179,10 +180,11 @@ TEST(Adjustment, StationWithOneMarkerCannotBePlaced) {
   Result const r = solve_survey(syn.survey);
   EXPECT_FALSE(r.usable());
   ASSERT_FALSE(r.problems.empty());
-  EXPECT_NE(r.problems.front().find(
-                "station TS1: its position (y) and orientation are not determined: it sees one marker"),
-            std::string::npos)
-      << r.problems.front();
+  std::string const first = report::describe(r.problems.front(), r.network);
+  EXPECT_NE(
+      first.find("station TS1: its position (y) and orientation are not determined: it sees one marker"),
+      std::string::npos)
+      << first;
 }
 
 TEST(Adjustment, ZeroRedundancyTargetIsThePolarPoint) {

@@ -10,6 +10,7 @@
 
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/model/network.hpp"
+#include "leverarm/report/findings.hpp"
 #include "leverarm/solve/adjustment.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
@@ -236,12 +237,16 @@ TEST(BlockCore, HopelessSurveyIsRefusedByCounting) {
   EXPECT_FALSE(r.usable());
   EXPECT_EQ(r.exit_code(), 3);
   EXPECT_EQ(r.adjustment.summary.termination, solve::Termination::rank_deficient);
-  ASSERT_EQ(r.problems.size(), 6u);
+  std::vector<std::string> const problems = report::describe(r.problems, r.network);
+  ASSERT_EQ(problems.size(), 6u);
   EXPECT_NE(
-      r.problems[0].find("station S0: its position and orientation are not determined: it sees one marker"),
+      problems[0].find("station S0: its position and orientation are not determined: it sees one marker"),
       std::string::npos)
-      << r.problems[0];
-  EXPECT_EQ(r.problems[5], "... and 19995 more stations");
+      << problems[0];
+  EXPECT_EQ(problems[5], "... and 19995 more stations");
+  EXPECT_EQ(r.problems[0].kind, FindingKind::undetermined);
+  EXPECT_EQ(r.problems[0].subject, Finding::Subject::station);
+  EXPECT_EQ(r.problems[0].value("markers_seen"), 1.0);
   EXPECT_EQ(r.adjustment.dof, 3 * kStations - 4 * kStations);
 }
 
@@ -351,7 +356,7 @@ TEST(BlockCore, FreeTiltWithMarkersNearlyInALineConvergesOrSaysWhy) {
     if (r.usable()) continue;
     ++refused;
     std::string all;
-    for (auto const& p : r.problems) all += p + "\n";
+    for (auto const& p : report::describe(r.problems, r.network)) all += p + "\n";
     EXPECT_NE(all.find("the markers lie within"), std::string::npos) << all;
     EXPECT_NE(all.find("observe the tilt"), std::string::npos) << all;
   }

@@ -2,6 +2,7 @@
 // the rank of the normal matrix (docs/method.md Eq. M19), not from counts.
 #include <gtest/gtest.h>
 
+#include "leverarm/report/findings.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "support/synthetic_survey.hpp"
 
@@ -10,7 +11,7 @@ namespace {
 
 std::string all_problems(Result const& r) {
   std::string text;
-  for (auto const& p : r.problems) text += p + "\n";
+  for (auto const& p : report::describe(r.problems, r.network)) text += p + "\n";
   return text;
 }
 

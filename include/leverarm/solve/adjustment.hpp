@@ -49,9 +49,7 @@ struct Summary {
   Termination termination = Termination::max_iterations;
   std::string message;  ///< with numbers: "converged in 3 iterations, last correction 2.1e-09 m"
   std::vector<IterationRecord> iterations;
-  /// When rank_deficient: one line per null-space direction, naming its parameters ...
-  std::vector<std::string> undetermined;
-  /// ... and the same as parameter indices (Eq. M19).
+  /// When rank_deficient: per null-space direction, the parameters it involves (Eq. M19).
   std::vector<std::vector<std::size_t>> undetermined_sets;
   [[nodiscard]] bool usable() const { return termination == Termination::converged; }
 };

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "leverarm/core/findings.hpp"
 #include "leverarm/model/network.hpp"
 
 namespace leverarm::solve {
@@ -20,8 +21,8 @@ struct InitialValues {
   /// Always complete: what the closed form cannot place gets a placeholder (Eq. M26''), so that the
   /// adjustment's rank test decides what is undetermined.
   Eigen::VectorXd x;
-  /// What could not be placed in closed form, in plain words (hints for a failed adjustment).
-  std::vector<std::string> problems;
+  /// What could not be placed in closed form (hints for a failed adjustment).
+  std::vector<Finding> problems;
   [[nodiscard]] bool complete() const { return problems.empty(); }
 };
 

@@ -11,9 +11,9 @@
 
 #include "leverarm/solve_survey.hpp"
 
-namespace leverarm::io {
+namespace leverarm::report {
 
 /// The JSON text, indented by 2, with a final newline.
 [[nodiscard]] std::string result_to_json(Result const& result);
 
-}  // namespace leverarm::io
+}  // namespace leverarm::report

@@ -1,4 +1,4 @@
-#include "leverarm/io/result_json.hpp"
+#include "leverarm/report/result_json.hpp"
 
 #include <rapidjson/prettywriter.h>
 #include <rapidjson/stringbuffer.h>
@@ -7,9 +7,10 @@
 #include <optional>
 #include <string_view>
 
+#include "leverarm/report/findings.hpp"
 #include "leverarm/version.hpp"
 
-namespace leverarm::io {
+namespace leverarm::report {
 
 namespace {
 
@@ -72,6 +73,50 @@ void strings(Json& j, std::vector<std::string> const& list) {
   j.end_array();
 }
 
+// FORMAT.md's `findings`: each {kind, message, ...} with what it concerns and its numbers.
+void findings(Json& j, std::vector<Finding> const& list, model::Network const& net) {
+  j.key("findings").begin_array();
+  for (Finding const& f : list) {
+    j.begin_object();
+    j.key("kind").string(name(f.kind));
+    j.key("message").string(describe(f, net));
+    switch (f.subject) {
+      case Finding::Subject::station:
+        j.key("station").string(net.stations()[f.index].name);
+        break;
+      case Finding::Subject::point:
+        j.key("point").string(net.points()[f.index].name);
+        break;
+      case Finding::Subject::tilt:
+        j.key("tilt").boolean(true);
+        break;
+      case Finding::Subject::more_stations:
+        j.key("more_stations").integer(static_cast<std::int64_t>(f.index));
+        break;
+      case Finding::Subject::more_points:
+        j.key("more_points").integer(static_cast<std::int64_t>(f.index));
+        break;
+      case Finding::Subject::none:
+        break;
+    }
+    if (!f.components.empty()) {
+      bool const tilt = f.subject == Finding::Subject::tilt;
+      j.key("components").begin_array();
+      for (int c : f.components)
+        j.string(tilt ? (c == 0 ? "roll" : "pitch") : c == 3 ? "orientation" : std::string(1, "xyz"[c]));
+      j.end_array();
+    }
+    if (!f.observations.empty()) {
+      j.key("observations").begin_array();
+      for (std::size_t i : f.observations) j.integer(static_cast<std::int64_t>(i));
+      j.end_array();
+    }
+    for (auto const& [key, value] : f.values) j.key(key).number(value);
+    j.end_object();
+  }
+  j.end_array();
+}
+
 }  // namespace
 
 std::string result_to_json(Result const& result) {
@@ -122,9 +167,10 @@ std::string result_to_json(Result const& result) {
   j.key("estimator").string(name(survey.options.estimator));
   if (!usable) {
     j.key("undetermined");
-    strings(j, adj.summary.undetermined);
+    strings(j, undetermined_lines(adj.summary.undetermined_sets, net));
     j.key("problems");
-    strings(j, result.problems);
+    strings(j, describe(result.problems, net));
+    findings(j, result.problems, net);
     j.end_object();
     return j.text();
   }
@@ -282,9 +328,10 @@ std::string result_to_json(Result const& result) {
   }
   j.end_array();
   j.key("warnings");
-  strings(j, result.warnings);
+  strings(j, describe(result.findings, net));
+  findings(j, result.findings, net);
   j.end_object();
   return j.text();
 }
 
-}  // namespace leverarm::io
+}  // namespace leverarm::report

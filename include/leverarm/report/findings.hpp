@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// Findings (core/findings.hpp) in plain words, with the remedy where there is one. Used by the
+/// text report and the JSON's `problems`, `warnings` and `findings[].message`.
+
+#include <string>
+#include <vector>
+
+#include "leverarm/core/findings.hpp"
+#include "leverarm/model/network.hpp"
+
+namespace leverarm::report {
+
+[[nodiscard]] std::string describe(Finding const& finding, model::Network const& network);
+[[nodiscard]] std::vector<std::string> describe(std::vector<Finding> const& findings,
+                                                model::Network const& network);
+/// One line per null-space direction of a rank-deficient adjustment (Eq. M19): its parameters,
+/// grouped by owner, "station TS2: y, orientation; point S1: x".
+[[nodiscard]] std::vector<std::string> undetermined_lines(std::vector<std::vector<std::size_t>> const& sets,
+                                                          model::Network const& network);
+
+}  // namespace leverarm::report
