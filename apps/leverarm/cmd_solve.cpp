@@ -19,8 +19,11 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--json", args.json, "Also write the result as JSON to this file ('-' = standard output)");
-  cmd->add_option("--estimator", args.estimator, "Override options.estimator")
-      ->check(CLI::IsMember({"lsq", "snooping", "huber", "danish"}));
+  cmd->add_option("--estimator", args.estimator, "Override options.estimator")->check(CLI::IsMember([] {
+    std::vector<std::string> names;
+    for (Estimator e : kEstimators) names.emplace_back(name(e));
+    return names;
+  }()));
   cmd->add_flag("-q,--quiet", args.quiet, "Do not print the report");
   return cmd;
 }
@@ -28,9 +31,7 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
 int run_solve(SolveArgs const& args) {
   Survey survey = io::read_project(args.input);
   if (args.estimator) {
-    for (Estimator e : {Estimator::lsq, Estimator::snooping, Estimator::huber, Estimator::danish}) {
-      if (*args.estimator == name(e)) survey.options.estimator = e;
-    }
+    survey.options.estimator = *parse_estimator(*args.estimator);  // CLI11 checked the name
   }
   Result const result = solve_survey(std::move(survey));
 

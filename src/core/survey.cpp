@@ -1,5 +1,7 @@
 #include "leverarm/core/survey.hpp"
 
+#include <fmt/format.h>
+
 namespace leverarm {
 
 char const* name(Estimator estimator) {
@@ -14,6 +16,31 @@ char const* name(Estimator estimator) {
       return "danish";
   }
   return "?";
+}
+
+std::optional<Estimator> parse_estimator(std::string_view text) {
+  for (Estimator e : kEstimators) {
+    if (text == name(e)) return e;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> Options::validate() const {
+  std::vector<std::string> errors;
+  auto fraction = [&](char const* key, double v) {
+    if (!(v > 0.0 && v < 1.0)) errors.push_back(fmt::format("{} {} is not in (0, 1)", key, v));
+  };
+  fraction("alpha", alpha);
+  fraction("alpha_global", alpha_global);
+  fraction("power", power);
+  fraction("confidence", confidence);
+  if (!(convergence_m > 0.0))
+    errors.push_back(fmt::format("convergence {} m is not positive", convergence_m));
+  if (max_iterations < 1 || max_iterations > 10000)
+    errors.push_back(fmt::format("max_iterations {} is not a whole number from 1 to 10000", max_iterations));
+  if (!(huber_k > 0.0)) errors.push_back(fmt::format("huber_k {} is not positive", huber_k));
+  if (!(danish_k > 0.0)) errors.push_back(fmt::format("danish_k {} is not positive", danish_k));
+  return errors;
 }
 
 Accuracy Accuracy::or_else(Accuracy const& fallback) const {

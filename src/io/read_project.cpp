@@ -414,16 +414,10 @@ Options read_options(Reader const& r, yaml::Node const& node) {
   Options o;
   if (auto const& n = node["estimator"]; n) {
     std::string const e = r.string(n, "options estimator");
-    if (e == "lsq")
-      o.estimator = Estimator::lsq;
-    else if (e == "snooping")
-      o.estimator = Estimator::snooping;
-    else if (e == "huber")
-      o.estimator = Estimator::huber;
-    else if (e == "danish")
-      o.estimator = Estimator::danish;
-    else
+    auto const estimator = parse_estimator(e);
+    if (!estimator)
       r.fail(n, fmt::format("options estimator: '{}' is not lsq, snooping, huber or danish", e));
+    o.estimator = *estimator;
   }
   if (auto const& n = node["alpha"]; n) o.alpha = r.fraction(n, "options alpha");
   if (auto const& n = node["alpha_global"]; n) o.alpha_global = r.fraction(n, "options alpha_global");

@@ -14,6 +14,7 @@
 #include "leverarm/solve/adjustment.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "leverarm/stats/testing.hpp"
 #include "support/numdiff.hpp"
 #include "support/synthetic_network.hpp"
 #include "support/synthetic_survey.hpp"
@@ -361,6 +362,27 @@ TEST(BlockCore, FreeTiltWithMarkersNearlyInALineConvergesOrSaysWhy) {
     EXPECT_NE(all.find("observe the tilt"), std::string::npos) << all;
   }
   EXPECT_GT(refused, 0);  // the case the hint is for does occur
+}
+
+}  // namespace
+}  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+TEST(Settings, OneNameTableAndValidate) {
+  for (Estimator e : kEstimators) EXPECT_EQ(parse_estimator(name(e)), e);
+  EXPECT_FALSE(parse_estimator("grad").has_value());
+  EXPECT_TRUE(Options{}.validate().empty());
+  Options bad;
+  bad.alpha = 1.5;
+  bad.max_iterations = 0;
+  std::vector<std::string> const errors = bad.validate();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0], "alpha 1.5 is not in (0, 1)");
+  // The solver's and the tests' defaults are the project file's.
+  EXPECT_EQ(solve::SolveOptions{}.max_iterations, Options{}.max_iterations);
+  EXPECT_EQ(stats::TestingOptions{}.alpha, Options{}.alpha);
 }
 
 }  // namespace

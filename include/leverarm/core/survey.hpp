@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "leverarm/core/angle.hpp"
@@ -104,7 +105,12 @@ struct Sensor {
 /// lsq: least squares, every observation tested and flagged, none removed; snooping: iterative
 /// data snooping (Eq. M36); huber, danish: robust M-estimation (Eqs. M40–M41).
 enum class Estimator { lsq, snooping, huber, danish };
+/// Every estimator, in the order the documentation lists them: the one name table.
+inline constexpr Estimator kEstimators[] = {Estimator::lsq, Estimator::snooping, Estimator::huber,
+                                            Estimator::danish};
 [[nodiscard]] char const* name(Estimator estimator);
+/// The estimator of that name ("lsq", "snooping", "huber", "danish"), if any.
+[[nodiscard]] std::optional<Estimator> parse_estimator(std::string_view text);
 
 /// FORMAT.md `options`, with defaults.
 struct Options {
@@ -117,6 +123,11 @@ struct Options {
   int max_iterations = 50;
   double huber_k = 1.5;   ///< Huber's tuning constant, in units of σ (Eq. M40)
   double danish_k = 2.0;  ///< Danish method's threshold, in units of σ (Eq. M41)
+
+  /// What is out of range, one sentence per option ("alpha 1.5 is not in (0, 1)"); empty when
+  /// valid. The reader checks the same ranges with file positions; this is for programs that
+  /// fill Options themselves.
+  [[nodiscard]] std::vector<std::string> validate() const;
 };
 
 /// The whole project.

@@ -16,13 +16,11 @@
 
 namespace leverarm::solve {
 
-inline constexpr int kDefaultMaxIterations = 50;
-
 struct SolveOptions {
-  int max_iterations = kDefaultMaxIterations;
+  int max_iterations = Options{}.max_iterations;  ///< defaults are the project file's (Options)
   /// Converged once max_j |Δx_j| < convergence_m, an angular correction counting as the arc it
   /// sweeps at the survey's longest sight, |Δω|·D_max (Eq. M20).
-  double convergence_m = 1e-6;
+  double convergence_m = Options{}.convergence_m;
   /// A pivot of the Jacobi-scaled reduced matrix (unit diagonal) below this marks a rank defect:
   /// the combination is then determined 1e5 times worse than by its own observations, i.e. more
   /// than 10 of double precision's 16 digits are lost solving for it (Eq. M19).

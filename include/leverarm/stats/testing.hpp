@@ -20,9 +20,9 @@ inline constexpr double kPoorlyControlled = 0.1;
 inline constexpr double kUncontrolled = 1e-6;
 
 struct TestingOptions {
-  double alpha_global = 0.05;  ///< size of the two-sided global test
-  double alpha = 0.001;        ///< size α0 of each single-observation test
-  double power = 0.80;         ///< power β0 for the MDB
+  double alpha_global = Options{}.alpha_global;  ///< size of the two-sided global test
+  double alpha = Options{}.alpha;                ///< size α0 of each single-observation test
+  double power = Options{}.power;                ///< power β0 for the MDB
 };
 
 /// Two-sided χ² test of the variance factor (Eq. M27): vᵀPv ~ χ²(f) under H0 with σ0 = 1.
