@@ -166,6 +166,17 @@ std::vector<std::string> describe(std::vector<Finding> const& findings, model::N
   return out;
 }
 
+std::string verdict(stats::VarianceComponent const& c) {
+  if (!c.factor || !c.factor_sd)
+    return fmt::format("not estimable: the group's redundancy is {:.2f} (< 1)", c.redundancy);
+  double const scale = std::sqrt(*c.factor);
+  if (c.realistic)
+    return fmt::format("a priori σ realistic (estimated factor {:.2f} ± {:.2f} on σ²)", *c.factor,
+                       *c.factor_sd);
+  if (*c.factor > 1.0) return fmt::format("a priori σ too optimistic: the data suggest σ × {:.2f}", scale);
+  return fmt::format("a priori σ too pessimistic: the data suggest σ × {:.2f}", scale);
+}
+
 std::vector<std::string> undetermined_lines(std::vector<std::vector<std::size_t>> const& sets,
                                             model::Network const& net) {
   std::vector<std::string> lines;

@@ -323,7 +323,7 @@ std::string result_to_json(Result const& result) {
     j.key("factor").optional(c.factor);
     j.key("factor_sd").optional(c.factor_sd);
     j.key("realistic").boolean(c.realistic);
-    j.key("verdict").string(c.verdict);
+    j.key("verdict").string(verdict(c));
     j.end_object();
   }
   j.end_array();

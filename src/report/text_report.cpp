@@ -224,7 +224,7 @@ std::string text_report(Result const& r) {
   if (!r.variance_components.empty()) {
     out += "VARIANCE COMPONENTS (Foerstner; diagnostic, the solution keeps the a priori weights)\n";
     for (auto const& c : r.variance_components) {
-      out += fmt::format("  {:<24} r = {:>6.2f}  {}\n", c.group, c.redundancy, c.verdict);
+      out += fmt::format("  {:<24} r = {:>6.2f}  {}\n", c.group, c.redundancy, verdict(c));
     }
     out += "\n";
   }

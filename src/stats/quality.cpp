@@ -179,7 +179,7 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
                                                    solve::SolveOptions const& options) {
   std::vector<VarianceComponent> components;
   for (auto const& [label, members] : observation_groups(network, adj.factor)) {
-    components.push_back({label, members, 0.0, std::nullopt, std::nullopt, true, ""});
+    components.push_back({label, members, 0.0, std::nullopt, std::nullopt, true});
   }
 
   // Förstner's iteration: σ̂_g² = v_gᵀ P_g v_g / r_g, then P_g /= σ̂_g², until every σ̂_g² ≈ 1 (Eq. M46).
@@ -216,23 +216,11 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
   }
   for (std::size_t g = 0; g < components.size(); ++g) {
     VarianceComponent& c = components[g];
-    if (c.redundancy < 1.0) {
-      c.verdict = fmt::format("not estimable: the group's redundancy is {:.2f} (< 1)", c.redundancy);
-      continue;
-    }
+    if (c.redundancy < 1.0) continue;  // not estimable: factor stays empty
     c.factor = total[g];
     c.factor_sd = total[g] * std::sqrt(2.0 / c.redundancy);  // Eq. M47
     double const z = std::abs(*c.factor - 1.0) / *c.factor_sd;
     c.realistic = z <= 1.96;  // the two-sided 95 % band of an approximately normal estimate
-    double const scale = std::sqrt(*c.factor);
-    if (c.realistic) {
-      c.verdict = fmt::format("a priori σ realistic (estimated factor {:.2f} ± {:.2f} on σ²)", *c.factor,
-                              *c.factor_sd);
-    } else if (*c.factor > 1.0) {
-      c.verdict = fmt::format("a priori σ too optimistic: the data suggest σ × {:.2f}", scale);
-    } else {
-      c.verdict = fmt::format("a priori σ too pessimistic: the data suggest σ × {:.2f}", scale);
-    }
   }
   return components;
 }

@@ -81,7 +81,6 @@ struct VarianceComponent {
   std::optional<double> factor;     ///< σ̂_g² (the a priori variances should be multiplied by it)
   std::optional<double> factor_sd;  ///< ≈ σ̂_g²·sqrt(2/r_g) (Eq. M47)
   bool realistic = true;            ///< 1 inside factor ± 1.96·factor_sd
-  std::string verdict;              ///< a sentence for the report
 };
 
 /// Förstner's iterative estimator over groups by kind, and by kind per station when there are
