@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 namespace leverarm::solve {
 
@@ -166,6 +167,9 @@ constexpr double kLargeResidual = 30.0;
 // rounding ~ε·|∇f|/h, both below 1e-8 relative on sights of 1–100 m; the term only shapes the
 // step, never the solution.
 constexpr double kCurvatureStep = 1e-5;
+// Gauss–Newton converges quadratically on small residuals (each full step a small fraction of
+// the one before); a step above this fraction of the previous one is linear convergence.
+constexpr double kLinearRate = 0.2;
 
 std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorXd const& x,
                                        Eigen::VectorXd const& v, Eigen::VectorXd const& w) {
@@ -279,6 +283,10 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   };
 
   bool converged = false;
+  // Newton's terms are used once Gauss–Newton shows linear convergence (Eq. M19''): a full step
+  // more than kLinearRate of the one before. Far from the solution the steps shrink faster.
+  bool newton_mode = false;
+  std::optional<double> previous_step_m;
   for (int iteration = 1; iteration <= options.max_iterations && !converged; ++iteration) {
     if (!std::isfinite(state.cost)) {
       finish(Termination::diverged,
@@ -316,7 +324,11 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     Eigen::VectorXd gauss_newton = step(network, elim, f);
     double fraction = 1.0;
     // Around a large residual, first the Newton step with its second-order terms (Eq. M19'').
-    if (std::vector<Curvature> const curvature = curvature_terms(network, adj.x, state.v, state.w);
+    double const gauss_newton_size_m = step_size_m(network, gauss_newton, sight_m);
+    if (previous_step_m && gauss_newton_size_m > kLinearRate * *previous_step_m) newton_mode = true;
+    previous_step_m = gauss_newton_size_m;
+    if (std::vector<Curvature> const curvature =
+            newton_mode ? curvature_terms(network, adj.x, state.v, state.w) : std::vector<Curvature>{};
         !curvature.empty() && damping == 0.0) {
       Factored const newton = factorize(network, elim, state.lin, state.v, state.w, 0.0, 0.0, &curvature);
       if (newton.ok()) {
