@@ -18,6 +18,22 @@ char const* name(Estimator estimator) {
   return "?";
 }
 
+char const* name(SensorType type) {
+  switch (type) {
+    case SensorType::gnss:
+      return "gnss";
+    case SensorType::odometer:
+      return "odometer";
+    case SensorType::lidar:
+      return "lidar";
+    case SensorType::camera:
+      return "camera";
+    case SensorType::other:
+      return "other";
+  }
+  return "?";
+}
+
 std::optional<Estimator> parse_estimator(std::string_view text) {
   for (Estimator e : kEstimators) {
     if (text == name(e)) return e;

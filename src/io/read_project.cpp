@@ -396,11 +396,19 @@ void read_sensors(Reader const& r, yaml::Node const& node, Survey& survey) {
     s.where = r.where(item.first);
     std::string const what = "sensor " + s.name;
     r.require_map(item.second, what);
-    r.check_keys(item.second, {"point", "offset"}, what);
+    r.check_keys(item.second, {"point", "offset", "type"}, what);
     if (!item.second["point"])
       r.fail(item.second, what + ": `point` is missing (the target or marker it sits on)");
     s.point = r.string(item.second["point"], what + " point");
     if (auto const& o = item.second["offset"]; o) s.offset_imu_m = r.vec3(o, what + " offset");
+    if (auto const& t = item.second["type"]; t) {
+      std::string const text = r.string(t, what + " type");
+      auto const it = std::find_if(std::begin(kSensorTypes), std::end(kSensorTypes),
+                                   [&](SensorType type) { return text == name(type); });
+      if (it == std::end(kSensorTypes))
+        r.fail(t, fmt::format("{} type: '{}' is not gnss, odometer, lidar, camera or other", what, text));
+      s.type = *it;
+    }
     survey.sensors.push_back(s);
   }
 }

@@ -146,6 +146,7 @@ std::string write_project(Survey const& s, AngleUnit unit) {
       out << YAML::Key << sensor.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "point"
           << YAML::Value << sensor.point << YAML::Key << "offset" << YAML::Value;
       vec(out, sensor.offset_imu_m);
+      if (sensor.type != SensorType::other) out << YAML::Key << "type" << YAML::Value << name(sensor.type);
       out << YAML::EndMap;
     }
     out << YAML::EndMap;

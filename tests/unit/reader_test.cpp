@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/solve_survey.hpp"
 
@@ -200,6 +202,38 @@ TEST(Model, PlanningRowIsRefusedBySolveWithAPointer) {
     EXPECT_NE(e.message().find("measures nothing"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("leverarm plan"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+TEST(Reader, SensorTypeHdistDhAndOneDocument) {
+  std::string text = kMinimal + "sensors:\n  GNSS: {point: R, type: gnss}\n  CAM: {point: Q}\n";
+  text.replace(text.find("- [C, 10.1, 101.0, 104.0]"), 25,
+               "- {target: C, direction: 101.0, hdist: 10.05, dh: -0.6, sigma_hdist_mm: 2, sigma_dh_mm: 3}");
+  Survey const s = io::parse_project(text, "test.yaml");
+  ASSERT_EQ(s.sensors.size(), 2u);
+  EXPECT_EQ(s.sensors[0].type, SensorType::gnss);
+  EXPECT_EQ(s.sensors[1].type, SensorType::other);
+  Pointing const& row = s.stations[0].pointings[3];
+  EXPECT_EQ(row.hdist_m, 10.05);
+  EXPECT_EQ(row.dh_m, -0.6);
+  EXPECT_DOUBLE_EQ(*row.sigma_hdist_m, 2e-3);
+  EXPECT_DOUBLE_EQ(*row.sigma_dh_m, 3e-3);
+  EXPECT_FALSE(row.distance_m.has_value());
+
+  std::string bad = text;
+  bad.replace(bad.find("type: gnss"), 10, "type: gps");
+  InputError const e = parse_error(bad);
+  EXPECT_NE(e.message().find("'gps' is not gnss, odometer, lidar, camera or other"), std::string::npos)
+      << e.what();
+
+  InputError const second = parse_error(text + "---\nformat: leverarm/1\n");
+  EXPECT_EQ(second.where().line, std::count(text.begin(), text.end(), '\n') + 1);  // the `---` line
+  EXPECT_NE(second.message().find("a second YAML document"), std::string::npos) << second.what();
 }
 
 }  // namespace

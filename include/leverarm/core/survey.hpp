@@ -94,12 +94,19 @@ struct Imu {
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();   ///< marker → IMU axes, z-y-x (Eq. M2)
 };
 
+/// What a sensor is (FORMAT.md `sensors.type`): exports pick each target system's field by it.
+enum class SensorType { gnss, odometer, lidar, camera, other };
+inline constexpr SensorType kSensorTypes[] = {SensorType::gnss, SensorType::odometer, SensorType::lidar,
+                                              SensorType::camera, SensorType::other};
+[[nodiscard]] char const* name(SensorType type);
+
 /// A sensor whose lever arm is wanted: point `point` plus `offset_m` in IMU axes.
 struct Sensor {
   std::string name;
   std::string point;
   Eigen::Vector3d offset_imu_m = Eigen::Vector3d::Zero();
   SourceLocation where;
+  SensorType type = SensorType::other;
 };
 
 /// lsq: least squares, every observation tested and flagged, none removed; snooping: iterative
