@@ -11,26 +11,33 @@
 
 namespace leverarm::solve {
 
+namespace {
+// Below this order Eigen's Cholesky and inverse are as fast as LAPACK's (measured on this
+// machine class: 64: 79 vs 83 µs; 128: 529 vs 292 µs; docs/performance.md), without its threads.
+[[maybe_unused]] constexpr Eigen::Index kLapackFrom = 96;
+}  // namespace
+
 bool DenseCholesky::factorize(Eigen::MatrixXd S, double min_pivot) {
   L_ = std::move(S);
   auto const m = L_.rows();
   smallest_pivot_ = 1.0;
   if (m == 0) return true;
+  bool ok = true;
 #ifdef LEVERARM_HAVE_LAPACKE
-  // LAPACK's blocked right-looking Cholesky (OpenBLAS kernels for the machine's vector units).
-  int const info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), L_.data(),
-                                  static_cast<lapack_int>(m));
-  if (info != 0) {
-    smallest_pivot_ = 0.0;
-    return false;
-  }
-#else
-  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(L_);
-  if (llt.info() != Eigen::Success) {
-    smallest_pivot_ = 0.0;
-    return false;
-  }
+  if (m >= kLapackFrom) {
+    // LAPACK's blocked right-looking Cholesky (OpenBLAS kernels for the machine's vector units).
+    ok = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), L_.data(),
+                        static_cast<lapack_int>(m)) == 0;
+  } else
 #endif
+  {
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> const llt(L_);
+    ok = llt.info() == Eigen::Success;
+  }
+  if (!ok) {
+    smallest_pivot_ = 0.0;
+    return false;
+  }
   smallest_pivot_ = L_.diagonal().cwiseAbs2().minCoeff();
   return smallest_pivot_ >= min_pivot;
 }
@@ -44,12 +51,13 @@ Eigen::VectorXd DenseCholesky::solve(Eigen::VectorXd const& b) const {
 Eigen::MatrixXd DenseCholesky::inverse() const {
   auto const m = L_.rows();
 #ifdef LEVERARM_HAVE_LAPACKE
-  Eigen::MatrixXd inv = L_;
-  if (m > 0)
+  if (m >= kLapackFrom) {
+    Eigen::MatrixXd inv = L_;
     LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), inv.data(), static_cast<lapack_int>(m));
-  inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
-  return inv;
-#else
+    inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
+    return inv;
+  }
+#endif
   // (L Lᵀ)⁻¹ = L⁻ᵀ L⁻¹: one triangular inverse and one symmetric product (≈ 2m³/3 flops).
   Eigen::MatrixXd Linv = Eigen::MatrixXd::Identity(m, m);
   L_.triangularView<Eigen::Lower>().solveInPlace(Linv);
@@ -57,7 +65,6 @@ Eigen::MatrixXd DenseCholesky::inverse() const {
   inv.selfadjointView<Eigen::Lower>().rankUpdate(Linv.transpose());
   inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
   return inv;
-#endif
 }
 
 std::vector<Eigen::VectorXd> null_directions(Eigen::MatrixXd const& S, double tolerance) {
