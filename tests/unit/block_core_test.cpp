@@ -85,27 +85,31 @@ TEST(BlockCore, EliminatedPointsEqualDenseNormalEquations) {
 }
 
 TEST(BlockCore, SyntheticNetworkEqualsDenseAndRecoversSigma0) {
-  test::NetworkSize size;
-  size.stations = 12;
-  size.fixed = 60;
-  size.unknown = 15;
-  size.k = 12;
-  size.m = 6;
-  size.side_m = 80.0;
-  Survey const s = test::make_synthetic_network(size);
-  Result const r = solve_survey(s);
-  ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
-  // 12 stations × 18 rows × 3 values, 12·4 + 15·3 unknowns: f = 648 − 93 = 555; σ̂0 of a survey
-  // drawn from its own σ lies within 1 ± 3·sqrt(1/(2f)) = 1 ± 0.09 (3 standard errors).
-  EXPECT_EQ(r.adjustment.dof, 555);
-  EXPECT_NEAR(*r.sigma0, 1.0, 0.09);
-  DenseReference const ref = dense_reference(r.network, r.adjustment);
-  for (std::size_t i = 0; i < r.tests.size(); ++i)
-    EXPECT_LT(std::abs(r.tests[i].redundancy - ref.redundancy[static_cast<Eigen::Index>(i)]),
-              kDenseAgreement);
-  EXPECT_LT(
-      (r.adjustment.covariance->dense() - ref.Qxx).cwiseAbs().maxCoeff() / ref.Qxx.diagonal().maxCoeff(),
-      kDenseAgreement);
+  // 12 stations: a reduced system of 48 (Eigen's Cholesky); 30 stations: 120 (LAPACK's).
+  for (int stations : {12, 30}) {
+    test::NetworkSize size;
+    size.stations = stations;
+    size.fixed = 60;
+    size.unknown = 15;
+    size.k = 12;
+    size.m = 6;
+    size.side_m = 80.0;
+    Survey const s = test::make_synthetic_network(size);
+    Result const r = solve_survey(s);
+    ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
+    // S stations × 18 rows × 3 values, 4S + 15·3 unknowns; σ̂0 of a survey drawn from its own σ
+    // lies within 1 ± 3·sqrt(1/(2f)) (3 standard errors): ±0.09 for f = 555, ±0.056 for 1 455.
+    Eigen::Index const dof = 54 * stations - (4 * stations + 45);
+    EXPECT_EQ(r.adjustment.dof, dof);
+    EXPECT_NEAR(*r.sigma0, 1.0, 3.0 * std::sqrt(1.0 / (2.0 * static_cast<double>(dof))));
+    DenseReference const ref = dense_reference(r.network, r.adjustment);
+    for (std::size_t i = 0; i < r.tests.size(); ++i)
+      EXPECT_LT(std::abs(r.tests[i].redundancy - ref.redundancy[static_cast<Eigen::Index>(i)]),
+                kDenseAgreement);
+    EXPECT_LT(
+        (r.adjustment.covariance->dense() - ref.Qxx).cwiseAbs().maxCoeff() / ref.Qxx.diagonal().maxCoeff(),
+        kDenseAgreement);
+  }
 }
 
 // A target straight above or below a station is determined by its distance and zenith angle
