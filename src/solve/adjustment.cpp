@@ -89,16 +89,9 @@ Eigen::VectorXd step(model::Network const& net, Elimination const& elim, Factore
           dxs.segment(static_cast<Eigen::Index>(*off), pblocks[b].dim);
   }
   for (std::size_t e = 0; e < elim.eliminated.size(); ++e) {
-    auto const& el = elim.eliminated[e];
     PointFactor const& pf = f.normal.points[e];
-    Eigen::VectorXd loc(el.local_dim);
-    for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
-      loc.segment(el.local_offset[k], pblocks[el.reduced_blocks[k]].dim) =
-          dxs.segment(static_cast<Eigen::Index>(*elim.reduced_offset[el.reduced_blocks[k]]),
-                      pblocks[el.reduced_blocks[k]].dim);
-    }
-    dx.segment<3>(static_cast<Eigen::Index>(pblocks[el.parameter_block].offset)) =
-        pf.R_pinv * (pf.y - pf.R_ps * loc);
+    dx.segment<3>(static_cast<Eigen::Index>(pblocks[elim.eliminated[e].parameter_block].offset)) =
+        pf.R_pinv * (pf.y - pf.R_ps * elim.local(e, pblocks, dxs));
   }
   return dx;
 }
@@ -131,13 +124,7 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
       for (std::size_t e = 0; e < elim.eliminated.size(); ++e) {
         auto const& el = elim.eliminated[e];
         PointFactor const& pf = f.normal.points[e];
-        Eigen::VectorXd loc(el.local_dim);
-        for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
-          loc.segment(el.local_offset[k], pblocks[el.reduced_blocks[k]].dim) =
-              dxs.segment(static_cast<Eigen::Index>(*elim.reduced_offset[el.reduced_blocks[k]]),
-                          pblocks[el.reduced_blocks[k]].dim);
-        }
-        Eigen::Vector3d const moved = -pf.R_pinv * pf.R_ps * loc;
+        Eigen::Vector3d const moved = -pf.R_pinv * pf.R_ps * elim.local(e, pblocks, dxs);
         Eigen::Vector3d scaled_moved;
         for (int c = 0; c < 3; ++c)
           scaled_moved[c] = pf.column_norm[c] > 0.0 ? pf.column_norm[c] * moved[c] : moved[c];

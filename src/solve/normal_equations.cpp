@@ -71,6 +71,18 @@ Elimination Elimination::of(model::Network const& network) {
   return e;
 }
 
+Eigen::VectorXd Elimination::local(std::size_t e, std::vector<model::ParameterBlock> const& blocks,
+                                   Eigen::VectorXd const& reduced) const {
+  Eliminated const& el = eliminated[e];
+  Eigen::VectorXd loc(el.local_dim);
+  for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
+    int const dim = blocks[el.reduced_blocks[k]].dim;
+    loc.segment(el.local_offset[k], dim) =
+        reduced.segment(static_cast<Eigen::Index>(*reduced_offset[el.reduced_blocks[k]]), dim);
+  }
+  return loc;
+}
+
 namespace {
 
 // Adds Bᵀ B (B: rows × local columns, mapped to the reduced system by `segments`) and Bᵀ b,

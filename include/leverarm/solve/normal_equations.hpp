@@ -44,6 +44,9 @@ struct Elimination {
   std::size_t reduced_dim = 0;
 
   [[nodiscard]] static Elimination of(model::Network const& network);
+  /// The values of a reduced vector on eliminated point e's local columns (Eq. M18c).
+  [[nodiscard]] Eigen::VectorXd local(std::size_t e, std::vector<model::ParameterBlock> const& blocks,
+                                      Eigen::VectorXd const& reduced) const;
 };
 
 /// One eliminated point after its QR: x_p = R⁺ (y − R_ps x_loc) (Eq. M18c).

@@ -15,13 +15,8 @@ Linearized horizontal_distance(Eigen::Vector3d const& d_level) {
 }
 
 namespace kinds {
-namespace {
-// Eq. M10a: σ_H² = σ_base² + c²; the centring acts in the horizontal like for a slant distance.
-double variance(Observation const& o, Eigen::Vector3d const&) {
-  return o.sigma_base * o.sigma_base + o.centering_m * o.centering_m;
-}
-}  // namespace
-PolarKind const kHorizontalDistance{"hdist", false, false, &horizontal_distance, &variance};
+// Eq. M10a: σ_H² = σ_base² + c², as for a slant distance: the centring acts in the horizontal.
+PolarKind const kHorizontalDistance{"hdist", false, false, &horizontal_distance, &distance_variance};
 }  // namespace kinds
 
 }  // namespace leverarm::model

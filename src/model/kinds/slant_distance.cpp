@@ -14,13 +14,11 @@ Linearized slant_distance(Eigen::Vector3d const& d_level) {
 }
 
 namespace kinds {
-namespace {
 // Eq. M10: σ_D² = σ_base² + c², σ_base² = a² + (b·1e-6·D)² fixed when the model is built.
-double variance(Observation const& o, Eigen::Vector3d const&) {
+double distance_variance(Observation const& o, Eigen::Vector3d const&) {
   return o.sigma_base * o.sigma_base + o.centering_m * o.centering_m;
 }
-}  // namespace
-PolarKind const kSlantDistance{"distance", false, false, &slant_distance, &variance};
+PolarKind const kSlantDistance{"distance", false, false, &slant_distance, &distance_variance};
 }  // namespace kinds
 
 }  // namespace leverarm::model
