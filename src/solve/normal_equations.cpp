@@ -229,8 +229,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
         for (int t = 0; t < ob.touched; ++t) {
           std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
           if (pb == el.parameter_block) continue;
-          auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
-          int const col = el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())];
+          int const col = *el.column(pb);
           auto const& J = lin.J[k][static_cast<std::size_t>(t)];
           for (int r = 0; r < ob.rows; ++r) {
             // Mp's point columns are whitened already; J is not.
@@ -259,10 +258,6 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
         for (Curvature const* c : it->second) {
           for (int t = 0; t < ob.touched; ++t) {
             std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
-            auto local_col = [&](std::uint32_t pb) {
-              auto const pos = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
-              return el.local_offset[static_cast<std::size_t>(pos - el.reduced_blocks.begin())];
-            };
             for (int u = 0; u < ob.touched; ++u) {
               std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
               auto const Hb =
@@ -270,7 +265,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
               if (bt == el.parameter_block && bu == el.parameter_block) {
                 N_pp += Hb;
               } else if (bt == el.parameter_block) {
-                F.middleCols(local_col(bu), pblocks[bu].dim) += Hb;
+                F.middleCols(*el.column(bu), pblocks[bu].dim) += Hb;
               } else if (bu != el.parameter_block) {
                 ne.S.block(static_cast<Eigen::Index>(*elimination.reduced_offset[bt]),
                            static_cast<Eigen::Index>(*elimination.reduced_offset[bu]), pblocks[bt].dim,
@@ -314,8 +309,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       for (int t = 0; t < ob.touched; ++t) {
         std::uint32_t const pb = ob.parameter_blocks[static_cast<std::size_t>(t)];
         if (pb == el.parameter_block) continue;
-        auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), pb);
-        int const col = 3 + el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())];
+        int const col = 3 + *el.column(pb);
         auto const& J = lin.J[k][static_cast<std::size_t>(t)];
         for (int r = 0; r < ob.rows; ++r)
           M.block(r0 + r, col, 1, J.cols()) = root_w[static_cast<Eigen::Index>(ob.first_row) + r] * J.row(r);
@@ -416,10 +410,9 @@ Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
   auto local = [&](std::size_t p, std::size_t s) -> std::optional<Eigen::MatrixXd> {
     auto const e = static_cast<std::size_t>(elimination_.eliminated_index[p]);
     auto const& el = elimination_.eliminated[e];
-    auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), s);
-    if (it == el.reduced_blocks.end() || *it != s) return std::nullopt;
-    return Qps_[e].middleCols(el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())],
-                              parameter_blocks_[s].dim);
+    auto const col = el.column(s);
+    if (!col) return std::nullopt;
+    return Qps_[e].middleCols(*col, parameter_blocks_[s].dim);
   };
   if (ob) {
     if (auto q = local(a, b)) return *q;
@@ -478,8 +471,7 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
         std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
         if (bu == bt) continue;
         auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
-        auto const it = std::lower_bound(el.reduced_blocks.begin(), el.reduced_blocks.end(), bu);
-        int const col = el.local_offset[static_cast<std::size_t>(it - el.reduced_blocks.begin())];
+        int const col = *el.column(bu);
         q += 2.0 * (Jt.row(r) * Qps_[ee].middleCols(col, Ju.cols())).dot(Ju.row(r));
       }
       continue;

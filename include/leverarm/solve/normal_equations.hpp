@@ -17,6 +17,7 @@
 /// only the blocks that are asked for (Eqs. M21a–M21c).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <optional>
@@ -36,6 +37,12 @@ struct Elimination {
     std::vector<std::uint32_t> reduced_blocks;      ///< reduced parameter blocks those touch
     std::vector<int> local_offset;                  ///< of each reduced block in the local columns
     int local_dim = 0;
+    /// The first local column of reduced block `block`, or empty when its rows do not touch it.
+    [[nodiscard]] std::optional<int> column(std::size_t block) const {
+      auto const it = std::lower_bound(reduced_blocks.begin(), reduced_blocks.end(), block);
+      if (it == reduced_blocks.end() || *it != block) return std::nullopt;
+      return local_offset[static_cast<std::size_t>(it - reduced_blocks.begin())];
+    }
   };
   std::vector<std::optional<std::size_t>> reduced_offset;  ///< per parameter block; empty if eliminated
   std::vector<int> eliminated_index;                       ///< per parameter block; −1 if reduced
