@@ -47,9 +47,9 @@ test::NetworkSize network_size(std::int64_t which) {
   }
 }
 
-void BM_NetworkAdjust(benchmark::State& state) {
-  Survey const s = test::make_synthetic_network(network_size(state.range(0)));
-  model::Network const net = model::Network::from_survey(s);
+// The adjustment alone from the closed-form start, with the problem's size as counters.
+void adjust_only(benchmark::State& state, Survey const& survey) {
+  model::Network const net = model::Network::from_survey(survey);
   Eigen::VectorXd const x0 = solve::initial_values(net).x;
   for (auto _ : state) {
     solve::Adjustment adj = solve::adjust(net, x0, {});
@@ -57,6 +57,10 @@ void BM_NetworkAdjust(benchmark::State& state) {
   }
   state.counters["unknowns"] = static_cast<double>(net.parameter_count());
   state.counters["observations"] = static_cast<double>(net.observations().size());
+}
+
+void BM_NetworkAdjust(benchmark::State& state) {
+  adjust_only(state, test::make_synthetic_network(network_size(state.range(0))));
 }
 BENCHMARK(BM_NetworkAdjust)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
@@ -91,15 +95,7 @@ test::SyntheticSurvey survey_of_size(int stations, int sensors) {
 // Adjustment alone as stations grow: u = 4·stations + 3·sensors
 // unknowns, n = 3·stations·(12 + sensors) observations.
 void BM_AdjustByStations(benchmark::State& state) {
-  auto const syn = survey_of_size(static_cast<int>(state.range(0)), 5);
-  model::Network const net = model::Network::from_survey(syn.survey);
-  Eigen::VectorXd const x0 = solve::initial_values(net).x;
-  for (auto _ : state) {
-    solve::Adjustment adj = solve::adjust(net, x0, {});
-    benchmark::DoNotOptimize(adj.x.data());
-  }
-  state.counters["unknowns"] = static_cast<double>(net.parameter_count());
-  state.counters["observations"] = static_cast<double>(net.observations().size());
+  adjust_only(state, survey_of_size(static_cast<int>(state.range(0)), 5).survey);
 }
 BENCHMARK(BM_AdjustByStations)->RangeMultiplier(2)->Range(1, 32)->Unit(benchmark::kMicrosecond);
 

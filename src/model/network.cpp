@@ -375,17 +375,4 @@ Eigen::MatrixXd Network::dense_jacobian(Linearization const& lin) const {
   return A;
 }
 
-Eigen::RowVectorXd Network::jacobian_row(Linearization const& lin, std::size_t i) const {
-  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(static_cast<Eigen::Index>(parameter_count()));
-  Observation const& o = observations_[i];
-  ObservationBlock const& block = blocks_[o.block];
-  int const r = static_cast<int>(i - block.first_row);
-  for (int t = 0; t < block.touched; ++t) {
-    ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[static_cast<std::size_t>(t)]];
-    row.segment(static_cast<Eigen::Index>(pb.offset), pb.dim) =
-        lin.J[o.block][static_cast<std::size_t>(t)].row(r);
-  }
-  return row;
-}
-
 }  // namespace leverarm::model

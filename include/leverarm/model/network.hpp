@@ -156,8 +156,6 @@ class Network {
   /// The Jacobian blocks of polar observation i alone at x (for second derivatives, Eq. M19'').
   [[nodiscard]] std::array<JacobianBlock, kMaxTouched> polar_jacobian(Eigen::VectorXd const& x,
                                                                       std::size_t i) const;
-  /// Row i of A as a dense vector of length u (zero outside its blocks).
-  [[nodiscard]] Eigen::RowVectorXd jacobian_row(Linearization const& lin, std::size_t i) const;
 
  private:
   [[nodiscard]] Linearization compute(Eigen::VectorXd const& x, bool with_jacobian) const;

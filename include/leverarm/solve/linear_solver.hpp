@@ -7,7 +7,6 @@
 /// when the build has it, Eigen's blocked LLT otherwise). See docs/performance.md for the costs.
 
 #include <Eigen/Core>
-#include <memory>
 #include <vector>
 
 namespace leverarm::solve {

@@ -18,7 +18,6 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
