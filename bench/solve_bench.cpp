@@ -48,21 +48,60 @@ test::NetworkSize network_size(std::int64_t which) {
 }
 
 // The adjustment alone from the closed-form start, with the problem's size as counters.
-void adjust_only(benchmark::State& state, Survey const& survey) {
+void adjust_only(benchmark::State& state, Survey const& survey,
+                 solve::ReducedStorage storage = solve::ReducedStorage::automatic) {
   model::Network const net = model::Network::from_survey(survey);
   Eigen::VectorXd const x0 = solve::initial_values(net).x;
+  solve::SolveOptions options;
+  options.reduced_storage = storage;
   for (auto _ : state) {
-    solve::Adjustment adj = solve::adjust(net, x0, {});
+    solve::Adjustment adj = solve::adjust(net, x0, options);
     benchmark::DoNotOptimize(adj.x.data());
   }
+  auto const pattern = solve::Elimination::of(net, storage).pattern;
   state.counters["unknowns"] = static_cast<double>(net.parameter_count());
   state.counters["observations"] = static_cast<double>(net.observations().size());
+  state.counters["sparse"] = pattern->sparse ? 1.0 : 0.0;
 }
 
 void BM_NetworkAdjust(benchmark::State& state) {
   adjust_only(state, test::make_synthetic_network(network_size(state.range(0))));
 }
 BENCHMARK(BM_NetworkAdjust)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// The same networks with the reduced system forced sparse: what Eq. M18d's choice avoids.
+void BM_NetworkAdjustSparse(benchmark::State& state) {
+  adjust_only(state, test::make_synthetic_network(network_size(state.range(0))),
+              solve::ReducedStorage::sparse);
+}
+BENCHMARK(BM_NetworkAdjustSparse)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
+
+// Networks of local visibility (each station sees points within 40 m; S stations, 10·S fixed and
+// 2·S unknown points in a square of side 50·sqrt(S) m, so the density stays the same), the
+// adjustment alone with the reduced system dense (1) or sparse (2): the crossover of Eq. M18d.
+void BM_LocalNetworkAdjust(benchmark::State& state) {
+  auto const stations = static_cast<int>(state.range(0));
+  test::NetworkSize size{stations, 10 * stations, 2 * stations, 12, 6, 50.0 * std::sqrt(double(stations)),
+                         7,        40.0};
+  model::Network const net = model::Network::from_survey(test::make_synthetic_network(size));
+  Eigen::VectorXd const x0 = solve::initial_values(net).x;
+  solve::SolveOptions options;
+  options.reduced_storage =
+      state.range(1) == 1 ? solve::ReducedStorage::dense : solve::ReducedStorage::sparse;
+  for (auto _ : state) {
+    solve::Adjustment adj = solve::adjust(net, x0, options);
+    benchmark::DoNotOptimize(adj.x.data());
+  }
+  auto const pattern = solve::Elimination::of(net).pattern;
+  state.counters["reduced"] = static_cast<double>(pattern->dim);
+  state.counters["fill"] = static_cast<double>(pattern->factor_nonzeros) /
+                           (0.5 * static_cast<double>(pattern->dim) * static_cast<double>(pattern->dim + 1));
+  state.counters["auto_sparse"] = pattern->sparse ? 1.0 : 0.0;
+  state.counters["flop_ratio"] = pattern->dense_flops / pattern->sparse_flops;
+}
+BENCHMARK(BM_LocalNetworkAdjust)
+    ->ArgsProduct({{50, 100, 200, 400, 800}, {1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_NetworkWholeJob(benchmark::State& state) {
   Survey const s = test::make_synthetic_network(network_size(state.range(0)));

@@ -18,6 +18,7 @@ add_library(leverarm_core
   solve/adjustment.cpp
   solve/linear_solver.cpp
   solve/normal_equations.cpp
+  solve/reduced_matrix.cpp
   solve/initial_values.cpp
   stats/quality.cpp
   stats/testing.cpp

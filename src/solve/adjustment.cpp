@@ -46,19 +46,11 @@ constexpr double kNullComponent = 0.1;
 struct Factored {
   NormalEquations normal;
   Eigen::VectorXd scale;  // D = diag(S)^(−1/2) of the undamped reduced matrix; 0 where S_jj = 0
-  DenseCholesky cholesky;
+  std::unique_ptr<LinearSolver> solver;
   bool points_determined = true;
   bool reduced_determined = true;
   [[nodiscard]] bool ok() const { return points_determined && reduced_determined; }
 };
-
-Eigen::MatrixXd scaled(Eigen::MatrixXd const& S, Eigen::VectorXd const& scale) {
-  Eigen::MatrixXd out = scale.asDiagonal() * S * scale.asDiagonal();
-  for (Eigen::Index j = 0; j < S.rows(); ++j) {
-    if (scale[j] == 0.0) out(j, j) = 0.0;
-  }
-  return out;
-}
 
 Factored factorize(model::Network const& net, Elimination const& elim, model::Linearization const& lin,
                    Eigen::VectorXd const& v, Eigen::VectorXd const& w, double damping, double tolerance,
@@ -73,14 +65,15 @@ Factored factorize(model::Network const& net, Elimination const& elim, model::Li
     return d > 0.0 ? 1.0 / std::sqrt(d) : 0.0;
   });
   for (PointFactor const& p : f.normal.points) f.points_determined &= p.null_directions.empty();
-  f.reduced_determined = f.cholesky.factorize(scaled(f.normal.S, f.scale), tolerance);
+  f.solver = make_linear_solver(*elim.pattern);
+  f.reduced_determined = f.solver->factorize(f.normal.S.scaled(f.scale), tolerance);
   return f;
 }
 
 // Δx from a factorized system (Eq. M18b, then M18c for the points).
 Eigen::VectorXd step(model::Network const& net, Elimination const& elim, Factored const& f) {
   Eigen::VectorXd dx = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.parameter_count()));
-  Eigen::VectorXd const dxs = f.scale.cwiseProduct(f.cholesky.solve(f.scale.cwiseProduct(f.normal.rhs)));
+  Eigen::VectorXd const dxs = f.scale.cwiseProduct(f.solver->solve(f.scale.cwiseProduct(f.normal.rhs)));
   auto const& pblocks = net.parameter_blocks();
   for (std::size_t b = 0; b < pblocks.size(); ++b) {
     if (auto const off = elim.reduced_offset[b])
@@ -111,7 +104,7 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
     }
   }
   if (!f.reduced_determined) {
-    for (Eigen::VectorXd const& z : null_directions(scaled(f.normal.S, f.scale), tolerance)) {
+    for (Eigen::VectorXd const& z : null_directions(f.normal.S.scaled(f.scale), tolerance)) {
       Eigen::VectorXd dxs = z;
       for (Eigen::Index j = 0; j < z.size(); ++j) dxs[j] = f.scale[j] > 0.0 ? f.scale[j] * z[j] : z[j];
       Eigen::VectorXd full = Eigen::VectorXd::Zero(u);
@@ -237,7 +230,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   adj.factor = factor.size() == 0 ? Eigen::VectorXd::Ones(n) : factor;
   adj.active = (adj.factor.array() > 0.0).count();
   adj.dof = adj.active - u;
-  Elimination const elim = Elimination::of(network);
+  Elimination const elim = Elimination::of(network, options.reduced_storage);
 
   // f(x), v, P and vᵀPv (Eq. M16); the Jacobian only where a step is taken.
   struct State {
@@ -287,7 +280,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
           f.points_determined
               ? fmt::format(
                     "the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
-                    f.cholesky.smallest_pivot(), options.rank_tolerance)
+                    f.solver->smallest_pivot(), options.rank_tolerance)
               : "the observations do not determine every unknown point");
       break;
     }
@@ -389,8 +382,8 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
       finish(Termination::rank_deficient, "the normal matrix became singular at the solution");
     } else {
-      Eigen::MatrixXd const Qss = f.scale.asDiagonal() * f.cholesky.inverse() * f.scale.asDiagonal();
-      adj.covariance = std::make_shared<Covariance const>(network, elim, f.normal, Qss);
+      adj.covariance =
+          std::make_shared<Covariance const>(network, elim, f.normal, f.solver->inverse(f.scale));
     }
   }
   adj.linearization = std::make_shared<model::Linearization const>(std::move(state.lin));
@@ -400,7 +393,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
 Adjustment reweighted(model::Network const& network, Adjustment const& adjustment,
                       Eigen::VectorXd const& factor, SolveOptions const& options) {
   LEVERARM_ASSERT(adjustment.summary.usable(), "reweighting needs a converged adjustment");
-  Elimination const elim = Elimination::of(network);
+  Elimination const elim = Elimination::of(network, options.reduced_storage);
   auto const shared = std::make_shared<model::Linearization const>(network.linearize(adjustment.x));
   model::Linearization const& lin = *shared;
   Eigen::VectorXd const v0 = network.residuals(lin.computed);
@@ -430,8 +423,7 @@ Adjustment reweighted(model::Network const& network, Adjustment const& adjustmen
   adj.vtpv = adj.residual.cwiseProduct(adj.residual).dot(w);
   adj.summary.termination = Termination::converged;
   adj.summary.message = "one Gauss-Newton step with new weights";
-  Eigen::MatrixXd const Qss = f.scale.asDiagonal() * f.cholesky.inverse() * f.scale.asDiagonal();
-  adj.covariance = std::make_shared<Covariance const>(network, elim, f.normal, Qss);
+  adj.covariance = std::make_shared<Covariance const>(network, elim, f.normal, f.solver->inverse(f.scale));
   adj.linearization = shared;
   return adj;
 }

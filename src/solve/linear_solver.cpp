@@ -1,9 +1,13 @@
 #include "leverarm/solve/linear_solver.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 
 #ifdef LEVERARM_HAVE_LAPACKE
 #include <lapacke.h>
@@ -17,8 +21,14 @@ namespace {
 [[maybe_unused]] constexpr Eigen::Index kLapackFrom = 96;
 }  // namespace
 
-bool DenseCholesky::factorize(Eigen::MatrixXd S, double min_pivot) {
-  L_ = std::move(S);
+std::unique_ptr<LinearSolver> make_linear_solver(ReducedPattern const& pattern) {
+  if (pattern.sparse) return std::make_unique<SparseCholesky>();
+  return std::make_unique<DenseCholesky>();
+}
+
+bool DenseCholesky::factorize(ReducedMatrix S, double min_pivot) {
+  LEVERARM_ASSERT(!S.sparse(), "a dense solver for a dense matrix");
+  L_ = std::move(S.dense_storage());
   auto const m = L_.rows();
   smallest_pivot_ = 1.0;
   if (m == 0) return true;
@@ -42,20 +52,20 @@ bool DenseCholesky::factorize(Eigen::MatrixXd S, double min_pivot) {
   return smallest_pivot_ >= min_pivot;
 }
 
-Eigen::VectorXd DenseCholesky::solve(Eigen::VectorXd const& b) const {
-  Eigen::VectorXd x = L_.triangularView<Eigen::Lower>().solve(b);
-  L_.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
-  return x;
+Eigen::MatrixXd DenseCholesky::solve(Eigen::MatrixXd const& B) const {
+  Eigen::MatrixXd X = L_.triangularView<Eigen::Lower>().solve(B);
+  L_.triangularView<Eigen::Lower>().transpose().solveInPlace(X);
+  return X;
 }
 
-Eigen::MatrixXd DenseCholesky::inverse() const {
+ReducedInverse DenseCholesky::inverse(Eigen::VectorXd const& scale) const {
   auto const m = L_.rows();
 #ifdef LEVERARM_HAVE_LAPACKE
   if (m >= kLapackFrom) {
     Eigen::MatrixXd inv = L_;
     LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), inv.data(), static_cast<lapack_int>(m));
     inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
-    return inv;
+    return ReducedInverse(scale.asDiagonal() * inv * scale.asDiagonal());
   }
 #endif
   // (L Lᵀ)⁻¹ = L⁻ᵀ L⁻¹: one triangular inverse and one symmetric product (≈ 2m³/3 flops).
@@ -64,10 +74,159 @@ Eigen::MatrixXd DenseCholesky::inverse() const {
   Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(m, m);
   inv.selfadjointView<Eigen::Lower>().rankUpdate(Linv.transpose());
   inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
-  return inv;
+  return ReducedInverse(scale.asDiagonal() * inv * scale.asDiagonal());
 }
 
-std::vector<Eigen::VectorXd> null_directions(Eigen::MatrixXd const& S, double tolerance) {
+namespace {
+
+// X = S̃⁻¹ B for S̃ = Pᵀ L Lᵀ P in the logical layout, rows scaled by `scale` before and after
+// (then X = D (D S D)⁻¹ D B); an empty scale is 1.
+Eigen::MatrixXd permuted_solve(Eigen::SparseMatrix<double> const& L, ReducedPattern const& pattern,
+                               Eigen::MatrixXd const& B, Eigen::VectorXd const& scale) {
+  Eigen::MatrixXd Bp(B.rows(), B.cols());
+  for (Eigen::Index i = 0; i < B.rows(); ++i)
+    Bp.row(pattern.permuted_scalar[i]) = scale.size() ? (scale[i] * B.row(i)).eval() : B.row(i).eval();
+  L.triangularView<Eigen::Lower>().solveInPlace(Bp);
+  L.transpose().triangularView<Eigen::Upper>().solveInPlace(Bp);
+  Eigen::MatrixXd X(B.rows(), B.cols());
+  for (Eigen::Index i = 0; i < B.rows(); ++i)
+    X.row(i) = scale.size() ? (scale[i] * Bp.row(pattern.permuted_scalar[i])).eval()
+                            : Bp.row(pattern.permuted_scalar[i]).eval();
+  return X;
+}
+
+// Takahashi's recurrences (Eq. M21d): Z = L⁻ᵀL⁻¹ on the pattern of L, column by column from the
+// last: Z_ij = −(1/L_jj) Σ_k Z_ik L_kj, Z_jj = 1/L_jj² − (1/L_jj) Σ_k Z_kj L_kj over k ∈ struct(j).
+// Every Z_ik needed lies in the pattern, since the factor's graph is chordal (i, k ∈ struct(j),
+// i > k ⇒ i ∈ struct(k)); one merge along column k finds them.
+Eigen::SparseMatrix<double> selected_inverse(Eigen::SparseMatrix<double> const& L) {
+  Eigen::SparseMatrix<double> Z = L;
+  int const* outer = L.outerIndexPtr();
+  int const* inner = L.innerIndexPtr();
+  double const* l = L.valuePtr();
+  double* z = Z.valuePtr();
+  std::vector<double> s;
+  for (Eigen::Index j = L.cols() - 1; j >= 0; --j) {
+    int const p0 = outer[j];  // the diagonal comes first in each column
+    int const len = outer[j + 1] - p0 - 1;
+    double const ljj = l[p0];
+    s.assign(static_cast<std::size_t>(len), 0.0);
+    for (int b = 0; b < len; ++b) {
+      int const k = inner[p0 + 1 + b];
+      double const lb = l[p0 + 1 + b];
+      int q = outer[k];
+      int const q_end = outer[k + 1];
+      for (int a = b; a < len; ++a) {
+        int const i = inner[p0 + 1 + a];
+        while (q < q_end && inner[q] < i) ++q;
+        LEVERARM_ASSERT(q < q_end && inner[q] == i, "the factor's pattern is chordal");
+        s[static_cast<std::size_t>(a)] += z[q] * lb;
+        if (a != b) s[static_cast<std::size_t>(b)] += z[q] * l[p0 + 1 + a];
+      }
+    }
+    double diagonal = 1.0 / (ljj * ljj);
+    for (int a = 0; a < len; ++a) {
+      z[p0 + 1 + a] = -s[static_cast<std::size_t>(a)] / ljj;
+      diagonal -= z[p0 + 1 + a] * l[p0 + 1 + a] / ljj;
+    }
+    z[p0] = diagonal;
+  }
+  return Z;
+}
+
+}  // namespace
+
+bool SparseCholesky::factorize(ReducedMatrix S, double min_pivot) {
+  LEVERARM_ASSERT(S.sparse(), "a sparse solver for a sparse matrix");
+  pattern_ = S.pattern();
+  smallest_pivot_ = 1.0;
+  if (S.rows() == 0) return true;
+  llt_.compute(S.sparse_storage());
+  if (llt_.info() != Eigen::Success) {
+    smallest_pivot_ = 0.0;
+    return false;
+  }
+  auto const& L = llt_.matrixL().nestedExpression();
+  double smallest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < L.cols(); ++j) {
+    double const d = L.valuePtr()[L.outerIndexPtr()[j]];
+    smallest = std::min(smallest, d * d);
+  }
+  smallest_pivot_ = smallest;
+  return smallest_pivot_ >= min_pivot;
+}
+
+Eigen::MatrixXd SparseCholesky::solve(Eigen::MatrixXd const& B) const {
+  return permuted_solve(llt_.matrixL().nestedExpression(), *pattern_, B, Eigen::VectorXd());
+}
+
+ReducedInverse SparseCholesky::inverse(Eigen::VectorXd const& scale) const {
+  return ReducedInverse(pattern_, llt_.matrixL().nestedExpression(), scale);
+}
+
+ReducedInverse::ReducedInverse(Eigen::MatrixXd Q) : Q_(std::move(Q)) {}
+
+ReducedInverse::ReducedInverse(std::shared_ptr<ReducedPattern const> pattern, Eigen::SparseMatrix<double> L,
+                               Eigen::VectorXd scale)
+    : pattern_(std::move(pattern)), L_(std::move(L)), scale_(std::move(scale)) {
+  Z_ = selected_inverse(L_);
+}
+
+bool ReducedInverse::in_pattern(Eigen::Index i, Eigen::Index j) const {
+  Eigen::Index const pi = pattern_->permuted_scalar[i], pj = pattern_->permuted_scalar[j];
+  Eigen::Index const r = std::max(pi, pj), c = std::min(pi, pj);
+  int const* first = Z_.innerIndexPtr() + Z_.outerIndexPtr()[c];
+  int const* last = Z_.innerIndexPtr() + Z_.outerIndexPtr()[c + 1];
+  int const* it = std::lower_bound(first, last, static_cast<int>(r));
+  return it != last && *it == r;
+}
+
+double ReducedInverse::selected(Eigen::Index i, Eigen::Index j) const {
+  Eigen::Index const pi = pattern_->permuted_scalar[i], pj = pattern_->permuted_scalar[j];
+  Eigen::Index const r = std::max(pi, pj), c = std::min(pi, pj);
+  int const* first = Z_.innerIndexPtr() + Z_.outerIndexPtr()[c];
+  int const* last = Z_.innerIndexPtr() + Z_.outerIndexPtr()[c + 1];
+  int const* it = std::lower_bound(first, last, static_cast<int>(r));
+  LEVERARM_ASSERT(it != last && *it == r, "Q_ss outside the factor's pattern");
+  return scale_[i] * Z_.valuePtr()[it - Z_.innerIndexPtr()] * scale_[j];
+}
+
+Eigen::MatrixXd ReducedInverse::block(Eigen::Index row, Eigen::Index col, int rows, int cols) const {
+  if (!pattern_) return Q_.block(row, col, rows, cols);
+  Eigen::MatrixXd out(rows, cols);
+  // The pattern is block-dense: one scalar tells whether the whole block is in it.
+  if (in_pattern(row, col)) {
+    for (int j = 0; j < cols; ++j)
+      for (int i = 0; i < rows; ++i) out(i, j) = selected(row + i, col + j);
+    return out;
+  }
+  return combination({{row, rows}}, Eigen::MatrixXd::Identity(rows, rows)).middleCols(col, cols);
+}
+
+Eigen::MatrixXd ReducedInverse::combination(std::vector<std::pair<Eigen::Index, int>> const& segments,
+                                            Eigen::MatrixXd const& C) const {
+  if (!pattern_) {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(C.rows(), Q_.cols());
+    int c = 0;
+    for (auto const& [first, count] : segments) {
+      out.noalias() += C.middleCols(c, count) * Q_.middleRows(first, count);
+      c += count;
+    }
+    return out;
+  }
+  // (Q_ss B)ᵀ with B = Σ_a E_a C_aᵀ: |C| columns, two triangular solves each.
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(pattern_->dim, C.rows());
+  int c = 0;
+  for (auto const& [first, count] : segments) {
+    B.middleRows(first, count) += C.middleCols(c, count).transpose();
+    c += count;
+  }
+  return permuted_solve(L_, *pattern_, B, scale_).transpose();
+}
+
+namespace {
+
+std::vector<Eigen::VectorXd> dense_null_directions(Eigen::MatrixXd const& S, double tolerance) {
   std::vector<Eigen::VectorXd> out;
   auto const m = S.rows();
   if (m == 0) return out;
@@ -89,6 +248,56 @@ std::vector<Eigen::VectorXd> null_directions(Eigen::MatrixXd const& S, double to
   Eigen::MatrixXd const Q = qr.householderQ() * Eigen::MatrixXd::Identity(m, directions.cols());
   for (Eigen::Index k = 0; k < Q.cols(); ++k) out.push_back(Q.col(k));
   return out;
+}
+
+// Inverse subspace iteration (Eq. M19c): X ← (S̃ + δI)⁻¹ X, orthonormalized, amplifies the null
+// space of S̃ by 1/δ against 1/(λ + δ) for every other eigenvalue λ; Rayleigh–Ritz then gives
+// the directions with xᵀS̃x below the tolerance. The block grows until one Ritz value is above
+// it (so every null direction is in the block).
+std::vector<Eigen::VectorXd> sparse_null_directions(ReducedMatrix const& S, double tolerance) {
+  auto const m = S.rows();
+  ReducedPattern const& pattern = *S.pattern();
+  // δ at the rank tolerance: the shifted matrix is positive definite, and each iteration shrinks
+  // a direction with λ ≥ 100δ by 100 against the null space.
+  double const delta = tolerance;
+  Eigen::SparseMatrix<double> A = S.sparse_storage();
+  for (Eigen::Index j = 0; j < m; ++j) A.coeffRef(j, j) += delta;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> const llt(A);
+  std::vector<Eigen::VectorXd> out;
+  if (llt.info() != Eigen::Success) return out;
+  auto const& L = llt.matrixL().nestedExpression();
+  // Deterministic start: the same file gives the same directions.
+  std::mt19937 rng(20221214);
+  std::normal_distribution<double> normal;
+  constexpr int kIterations = 4;
+  for (Eigen::Index b = std::min<Eigen::Index>(8, m);; b = std::min<Eigen::Index>(2 * b, m)) {
+    Eigen::MatrixXd X = Eigen::MatrixXd::NullaryExpr(m, b, [&] { return normal(rng); });
+    for (int it = 0; it < kIterations; ++it) {
+      X = permuted_solve(L, pattern, X, Eigen::VectorXd());
+      Eigen::HouseholderQR<Eigen::MatrixXd> const qr(X);
+      X = qr.householderQ() * Eigen::MatrixXd::Identity(m, b);
+    }
+    // S̃ X in the logical layout, from the permuted lower triangle.
+    Eigen::MatrixXd Xp(m, b);
+    for (Eigen::Index i = 0; i < m; ++i) Xp.row(pattern.permuted_scalar[i]) = X.row(i);
+    Eigen::MatrixXd const SXp = S.sparse_storage().selfadjointView<Eigen::Lower>() * Xp;
+    Eigen::MatrixXd SX(m, b);
+    for (Eigen::Index i = 0; i < m; ++i) SX.row(i) = SXp.row(pattern.permuted_scalar[i]);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> const ritz(X.transpose() * SX);
+    Eigen::Index const below = (ritz.eigenvalues().array() < tolerance).count();
+    if (below < b || b == m) {
+      Eigen::MatrixXd const V = X * ritz.eigenvectors().leftCols(below);
+      for (Eigen::Index k = 0; k < below; ++k) out.push_back(V.col(k));
+      return out;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> null_directions(ReducedMatrix const& S, double tolerance) {
+  if (S.sparse()) return sparse_null_directions(S, tolerance);
+  return dense_null_directions(S.to_dense(), tolerance);
 }
 
 }  // namespace leverarm::solve

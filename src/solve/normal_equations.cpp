@@ -11,7 +11,7 @@ namespace leverarm::solve {
 
 using model::ParameterInfo;
 
-Elimination Elimination::of(model::Network const& network) {
+Elimination Elimination::of(model::Network const& network, ReducedStorage storage) {
   auto const& pblocks = network.parameter_blocks();
   auto const& oblocks = network.blocks();
   Elimination e;
@@ -68,6 +68,33 @@ Elimination Elimination::of(model::Network const& network) {
       el.local_dim += pblocks[pb].dim;
     }
   }
+  // The reduced blocks' graph: two are coupled when one observation block or one eliminated
+  // point touches both.
+  std::vector<int> reduced_index(pblocks.size(), -1), dims;
+  for (std::size_t b = 0; b < pblocks.size(); ++b) {
+    if (!e.reduced_offset[b]) continue;
+    reduced_index[b] = static_cast<int>(dims.size());
+    dims.push_back(pblocks[b].dim);
+  }
+  std::vector<std::vector<int>> coupled(dims.size());
+  auto couple = [&](auto const& blocks) {
+    for (std::uint32_t a : blocks) {
+      for (std::uint32_t b : blocks) {
+        if (a < b && reduced_index[a] >= 0 && reduced_index[b] >= 0)
+          coupled[static_cast<std::size_t>(reduced_index[a])].push_back(reduced_index[b]);
+      }
+    }
+  };
+  for (std::uint32_t k : e.direct_blocks) {
+    auto const& ob = oblocks[k];
+    couple(std::vector<std::uint32_t>(ob.parameter_blocks.begin(), ob.parameter_blocks.begin() + ob.touched));
+  }
+  for (Eliminated const& el : e.eliminated) couple(el.reduced_blocks);
+  for (auto& c : coupled) {
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+  }
+  e.pattern = std::make_shared<ReducedPattern const>(ReducedPattern::of(dims, coupled, storage));
   return e;
 }
 
@@ -96,8 +123,7 @@ void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
   for (auto const& [oi, di] : segments) {
     int lj = 0;
     for (auto const& [oj, dj] : segments) {
-      ne.S.block(static_cast<Eigen::Index>(oi), static_cast<Eigen::Index>(oj), di, dj) +=
-          G.block(li, lj, di, dj);
+      ne.S.add(static_cast<Eigen::Index>(oi), static_cast<Eigen::Index>(oj), G.block(li, lj, di, dj));
       lj += dj;
     }
     ne.rhs.segment(static_cast<Eigen::Index>(oi), di) += g.segment(li, di);
@@ -125,7 +151,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
   };
   auto const m = static_cast<Eigen::Index>(elimination.reduced_dim);
   NormalEquations ne;
-  ne.S = Eigen::MatrixXd::Zero(m, m);
+  ne.S = ReducedMatrix(elimination.pattern);
   ne.rhs = Eigen::VectorXd::Zero(m);
   ne.points.resize(elimination.eliminated.size());
   Eigen::VectorXd const root_w = weight.cwiseSqrt();
@@ -150,7 +176,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
           if (skip && bu == *skip) continue;
           auto const ou = static_cast<Eigen::Index>(*elimination.reduced_offset[bu]);
           auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
-          ne.S.block(ot, ou, Jt.cols(), Ju.cols()).noalias() += (w * Jt.row(r).transpose()) * Ju.row(r);
+          ne.S.add(ot, ou, (w * Jt.row(r).transpose()) * Ju.row(r));
         }
       }
     }
@@ -169,10 +195,10 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
         std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
         for (int u = 0; u < ob.touched; ++u) {
           std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
-          ne.S.block(static_cast<Eigen::Index>(*elimination.reduced_offset[bt]),
-                     static_cast<Eigen::Index>(*elimination.reduced_offset[bu]), pblocks[bt].dim,
-                     pblocks[bu].dim) +=
-              c->H.block(stacked_offset(ob, t), stacked_offset(ob, u), pblocks[bt].dim, pblocks[bu].dim);
+          ne.S.add(
+              static_cast<Eigen::Index>(*elimination.reduced_offset[bt]),
+              static_cast<Eigen::Index>(*elimination.reduced_offset[bu]),
+              c->H.block(stacked_offset(ob, t), stacked_offset(ob, u), pblocks[bt].dim, pblocks[bu].dim));
         }
       }
     }
@@ -267,9 +293,8 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
               } else if (bt == el.parameter_block) {
                 F.middleCols(*el.column(bu), pblocks[bu].dim) += Hb;
               } else if (bu != el.parameter_block) {
-                ne.S.block(static_cast<Eigen::Index>(*elimination.reduced_offset[bt]),
-                           static_cast<Eigen::Index>(*elimination.reduced_offset[bu]), pblocks[bt].dim,
-                           pblocks[bu].dim) += Hb;
+                ne.S.add(static_cast<Eigen::Index>(*elimination.reduced_offset[bt]),
+                         static_cast<Eigen::Index>(*elimination.reduced_offset[bu]), Hb);
               }
             }
           }
@@ -287,9 +312,8 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       Eigen::VectorXd const g = F.transpose() * (pf.R_pinv * g_p);
       for (std::size_t a = 0; a < segments.size(); ++a) {
         for (std::size_t b = 0; b < segments.size(); ++b) {
-          ne.S.block(static_cast<Eigen::Index>(segments[a].first),
-                     static_cast<Eigen::Index>(segments[b].first), segments[a].second, segments[b].second) -=
-              G.block(el.local_offset[a], el.local_offset[b], segments[a].second, segments[b].second);
+          ne.S.add(static_cast<Eigen::Index>(segments[a].first), static_cast<Eigen::Index>(segments[b].first),
+                   -G.block(el.local_offset[a], el.local_offset[b], segments[a].second, segments[b].second));
         }
         ne.rhs.segment(static_cast<Eigen::Index>(segments[a].first), segments[a].second) -=
             g.segment(el.local_offset[a], segments[a].second);
@@ -341,12 +365,12 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       add_gram(ne, T.block(3, 3, T.rows() - 3, el.local_dim), T.block(3, cols - 1, T.rows() - 3, 1),
                segments);
   }
-  if (damping > 0.0) ne.S.diagonal() *= 1.0 + damping;
+  if (damping > 0.0) ne.S.scale_diagonal(1.0 + damping);
   return ne;
 }
 
 Covariance::Covariance(model::Network const& network, Elimination elimination, NormalEquations const& normal,
-                       Eigen::MatrixXd reduced_inverse)
+                       ReducedInverse reduced_inverse)
     : parameter_blocks_(network.parameter_blocks()),
       blocks_(network.blocks()),
       elimination_(std::move(elimination)),
@@ -381,23 +405,18 @@ Covariance::Covariance(model::Network const& network, Elimination elimination, N
 }
 
 Eigen::MatrixXd Covariance::reduced_row(std::size_t q) const {
-  auto const m = static_cast<Eigen::Index>(elimination_.reduced_dim);
-  Eigen::MatrixXd row;
   if (auto const off = elimination_.reduced_offset[q]) {
-    row = Qss_.middleRows(static_cast<Eigen::Index>(*off), parameter_blocks_[q].dim);
-  } else {
-    // Eq. M21c: Q(p, s) = −K_p Q_ss(loc_p, :).
-    auto const e = static_cast<std::size_t>(elimination_.eliminated_index[q]);
-    auto const& el = elimination_.eliminated[e];
-    row = Eigen::MatrixXd::Zero(3, m);
-    for (std::size_t a = 0; a < el.reduced_blocks.size(); ++a) {
-      int const dim = parameter_blocks_[el.reduced_blocks[a]].dim;
-      row -=
-          K_[e].middleCols(el.local_offset[a], dim) *
-          Qss_.middleRows(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[a]]), dim);
-    }
+    int const dim = parameter_blocks_[q].dim;
+    return Qss_.combination({{static_cast<Eigen::Index>(*off), dim}}, Eigen::MatrixXd::Identity(dim, dim));
   }
-  return row;
+  // Eq. M21c: Q(p, s) = −K_p Q_ss(loc_p, :).
+  auto const e = static_cast<std::size_t>(elimination_.eliminated_index[q]);
+  auto const& el = elimination_.eliminated[e];
+  std::vector<std::pair<Eigen::Index, int>> segments;
+  for (std::uint32_t b : el.reduced_blocks)
+    segments.emplace_back(static_cast<Eigen::Index>(*elimination_.reduced_offset[b]),
+                          parameter_blocks_[b].dim);
+  return Qss_.combination(segments, -K_[e]);
 }
 
 Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
@@ -480,9 +499,11 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
       auto const ou = elimination_.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(u)]];
       if (!ou) continue;
       auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
-      q += (Jt.row(r) *
-            Qss_.block(static_cast<Eigen::Index>(*ot), static_cast<Eigen::Index>(*ou), Jt.cols(), Ju.cols()))
-               .dot(Ju.row(r));
+      for (Eigen::Index a = 0; a < Jt.cols(); ++a) {
+        for (Eigen::Index b = 0; b < Ju.cols(); ++b)
+          q += Jt(r, a) * Qss_.at(static_cast<Eigen::Index>(*ot) + a, static_cast<Eigen::Index>(*ou) + b) *
+               Ju(r, b);
+      }
     }
   }
   return q;

@@ -37,11 +37,15 @@ Survey make_synthetic_network(NetworkSize const& size) {
     s.targets.push_back({"U" + std::to_string(u + 1), p + off, {}});
     truth.push_back(p);
   }
-  auto pick = [&](int count, int first, int n) {
-    std::vector<int> all(static_cast<std::size_t>(n));
-    std::iota(all.begin(), all.end(), first);
+  auto pick = [&](int count, int first, int n, Eigen::Vector3d const& station) {
+    std::vector<int> all;
+    for (int p = first; p < first + n; ++p) {
+      if (size.sight_m <= 0.0 ||
+          (truth[static_cast<std::size_t>(p)] - station).head<2>().norm() <= size.sight_m)
+        all.push_back(p);
+    }
     std::shuffle(all.begin(), all.end(), rng);
-    all.resize(static_cast<std::size_t>(std::min(count, n)));
+    all.resize(std::min(static_cast<std::size_t>(count), all.size()));
     return all;
   };
   for (int st = 0; st < size.stations; ++st) {
@@ -51,8 +55,8 @@ Survey make_synthetic_network(NetworkSize const& size) {
     double const orientation = 2.0 * kPi * uniform(rng);
     setup.approx_m =
         station + Eigen::Vector3d::NullaryExpr([&] { return kApproxOff_m * (2.0 * uniform(rng) - 1.0); });
-    std::vector<int> seen = pick(size.k, 0, size.fixed);
-    for (int u : pick(size.m, size.fixed, size.unknown)) seen.push_back(u);
+    std::vector<int> seen = pick(size.k, 0, size.fixed, station);
+    for (int u : pick(size.m, size.fixed, size.unknown, station)) seen.push_back(u);
     for (int p : seen) {
       Eigen::Vector3d const polar =
           exact_polar(MarkerFrame::FRD, 0.0, 0.0, station, orientation, truth[static_cast<std::size_t>(p)]);

@@ -112,6 +112,137 @@ TEST(BlockCore, SyntheticNetworkEqualsDenseAndRecoversSigma0) {
   }
 }
 
+// The sparse reduced system (Eq. M18d, M21d) against the dense one on the same network: the
+// solution, Qxx, the redundancy numbers and a point's rows of Q (external reliability). Both
+// paths factorize the same matrix, in different orders; 1e-9 is kDenseAgreement's margin.
+void expect_sparse_equals_dense(model::Network const& net, std::string const& what) {
+  Eigen::VectorXd const x0 = solve::initial_values(net).x;
+  solve::SolveOptions dense_opt, sparse_opt;
+  dense_opt.reduced_storage = solve::ReducedStorage::dense;
+  sparse_opt.reduced_storage = solve::ReducedStorage::sparse;
+  solve::Adjustment const d = solve::adjust(net, x0, dense_opt);
+  solve::Adjustment const s = solve::adjust(net, x0, sparse_opt);
+  ASSERT_TRUE(d.summary.usable()) << what << ": " << d.summary.message;
+  ASSERT_TRUE(s.summary.usable()) << what << ": " << s.summary.message;
+  EXPECT_LT((d.x - s.x).cwiseAbs().maxCoeff(), kDenseAgreement) << what;  // m, and rad (≪ 1e-9 m at 1 m)
+  Eigen::MatrixXd const Qd = d.covariance->dense(), Qs = s.covariance->dense();
+  for (Eigen::Index j = 0; j < Qd.rows(); ++j) {
+    for (Eigen::Index k = 0; k < Qd.cols(); ++k)
+      ASSERT_LT(std::abs(Qd(j, k) - Qs(j, k)) / std::sqrt(Qd(j, j) * Qd(k, k)), kDenseAgreement)
+          << what << " Q(" << j << ", " << k << ")";
+  }
+  for (std::size_t i = 0; i < net.observations().size(); ++i) {
+    auto const ii = static_cast<Eigen::Index>(i);
+    EXPECT_LT(std::abs(d.weight[ii] * d.covariance->observation(*d.linearization, i) -
+                       s.weight[ii] * s.covariance->observation(*s.linearization, i)),
+              kDenseAgreement)
+        << what << " row " << i;
+  }
+  for (std::size_t b = 0; b < net.parameter_blocks().size(); ++b) {
+    Eigen::MatrixXd const rd = d.covariance->rows_of(b), rs = s.covariance->rows_of(b);
+    double const scale = Qd.diagonal().cwiseSqrt().maxCoeff() * std::sqrt(Qd.diagonal().maxCoeff());
+    EXPECT_LT((rd - rs).cwiseAbs().maxCoeff() / scale, kDenseAgreement) << what << " block " << b;
+  }
+}
+
+TEST(BlockCore, SparseReducedSystemEqualsDense) {
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    test::SyntheticOptions opt;
+    opt.seed = 900 + seed;
+    opt.stations = 1 + static_cast<int>(seed % 4);
+    opt.sensors = 1 + static_cast<int>(seed % 3);
+    opt.noise = true;
+    opt.tilt = seed % 3 == 0 ? Tilt::Mode::free : (seed % 3 == 1 ? Tilt::Mode::observed : Tilt::Mode::level);
+    opt.roll_rad = 0.01;
+    opt.pitch_rad = -0.02;
+    opt.marker_sigma_m = seed % 2 ? 0.5e-3 : 0.0;
+    expect_sparse_equals_dense(model::Network::from_survey(test::make_synthetic_survey(opt).survey),
+                               fmt::format("survey {}", seed));
+  }
+  // A network of random visibility, and one of local visibility (a sparse reduced system).
+  test::NetworkSize size;
+  size.stations = 20;
+  size.fixed = 60;
+  size.unknown = 15;
+  size.k = 12;
+  size.m = 6;
+  size.side_m = 80.0;
+  expect_sparse_equals_dense(model::Network::from_survey(test::make_synthetic_network(size)), "network");
+  size.stations = 40;
+  size.fixed = 300;
+  size.unknown = 60;
+  size.side_m = 200.0;
+  size.sight_m = 40.0;
+  expect_sparse_equals_dense(model::Network::from_survey(test::make_synthetic_network(size)),
+                             "local network");
+}
+
+TEST(BlockCore, SparsePathIsChosenForLocalVisibilityOnly) {
+  // 400 stations that each see points within 40 m of a 1 km square: the reduced system's factor
+  // stays sparse, and the predicted work picks the sparse path; with visibility over the whole
+  // square every pair of stations shares points, and the dense path is kept.
+  test::NetworkSize size;
+  size.stations = 400;
+  size.fixed = 4000;
+  size.unknown = 800;
+  size.k = 12;
+  size.m = 6;
+  size.side_m = 1000.0;
+  size.sight_m = 40.0;
+  solve::Elimination const local =
+      solve::Elimination::of(model::Network::from_survey(test::make_synthetic_network(size)));
+  EXPECT_TRUE(local.pattern->sparse);
+  EXPECT_LT(local.pattern->sparse_flops * 8.0, local.pattern->dense_flops);
+  size.sight_m = 0.0;
+  solve::Elimination const global =
+      solve::Elimination::of(model::Network::from_survey(test::make_synthetic_network(size)));
+  EXPECT_FALSE(global.pattern->sparse);
+}
+
+TEST(BlockCore, SparseNullDirectionsNameTheSameDefect) {
+  // A station that sees only two fixed points in one vertical line can turn about that line:
+  // distances and zenith angles stay, the orientation absorbs the directions (one defect).
+  test::NetworkSize size;
+  size.stations = 12;
+  size.fixed = 80;
+  size.unknown = 10;
+  size.k = 12;
+  size.m = 6;
+  size.side_m = 80.0;
+  Survey s = test::make_synthetic_network(size);
+  Eigen::Vector3d const top(30.0, 30.0, -9.0), bottom(30.0, 30.0, -1.0), station(36.0, 34.0, -1.5);
+  s.markers.push_back({"TOP", top, Eigen::Vector3d::Zero(), {}});
+  s.markers.push_back({"BOTTOM", bottom, Eigen::Vector3d::Zero(), {}});
+  leverarm::Setup setup;
+  setup.name = "LONELY";
+  setup.approx_m = station + Eigen::Vector3d(0.02, -0.01, 0.01);
+  for (auto const& [name, p] : {std::pair{"TOP", top}, std::pair{"BOTTOM", bottom}}) {
+    Eigen::Vector3d const polar = test::exact_polar(MarkerFrame::FRD, 0.0, 0.0, station, 0.3, p);
+    Pointing row;
+    row.target = name;
+    row.distance_m = polar[0];
+    row.direction_rad = polar[1];
+    row.zenith_rad = polar[2];
+    setup.pointings.push_back(row);
+  }
+  s.stations.push_back(setup);
+  model::Network const net = model::Network::from_survey(s);
+  Eigen::VectorXd const x0 = solve::initial_values(net).x;
+  solve::SolveOptions dense_opt, sparse_opt;
+  dense_opt.reduced_storage = solve::ReducedStorage::dense;
+  sparse_opt.reduced_storage = solve::ReducedStorage::sparse;
+  solve::Adjustment const d = solve::adjust(net, x0, dense_opt);
+  solve::Adjustment const sp = solve::adjust(net, x0, sparse_opt);
+  ASSERT_EQ(d.summary.termination, solve::Termination::rank_deficient) << d.summary.message;
+  ASSERT_EQ(sp.summary.termination, solve::Termination::rank_deficient) << sp.summary.message;
+  EXPECT_EQ(d.summary.undetermined_sets, sp.summary.undetermined_sets);
+  ASSERT_EQ(sp.summary.undetermined_sets.size(), 1U);
+  for (std::size_t j : sp.summary.undetermined_sets[0]) {
+    EXPECT_EQ(net.parameters()[j].owner, model::ParameterInfo::Owner::station);
+    EXPECT_EQ(net.parameters()[j].index, s.stations.size() - 1);
+  }
+}
+
 // A target straight above or below a station is determined by its distance and zenith angle
 // even though its direction's gradient is 1/h: the rank test must not call it undetermined.
 TEST(BlockCore, TargetsArcSecondsFromTheZenithAreSolved) {

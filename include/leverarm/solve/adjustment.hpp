@@ -25,6 +25,8 @@ struct SolveOptions {
   /// the combination is then determined 1e5 times worse than by its own observations, i.e. more
   /// than 10 of double precision's 16 digits are lost solving for it (Eq. M19).
   double rank_tolerance = 1e-10;
+  /// Dense or sparse reduced system: by the predicted cost unless forced (Eq. M18d).
+  ReducedStorage reduced_storage = ReducedStorage::automatic;
 };
 
 enum class Termination {

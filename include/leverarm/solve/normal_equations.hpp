@@ -24,6 +24,7 @@
 
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve/linear_solver.hpp"
+#include "leverarm/solve/reduced_matrix.hpp"
 
 namespace leverarm::solve {
 
@@ -48,8 +49,11 @@ struct Elimination {
   std::vector<Eliminated> eliminated;
   std::vector<std::uint32_t> direct_blocks;  ///< observation blocks that touch no eliminated block
   std::size_t reduced_dim = 0;
+  /// The reduced system's storage, ordering and pattern (Eq. M18d).
+  std::shared_ptr<ReducedPattern const> pattern;
 
-  [[nodiscard]] static Elimination of(model::Network const& network);
+  [[nodiscard]] static Elimination of(model::Network const& network,
+                                      ReducedStorage storage = ReducedStorage::automatic);
   /// The values of a reduced vector on eliminated point e's local columns (Eq. M18c).
   [[nodiscard]] Eigen::VectorXd local(std::size_t e, std::vector<model::ParameterBlock> const& blocks,
                                       Eigen::VectorXd const& reduced) const;
@@ -76,7 +80,7 @@ struct Curvature {
 struct NormalEquations {
   /// False when a curvature term made a point's block indefinite (the Newton step is then not used).
   bool positive = true;
-  Eigen::MatrixXd S;                ///< reduced normal matrix (Schur complement), unscaled
+  ReducedMatrix S;                  ///< reduced normal matrix (Schur complement), unscaled
   Eigen::VectorXd rhs;              ///< reduced right-hand side
   std::vector<PointFactor> points;  ///< per Elimination::eliminated
 };
@@ -108,7 +112,7 @@ inline constexpr double kExplicitSchurCondition = 1e3;
 class Covariance {
  public:
   Covariance(model::Network const& network, Elimination elimination, NormalEquations const& normal,
-             Eigen::MatrixXd reduced_inverse);
+             ReducedInverse reduced_inverse);
 
   /// Q between two parameter blocks (dim_a × dim_b).
   [[nodiscard]] Eigen::MatrixXd block(std::size_t a, std::size_t b) const;
@@ -130,7 +134,7 @@ class Covariance {
   std::vector<model::ObservationBlock> blocks_;
   std::vector<std::uint32_t> block_of_row_;
   Elimination elimination_;
-  Eigen::MatrixXd Qss_;
+  ReducedInverse Qss_;
   std::vector<Eigen::Matrix3d> Qpp_;  // per eliminated point (Eq. M21b)
   std::vector<Eigen::MatrixXd> K_;    // R⁺ R_ps per eliminated point (3 × local_dim)
   std::vector<Eigen::Matrix3d> own_;  // R⁺ R⁺ᵀ per eliminated point
