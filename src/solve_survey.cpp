@@ -66,6 +66,11 @@ solve::Adjustment snoop(Result& result, solve::Adjustment adj, solve::SolveOptio
   }
 }
 
+// Sensors whose external reliability (Eq. M39) is computed in one pass over the observations:
+// their rows of Q are stacked so that each observation's few Jacobian columns update all of
+// them with contiguous vector operations.
+constexpr std::size_t kSensorBatch = 16;
+
 void compute_sensors(Result& result) {
   model::Network const& net = result.network;
   solve::Adjustment const& adj = result.adjustment;
@@ -76,8 +81,10 @@ void compute_sensors(Result& result) {
     for (Target const& t : survey.targets)
       sensors.push_back({t.name, t.name, Eigen::Vector3d::Zero(), t.where});
   }
-  for (Sensor const& sensor : sensors) {
-    SensorResult s;
+  result.sensors.resize(sensors.size());
+  for (std::size_t k = 0; k < sensors.size(); ++k) {
+    Sensor const& sensor = sensors[k];
+    SensorResult& s = result.sensors[k];
     s.name = sensor.name;
     auto const p = net.find_point(sensor.point);
     if (!p)
@@ -88,42 +95,60 @@ void compute_sensors(Result& result) {
         result.imu_R_marker * (net.point_position(adj.x, *p) - survey.imu.origin_m) + sensor.offset_imu_m;
     if (auto const q = net.points()[*p].parameter_block) {
       Eigen::Matrix3d const cov_marker = adj.covariance->block(*q, *q);
-      Eigen::Matrix<double, 3, Eigen::Dynamic> const Q_q = adj.covariance->rows_of(*q);        // Q(q, :)
       s.cov_apriori_imu = result.imu_R_marker * cov_marker * result.imu_R_marker.transpose();  // Eq. M38
-      // Eq. M39: a blunder ∇_i in observation i moves x by Qxx a_iᵀ p_i ∇_i.
-      double largest = -1.0;
-      for (std::size_t i = 0; i < result.tests.size(); ++i) {
-        auto const& t = result.tests[i];
-        auto const ii = static_cast<Eigen::Index>(i);
-        // Q(q, :) a_iᵀ over the parameter blocks row i touches.
-        auto const& block = net.blocks()[net.observations()[i].block];
-        auto const r = static_cast<Eigen::Index>(i - block.first_row);
-        Eigen::Vector3d moved = Eigen::Vector3d::Zero();
-        auto const& J = adj.linearization->J[net.observations()[i].block];
-        for (int k = 0; k < block.touched; ++k) {
-          auto const& pb = net.parameter_blocks()[block.parameter_blocks[static_cast<std::size_t>(k)]];
-          auto const& Jk = J[static_cast<std::size_t>(k)];
-          for (int c = 0; c < pb.dim; ++c)
-            moved += Q_q.col(static_cast<Eigen::Index>(pb.offset) + c) * Jk(r, c);
-        }
-        Eigen::Vector3d const shift_per_unit = result.imu_R_marker * moved * adj.weight[ii];
+    }
+  }
+
+  // Eq. M39: a blunder ∇_i in observation i moves x by Qxx a_iᵀ p_i ∇_i; per sensor, Q(q, :) a_iᵀ.
+  auto const u = static_cast<Eigen::Index>(net.parameter_count());
+  for (std::size_t first = 0; first < sensors.size(); first += kSensorBatch) {
+    std::vector<std::size_t> batch;  // sensors with a parameter block
+    for (std::size_t k = first; k < std::min(first + kSensorBatch, sensors.size()); ++k) {
+      if (net.points()[result.sensors[k].point].parameter_block) batch.push_back(k);
+    }
+    if (batch.empty()) continue;
+    auto const rows = static_cast<Eigen::Index>(3 * batch.size());
+    Eigen::MatrixXd Q_batch(rows, u);  // Q(q, :) of each sensor, stacked
+    for (std::size_t b = 0; b < batch.size(); ++b)
+      Q_batch.middleRows(static_cast<Eigen::Index>(3 * b), 3) =
+          adj.covariance->rows_of(*net.points()[result.sensors[batch[b]].point].parameter_block);
+    std::vector<double> largest(batch.size(), -1.0);
+    Eigen::VectorXd moved(rows);
+    for (std::size_t i = 0; i < result.tests.size(); ++i) {
+      auto const& t = result.tests[i];
+      if (t.control != stats::Control::uncontrolled && !t.mdb) continue;
+      auto const ii = static_cast<Eigen::Index>(i);
+      auto const& block = net.blocks()[net.observations()[i].block];
+      auto const r = static_cast<Eigen::Index>(i - block.first_row);
+      auto const& J = adj.linearization->J[net.observations()[i].block];
+      moved.setZero();
+      for (int k = 0; k < block.touched; ++k) {
+        auto const& pb = net.parameter_blocks()[block.parameter_blocks[static_cast<std::size_t>(k)]];
+        auto const& Jk = J[static_cast<std::size_t>(k)];
+        for (int c = 0; c < pb.dim; ++c)
+          moved += Q_batch.col(static_cast<Eigen::Index>(pb.offset) + c) * Jk(r, c);
+      }
+      for (std::size_t b = 0; b < batch.size(); ++b) {
+        SensorResult& s = result.sensors[batch[b]];
+        Eigen::Vector3d const shift_per_unit =
+            result.imu_R_marker * moved.segment<3>(static_cast<Eigen::Index>(3 * b)) * adj.weight[ii];
         if (t.control == stats::Control::uncontrolled) {
           if (shift_per_unit.norm() * adj.sigma[ii] > 1e-9) s.uncontrolled_observations.push_back(i);
           continue;
         }
-        if (!t.mdb) continue;
         Eigen::Vector3d const shift = shift_per_unit * *t.mdb;
-        if (shift.norm() > largest) {
-          largest = shift.norm();
+        if (shift.norm() > largest[b]) {
+          largest[b] = shift.norm();
           s.mdb_effect_imu_m = shift.cwiseAbs();
           s.mdb_effect_observation = i;
         }
       }
     }
+  }
+  for (SensorResult& s : result.sensors) {
     Eigen::Matrix3d const cov = s.cov_apriori_imu * result.variance_factor();
     s.region = stats::confidence_region(cov, survey.options.confidence,
                                         result.sigma0 ? std::optional(result.adjustment.dof) : std::nullopt);
-    result.sensors.push_back(std::move(s));
   }
 }
 
