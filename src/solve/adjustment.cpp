@@ -230,7 +230,9 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   adj.factor = factor.size() == 0 ? Eigen::VectorXd::Ones(n) : factor;
   adj.active = (adj.factor.array() > 0.0).count();
   adj.dof = adj.active - u;
-  Elimination const elim = Elimination::of(network, options.reduced_storage);
+  auto const shared_elim =
+      std::make_shared<Elimination const>(Elimination::of(network, options.reduced_storage));
+  Elimination const& elim = *shared_elim;
 
   // f(x), v, P and vᵀPv (Eq. M16); the Jacobian only where a step is taken.
   struct State {
@@ -383,7 +385,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       finish(Termination::rank_deficient, "the normal matrix became singular at the solution");
     } else {
       adj.covariance =
-          std::make_shared<Covariance const>(network, elim, f.normal, f.solver->inverse(f.scale));
+          std::make_shared<Covariance const>(network, shared_elim, f.normal, f.solver->inverse(f.scale));
     }
   }
   adj.linearization = std::make_shared<model::Linearization const>(std::move(state.lin));
@@ -393,7 +395,12 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
 Adjustment reweighted(model::Network const& network, Adjustment const& adjustment,
                       Eigen::VectorXd const& factor, SolveOptions const& options) {
   LEVERARM_ASSERT(adjustment.summary.usable(), "reweighting needs a converged adjustment");
-  Elimination const elim = Elimination::of(network, options.reduced_storage);
+  // The structure is the network's: the adjustment being reweighted has it already.
+  auto const shared_elim =
+      adjustment.covariance
+          ? adjustment.covariance->elimination()
+          : std::make_shared<Elimination const>(Elimination::of(network, options.reduced_storage));
+  Elimination const& elim = *shared_elim;
   auto const shared = std::make_shared<model::Linearization const>(network.linearize(adjustment.x));
   model::Linearization const& lin = *shared;
   Eigen::VectorXd const v0 = network.residuals(lin.computed);
@@ -423,7 +430,8 @@ Adjustment reweighted(model::Network const& network, Adjustment const& adjustmen
   adj.vtpv = adj.residual.cwiseProduct(adj.residual).dot(w);
   adj.summary.termination = Termination::converged;
   adj.summary.message = "one Gauss-Newton step with new weights";
-  adj.covariance = std::make_shared<Covariance const>(network, elim, f.normal, f.solver->inverse(f.scale));
+  adj.covariance =
+      std::make_shared<Covariance const>(network, shared_elim, f.normal, f.solver->inverse(f.scale));
   adj.linearization = shared;
   return adj;
 }

@@ -369,21 +369,21 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
   return ne;
 }
 
-Covariance::Covariance(model::Network const& network, Elimination elimination, NormalEquations const& normal,
-                       ReducedInverse reduced_inverse)
+Covariance::Covariance(model::Network const& network, std::shared_ptr<Elimination const> elimination,
+                       NormalEquations const& normal, ReducedInverse reduced_inverse)
     : parameter_blocks_(network.parameter_blocks()),
       blocks_(network.blocks()),
       elimination_(std::move(elimination)),
       Qss_(std::move(reduced_inverse)) {
   block_of_row_.reserve(network.observations().size());
   for (auto const& o : network.observations()) block_of_row_.push_back(static_cast<std::uint32_t>(o.block));
-  std::size_t const count = elimination_.eliminated.size();
+  std::size_t const count = elimination_->eliminated.size();
   Qpp_.resize(count);
   K_.resize(count);
   own_.resize(count);
   Qps_.resize(count);
   for (std::size_t e = 0; e < count; ++e) {
-    auto const& el = elimination_.eliminated[e];
+    auto const& el = elimination_->eliminated[e];
     PointFactor const& pf = normal.points[e];
     K_[e] = pf.R_pinv * pf.R_ps;
     own_[e] = pf.R_pinv * pf.R_pinv.transpose();
@@ -393,8 +393,8 @@ Covariance::Covariance(model::Network const& network, Elimination elimination, N
       for (std::size_t b = 0; b < el.reduced_blocks.size(); ++b) {
         Q_loc.block(el.local_offset[a], el.local_offset[b], parameter_blocks_[el.reduced_blocks[a]].dim,
                     parameter_blocks_[el.reduced_blocks[b]].dim) =
-            Qss_.block(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[a]]),
-                       static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[b]]),
+            Qss_.block(static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[a]]),
+                       static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[b]]),
                        parameter_blocks_[el.reduced_blocks[a]].dim,
                        parameter_blocks_[el.reduced_blocks[b]].dim);
       }
@@ -405,30 +405,30 @@ Covariance::Covariance(model::Network const& network, Elimination elimination, N
 }
 
 Eigen::MatrixXd Covariance::reduced_row(std::size_t q) const {
-  if (auto const off = elimination_.reduced_offset[q]) {
+  if (auto const off = elimination_->reduced_offset[q]) {
     int const dim = parameter_blocks_[q].dim;
     return Qss_.combination({{static_cast<Eigen::Index>(*off), dim}}, Eigen::MatrixXd::Identity(dim, dim));
   }
   // Eq. M21c: Q(p, s) = −K_p Q_ss(loc_p, :).
-  auto const e = static_cast<std::size_t>(elimination_.eliminated_index[q]);
-  auto const& el = elimination_.eliminated[e];
+  auto const e = static_cast<std::size_t>(elimination_->eliminated_index[q]);
+  auto const& el = elimination_->eliminated[e];
   std::vector<std::pair<Eigen::Index, int>> segments;
   for (std::uint32_t b : el.reduced_blocks)
-    segments.emplace_back(static_cast<Eigen::Index>(*elimination_.reduced_offset[b]),
+    segments.emplace_back(static_cast<Eigen::Index>(*elimination_->reduced_offset[b]),
                           parameter_blocks_[b].dim);
   return Qss_.combination(segments, -K_[e]);
 }
 
 Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
-  auto const& oa = elimination_.reduced_offset[a];
-  auto const& ob = elimination_.reduced_offset[b];
+  auto const& oa = elimination_->reduced_offset[a];
+  auto const& ob = elimination_->reduced_offset[b];
   int const da = parameter_blocks_[a].dim, db = parameter_blocks_[b].dim;
   if (oa && ob) return Qss_.block(static_cast<Eigen::Index>(*oa), static_cast<Eigen::Index>(*ob), da, db);
-  if (!oa && a == b) return Qpp_[static_cast<std::size_t>(elimination_.eliminated_index[a])];
+  if (!oa && a == b) return Qpp_[static_cast<std::size_t>(elimination_->eliminated_index[a])];
   // A point and a reduced block its own rows touch: the cached local part.
   auto local = [&](std::size_t p, std::size_t s) -> std::optional<Eigen::MatrixXd> {
-    auto const e = static_cast<std::size_t>(elimination_.eliminated_index[p]);
-    auto const& el = elimination_.eliminated[e];
+    auto const e = static_cast<std::size_t>(elimination_->eliminated_index[p]);
+    auto const& el = elimination_->eliminated[e];
     auto const col = el.column(s);
     if (!col) return std::nullopt;
     return Qps_[e].middleCols(*col, parameter_blocks_[s].dim);
@@ -442,14 +442,14 @@ Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
     return reduced_row(b).middleCols(static_cast<Eigen::Index>(*oa), da).transpose();
   }
   // Two different eliminated points: Q(a, b) = −Q(a, loc_b) K_bᵀ (Eq. M21c).
-  auto const eb = static_cast<std::size_t>(elimination_.eliminated_index[b]);
-  auto const& el = elimination_.eliminated[eb];
+  auto const eb = static_cast<std::size_t>(elimination_->eliminated_index[b]);
+  auto const& el = elimination_->eliminated[eb];
   Eigen::MatrixXd const row = reduced_row(a);
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(da, db);
   for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
     int const dim = parameter_blocks_[el.reduced_blocks[k]].dim;
     out -=
-        row.middleCols(static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[k]]), dim) *
+        row.middleCols(static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]), dim) *
         K_[eb].middleCols(el.local_offset[k], dim).transpose();
   }
   return out;
@@ -474,18 +474,18 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
   int e = -1;
   for (int t = 0; t < ob.touched; ++t) {
-    int const idx = elimination_.eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+    int const idx = elimination_->eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
     if (idx >= 0) e = idx;
   }
   double q = 0.0;
   for (int t = 0; t < ob.touched; ++t) {
     std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
     auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
-    auto const ot = elimination_.reduced_offset[bt];
+    auto const ot = elimination_->reduced_offset[bt];
     if (!ot) {  // the eliminated point itself
       auto const ee = static_cast<std::size_t>(e);
       q += (Jt.row(r) * Qpp_[ee]).dot(Jt.row(r));
-      auto const& el = elimination_.eliminated[ee];
+      auto const& el = elimination_->eliminated[ee];
       for (int u = 0; u < ob.touched; ++u) {
         std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
         if (bu == bt) continue;
@@ -496,7 +496,7 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
       continue;
     }
     for (int u = 0; u < ob.touched; ++u) {
-      auto const ou = elimination_.reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(u)]];
+      auto const ou = elimination_->reduced_offset[ob.parameter_blocks[static_cast<std::size_t>(u)]];
       if (!ou) continue;
       auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
       for (Eigen::Index a = 0; a < Jt.cols(); ++a) {
@@ -520,21 +520,21 @@ Eigen::MatrixXd Covariance::rows_of(std::size_t q) const {
   for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
     auto const off = static_cast<Eigen::Index>(parameter_blocks_[b].offset);
     int const dim = parameter_blocks_[b].dim;
-    if (auto const ro = elimination_.reduced_offset[b]) {
+    if (auto const ro = elimination_->reduced_offset[b]) {
       out.middleCols(off, dim) = reduced.middleCols(static_cast<Eigen::Index>(*ro), dim);
       continue;
     }
-    auto const e = static_cast<std::size_t>(elimination_.eliminated_index[b]);
+    auto const e = static_cast<std::size_t>(elimination_->eliminated_index[b]);
     if (b == q) {
       out.middleCols(off, dim) = Qpp_[e];
       continue;
     }
-    auto const& el = elimination_.eliminated[e];
+    auto const& el = elimination_->eliminated[e];
     Eigen::MatrixXd loc(dq, el.local_dim);
     for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
       int const d = parameter_blocks_[el.reduced_blocks[k]].dim;
       loc.middleCols(el.local_offset[k], d) = reduced.middleCols(
-          static_cast<Eigen::Index>(*elimination_.reduced_offset[el.reduced_blocks[k]]), d);
+          static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]), d);
     }
     out.middleCols(off, dim) = -loc * K_[e].transpose();
   }

@@ -35,6 +35,7 @@ ReducedPattern ReducedPattern::of(std::vector<int> const& dims, std::vector<std:
   auto const m = static_cast<double>(p.dim);
   p.dense_flops = m * m * m / 3.0;
   if (storage == ReducedStorage::dense || nb == 0) return p;
+  if (storage == ReducedStorage::automatic && p.dim < kSparseFrom) return p;
 
   // A fill-reducing order of the blocks (approximate minimum degree on the block graph).
   std::vector<Eigen::Triplet<double, int>> edges;
@@ -94,8 +95,7 @@ ReducedPattern ReducedPattern::of(std::vector<int> const& dims, std::vector<std:
   }
   p.sparse_flops = flops;
   p.factor_nonzeros = static_cast<std::size_t>(nonzeros);
-  p.sparse = storage == ReducedStorage::sparse ||
-             (p.dim >= kSparseFrom && kSparseSlowdown * p.sparse_flops < p.dense_flops);
+  p.sparse = storage == ReducedStorage::sparse || kSparseSlowdown * p.sparse_flops < p.dense_flops;
   if (!p.sparse) {
     p.position.clear();
     return p;

@@ -111,8 +111,11 @@ inline constexpr double kExplicitSchurCondition = 1e3;
 /// inverse and the point factors; blocks are formed when asked for (Eqs. M21a–M21c).
 class Covariance {
  public:
-  Covariance(model::Network const& network, Elimination elimination, NormalEquations const& normal,
-             ReducedInverse reduced_inverse);
+  Covariance(model::Network const& network, std::shared_ptr<Elimination const> elimination,
+             NormalEquations const& normal, ReducedInverse reduced_inverse);
+
+  /// The elimination it was formed with (shared: the next adjustment of the network reuses it).
+  [[nodiscard]] std::shared_ptr<Elimination const> const& elimination() const { return elimination_; }
 
   /// Q between two parameter blocks (dim_a × dim_b).
   [[nodiscard]] Eigen::MatrixXd block(std::size_t a, std::size_t b) const;
@@ -133,7 +136,7 @@ class Covariance {
   std::vector<model::ParameterBlock> parameter_blocks_;
   std::vector<model::ObservationBlock> blocks_;
   std::vector<std::uint32_t> block_of_row_;
-  Elimination elimination_;
+  std::shared_ptr<Elimination const> elimination_;
   ReducedInverse Qss_;
   std::vector<Eigen::Matrix3d> Qpp_;  // per eliminated point (Eq. M21b)
   std::vector<Eigen::MatrixXd> K_;    // R⁺ R_ps per eliminated point (3 × local_dim)
