@@ -62,6 +62,8 @@ void adjust_only(benchmark::State& state, Survey const& survey,
   state.counters["unknowns"] = static_cast<double>(net.parameter_count());
   state.counters["observations"] = static_cast<double>(net.observations().size());
   state.counters["sparse"] = pattern->sparse ? 1.0 : 0.0;
+  auto const predicted = solve::Elimination::of(net, solve::ReducedStorage::sparse).pattern;
+  state.counters["flop_ratio"] = predicted->dense_flops / predicted->sparse_flops;
 }
 
 void BM_NetworkAdjust(benchmark::State& state) {
@@ -99,6 +101,24 @@ void BM_LocalNetworkAdjust(benchmark::State& state) {
   state.counters["auto_sparse"] = pattern->sparse ? 1.0 : 0.0;
   state.counters["flop_ratio"] = pattern->dense_flops / pattern->sparse_flops;
 }
+// 200 stations in a 707 m square seeing points within a growing radius: the reduced system goes
+// from sparse to full, and the predicted flop ratio from ~1 000 to 1; where the paths cross.
+void BM_SightCrossover(benchmark::State& state) {
+  test::NetworkSize size{200, 2000, 400, 12, 6, 707.0, 7, static_cast<double>(state.range(0))};
+  model::Network const net = model::Network::from_survey(test::make_synthetic_network(size));
+  Eigen::VectorXd const x0 = solve::initial_values(net).x;
+  solve::SolveOptions options;
+  options.reduced_storage =
+      state.range(1) == 1 ? solve::ReducedStorage::dense : solve::ReducedStorage::sparse;
+  for (auto _ : state) {
+    solve::Adjustment adj = solve::adjust(net, x0, options);
+    benchmark::DoNotOptimize(adj.x.data());
+  }
+  auto const predicted = solve::Elimination::of(net, solve::ReducedStorage::sparse).pattern;
+  state.counters["flop_ratio"] = predicted->dense_flops / predicted->sparse_flops;
+}
+BENCHMARK(BM_SightCrossover)->ArgsProduct({{60, 100, 150, 250}, {1, 2}})->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_LocalNetworkAdjust)
     ->ArgsProduct({{50, 100, 200, 400, 800}, {1, 2}})
     ->Unit(benchmark::kMillisecond);

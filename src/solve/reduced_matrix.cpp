@@ -9,9 +9,10 @@ namespace leverarm::solve {
 namespace {
 
 // A sparse factorization is chosen when its predicted work, times this factor, is below the
-// dense one's (Eq. M18d). Eigen's simplicial (scalar, up-looking) Cholesky and the selected
-// inverse run about this much slower per flop than the blocked dense kernels on this machine
-// class (measured: docs/performance.md, "Sparse or dense").
+// dense one's (Eq. M18d). Measured (docs/performance.md, "Dense or sparse"; 200 stations, order
+// 800): at a predicted ratio of 12.8 the sparse path takes 22 ms against 40, at 4.6 it takes 42
+// against 31. Eigen's simplicial (scalar, up-looking) Cholesky and the selected inverse run
+// about 6–8 times slower per flop than the blocked dense kernels.
 constexpr double kSparseSlowdown = 8.0;
 // Below this order the dense path is always taken: a few hundred reduced unknowns factorize in
 // well under a millisecond, and the dense path's rank analysis is the exact one (Eq. M19).
