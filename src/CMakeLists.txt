@@ -8,6 +8,7 @@ add_library(leverarm_core
   core/findings.cpp
   core/frames.cpp
   core/survey.cpp
+  core/text.cpp
   model/network.cpp
   model/kinds/direction.cpp
   model/kinds/height_difference.cpp

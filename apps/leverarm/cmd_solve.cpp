@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <optional>
+#include <vector>
 
 #include "commands.hpp"
 #include "leverarm/io/read_project.hpp"
@@ -15,9 +17,7 @@ namespace leverarm::app {
 
 CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
   CLI::App* cmd = app.add_subcommand("solve", "Adjust a survey, test it and report the lever arms");
-  cmd->add_option("file", args.input, "Project file (format leverarm/1)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("file", args.input, "Project file (format leverarm/1); - reads standard input")->required();
   cmd->add_option("--json", args.json, "Also write the result as JSON to this file ('-' = standard output)");
   cmd->add_option("--estimator", args.estimator, "Override options.estimator")->check(CLI::IsMember([] {
     std::vector<std::string> names;
@@ -29,23 +29,29 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
 }
 
 int run_solve(SolveArgs const& args) {
-  Survey survey = io::read_project(args.input);
+  // Inputs are read and outputs checked before any work: a refused output costs nothing, and
+  // no output can replace the input (docs/format.md, "Files").
+  io::InputText const input = io::read_input(args.input);
+  std::vector<io::FileIdentity> inputs;
+  if (input.identity) inputs.push_back(*input.identity);
+  std::optional<io::OutputFile> json_file;
+  if (!args.json.empty()) json_file = io::OutputFile::check(args.json, inputs);
+  Survey survey = io::parse_project(input.text, input.name);
   if (args.estimator) {
     survey.options.estimator = *parse_estimator(*args.estimator);  // CLI11 checked the name
   }
   Result const result = solve_survey(std::move(survey));
 
   std::string const report = report::text_report(result);
-  bool const json_to_stdout = args.json == "-";
-  if (!args.json.empty()) {
-    std::string const json = report::result_to_json(result);
-    if (json_to_stdout) {
-      std::cout << json;
-    } else {
-      io::write_file_atomically(args.json, json);
-    }
+  bool const json_to_stdout = json_file && json_file->standard_output();
+  if (json_file) json_file->write(report::result_to_json(result));
+  if (!args.quiet) {
+    std::ostream& out = json_to_stdout ? std::cerr : std::cout;
+    out << report << std::flush;
+    if (!out)
+      throw Error(json_to_stdout ? "standard error: writing the report failed"
+                                 : "standard output: writing the report failed (disk full, or closed?)");
   }
-  if (!args.quiet) (json_to_stdout ? std::cerr : std::cout) << report;
   if (!result.usable()) {
     if (args.quiet) {
       for (std::string const& problem : report::describe(result.problems, result.network))

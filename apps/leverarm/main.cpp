@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -12,6 +13,10 @@
 
 int main(int argc, char** argv) {
   using namespace leverarm::app;
+  // A closed pipe or a file-size limit is a write error reported with exit 2 (and no partial
+  // file left), not a death by signal.
+  std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"leverarm: lever arms of aiding sensors in the IMU frame from total-station surveys"};
   app.set_version_flag("--version", std::string("leverarm ") + leverarm::kVersion);
   app.require_subcommand(1);

@@ -2,12 +2,15 @@
 
 #include <fmt/format.h>
 
+#include "leverarm/core/text.hpp"
+
 namespace leverarm {
 
 std::string SourceLocation::str() const {
-  if (line <= 0) return file;
-  if (column <= 0) return fmt::format("{}:{}", file, line);
-  return fmt::format("{}:{}:{}", file, line, column);
+  std::string const name = printable(file, 0);  // a path with control characters or invalid bytes
+  if (line <= 0) return name;
+  if (column <= 0) return fmt::format("{}:{}", name, line);
+  return fmt::format("{}:{}:{}", name, line, column);
 }
 
 namespace {

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "leverarm/core/text.hpp"
+#include "leverarm/io/write_file.hpp"
 #include "yaml_tree.hpp"
 
 namespace leverarm::io {
@@ -484,9 +486,49 @@ namespace {
 Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name);
 }  // namespace
 
+namespace {
+
+// Line and column (in characters, 1-based) of a byte offset.
+SourceLocation location_of(std::string_view text, std::size_t offset, std::string const& source_name) {
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) {
+      ++column;  // not a continuation byte
+    }
+  }
+  return {source_name, line, column};
+}
+
+// The text itself, before YAML (docs/format.md, "Files"): UTF-8, a byte-order mark allowed, no
+// control characters but tab and line ends.
+std::string_view checked_text(std::string const& text, std::string const& source_name) {
+  std::string_view body = text;
+  if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);
+  if (auto const bad = invalid_utf8(body)) {
+    throw InputError(
+        location_of(body, *bad, source_name),
+        fmt::format("byte 0x{:02X} is not UTF-8 text; save the file as UTF-8 (a Latin-1 é, ° or µ "
+                    "is the usual cause)",
+                    static_cast<unsigned char>(body[*bad])));
+  }
+  if (auto const c = control_character(body, true)) {
+    unsigned code = static_cast<unsigned char>(body[*c]);
+    if (code == 0xC2) code = static_cast<unsigned char>(body[*c + 1]);
+    throw InputError(
+        location_of(body, *c, source_name),
+        fmt::format("a control character (U+{:04X}) is not allowed in a project file; delete it", code));
+  }
+  return body;
+}
+
+}  // namespace
+
 Survey parse_project(std::string const& text, std::string const& source_name) {
   Reader const r(source_name);
-  yaml::Node const root = yaml::parse(text, source_name);
+  yaml::Node const root = yaml::parse(std::string(checked_text(text, source_name)), source_name);
   if (!root.IsMap())
     throw InputError({source_name, 1, 1},
                      "a project file is a YAML mapping starting with `format: leverarm/1`");
@@ -536,12 +578,8 @@ Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& so
 }  // namespace
 
 Survey read_project(std::filesystem::path const& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError({path.string(), 0, 0}, "cannot open the project file (check the path and permissions)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_project(text.str(), path.string());
+  InputText const in = read_input(path.string());
+  return parse_project(in.text, in.name);
 }
 
 }  // namespace leverarm::io

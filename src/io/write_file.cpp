@@ -1,37 +1,214 @@
 #include "leverarm/io/write_file.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
-#include <fstream>
-#include <system_error>
+#include <cerrno>
+#include <cstring>
+#include <random>
 
 #include "leverarm/core/error.hpp"
+#include "leverarm/core/text.hpp"
 
 namespace leverarm::io {
 
-void write_file_atomically(std::filesystem::path const& path, std::string const& content) {
-  std::filesystem::path temporary = path;
-  temporary += ".leverarm-tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw Error(
-          fmt::format("{}: cannot write here (check the folder exists and is writable)", path.string()));
-    out << content;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw Error(fmt::format("{}: writing failed (disk full?)", path.string()));
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string reason() { return std::strerror(errno); }
+
+// What a non-regular file is, in words.
+char const* kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+void write_all(int fd, std::string const& content, std::string const& name) {
+  std::size_t done = 0;
+  while (done < content.size()) {
+    ssize_t const n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw Error(fmt::format("{}: writing failed: {}", name, n < 0 ? reason() : "nothing written"));
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+// A file descriptor closed on every path.
+class Descriptor {
+ public:
+  explicit Descriptor(int fd) : fd_(fd) {}
+  Descriptor(Descriptor const&) = delete;
+  Descriptor& operator=(Descriptor const&) = delete;
+  ~Descriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  [[nodiscard]] int get() const { return fd_; }
+  // Closes now, reporting what close() says (NFS and quotas report write errors here).
+  bool close() {
+    int const fd = fd_;
+    fd_ = -1;
+    return ::close(fd) == 0;
+  }
+
+ private:
+  int fd_;
+};
+
+}  // namespace
+
+InputText read_input(std::string const& path) {
+  InputText in;
+  bool const standard_input = path == "-";
+  in.name = standard_input ? "standard input" : path;
+  std::string const shown = printable(in.name, 0);
+  if (path.empty()) throw Error("an empty file name; give a project file, or - for standard input");
+  // O_NONBLOCK: opening a FIFO must not wait for a writer before it is refused.
+  Descriptor fd(standard_input ? ::dup(0) : ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
+  if (fd.get() < 0)
+    throw Error(fmt::format("{}: cannot open it: {}", shown, errno == ENOENT ? "no such file" : reason()));
+  struct stat st {};
+  if (::fstat(fd.get(), &st) != 0) throw Error(fmt::format("{}: cannot read it: {}", shown, reason()));
+  if (!standard_input && !S_ISREG(st.st_mode))
+    throw Error(fmt::format("{}: is {}, not a project file; give a file, or - to read standard input", shown,
+                            kind_of(st.st_mode)));
+  if (S_ISREG(st.st_mode)) {
+    in.identity = FileIdentity{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)};
+    if (static_cast<std::uint64_t>(st.st_size) > kMaxInputBytes)
+      throw Error(fmt::format("{}: {:.1f} MiB is more than a project file may have ({} MiB, docs/format.md)",
+                              shown, static_cast<double>(st.st_size) / (1 << 20), kMaxInputBytes >> 20));
+  }
+  if (!standard_input) ::fcntl(fd.get(), F_SETFL, 0);  // blocking reads from here on
+  char buffer[1 << 16];
+  for (;;) {
+    ssize_t const n = ::read(fd.get(), buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw Error(fmt::format("{}: reading failed: {}", shown, reason()));
+    if (n == 0) break;
+    in.text.append(buffer, static_cast<std::size_t>(n));
+    if (in.text.size() > kMaxInputBytes)
+      throw Error(fmt::format("{}: more than {} MiB, the most a project file may have (docs/format.md)",
+                              shown, kMaxInputBytes >> 20));
+  }
+  return in;
+}
+
+OutputFile OutputFile::check(std::string const& path, std::vector<FileIdentity> const& inputs) {
+  OutputFile out;
+  out.requested_ = path;
+  out.inputs_ = inputs;
+  if (path == "-") {
+    out.kind_ = Kind::standard_output;
+    return out;
+  }
+  std::string const shown = printable(path, 0);
+  if (path.empty()) throw Error("an empty output file name; give a file name, or - for standard output");
+  // Follow symlinks to the file that would really be written.
+  fs::path resolved = path;
+  for (int hops = 0;; ++hops) {
+    struct stat link {};
+    if (::lstat(resolved.c_str(), &link) != 0 || !S_ISLNK(link.st_mode)) break;
+    if (hops == 40) throw Error(fmt::format("{}: too many levels of symbolic links", shown));
+    std::error_code error;
+    fs::path const target = fs::read_symlink(resolved, error);
+    if (error) throw Error(fmt::format("{}: cannot read the link: {}", shown, error.message()));
+    resolved = target.is_absolute() ? target : resolved.parent_path() / target;
+  }
+  out.resolved_ = resolved;
+  std::string const via = resolved == fs::path(path)
+                              ? ""
+                              : fmt::format(" (the link's target {})", printable(resolved.string(), 0));
+  struct stat st {};
+  if (::stat(resolved.c_str(), &st) == 0) {
+    FileIdentity const id{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)};
+    for (FileIdentity const& input : inputs) {
+      if (input == id)
+        throw Error(
+            fmt::format("{}{}: is the input file; writing there would destroy it. Give the output "
+                        "another name (e.g. result.json)",
+                        shown, via));
     }
+    if (S_ISDIR(st.st_mode))
+      throw Error(fmt::format("{}{}: is a folder; give a file name inside it (e.g. {}/result.json)", shown,
+                              via, shown));
+    if (S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode))
+      throw Error(fmt::format("{}{}: is {}; leverarm writes only files, character devices and pipes", shown,
+                              via, kind_of(st.st_mode)));
+    out.kind_ = S_ISREG(st.st_mode) ? Kind::regular : Kind::stream;
+    return out;
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
+  if (errno != ENOENT) throw Error(fmt::format("{}{}: {}", shown, via, reason()));
+  fs::path const folder = resolved.parent_path().empty() ? fs::path(".") : resolved.parent_path();
+  struct stat dir {};
+  if (::stat(folder.c_str(), &dir) != 0 || !S_ISDIR(dir.st_mode))
+    throw Error(fmt::format("{}{}: the folder {} does not exist; create it first", shown, via,
+                            printable(folder.string(), 0)));
+  out.kind_ = Kind::regular;
+  return out;
+}
+
+void OutputFile::write(std::string const& content) const {
+  std::string const shown = standard_output() ? "standard output" : printable(requested_, 0);
+  if (kind_ == Kind::standard_output) {
+    write_all(STDOUT_FILENO, content, shown);
+    return;
+  }
+  if (kind_ == Kind::stream) {
+    Descriptor fd(::open(resolved_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY));
+    if (fd.get() < 0) throw Error(fmt::format("{}: cannot open it for writing: {}", shown, reason()));
+    write_all(fd.get(), content, shown);
+    if (!fd.close()) throw Error(fmt::format("{}: writing failed: {}", shown, reason()));
+    return;
+  }
+  // A regular file: a unique temporary file in the same folder (so the rename cannot cross file
+  // systems), written, synced, given the replaced file's permissions, then renamed over it.
+  fs::path const folder = resolved_.parent_path().empty() ? fs::path(".") : resolved_.parent_path();
+  std::random_device entropy;
+  fs::path temporary;
+  int raw = -1;
+  for (int attempt = 0; attempt < 100 && raw < 0; ++attempt) {
+    // Short, whatever the target's name: a 250-character name still has room for it.
+    temporary = folder / fmt::format(".leverarm-{}-{:08x}.tmp", ::getpid(), entropy());
+    raw = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (raw < 0 && errno != EEXIST)
+      throw Error(
+          fmt::format("{}: cannot create a file in {}: {}", shown, printable(folder.string(), 0), reason()));
+  }
+  if (raw < 0) throw Error(fmt::format("{}: cannot create a temporary file in {}", shown, folder.string()));
+  Descriptor fd(raw);
+  auto fail = [&](std::string const& what) {
     std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw Error(fmt::format("{}: cannot replace the file: {}", path.string(), error.message()));
+    fs::remove(temporary, ignored);
+    throw Error(fmt::format("{}: {}; the file was not changed", shown, what));
+  };
+  try {
+    write_all(fd.get(), content, shown);
+  } catch (Error const&) {
+    fail(fmt::format("writing failed: {}", reason()));
   }
+  struct stat st {};
+  if (::stat(resolved_.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+    for (FileIdentity const& input : inputs_) {
+      if (input == FileIdentity{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)})
+        fail("it is the input file");
+    }
+    ::fchmod(fd.get(), st.st_mode & 07777);
+  }
+  if (::fsync(fd.get()) != 0) fail(fmt::format("writing failed: {}", reason()));
+  if (!fd.close()) fail(fmt::format("writing failed: {}", reason()));
+  if (::rename(temporary.c_str(), resolved_.c_str()) != 0)
+    fail(fmt::format("cannot replace it: {}", reason()));
+}
+
+void write_file_atomically(std::filesystem::path const& path, std::string const& content) {
+  OutputFile::check(path.string(), {}).write(content);
 }
 
 }  // namespace leverarm::io

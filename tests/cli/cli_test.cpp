@@ -1,7 +1,11 @@
 // The command line as a user runs it: exit codes, report, JSON schema, bad usage.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -147,6 +151,168 @@ TEST(Cli, UndeterminedGeometryExitsThreeNamingIt) {
   CliRun const r = run("solve " + input.string());
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
   EXPECT_NE(r.out.find("point Reflector"), std::string::npos) << r.out;
+}
+
+// --- Files (issue 8): no output ever replaces an input, a link or a device; inputs are files.
+
+// Runs with a shell prefix (e.g. "ulimit -f 1;"), standard input from `input` when given.
+CliRun run_with(std::string const& prefix, std::string const& args, std::string const& input = "") {
+  fs::path const out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
+  std::string const command = "(" + prefix + " " + kBinary + " " + args +
+                              (input.empty() ? "" : " <" + input) + ") >" + out.string() + " 2>" +
+                              err.string();
+  int const status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+// No temporary file of ours is left in `dir`.
+bool no_leftovers(fs::path const& dir) {
+  for (auto const& entry : fs::directory_iterator(dir)) {
+    if (entry.path().filename().string().rfind(".leverarm-", 0) == 0) return false;
+  }
+  return true;
+}
+
+TEST(Files, JsonOntoTheInputIsRefusedHoweverItIsNamed) {
+  std::string const original = slurp(kExamples + "corrected.yaml");
+  fs::path const dir = scratch() / "onto-input";
+  fs::create_directories(dir);
+  fs::path const input = dir / "survey.yaml";
+  std::ofstream(input) << original;
+  fs::remove(dir / "hard.yaml");
+  fs::create_hard_link(input, dir / "hard.yaml");
+  fs::remove(dir / "link.json");
+  fs::create_symlink("survey.yaml", dir / "link.json");
+  for (std::string const& output : {input.string(), (dir / "hard.yaml").string(),
+                                    (dir / "link.json").string(), (dir / "." / "survey.yaml").string()}) {
+    CliRun const r = run("solve " + input.string() + " --json " + output + " -q");
+    EXPECT_EQ(r.exit_code, 2) << output << r.err;
+    EXPECT_NE(r.err.find(output + ""), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is the input file"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(input), original) << output;
+  }
+  EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
+  // Standard input is an input too.
+  CliRun const r = run_with("", "solve - --json " + input.string() + " -q", input.string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(slurp(input), original);
+  EXPECT_TRUE(no_leftovers(dir));
+}
+
+TEST(Files, JsonThroughASymlinkWritesItsTargetAndKeepsTheLink) {
+  fs::path const dir = scratch() / "symlink";
+  fs::create_directories(dir);
+  fs::remove(dir / "result.json");
+  fs::remove(dir / "latest.json");
+  fs::create_symlink("result.json", dir / "latest.json");
+  CliRun const r =
+      run("solve " + kExamples + "corrected.yaml --json " + (dir / "latest.json").string() + " -q");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir / "latest.json"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "result.json"))["format"], "leverarm-result/1");
+}
+
+TEST(Files, DevicesAreWrittenAsStreamsAndAFullOneIsReported) {
+  fs::path const dir = scratch() / "devices";
+  fs::create_directories(dir);
+  fs::path const null = dir / "null", full = dir / "full";
+  fs::remove(null);
+  fs::remove(full);
+  if (::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 ||
+      ::mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+    GTEST_SKIP() << "cannot create device nodes here (not root)";
+  CliRun const ok = run("solve " + kExamples + "corrected.yaml --json " + null.string() + " -q");
+  EXPECT_EQ(ok.exit_code, 1) << ok.err;
+  CliRun const no_space = run("solve " + kExamples + "corrected.yaml --json " + full.string() + " -q");
+  EXPECT_EQ(no_space.exit_code, 2);
+  EXPECT_NE(no_space.err.find(full.string() + ": writing failed: No space left on device"), std::string::npos)
+      << no_space.err;
+  struct stat st {};
+  ASSERT_EQ(::stat(null.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  ASSERT_EQ(::stat(full.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  // The report onto a full standard output is an error too.
+  CliRun const stdout_full = run_with("", "solve " + kExamples + "corrected.yaml >" + full.string());
+  EXPECT_EQ(stdout_full.exit_code, 2) << stdout_full.err;
+}
+
+TEST(Files, AFailedWriteLeavesTheOldFileAndNoTemporaryFile) {
+  fs::path const dir = scratch() / "limit";
+  fs::create_directories(dir);
+  fs::path const target = dir / "result.json";
+  std::ofstream(target) << "old";
+  // A file-size limit of 1 block stops the write part-way, as a full disk would.
+  CliRun const r =
+      run_with("ulimit -f 1;", "solve " + kExamples + "corrected.yaml --json " + target.string() + " -q");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(target.string() + ": writing failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the file was not changed"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(target), "old");
+  EXPECT_TRUE(no_leftovers(dir));
+}
+
+TEST(Files, ALongOutputNameIsWritten) {
+  fs::path const dir = scratch() / "long";
+  fs::create_directories(dir);
+  fs::path const target = dir / (std::string(245, 'a') + ".json");  // 250 characters, NAME_MAX is 255
+  CliRun const r = run("solve " + kExamples + "corrected.yaml --json " + target.string() + " -q");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(fs::exists(target));
+  EXPECT_TRUE(no_leftovers(dir));
+}
+
+TEST(Files, OnlyRegularFilesOrStandardInputAreRead) {
+  fs::path const dir = scratch() / "inputs";
+  fs::create_directories(dir);
+  fs::path const fifo = dir / "fifo";
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (auto const& [path, words] :
+       {std::pair<std::string, std::string>{"/dev/zero", "/dev/zero: is a character device"},
+        {fifo.string(), "is a FIFO"},
+        {dir.string(), "is a folder"},
+        {(dir / "missing.yaml").string(), "missing.yaml: cannot open it: no such file"}}) {
+    CliRun const r = run("solve " + path + " -q");
+    EXPECT_EQ(r.exit_code, 2) << path;
+    EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+  }
+  // Larger than the cap (a sparse file: no disk is used).
+  fs::path const huge = dir / "huge.yaml";
+  { std::ofstream(huge) << "format: leverarm/1\n"; }
+  fs::resize_file(huge, (std::uintmax_t{65} << 20));
+  CliRun const big = run("solve " + huge.string() + " -q");
+  EXPECT_EQ(big.exit_code, 2);
+  EXPECT_NE(big.err.find("more than a project file may have (64 MiB"), std::string::npos) << big.err;
+  // Standard input, stated as "-".
+  CliRun const piped = run_with("", "solve - -q --json -", kExamples + "corrected.yaml");
+  EXPECT_EQ(piped.exit_code, 1) << piped.err;
+  EXPECT_EQ(nlohmann::json::parse(piped.out)["format"], "leverarm-result/1");
+}
+
+TEST(Files, TextIsUtf8AtFileLineColumn) {
+  std::string const original = slurp(kExamples + "corrected.yaml");
+  std::string const title = "title: ";
+  std::size_t const at = original.find(title);
+  ASSERT_NE(at, std::string::npos);
+  int const line =
+      1 + static_cast<int>(std::count(original.begin(), original.begin() + static_cast<long>(at), '\n'));
+  std::string latin1 = original;
+  latin1.insert(at + title.size(), "caf\xE9 ");
+  CliRun const r = run("solve " + write("latin1.yaml", latin1).string() + " -q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("latin1.yaml:" + std::to_string(line) + ":11: byte 0xE9 is not UTF-8"),
+            std::string::npos)
+      << r.err;
+  std::string nul = original;
+  nul.insert(at + title.size(), std::string("a\0b", 3));
+  CliRun const n = run("solve " + write("nul.yaml", nul).string() + " -q");
+  EXPECT_EQ(n.exit_code, 2);
+  EXPECT_NE(n.err.find("nul.yaml:" + std::to_string(line) + ":9: a control character (U+0000)"),
+            std::string::npos)
+      << n.err;
+  CliRun const bom = run("solve " + write("bom.yaml", "\xEF\xBB\xBF" + original).string() + " -q");
+  EXPECT_EQ(bom.exit_code, 1) << bom.err;
 }
 
 }  // namespace

@@ -1,14 +1,65 @@
 #pragma once
 /// @file
-/// Output files are written whole or not at all: to a temporary file beside the target, then
-/// renamed over it, so that a failure never leaves half a file behind.
+/// Reading inputs and writing outputs without ever losing a user's file (docs/format.md, "Files").
+///
+/// Inputs are regular files, or standard input given as `-`, of at most kMaxInputBytes.
+/// Outputs are checked before any work is done (`OutputFile::check`), then written whole:
+///  - a regular file (new or replaced) through a uniquely named temporary file in its own folder
+///    and a rename, keeping a replaced file's permissions; a symlink is followed to its target;
+///  - a character device or a FIFO (/dev/null, a pipe) as a stream, in place;
+///  - never onto one of the inputs (same device and inode, however it is named), a folder or a
+///    block device.
+/// A write error (disk full) throws Error naming the file and leaves nothing half-written.
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace leverarm::io {
 
-/// @throws Error if the file cannot be written (the message names it).
+/// Input files larger than this are refused before they are read (64 MiB: a 500-station
+/// network of 90 000 observations is 2.5 MB).
+inline constexpr std::size_t kMaxInputBytes = std::size_t{64} << 20;
+
+/// Which file a path is, however it is named.
+struct FileIdentity {
+  std::uint64_t device = 0;
+  std::uint64_t inode = 0;
+  friend bool operator==(FileIdentity const&, FileIdentity const&) = default;
+};
+
+struct InputText {
+  std::string name;  ///< as given ("-" is shown as "standard input")
+  std::string text;
+  std::optional<FileIdentity> identity;  ///< empty for a terminal or a pipe
+};
+
+/// Reads a regular file or standard input (`-`).
+/// @throws Error naming the file: missing, a folder, a device or FIFO, too large, unreadable.
+[[nodiscard]] InputText read_input(std::string const& path);
+
+class OutputFile {
+ public:
+  /// Resolves `path` (following symlinks) and refuses, by throwing Error, a target that is one of
+  /// `inputs`, a folder, a block device, or in a folder that does not exist. `-` is standard output.
+  [[nodiscard]] static OutputFile check(std::string const& path, std::vector<FileIdentity> const& inputs);
+  /// Writes `content` whole (see the file comment). @throws Error naming the file and the reason.
+  void write(std::string const& content) const;
+
+  [[nodiscard]] std::string const& name() const { return requested_; }
+  [[nodiscard]] bool standard_output() const { return requested_ == "-"; }
+
+ private:
+  enum class Kind { standard_output, regular, stream };
+  std::string requested_;
+  std::filesystem::path resolved_;
+  Kind kind_ = Kind::regular;
+  std::vector<FileIdentity> inputs_;
+};
+
+/// Writes a regular file atomically (OutputFile::check with no inputs, then write).
 void write_file_atomically(std::filesystem::path const& path, std::string const& content);
 
 }  // namespace leverarm::io
