@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "leverarm/core/limits.hpp"
+
 namespace leverarm {
 
 char const* name(Estimator estimator) {
@@ -42,20 +44,23 @@ std::optional<Estimator> parse_estimator(std::string_view text) {
 }
 
 std::vector<std::string> Options::validate() const {
+  // The reader's ranges (core/limits.hpp), without file positions.
   std::vector<std::string> errors;
-  auto fraction = [&](char const* key, double v) {
-    if (!(v > 0.0 && v < 1.0)) errors.push_back(fmt::format("{} {} is not in (0, 1)", key, v));
+  auto check = [&](char const* key, double v, limits::Range const& range, char const* unit = "") {
+    if (!range.contains(v))
+      errors.push_back(fmt::format("{} {:g}{} is outside {:g} to {:g}", key, v, unit, range.low, range.high));
   };
-  fraction("alpha", alpha);
-  fraction("alpha_global", alpha_global);
-  fraction("power", power);
-  fraction("confidence", confidence);
-  if (!(convergence_m > 0.0))
-    errors.push_back(fmt::format("convergence {} m is not positive", convergence_m));
-  if (max_iterations < 1 || max_iterations > 10000)
-    errors.push_back(fmt::format("max_iterations {} is not a whole number from 1 to 10000", max_iterations));
-  if (!(huber_k > 0.0)) errors.push_back(fmt::format("huber_k {} is not positive", huber_k));
-  if (!(danish_k > 0.0)) errors.push_back(fmt::format("danish_k {} is not positive", danish_k));
+  check("alpha", alpha, limits::kAlpha);
+  check("alpha_global", alpha_global, limits::kAlpha);
+  check("power", power, limits::kPower);
+  if (!(power > alpha)) errors.push_back(fmt::format("power {:g} does not exceed alpha {:g}", power, alpha));
+  check("confidence", confidence, limits::kConfidence);
+  check("convergence_mm", convergence_m * 1e3, limits::kConvergence_mm, " mm");
+  if (max_iterations < 1 || max_iterations > limits::kMaxIterations)
+    errors.push_back(fmt::format("max_iterations {} is not a whole number from 1 to {}", max_iterations,
+                                 limits::kMaxIterations));
+  check("huber_k", huber_k, limits::kTuningConstant);
+  check("danish_k", danish_k, limits::kTuningConstant);
   return errors;
 }
 

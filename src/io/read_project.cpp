@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
+#include "leverarm/core/limits.hpp"
 #include "leverarm/core/text.hpp"
 #include "leverarm/io/write_file.hpp"
 #include "yaml_tree.hpp"
@@ -40,6 +43,8 @@ std::string did_you_mean(std::string const& word, std::vector<std::string> const
   std::string best;
   std::size_t best_distance = allowed + 1, best_prefix = 0;
   for (auto const& c : candidates) {
+    // The length difference bounds the distance from below: most candidates cost nothing.
+    if ((word.size() > c.size() ? word.size() - c.size() : c.size() - word.size()) > allowed) continue;
     std::size_t const d = distance(word, c), prefix = common_prefix(word, c);
     // Ties go to the longer common prefix: "L-7" suggests "L-7x" before "L-1".
     if (d < best_distance || (d == best_distance && prefix > best_prefix)) {
@@ -93,17 +98,46 @@ class Reader {
   double number(yaml::Node const& node, std::string const& what) const {
     if (!node.IsScalar()) fail(node, fmt::format("{}: expected a number, got {}", what, text_of(node)));
     std::string const& s = node.Scalar();
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(s, &used);
-    } catch (std::exception const&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size() || !std::isfinite(value)) {
-      fail(node, fmt::format("{}: expected a number, got '{}'", what, s));
-    }
+    char* end = nullptr;
+    errno = 0;
+    double const value = std::strtod(s.c_str(), &end);
+    // strtod reads "inf", "nan" and hexadecimal floats too: a project file's numbers are decimal.
+    bool const decimal = s.find_first_not_of("0123456789+-.eE") == std::string::npos;
+    if (s.empty() || !decimal || end != s.c_str() + s.size())
+      fail(node, fmt::format("{}: expected a number, got '{}'", what, printable(s, 40)));
+    // Underflow (1e-310) gives a tiny or zero value that the key's range then judges.
+    if (!std::isfinite(value) || (errno == ERANGE && std::abs(value) > 1.0))
+      fail(node, fmt::format("{}: {} is too large to be a number here", what, printable(s, 40)));
     return value;
+  }
+
+  /// A number within `range` (in the key's unit `unit`); the message states the range.
+  double in_range(yaml::Node const& node, std::string const& what, limits::Range const& range,
+                  std::string const& unit, double scale = 1.0) const {
+    double const v = number(node, what);
+    if (!range.contains(v * scale)) {
+      std::string const bounds = fmt::format("from {:g} to {:g}{}", range.low / scale, range.high / scale,
+                                             unit.empty() ? "" : " " + unit);
+      fail(node, fmt::format("{}: {} is outside the accepted range: {}{} (docs/format.md, \"Limits\")", what,
+                             printable(node.Scalar(), 40), range.zero ? "0, or " : "", bounds));
+    }
+    return v;
+  }
+
+  /// A name: at most limits::kMaxNameLength characters, no control characters.
+  std::string name(yaml::Node const& node, std::string const& what) const {
+    std::string const s = string(node, what);
+    std::size_t characters = 0;
+    for (char c : s) characters += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+    if (characters > limits::kMaxNameLength)
+      fail(node, fmt::format("{} '{}' is {} characters long; names have at most {}", what, printable(s, 40),
+                             characters, limits::kMaxNameLength));
+    if (control_character(s, false))
+      fail(node,
+           fmt::format("{} '{}' holds a control character (a line break or tab?); names are one line of "
+                       "printable text",
+                       what, printable(s, 40)));
+    return s;
   }
 
   double positive(yaml::Node const& node, std::string const& what) const {
@@ -127,7 +161,7 @@ class Reader {
 
   std::string string(yaml::Node const& node, std::string const& what) const {
     if (!node.IsScalar() || node.Scalar().empty())
-      fail(node, fmt::format("{}: expected a name, got {}", what, text_of(node)));
+      fail(node, fmt::format("{}: expected a name, got {}", what, printable(text_of(node), 40)));
     return node.Scalar();
   }
 
@@ -138,7 +172,7 @@ class Reader {
     }
     Eigen::Vector3d const v(number(node[0], what + " x"), number(node[1], what + " y"),
                             number(node[2], what + " z"));
-    if (v.cwiseAbs().maxCoeff() > 1e7) {
+    if (v.cwiseAbs().maxCoeff() > limits::kMaxCoordinate_m) {
       fail(node,
            fmt::format("{}: a coordinate beyond 10 000 km is not a local survey's; are the units metres?",
                        what));
@@ -153,15 +187,25 @@ class Reader {
 };
 
 constexpr double kMm = 1e-3;
-// Plausibility bounds on lengths: a total station measures at most a few km; coordinates of a
-// vehicle survey are local. Beyond them the file is wrong (units?), not the survey.
-constexpr double kMaxDistance_m = 1e5;
+constexpr double kMaxDistance_m = limits::kMaxDistance_m;
 
 AngleUnit read_angle_unit(Reader const& r, yaml::Node const& root) {
   yaml::Node const& node = root["angle_unit"];
   if (!node) r.fail(root, "angle_unit is missing: add `angle_unit: deg` (or gon, rad) for the file's angles");
-  auto const unit = parse_angle_unit(r.string(node, "angle_unit"));
-  if (!unit) r.fail(node, fmt::format("angle_unit: '{}' is not deg, gon or rad", node.Scalar()));
+  std::string const text = r.string(node, "angle_unit");
+  auto const unit = parse_angle_unit(text);
+  if (!unit) {
+    // The other names of the three units.
+    static std::vector<std::pair<std::string, std::string>> const aliases = {
+        {"grad", "gon"},   {"grads", "gon"},   {"gons", "gon"},   {"gradian", "gon"}, {"gradians", "gon"},
+        {"degree", "deg"}, {"degrees", "deg"}, {"radian", "rad"}, {"radians", "rad"}};
+    for (auto const& [alias, unit_name] : aliases) {
+      if (text == alias)
+        r.fail(node,
+               fmt::format("angle_unit: '{}' is not a unit name here; did you mean '{}'?", text, unit_name));
+    }
+    r.fail(node, fmt::format("angle_unit: '{}' is not deg, gon or rad", printable(text, 40)));
+  }
   return *unit;
 }
 
@@ -170,14 +214,18 @@ Accuracy read_accuracy(Reader const& r, yaml::Node const& node, std::string cons
   r.check_keys(node, {"distance_mm", "distance_ppm", "direction_arcsec", "zenith_arcsec", "centering_mm"},
                what);
   Accuracy a;
-  if (auto const& n = node["distance_mm"]; n) a.distance_m = r.non_negative(n, what + ".distance_mm") * kMm;
-  if (auto const& n = node["distance_ppm"]; n) a.distance_ppm = r.non_negative(n, what + ".distance_ppm");
+  if (auto const& n = node["distance_mm"]; n)
+    a.distance_m = r.in_range(n, what + ".distance_mm", limits::kInstrumentDistance_mm, "mm") * kMm;
+  if (auto const& n = node["distance_ppm"]; n)
+    a.distance_ppm = r.in_range(n, what + ".distance_ppm", limits::kDistancePpm, "ppm");
   if (auto const& n = node["direction_arcsec"]; n)
-    a.direction_rad = r.non_negative(n, what + ".direction_arcsec") * kArcsecond_rad;
+    a.direction_rad =
+        r.in_range(n, what + ".direction_arcsec", limits::kInstrumentAngle_arcsec, "arcsec") * kArcsecond_rad;
   if (auto const& n = node["zenith_arcsec"]; n)
-    a.zenith_rad = r.non_negative(n, what + ".zenith_arcsec") * kArcsecond_rad;
+    a.zenith_rad =
+        r.in_range(n, what + ".zenith_arcsec", limits::kInstrumentAngle_arcsec, "arcsec") * kArcsecond_rad;
   if (auto const& n = node["centering_mm"]; n)
-    a.centering_m = r.non_negative(n, what + ".centering_mm") * kMm;
+    a.centering_m = r.in_range(n, what + ".centering_mm", limits::kCentering_mm, "mm") * kMm;
   bool const all_zero = a.distance_m.value_or(0.0) == 0.0 && a.distance_ppm.value_or(0.0) == 0.0 &&
                         a.direction_rad.value_or(0.0) == 0.0 && a.zenith_rad.value_or(0.0) == 0.0 &&
                         a.centering_m.value_or(0.0) == 0.0;
@@ -190,7 +238,7 @@ void read_markers(Reader const& r, yaml::Node const& node, Survey& survey) {
   r.require_map(node, "markers");
   for (auto const& item : node.entries()) {
     Marker m;
-    m.name = r.string(item.first, "marker name");
+    m.name = r.name(item.first, "marker name");
     m.where = r.where(item.first);
     std::string const what = "marker " + m.name;
     yaml::Node const& value = item.second;
@@ -204,9 +252,11 @@ void read_markers(Reader const& r, yaml::Node const& node, Survey& survey) {
         if (s.IsSequence()) {
           if (s.size() != 3) r.fail(s, what + ": sigma_mm is one number or three [sx, sy, sz]");
           for (int k = 0; k < 3; ++k)
-            m.sigma_m[k] = r.positive(s[static_cast<std::size_t>(k)], what + " sigma_mm") * kMm;
+            m.sigma_m[k] = r.in_range(s[static_cast<std::size_t>(k)], what + " sigma_mm",
+                                      limits::kMarkerSigma_mm, "mm") *
+                           kMm;
         } else {
-          m.sigma_m.setConstant(r.positive(s, what + " sigma_mm") * kMm);
+          m.sigma_m.setConstant(r.in_range(s, what + " sigma_mm", limits::kMarkerSigma_mm, "mm") * kMm);
         }
       }
     } else {
@@ -221,7 +271,7 @@ void read_targets(Reader const& r, yaml::Node const& node, Survey& survey) {
   r.require_map(node, "targets");
   for (auto const& item : node.entries()) {
     Target t;
-    t.name = r.string(item.first, "target name");
+    t.name = r.name(item.first, "target name");
     t.where = r.where(item.first);
     if (!item.second.IsNull()) t.approx_m = r.vec3(item.second, "target " + t.name);
     survey.targets.push_back(t);
@@ -239,9 +289,9 @@ Pointing read_pointing(Reader const& r, yaml::Node const& row, AngleUnit unit, s
   std::string const what = "station " + station + " observation";
   // Optional nodes: a missing map key is a "zombie" node that yaml-cpp refuses to rebind.
   yaml::Node const *distance = nullptr, *direction = nullptr, *zenith = nullptr, *hdist = nullptr,
-                   *dh = nullptr;
+                   *dh = nullptr, *prism = nullptr;
   if (row.IsScalar()) {
-    p.target = r.string(row, what + " target");
+    p.target = r.name(row, what + " target");
   } else if (row.IsSequence()) {
     if (row.size() != 4 && row.size() != 1) {
       r.fail(row,
@@ -249,7 +299,7 @@ Pointing read_pointing(Reader const& r, yaml::Node const& row, AngleUnit unit, s
                          "measured), this one has {} entries",
                          what, row.size()));
     }
-    p.target = r.string(row[0], what + " target");
+    p.target = r.name(row[0], what + " target");
     if (row.size() == 4) distance = &row[1], direction = &row[2], zenith = &row[3];
   } else if (row.IsMap()) {
     r.check_keys(row,
@@ -258,20 +308,34 @@ Pointing read_pointing(Reader const& r, yaml::Node const& row, AngleUnit unit, s
                   "prism_constant_mm"},
                  what);
     if (!row["target"]) r.fail(row, what + ": `target` is missing");
-    p.target = r.string(row["target"], what + " target");
+    p.target = r.name(row["target"], what + " target");
     distance = &row["distance"], direction = &row["direction"], zenith = &row["zenith"];
     hdist = &row["hdist"], dh = &row["dh"];
-    if (auto const& n = row["sigma_hdist_mm"]; n)
-      p.sigma_hdist_m = r.positive(n, what + " sigma_hdist_mm") * kMm;
-    if (auto const& n = row["sigma_dh_mm"]; n) p.sigma_dh_m = r.positive(n, what + " sigma_dh_mm") * kMm;
-    if (auto const& n = row["sigma_distance_mm"]; n)
-      p.sigma_distance_m = r.positive(n, what + " sigma_distance_mm") * kMm;
-    if (auto const& n = row["sigma_direction_arcsec"]; n)
-      p.sigma_direction_rad = r.positive(n, what + " sigma_direction_arcsec") * kArcsecond_rad;
-    if (auto const& n = row["sigma_zenith_arcsec"]; n)
-      p.sigma_zenith_rad = r.positive(n, what + " sigma_zenith_arcsec") * kArcsecond_rad;
-    if (auto const& n = row["prism_constant_mm"]; n)
-      p.prism_constant_m = r.number(n, what + " prism_constant_mm") * kMm;
+    // A row's accuracy or correction belongs to a value of that row.
+    auto for_value = [&](char const* key, char const* value_key) {
+      yaml::Node const& n = row[key];
+      if (n && (!row[value_key] || row[value_key].IsNull()))
+        r.fail(n, fmt::format("{}: `{}` is given but the row has no `{}`; remove it or add the {}", what, key,
+                              value_key, value_key));
+      return n;
+    };
+    using limits::kRowAngleSigma_arcsec, limits::kRowDistanceSigma_mm;
+    if (auto const& n = for_value("sigma_hdist_mm", "hdist"); n)
+      p.sigma_hdist_m = r.in_range(n, what + " sigma_hdist_mm", kRowDistanceSigma_mm, "mm") * kMm;
+    if (auto const& n = for_value("sigma_dh_mm", "dh"); n)
+      p.sigma_dh_m = r.in_range(n, what + " sigma_dh_mm", kRowDistanceSigma_mm, "mm") * kMm;
+    if (auto const& n = for_value("sigma_distance_mm", "distance"); n)
+      p.sigma_distance_m = r.in_range(n, what + " sigma_distance_mm", kRowDistanceSigma_mm, "mm") * kMm;
+    if (auto const& n = for_value("sigma_direction_arcsec", "direction"); n)
+      p.sigma_direction_rad =
+          r.in_range(n, what + " sigma_direction_arcsec", kRowAngleSigma_arcsec, "arcsec") * kArcsecond_rad;
+    if (auto const& n = for_value("sigma_zenith_arcsec", "zenith"); n)
+      p.sigma_zenith_rad =
+          r.in_range(n, what + " sigma_zenith_arcsec", kRowAngleSigma_arcsec, "arcsec") * kArcsecond_rad;
+    if (auto const& n = for_value("prism_constant_mm", "distance"); n) {
+      p.prism_constant_m = r.in_range(n, what + " prism_constant_mm", limits::kPrismConstant_mm, "mm") * kMm;
+      prism = &n;
+    }
   } else {
     r.fail(row, what + ": expected [target, slant_distance, direction, zenith]");
   }
@@ -286,6 +350,12 @@ Pointing read_pointing(Reader const& r, yaml::Node const& row, AngleUnit unit, s
              fmt::format("{}: slant distance {} m is beyond any total station's range (at most {} km); "
                          "are the units metres?",
                          at, distance->Scalar(), kMaxDistance_m / 1000.0));
+    }
+    if (prism && !(*v + p.prism_constant_m > 0.0)) {
+      r.fail(*prism,
+             fmt::format("{}: prism constant {} mm makes the distance {} m negative; the constant is in "
+                         "millimetres and is added to the distance (docs/format.md)",
+                         at, prism->Scalar(), distance->Scalar()));
     }
     p.distance_m = *v;
   }
@@ -334,7 +404,7 @@ void read_stations(Reader const& r, yaml::Node const& node, AngleUnit unit, Surv
     Setup s;
     s.where = r.where(st);
     if (!st["name"]) r.fail(st, "station: `name` is missing");
-    s.name = r.string(st["name"], "station name");
+    s.name = r.name(st["name"], "station name");
     if (!names.insert(s.name).second)
       r.fail(st["name"], fmt::format("station name '{}' is used twice", s.name));
     if (auto const& a = st["approx"]; a) s.approx_m = r.vec3(a, "station " + s.name + " approx");
@@ -370,9 +440,13 @@ Tilt read_tilt(Reader const& r, yaml::Node const& node, AngleUnit unit) {
              fmt::format("tilt: `{}` is missing (all of roll, pitch and sigma, in {})", key, name(unit)));
   }
   t.mode = Tilt::Mode::observed;
-  t.roll_rad = to_rad(r.number(node["roll"], "tilt roll"), unit);
-  t.pitch_rad = to_rad(r.number(node["pitch"], "tilt pitch"), unit);
-  t.sigma_rad = to_rad(r.positive(node["sigma"], "tilt sigma"), unit);
+  // The ranges are in degrees and arc-seconds; the file's values in its angle_unit.
+  double const deg_per_unit = from_rad(to_rad(1.0, unit), AngleUnit::deg);
+  std::string const u(name(unit));
+  t.roll_rad = to_rad(r.in_range(node["roll"], "tilt roll", limits::kTilt_deg, u, deg_per_unit), unit);
+  t.pitch_rad = to_rad(r.in_range(node["pitch"], "tilt pitch", limits::kTilt_deg, u, deg_per_unit), unit);
+  t.sigma_rad = to_rad(
+      r.in_range(node["sigma"], "tilt sigma", limits::kTiltSigma_arcsec, u, 3600.0 * deg_per_unit), unit);
   return t;
 }
 
@@ -384,8 +458,11 @@ Imu read_imu(Reader const& r, yaml::Node const& node, AngleUnit unit) {
   if (auto const& a = node["rpy"]; a) {
     if (!a.IsSequence() || a.size() != 3)
       r.fail(a, fmt::format("imu rpy: expected [roll, pitch, yaw] in {}", name(unit)));
+    double const deg_per_unit = from_rad(to_rad(1.0, unit), AngleUnit::deg);
     for (int k = 0; k < 3; ++k)
-      imu.rpy_rad[k] = to_rad(r.number(a[static_cast<std::size_t>(k)], "imu rpy"), unit);
+      imu.rpy_rad[k] = to_rad(r.in_range(a[static_cast<std::size_t>(k)], "imu rpy", limits::kImuAngle_deg,
+                                         std::string(name(unit)), deg_per_unit),
+                              unit);
   }
   return imu;
 }
@@ -394,14 +471,14 @@ void read_sensors(Reader const& r, yaml::Node const& node, Survey& survey) {
   r.require_map(node, "sensors");
   for (auto const& item : node.entries()) {
     Sensor s;
-    s.name = r.string(item.first, "sensor name");
+    s.name = r.name(item.first, "sensor name");
     s.where = r.where(item.first);
     std::string const what = "sensor " + s.name;
     r.require_map(item.second, what);
     r.check_keys(item.second, {"point", "offset", "type"}, what);
     if (!item.second["point"])
       r.fail(item.second, what + ": `point` is missing (the target or marker it sits on)");
-    s.point = r.string(item.second["point"], what + " point");
+    s.point = r.name(item.second["point"], what + " point");
     if (auto const& o = item.second["offset"]; o) s.offset_imu_m = r.vec3(o, what + " offset");
     if (auto const& t = item.second["type"]; t) {
       std::string const text = r.string(t, what + " type");
@@ -429,14 +506,24 @@ Options read_options(Reader const& r, yaml::Node const& node) {
       r.fail(n, fmt::format("options estimator: '{}' is not lsq, snooping, huber or danish", e));
     o.estimator = *estimator;
   }
-  if (auto const& n = node["alpha"]; n) o.alpha = r.fraction(n, "options alpha");
-  if (auto const& n = node["alpha_global"]; n) o.alpha_global = r.fraction(n, "options alpha_global");
-  if (auto const& n = node["power"]; n) o.power = r.fraction(n, "options power");
-  if (auto const& n = node["confidence"]; n) o.confidence = r.fraction(n, "options confidence");
+  if (auto const& n = node["alpha"]; n) o.alpha = r.in_range(n, "options alpha", limits::kAlpha, "");
+  if (auto const& n = node["alpha_global"]; n)
+    o.alpha_global = r.in_range(n, "options alpha_global", limits::kAlpha, "");
+  if (auto const& n = node["power"]; n) o.power = r.in_range(n, "options power", limits::kPower, "");
+  if (!(o.power > o.alpha)) {
+    yaml::Node const& at = node["power"] ? node["power"] : node["alpha"];
+    r.fail(at, fmt::format("options power {:g} must exceed alpha {:g}: a test of size alpha detects nothing "
+                           "with a probability below alpha (typical: alpha 0.001, power 0.8)",
+                           o.power, o.alpha));
+  }
+  if (auto const& n = node["confidence"]; n)
+    o.confidence = r.in_range(n, "options confidence", limits::kConfidence, "");
   if (auto const& n = node["convergence_mm"]; n)
-    o.convergence_m = r.positive(n, "options convergence_mm") * kMm;
-  if (auto const& n = node["huber_k"]; n) o.huber_k = r.positive(n, "options huber_k");
-  if (auto const& n = node["danish_k"]; n) o.danish_k = r.positive(n, "options danish_k");
+    o.convergence_m = r.in_range(n, "options convergence_mm", limits::kConvergence_mm, "mm") * kMm;
+  if (auto const& n = node["huber_k"]; n)
+    o.huber_k = r.in_range(n, "options huber_k", limits::kTuningConstant, "");
+  if (auto const& n = node["danish_k"]; n)
+    o.danish_k = r.in_range(n, "options danish_k", limits::kTuningConstant, "");
   if (auto const& n = node["max_iterations"]; n) {
     double const v = r.number(n, "options max_iterations");
     if (v < 1.0 || v > 10000.0 || v != std::floor(v))
@@ -447,17 +534,26 @@ Options read_options(Reader const& r, yaml::Node const& node) {
 }
 
 void check_names(Reader const& r, yaml::Node const& root, Survey const& survey) {
+  std::map<std::string, SourceLocation> first;  // where each point name was defined
   std::set<std::string> names;
   for (Marker const& m : survey.markers) {
-    if (!names.insert(m.name).second)
-      throw InputError(m.where, fmt::format("marker '{}' is defined twice", m.name));
+    if (auto const [it, fresh] = first.emplace(m.name, m.where); !fresh)
+      throw InputError(
+          m.where, fmt::format("marker '{}' is defined twice (first at line {})", m.name, it->second.line));
+    names.insert(m.name);
   }
+  std::set<std::string> marker_names = names;
   for (Target const& t : survey.targets) {
-    if (!names.insert(t.name).second) {
-      throw InputError(t.where, fmt::format("'{}' is both a marker and a target: a name appears once across "
-                                            "markers and targets",
-                                            t.name));
+    if (auto const [it, fresh] = first.emplace(t.name, t.where); !fresh) {
+      throw InputError(
+          t.where,
+          marker_names.count(t.name)
+              ? fmt::format("'{}' is both a marker and a target (the marker at line {}): a point is one "
+                            "or the other; rename one",
+                            t.name, it->second.line)
+              : fmt::format("target '{}' is defined twice (first at line {})", t.name, it->second.line));
     }
+    names.insert(t.name);
   }
   std::vector<std::string> const all(names.begin(), names.end());
   auto unknown = [&](std::string const& name, SourceLocation const& where, std::string const& what) {
@@ -473,8 +569,13 @@ void check_names(Reader const& r, yaml::Node const& root, Survey const& survey) 
       if (!names.count(p.target)) unknown(p.target, p.where, "station " + s.name);
     }
   }
-  std::set<std::string> sensor_names;
+  std::map<std::string, SourceLocation> sensor_names;
   for (Sensor const& s : survey.sensors) {
+    if (auto const [it, fresh] = sensor_names.emplace(s.name, s.where); !fresh)
+      throw InputError(s.where,
+                       fmt::format("sensor '{}' is defined twice (first at line {}); give each sensor "
+                                   "its own name",
+                                   s.name, it->second.line));
     if (!names.count(s.point)) unknown(s.point, s.where, "sensor " + s.name);
   }
   if (survey.markers.empty()) r.fail(root, "markers: at least one reference point is needed");
@@ -555,11 +656,8 @@ Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& so
     if (!frame) r.fail(f, fmt::format("frame: '{}' is not FRD or FLU", f.Scalar()));
     survey.frame = *frame;
   }
-  if (!root["instrument"])
-    r.fail(root,
-           "instrument is missing: give the a priori standard deviations, e.g. "
-           "`instrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: 1}`");
-  survey.instrument = read_accuracy(r, root["instrument"], "instrument");
+  // Optional when every station gives its own (a row whose σ is then unknown is refused where it is).
+  if (root["instrument"]) survey.instrument = read_accuracy(r, root["instrument"], "instrument");
   if (!root["markers"]) r.fail(root, "markers are missing: the reference points with known coordinates");
   read_markers(r, root["markers"], survey);
   if (auto const& t = root["targets"]; t) {

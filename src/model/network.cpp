@@ -14,8 +14,9 @@ double require_positive_sigma(std::optional<double> override_sigma, std::optiona
                               char const* what, char const* key, SourceLocation const& where) {
   double const sigma = override_sigma ? *override_sigma : default_sigma.value_or(0.0);
   if (!(sigma > 0.0)) {
-    throw InputError(where, fmt::format("a {} is measured here but its a priori standard deviation is 0: "
-                                        "give `instrument: {{{}: ...}}` or a per-row `sigma_{}`",
+    throw InputError(where, fmt::format("a {} is measured here but no standard deviation is given for it: "
+                                        "give `{}` in the top-level or the station's `instrument`, or a "
+                                        "per-row `sigma_{}`",
                                         what, key, key));
   }
   return sigma;
@@ -132,8 +133,9 @@ Network Network::from_survey(Survey const& survey) {
         double const sigma = std::hypot(a, b);
         if (!(sigma > 0.0)) {
           throw InputError(row.where,
-                           fmt::format("a {} is measured here but its a priori standard deviation is 0: "
-                                       "give `instrument: {{distance_mm: ...}}` or a per-row `{}`",
+                           fmt::format("a {} is measured here but no standard deviation is given for it: "
+                                       "give `distance_mm` in the top-level or the station's `instrument`, "
+                                       "or a per-row `{}`",
                                        what, key));
         }
         return sigma;

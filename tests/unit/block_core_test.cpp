@@ -513,8 +513,9 @@ TEST(Settings, OneNameTableAndValidate) {
   bad.alpha = 1.5;
   bad.max_iterations = 0;
   std::vector<std::string> const errors = bad.validate();
-  ASSERT_EQ(errors.size(), 2u);
-  EXPECT_EQ(errors[0], "alpha 1.5 is not in (0, 1)");
+  ASSERT_EQ(errors.size(), 3u);  // alpha, power not above alpha, max_iterations
+  EXPECT_EQ(errors[0], "alpha 1.5 is outside 1e-09 to 0.5");
+  EXPECT_EQ(errors[1], "power 0.8 does not exceed alpha 1.5");
   // The solver's and the tests' defaults are the project file's.
   EXPECT_EQ(solve::SolveOptions{}.max_iterations, Options{}.max_iterations);
   EXPECT_EQ(stats::TestingOptions{}.alpha, Options{}.alpha);
