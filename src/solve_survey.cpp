@@ -197,6 +197,24 @@ std::vector<Finding> undetermined_findings(model::Network const& net,
       if (++stations > kNamedOwners) continue;
       f.subject = Finding::Subject::station;
       f.values = {{"markers_seen", static_cast<double>(markers_seen[index].size())}};
+      // Markers on one line leave the station free to turn about it: say which line.
+      auto const& seen = markers_seen[index];
+      if (seen.size() >= 2) {
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (auto const& m : seen) mean += m;
+        mean /= static_cast<double>(seen.size());
+        Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+        for (auto const& m : seen) scatter += (m - mean) * (m - mean).transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> const eig(scatter);
+        // On a line when the spread across it is below 1 % of the spread along it.
+        bool const line = eig.eigenvalues()[1] <= 1e-4 * eig.eigenvalues()[2];
+        f.values.emplace_back("markers_on_a_line", line ? 1.0 : 0.0);
+        if (line) {
+          // Within 1° of the vertical (the marker frame's z).
+          f.values.emplace_back("line_vertical",
+                                std::abs(eig.eigenvectors().col(2).z()) > std::cos(kPi / 180.0) ? 1.0 : 0.0);
+        }
+      }
     } else if (owner == Owner::point) {
       if (++points > kNamedOwners) continue;
       PointCounts const& c = counts[index];

@@ -21,6 +21,7 @@ leverarm_test(unit_tests
   unit/angle_frames_test.cpp
   unit/observation_equations_test.cpp
   unit/reader_test.cpp
+  unit/hardening_test.cpp
   unit/adjustment_test.cpp
   unit/stats_test.cpp
   unit/defects_test.cpp

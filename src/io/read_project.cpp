@@ -68,7 +68,7 @@ class Reader {
 
   static std::string text_of(yaml::Node const& node) {
     if (node.IsScalar()) return node.Scalar();
-    if (node.IsNull()) return "~";
+    if (node.IsNull()) return node.Scalar().empty() ? "nothing" : node.Scalar();
     if (node.IsSequence()) return "a list";
     if (node.IsMap()) return "a mapping";
     return "nothing";
@@ -312,7 +312,7 @@ Pointing read_pointing(Reader const& r, yaml::Node const& row, AngleUnit unit, s
     distance = &row["distance"], direction = &row["direction"], zenith = &row["zenith"];
     hdist = &row["hdist"], dh = &row["dh"];
     // A row's accuracy or correction belongs to a value of that row.
-    auto for_value = [&](char const* key, char const* value_key) {
+    auto for_value = [&](char const* key, char const* value_key) -> yaml::Node const& {
       yaml::Node const& n = row[key];
       if (n && (!row[value_key] || row[value_key].IsNull()))
         r.fail(n, fmt::format("{}: `{}` is given but the row has no `{}`; remove it or add the {}", what, key,

@@ -25,7 +25,7 @@ Node const& Node::operator[](std::string_view key) const {
 
 class Builder {
  public:
-  Builder(std::string const& text, std::string source) : source_(std::move(source)) {
+  Builder(std::string const& text, std::string source) : text_(text), source_(std::move(source)) {
     yaml_parser_initialize(&parser_);
     yaml_parser_set_input_string(&parser_, reinterpret_cast<unsigned char const*>(text.data()), text.size());
   }
@@ -89,6 +89,9 @@ class Builder {
       std::string message = "YAML syntax error: ";
       message += parser_.problem ? parser_.problem : "malformed YAML";
       if (parser_.context) message += std::string(" (") + parser_.context + ")";
+      // libyaml's words for a tab in the indentation do not say so.
+      if (tab_indented(parser_.problem_mark.line))
+        message = "a tab indents this line: YAML indents with spaces only (replace the tab by spaces)";
       throw InputError({source_, static_cast<int>(parser_.problem_mark.line) + 1,
                         static_cast<int>(parser_.problem_mark.column) + 1},
                        message);
@@ -136,8 +139,14 @@ class Builder {
         anchor = reinterpret_cast<char const*>(ev.data.mapping_start.anchor);
         std::string const name = anchor ? anchor : "";
         for (Event key = next(); key.get().type != YAML_MAPPING_END_EVENT; key = next()) {
+          yaml_mark_t const key_end = key.get().end_mark;
           Node k = node(std::move(key));
           Node v = node(next());
+          // An empty value (`frame:`) is where its key ends, not at the next line's token.
+          if (v.IsNull() && v.text_.empty() && v.line_ > static_cast<int>(key_end.line) + 1) {
+            v.line_ = static_cast<int>(key_end.line) + 1;
+            v.column_ = static_cast<int>(key_end.column) + 2;
+          }
           n.entries_.emplace_back(std::move(k), std::move(v));
         }
         if (!name.empty()) anchors_[name] = n;
@@ -150,7 +159,22 @@ class Builder {
     return n;
   }
 
+  // Whether line `line` (0-based) has a tab before its first other character.
+  [[nodiscard]] bool tab_indented(std::size_t line) const {
+    std::size_t start = 0;
+    for (std::size_t l = 0; l < line && start != std::string::npos; ++l) {
+      start = text_.find('\n', start);
+      if (start != std::string::npos) ++start;
+    }
+    if (start == std::string::npos) return false;
+    for (std::size_t i = start; i < text_.size() && (text_[i] == ' ' || text_[i] == '\t'); ++i) {
+      if (text_[i] == '\t') return true;
+    }
+    return false;
+  }
+
   yaml_parser_t parser_{};
+  std::string const& text_;
   std::string source_;
   std::map<std::string, Node> anchors_;
 };

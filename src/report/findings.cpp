@@ -44,7 +44,15 @@ std::string undetermined(Finding const& f, model::Network const& net) {
           seen == 0.0 ? "it sees no marker with a direction"
           : seen == 1.0
               ? "it sees one marker (or several at the same place); it needs two at different places"
-              : "its markers do not fix it (are they in one line with the station?)";
+          : f.value("markers_on_a_line").value_or(0.0) > 0.0
+              ? (f.value("line_vertical").value_or(0.0) > 0.0
+                     ? "its markers lie on one vertical line, and the station can turn about it unseen; "
+                       "observe "
+                       "a marker off that line"
+                     : "its markers lie on one line, and the station can turn about it unseen; observe a "
+                       "marker "
+                       "off that line")
+              : "its markers do not fix it: observe more markers, spread around the station's view";
       std::string const what = component_words(f.components, true);
       return fmt::format("station {}: its {} {} not determined: {}", net.stations()[f.index].name, what,
                          what.find(" and ") != std::string::npos ? "are" : "is", reason);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string_view>
 
+#include "leverarm/core/text.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/version.hpp"
 
@@ -134,7 +135,7 @@ std::string result_to_json(Result const& result) {
   j.key("name").string("leverarm");
   j.key("version").string(kVersion);
   j.end_object();
-  j.key("input").string(survey.source);
+  j.key("input").string(printable(survey.source, 0));  // a path need not be UTF-8
   j.key("angle_unit").string(name(unit));
   j.key("frame").string(name(survey.frame));
   j.key("converged").boolean(usable);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "leverarm/core/text.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/version.hpp"
 
@@ -28,10 +29,10 @@ std::string fmt_opt(std::optional<double> const& v, char const* spec) {
 }
 
 void header(std::string& out, Result const& r) {
-  out +=
-      fmt::format("leverarm {} — {}\n", kVersion, r.survey.title.empty() ? r.survey.source : r.survey.title);
-  out += fmt::format("input {}; angles in {}; marker frame {}; ", r.survey.source, name(r.survey.angle_unit),
-                     name(r.survey.frame));
+  out += fmt::format("leverarm {} — {}\n", kVersion,
+                     printable(r.survey.title.empty() ? r.survey.source : r.survey.title, 0));
+  out += fmt::format("input {}; angles in {}; marker frame {}; ", printable(r.survey.source, 0),
+                     name(r.survey.angle_unit), name(r.survey.frame));
   char const* const names[] = {"least squares", "least squares with iterative data snooping",
                                "Huber M-estimator", "Danish method"};
   char const* est = names[static_cast<int>(r.survey.options.estimator)];

@@ -1,0 +1,201 @@
+// Issue 8: what cannot be trusted is refused at the reader, with the key's file:line:column and
+// the accepted range or the fix; names and text are checked; nothing crashes or says exit 4.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "leverarm/core/text.hpp"
+#include "leverarm/io/read_project.hpp"
+#include "leverarm/report/findings.hpp"
+#include "leverarm/solve_survey.hpp"
+
+namespace leverarm {
+namespace {
+
+// Lines 1–20; every case below edits one of them.
+std::string const kBase = R"(format: leverarm/1
+angle_unit: deg
+instrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: 1}
+markers:
+  A: [0, 0, 0]
+  B: {xyz: [1, 0, 0], sigma_mm: 0.5}
+  C: [0, 1, 0]
+targets:
+  R: ~
+stations:
+  - name: S1
+    approx: [0, -10, -1]
+    observations:
+      - [A, 10.0, 0.0, 95.0]
+      - [B, 10.05, 5.7, 95.0]
+      - {target: R, distance: 10.2, direction: 3.0, zenith: 80.0, prism_constant_mm: -17.5}
+      - [C, 11.0, 0.1, 95.0]
+tilt: {roll: 0.1, pitch: -0.2, sigma: 0.01}
+imu: {rpy: [0, 0, 180]}
+options: {alpha: 0.001, power: 0.8}
+)";
+
+struct Refusal {
+  int line = 0;
+  std::string message;
+};
+
+// Replaces `from` by `to` in kBase and returns where and why the reader refused it.
+Refusal refusal(std::string const& from, std::string const& to) {
+  std::string text = kBase;
+  auto const at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  try {
+    (void)io::parse_project(text, "edge.yaml");
+  } catch (InputError const& e) {
+    EXPECT_EQ(e.where().file, "edge.yaml");
+    return {e.where().line, e.message()};
+  }
+  ADD_FAILURE() << "accepted: " << to;
+  return {};
+}
+
+TEST(Hardening, TheBaseFileIsAccepted) { EXPECT_NO_THROW((void)io::parse_project(kBase, "edge.yaml")); }
+
+TEST(Hardening, EveryNumberIsRangeCheckedWhereItIs) {
+  struct Case {
+    std::string from, to;
+    int line;
+    std::string words;
+  };
+  std::vector<Case> const cases = {
+      {"alpha: 0.001", "alpha: 1e-17", 20,
+       "options alpha: 1e-17 is outside the accepted range: from 1e-09 to 0.5"},
+      {"alpha: 0.001", "alpha: 1e-300", 20, "options alpha: 1e-300 is outside"},
+      {"power: 0.8", "power: 0.0005", 20, "options power 0.0005 must exceed alpha 0.001"},
+      {"distance_mm: 1,", "distance_mm: 1e-300,", 3,
+       "instrument.distance_mm: 1e-300 is outside the accepted range: 0, or from 0.001 to 1000 mm"},
+      {"direction_arcsec: 1,", "direction_arcsec: 1e300,", 3,
+       "instrument.direction_arcsec: 1e300 is outside"},
+      {"sigma_mm: 0.5", "sigma_mm: 1e300", 6, "marker B sigma_mm: 1e300 is outside"},
+      {"sigma: 0.01", "sigma: 1e-300", 18, "tilt sigma: 1e-300 is outside"},
+      {"roll: 0.1", "roll: 120", 18, "tilt roll: 120 is outside the accepted range: from -90 to 90 deg"},
+      {"rpy: [0, 0, 180]", "rpy: [0, 0, 1e20]", 19,
+       "imu rpy: 1e20 is outside the accepted range: from -720 to 720 deg"},
+      // A denormal is a number, and too small for a standard deviation.
+      {"prism_constant_mm: -17.5}", "prism_constant_mm: -17.5, sigma_distance_mm: 1e-310}", 16,
+       "sigma_distance_mm: 1e-310 is outside the accepted range: from 0.001 to 1000 mm"},
+      {"prism_constant_mm: -17.5}", "prism_constant_mm: -17.5, sigma_distance_mm: 1e400}", 16,
+       "sigma_distance_mm: 1e400 is too large to be a number here"},
+      {"prism_constant_mm: -17.5", "prism_constant_mm: -7000", 16, "prism_constant_mm: -7000 is outside"},
+      // A constant that makes the distance negative (was a crash once: a dangling reference).
+      {"distance: 10.2,", "distance: 0.01,", 16,
+       "prism constant -17.5 mm makes the distance 0.01 m negative"},
+      {"distance: 10.2, ", "", 16, "`prism_constant_mm` is given but the row has no `distance`"},
+      {"prism_constant_mm: -17.5}", "sigma_zenith_arcsec: 2}", -1, ""},  // accepted: the row has a zenith
+  };
+  for (Case const& c : cases) {
+    if (c.line < 0) {
+      std::string text = kBase;
+      text.replace(text.find(c.from), c.from.size(), c.to);
+      EXPECT_NO_THROW((void)io::parse_project(text, "edge.yaml")) << c.to;
+      continue;
+    }
+    Refusal const r = refusal(c.from, c.to);
+    EXPECT_EQ(r.line, c.line) << c.to << ": " << r.message;
+    EXPECT_NE(r.message.find(c.words), std::string::npos) << c.to << ": " << r.message;
+  }
+}
+
+TEST(Hardening, NamesAreCheckedAndEchoedSafely) {
+  Refusal const line_break = refusal("  R: ~", "  \"R\\nFAKE: all tests passed\": ~");
+  EXPECT_EQ(line_break.line, 9);
+  EXPECT_NE(line_break.message.find("target name 'R\\nFAKE: all tests passed' holds a control character"),
+            std::string::npos)
+      << line_break.message;
+  EXPECT_EQ(line_break.message.find('\n'), std::string::npos);
+  std::string const huge(100000, 'Q');
+  Refusal const long_name = refusal("[C, 11.0", "[" + huge + ", 11.0");
+  EXPECT_EQ(long_name.line, 17);
+  EXPECT_NE(long_name.message.find("is 100000 characters long; names have at most 100"), std::string::npos);
+  EXPECT_LT(long_name.message.size(), 300u) << "the name is cut in the message";
+}
+
+TEST(Hardening, DuplicatesAreNamedWithTheRightWords) {
+  EXPECT_NE(refusal("  R: ~", "  R: ~\n  R: ~").message.find("target 'R' is defined twice (first at line 9)"),
+            std::string::npos);
+  EXPECT_NE(refusal("  R: ~", "  R: ~\n  A: ~").message.find("'A' is both a marker and a target"),
+            std::string::npos);
+  std::string const sensors = "sensors:\n  GNSS: {point: R}\n  GNSS: {point: A}\n";
+  Refusal const twice = refusal("options:", sensors + "options:");
+  EXPECT_EQ(twice.line, 22);
+  EXPECT_NE(twice.message.find("sensor 'GNSS' is defined twice (first at line 21)"), std::string::npos)
+      << twice.message;
+  EXPECT_NE(refusal("options:", "---\noptions:").message.find("a second YAML document"), std::string::npos);
+}
+
+TEST(Hardening, TextAndSyntaxMessagesSayWhatIsInTheFile) {
+  Refusal const tab = refusal("  C: [0, 1, 0]", "\tC: [0, 1, 0]");
+  EXPECT_EQ(tab.line, 7);
+  EXPECT_NE(tab.message.find("a tab indents this line"), std::string::npos) << tab.message;
+  Refusal const latin1 = refusal("  C: [0, 1, 0]", "  C\xB0: [0, 1, 0]");
+  EXPECT_EQ(latin1.line, 7);
+  EXPECT_NE(latin1.message.find("byte 0xB0 is not UTF-8 text"), std::string::npos) << latin1.message;
+  Refusal const grad = refusal("angle_unit: deg", "angle_unit: grad");
+  EXPECT_NE(grad.message.find("did you mean 'gon'?"), std::string::npos) << grad.message;
+  Refusal const empty = refusal("angle_unit: deg", "angle_unit:");
+  EXPECT_EQ(empty.line, 2);
+  EXPECT_NE(empty.message.find("got nothing"), std::string::npos) << empty.message;
+}
+
+TEST(Hardening, PerStationInstrumentNeedsNoTopLevelOne) {
+  std::string const top = "instrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: 1}\n";
+  std::string text = kBase;
+  text.erase(text.find(top), top.size());
+  text.insert(text.find("    approx:"), "    " + top);
+  Survey const s = io::parse_project(text, "edge.yaml");
+  EXPECT_FALSE(s.instrument.distance_m.has_value());
+  EXPECT_TRUE(s.stations[0].accuracy.distance_m.has_value());
+  EXPECT_TRUE(solve_survey(s).usable());
+}
+
+TEST(Hardening, MarkersOnAVerticalLineAreNamedSo) {
+  std::string const text = R"(format: leverarm/1
+angle_unit: deg
+instrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: 1}
+markers:
+  A: [0, 0, 0]
+  B: [0, 0, -0.5]
+  C: [0, 0, -1.0]
+targets:
+  T: ~
+stations:
+  - name: S
+    observations:
+      - [A, 5.0, 10, 90]
+      - [B, 5.02, 10, 84.3]
+      - [C, 5.1, 10, 78.7]
+      - [T, 5.5, 20, 80]
+)";
+  Result const r = solve_survey(io::parse_project(text, "vertical.yaml"));
+  ASSERT_FALSE(r.usable());
+  EXPECT_EQ(r.exit_code(), 3);
+  std::string all;
+  for (std::string const& line : report::describe(r.problems, r.network)) all += line + "\n";
+  EXPECT_NE(all.find("its markers lie on one vertical line, and the station can turn about it"),
+            std::string::npos)
+      << all;
+}
+
+TEST(Text, Utf8ControlCharactersAndCutting) {
+  EXPECT_FALSE(invalid_utf8("plain, é, µ, ° and 漢字").has_value());
+  EXPECT_EQ(invalid_utf8("ab\xE9"), 2u);            // Latin-1
+  EXPECT_EQ(invalid_utf8("\xC0\xAF"), 0u);          // overlong '/'
+  EXPECT_EQ(invalid_utf8("x\xED\xA0\x80"), 1u);     // a surrogate
+  EXPECT_EQ(invalid_utf8("\xF4\x90\x80\x80"), 0u);  // above U+10FFFF
+  EXPECT_EQ(control_character("a\tb", true), std::nullopt);
+  EXPECT_EQ(control_character("a\tb", false), 1u);
+  EXPECT_EQ(control_character("a\xC2\x85", false), 1u);  // U+0085, next line
+  EXPECT_EQ(printable("a\nb\x1b[31m"), "a\\nb\\x1B[31m");
+  EXPECT_EQ(printable("\xFFok"), "\\xFFok");
+  EXPECT_EQ(printable(std::string(100, 'x'), 10), "xxxxxxxxxx… (100 bytes in all)");
+}
+
+}  // namespace
+}  // namespace leverarm
