@@ -245,7 +245,9 @@ std::vector<Finding> undetermined_findings(model::Network const& net,
 std::vector<Finding> failure_findings(model::Network const& net, solve::Summary const& summary,
                                       std::vector<Finding> const& hints) {
   std::vector<Finding> out;
-  if (summary.termination != solve::Termination::rank_deficient) {
+  if (summary.termination == solve::Termination::too_large) {
+    out.push_back({FindingKind::too_large, Finding::Subject::none, 0, {}, {}, {}, summary.message});
+  } else if (summary.termination != solve::Termination::rank_deficient) {
     out.push_back({FindingKind::not_converged, Finding::Subject::none, 0, {}, {}, {}, summary.message});
   } else {
     std::vector<std::pair<OwnerKey, std::vector<int>>> owners;

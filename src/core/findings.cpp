@@ -20,6 +20,8 @@ char const* name(FindingKind kind) {
       return "poorly_controlled";
     case FindingKind::snooping_stopped:
       return "snooping_stopped";
+    case FindingKind::too_large:
+      return "too_large";
   }
   return "?";
 }

@@ -112,6 +112,7 @@ std::string describe(Finding const& f, model::Network const& net) {
     case FindingKind::undetermined:
       return undetermined(f, net);
     case FindingKind::not_converged:
+    case FindingKind::too_large:
       return f.message;
     case FindingKind::not_placed:
       if (f.subject == Finding::Subject::station) {

@@ -18,6 +18,8 @@ char const* name(Termination termination) {
       return "rank deficient";
     case Termination::diverged:
       return "diverged";
+    case Termination::too_large:
+      return "too large";
   }
   return "?";
 }
@@ -67,6 +69,8 @@ Factored factorize(model::Network const& net, Elimination const& elim, model::Li
   for (PointFactor const& p : f.normal.points) f.points_determined &= p.null_directions.empty();
   f.solver = make_linear_solver(*elim.pattern);
   f.reduced_determined = f.solver->factorize(f.normal.S.scaled(f.scale), tolerance);
+  // The unscaled matrix is needed again only to name a defect: free it now (memory, kMaxReducedBytes).
+  if (f.ok()) f.normal.S = ReducedMatrix();
   return f;
 }
 
@@ -233,6 +237,15 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   auto const shared_elim =
       std::make_shared<Elimination const>(Elimination::of(network, options.reduced_storage));
   Elimination const& elim = *shared_elim;
+  if (double const bytes = reduced_bytes(*elim.pattern); bytes > kMaxReducedBytes) {
+    adj.summary.termination = Termination::too_large;
+    adj.summary.message = fmt::format(
+        "the stations and shared points form a reduced system of {} unknowns ({}) that would need {:.1f} GB, "
+        "more than leverarm's limit of {:.0f} GB: split the survey into parts that share fewer stations",
+        elim.pattern->dim, elim.pattern->sparse ? "sparse" : "every station coupled to most others",
+        bytes / 1e9, kMaxReducedBytes / 1e9);
+    return adj;
+  }
 
   // f(x), v, P and vᵀPv (Eq. M16); the Jacobian only where a step is taken.
   struct State {
@@ -379,13 +392,13 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   if (converged) {
     // Covariance at the solution (Eq. M21): the reduced inverse Q_ss = D (D S D)⁻¹ D and the point
     // factors; the blocks are formed on demand (Eqs. M21a–M21c).
-    Factored const f = factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
+    Factored f = factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
     if (!f.ok()) {
       undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
       finish(Termination::rank_deficient, "the normal matrix became singular at the solution");
     } else {
       adj.covariance =
-          std::make_shared<Covariance const>(network, shared_elim, f.normal, f.solver->inverse(f.scale));
+          std::make_shared<Covariance const>(network, shared_elim, f.normal, f.solver->take_inverse(f.scale));
     }
   }
   adj.linearization = std::make_shared<model::Linearization const>(std::move(state.lin));
@@ -409,7 +422,7 @@ Adjustment reweighted(model::Network const& network, Adjustment const& adjustmen
   adj.active = (factor.array() > 0.0).count();
   adj.dof = adj.active - static_cast<Eigen::Index>(network.parameter_count());
   Eigen::VectorXd const w = factor.cwiseQuotient(lin.sigma.cwiseProduct(lin.sigma));
-  Factored const f = factorize(network, elim, lin, v0, w, 0.0, options.rank_tolerance);
+  Factored f = factorize(network, elim, lin, v0, w, 0.0, options.rank_tolerance);
   if (!f.ok()) {
     undetermined_parameters(network, elim, f, options.rank_tolerance, adj.summary);
     adj.summary.termination = Termination::rank_deficient;
@@ -431,9 +444,18 @@ Adjustment reweighted(model::Network const& network, Adjustment const& adjustmen
   adj.summary.termination = Termination::converged;
   adj.summary.message = "one Gauss-Newton step with new weights";
   adj.covariance =
-      std::make_shared<Covariance const>(network, shared_elim, f.normal, f.solver->inverse(f.scale));
+      std::make_shared<Covariance const>(network, shared_elim, f.normal, f.solver->take_inverse(f.scale));
   adj.linearization = shared;
   return adj;
+}
+
+double reduced_bytes(ReducedPattern const& pattern) {
+  auto const m = static_cast<double>(pattern.dim);
+  // Dense: S and its scaled factor at once. Sparse: S's pattern and values, L, and Z on L's pattern
+  // (a value and an index each).
+  if (!pattern.sparse) return 2.0 * m * m * sizeof(double);
+  return 12.0 * static_cast<double>(pattern.zero.nonZeros()) +
+         3.0 * 12.0 * static_cast<double>(pattern.factor_nonzeros);
 }
 
 }  // namespace leverarm::solve

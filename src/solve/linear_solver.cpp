@@ -58,14 +58,16 @@ Eigen::MatrixXd DenseCholesky::solve(Eigen::MatrixXd const& B) const {
   return X;
 }
 
-ReducedInverse DenseCholesky::inverse(Eigen::VectorXd const& scale) const {
+ReducedInverse DenseCholesky::take_inverse(Eigen::VectorXd const& scale) {
   auto const m = L_.rows();
 #ifdef LEVERARM_HAVE_LAPACKE
   if (m >= kLapackFrom) {
-    Eigen::MatrixXd inv = L_;
+    Eigen::MatrixXd inv = std::move(L_);
     LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), inv.data(), static_cast<lapack_int>(m));
     inv.triangularView<Eigen::StrictlyUpper>() = inv.transpose();
-    return ReducedInverse(scale.asDiagonal() * inv * scale.asDiagonal());
+    inv.array().colwise() *= scale.array();  // D inv D in place
+    inv.array().rowwise() *= scale.transpose().array();
+    return ReducedInverse(std::move(inv));
   }
 #endif
   // (L Lᵀ)⁻¹ = L⁻ᵀ L⁻¹: one triangular inverse and one symmetric product (≈ 2m³/3 flops).
@@ -160,7 +162,7 @@ Eigen::MatrixXd SparseCholesky::solve(Eigen::MatrixXd const& B) const {
   return permuted_solve(llt_.matrixL().nestedExpression(), *pattern_, B, Eigen::VectorXd());
 }
 
-ReducedInverse SparseCholesky::inverse(Eigen::VectorXd const& scale) const {
+ReducedInverse SparseCholesky::take_inverse(Eigen::VectorXd const& scale) {
   return ReducedInverse(pattern_, llt_.matrixL().nestedExpression(), scale);
 }
 

@@ -22,6 +22,7 @@ enum class FindingKind {
   many_outliers,      ///< values flagged, tested: too many w-tests fail for blunders (M31)
   poorly_controlled,  ///< observations with redundancy below 0.1 (M34)
   snooping_stopped,   ///< removing `observations[0]` would leave the adjustment unusable (M36)
+  too_large,          ///< the survey needs more memory than the limit; `message` says how much
 };
 /// "undetermined", "not_converged", ... as in the JSON `findings[].kind`.
 [[nodiscard]] char const* name(FindingKind kind);

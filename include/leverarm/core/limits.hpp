@@ -13,7 +13,9 @@ struct Range {
   double low = 0.0;
   double high = 0.0;
   bool zero = false;  ///< 0 is accepted too (an accuracy term that is not used)
-  [[nodiscard]] constexpr bool contains(double v) const { return (zero && v == 0.0) || (v >= low && v <= high); }
+  [[nodiscard]] constexpr bool contains(double v) const {
+    return (zero && v == 0.0) || (v >= low && v <= high);
+  }
 };
 
 // Standard deviations. 1 µm is a laser tracker's; a metre or a degree is no longer a measurement.

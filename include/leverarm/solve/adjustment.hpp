@@ -34,7 +34,14 @@ enum class Termination {
   max_iterations,  ///< not converged within SolveOptions::max_iterations; x is the last iterate
   rank_deficient,  ///< the normal matrix is singular: Summary::undetermined names what
   diverged,        ///< no damped step reduced the cost, or the cost became non-finite
+  too_large,       ///< the reduced system would need more memory than kMaxReducedBytes
 };
+
+/// The most memory the reduced system's factorization may take (dense: two m × m matrices at
+/// once; sparse: the pattern, the factor and its selected inverse). 1 GiB: issue 8's bound.
+inline constexpr double kMaxReducedBytes = 1024.0 * 1024.0 * 1024.0;
+/// The predicted peak memory of the reduced system of `pattern`, in bytes.
+[[nodiscard]] double reduced_bytes(ReducedPattern const& pattern);
 [[nodiscard]] char const* name(Termination termination);
 
 struct IterationRecord {

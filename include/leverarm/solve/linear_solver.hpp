@@ -64,8 +64,9 @@ class LinearSolver {
   [[nodiscard]] virtual double smallest_pivot() const = 0;
   /// S̃⁻¹·B after a successful factorize().
   [[nodiscard]] virtual Eigen::MatrixXd solve(Eigen::MatrixXd const& B) const = 0;
-  /// Q_ss = D S̃⁻¹ D after a successful factorize() (S̃ = D S D).
-  [[nodiscard]] virtual ReducedInverse inverse(Eigen::VectorXd const& scale) const = 0;
+  /// Q_ss = D S̃⁻¹ D after a successful factorize() (S̃ = D S D), formed in the factor's own
+  /// storage: the solver is spent afterwards (memory: one m × m matrix, not three).
+  [[nodiscard]] virtual ReducedInverse take_inverse(Eigen::VectorXd const& scale) = 0;
 };
 
 /// The solver for a pattern's storage.
@@ -77,7 +78,7 @@ class DenseCholesky final : public LinearSolver {
   bool factorize(ReducedMatrix S, double min_pivot) override;
   [[nodiscard]] double smallest_pivot() const override { return smallest_pivot_; }
   [[nodiscard]] Eigen::MatrixXd solve(Eigen::MatrixXd const& B) const override;
-  [[nodiscard]] ReducedInverse inverse(Eigen::VectorXd const& scale) const override;
+  [[nodiscard]] ReducedInverse take_inverse(Eigen::VectorXd const& scale) override;
 
  private:
   Eigen::MatrixXd L_;  // lower triangle holds the factor
@@ -90,7 +91,7 @@ class SparseCholesky final : public LinearSolver {
   bool factorize(ReducedMatrix S, double min_pivot) override;
   [[nodiscard]] double smallest_pivot() const override { return smallest_pivot_; }
   [[nodiscard]] Eigen::MatrixXd solve(Eigen::MatrixXd const& B) const override;
-  [[nodiscard]] ReducedInverse inverse(Eigen::VectorXd const& scale) const override;
+  [[nodiscard]] ReducedInverse take_inverse(Eigen::VectorXd const& scale) override;
 
  private:
   std::shared_ptr<ReducedPattern const> pattern_;
