@@ -95,7 +95,9 @@ void compute_sensors(Result& result) {
         result.imu_R_marker * (net.point_position(adj.x, *p) - survey.imu.origin_m) + sensor.offset_imu_m;
     if (auto const q = net.points()[*p].parameter_block) {
       Eigen::Matrix3d const cov_marker = adj.covariance->block(*q, *q);
-      s.cov_apriori_imu = result.imu_R_marker * cov_marker * result.imu_R_marker.transpose();  // Eq. M38
+      Eigen::Matrix3d const cov =
+          result.imu_R_marker * cov_marker * result.imu_R_marker.transpose();  // Eq. M38
+      s.cov_apriori_imu = 0.5 * (cov + cov.transpose());  // symmetric to the last digit, as printed
     }
   }
 

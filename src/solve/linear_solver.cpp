@@ -13,9 +13,24 @@
 #include <lapacke.h>
 #endif
 
+// OpenBLAS's thread count, when the BLAS is OpenBLAS (a weak symbol: absent with another BLAS).
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+
 namespace leverarm::solve {
 
 namespace {
+
+// One BLAS thread: a threaded dgemm sums in an order that depends on the thread count, so the
+// last digits of every result would too (issue 8: the same input gives byte-identical output on
+// any machine setting). Measured, the second thread gained 10 % at order 2 000 and spun a core.
+[[maybe_unused]] void single_threaded_blas() {
+  static bool const once = [] {
+    if (openblas_set_num_threads) openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)once;
+}
+
 // Below this order Eigen's Cholesky and inverse are as fast as LAPACK's (measured on this
 // machine class: 64: 79 vs 83 µs; 128: 529 vs 292 µs; docs/performance.md), without its threads.
 [[maybe_unused]] constexpr Eigen::Index kLapackFrom = 96;
@@ -35,6 +50,7 @@ bool DenseCholesky::factorize(ReducedMatrix S, double min_pivot) {
   bool ok = true;
 #ifdef LEVERARM_HAVE_LAPACKE
   if (m >= kLapackFrom) {
+    single_threaded_blas();
     // LAPACK's blocked right-looking Cholesky (OpenBLAS kernels for the machine's vector units).
     ok = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), L_.data(),
                         static_cast<lapack_int>(m)) == 0;

@@ -12,6 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "leverarm/io/write_project.hpp"
+#include "support/synthetic_network.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -315,4 +318,31 @@ TEST(Files, TextIsUtf8AtFileLineColumn) {
   EXPECT_EQ(bom.exit_code, 1) << bom.err;
 }
 
+// Issue 8: the same input gives byte-identical JSON and reports, run after run and for any BLAS
+// thread count (50 stations: a reduced system of 200, factorized by LAPACK with threads).
+TEST(Determinism, SameInputSameBytesForAnyThreadCount) {
+  leverarm::test::NetworkSize size;
+  size.stations = 50;
+  size.fixed = 60;
+  size.unknown = 15;
+  size.k = 12;
+  size.m = 6;
+  size.side_m = 80.0;
+  fs::path const input = write(
+      "determinism.yaml",
+      leverarm::io::write_project(leverarm::test::make_synthetic_network(size), leverarm::AngleUnit::gon));
+  std::string first_json, first_report;
+  for (std::string const threads : {"", "OPENBLAS_NUM_THREADS=1", "OPENBLAS_NUM_THREADS=2", ""}) {
+    fs::path const json = scratch() / "determinism.json";
+    CliRun const r = run_with(threads, "solve " + input.string() + " --json " + json.string());
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+    if (first_json.empty()) {
+      first_json = slurp(json);
+      first_report = r.out;
+      continue;
+    }
+    EXPECT_EQ(slurp(json), first_json) << threads;
+    EXPECT_EQ(r.out, first_report) << threads;
+  }
+}
 }  // namespace

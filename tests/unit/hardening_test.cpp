@@ -8,6 +8,7 @@
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "support/synthetic_network.hpp"
 
 namespace leverarm {
 namespace {
@@ -195,6 +196,32 @@ TEST(Text, Utf8ControlCharactersAndCutting) {
   EXPECT_EQ(printable("a\nb\x1b[31m"), "a\\nb\\x1B[31m");
   EXPECT_EQ(printable("\xFFok"), "\\xFFok");
   EXPECT_EQ(printable(std::string(100, 'x'), 10), "xxxxxxxxxx… (100 bytes in all)");
+}
+
+}  // namespace
+}  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+TEST(Hardening, AReducedSystemBeyondTheMemoryLimitIsRefusedBeforeNumerics) {
+  // 1 500 stations that all share points: a dense reduced system of order 6 000, 1.4 GB at its
+  // peak (it took 135 s and 1.5 GB before this limit).
+  test::NetworkSize size;
+  size.stations = 1500;
+  size.fixed = 200;
+  size.unknown = 100;
+  size.k = 4;
+  size.m = 20;
+  size.side_m = 100.0;
+  Result const r = solve_survey(test::make_synthetic_network(size));
+  EXPECT_EQ(r.exit_code(), 3);
+  EXPECT_EQ(r.adjustment.summary.termination, solve::Termination::too_large);
+  ASSERT_FALSE(r.problems.empty());
+  EXPECT_EQ(r.problems[0].kind, FindingKind::too_large);
+  EXPECT_NE(r.problems[0].message.find("reduced system of 6000 unknowns"), std::string::npos)
+      << r.problems[0].message;
+  EXPECT_NE(r.problems[0].message.find("more than leverarm's limit of 1 GB"), std::string::npos);
 }
 
 }  // namespace
