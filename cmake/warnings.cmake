@@ -7,7 +7,13 @@ target_compile_options(leverarm_warnings INTERFACE
   $<$<BOOL:${LEVERARM_WERROR}>:-Werror>)
 
 add_library(leverarm_sanitizers INTERFACE)
-if(LEVERARM_SANITIZE)
+if(LEVERARM_FUZZ)
+  # Coverage for libFuzzer in every library; the fuzz targets link -fsanitize=fuzzer themselves.
+  target_compile_options(leverarm_sanitizers INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+    -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/sanitizer.ignorelist)
+  target_link_options(leverarm_sanitizers INTERFACE -fsanitize=address,undefined)
+elseif(LEVERARM_SANITIZE)
   target_compile_options(leverarm_sanitizers INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(leverarm_sanitizers INTERFACE -fsanitize=address,undefined)

@@ -165,8 +165,11 @@ constexpr std::size_t kNamedOwners = 5;
 // Undetermined owners as findings. What is undetermined comes from the caller (the null space,
 // Eq. M19, or the counts, Eq. M19b); one pass over the observations adds why (markers seen,
 // what the point was observed by).
-std::vector<Finding> undetermined_findings(model::Network const& net,
-                                           std::vector<std::pair<OwnerKey, std::vector<int>>> owners) {
+std::vector<Finding> undetermined_findings(
+    model::Network const& net,
+    std::vector<std::pair<OwnerKey, std::vector<int>>>
+        owners) {  // NOLINT(performance-unnecessary-value-param): `owners` is sorted in place
+
   struct PointCounts {
     double directions = 0, zeniths = 0, distances = 0, stations = 0;
     std::optional<std::size_t> last_station;  // observations come station by station

@@ -126,7 +126,7 @@ class Reader {
 
   /// A name: at most limits::kMaxNameLength characters, no control characters.
   std::string name(yaml::Node const& node, std::string const& what) const {
-    std::string const s = string(node, what);
+    std::string s = string(node, what);
     std::size_t characters = 0;
     for (char c : s) characters += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
     if (characters > limits::kMaxNameLength)
@@ -170,8 +170,8 @@ class Reader {
       std::string const got = node.IsSequence() ? fmt::format("a list of {}", node.size()) : text_of(node);
       fail(node, fmt::format("{}: expected three numbers [x, y, z] in metres, got {}", what, got));
     }
-    Eigen::Vector3d const v(number(node[0], what + " x"), number(node[1], what + " y"),
-                            number(node[2], what + " z"));
+    Eigen::Vector3d v(number(node[0], what + " x"), number(node[1], what + " y"),
+                      number(node[2], what + " z"));
     if (v.cwiseAbs().maxCoeff() > limits::kMaxCoordinate_m) {
       fail(node,
            fmt::format("{}: a coordinate beyond 10 000 km is not a local survey's; are the units metres?",

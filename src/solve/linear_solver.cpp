@@ -186,7 +186,8 @@ ReducedInverse::ReducedInverse(Eigen::MatrixXd Q) : Q_(std::move(Q)) {}
 
 ReducedInverse::ReducedInverse(std::shared_ptr<ReducedPattern const> pattern, Eigen::SparseMatrix<double> L,
                                Eigen::VectorXd scale)
-    : pattern_(std::move(pattern)), L_(std::move(L)), scale_(std::move(scale)) {
+    : pattern_(std::move(pattern)), scale_(std::move(scale)) {
+  L_.swap(L);  // Eigen 3.4's SparseMatrix has no move constructor
   Z_ = selected_inverse(L_);
 }
 

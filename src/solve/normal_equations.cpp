@@ -237,7 +237,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     Tp.topRows(kp) = qr_p.matrixQR().topRows(kp).triangularView<Eigen::Upper>();
     Eigen::Matrix3d const R_pp = Tp.topLeftCorner<3, 3>();
     Eigen::JacobiSVD<Eigen::Matrix3d> const svd_p(R_pp);
-    Eigen::Vector3d const sv_p = svd_p.singularValues();
+    Eigen::Vector3d const& sv_p = svd_p.singularValues();
     std::vector<std::pair<std::size_t, int>> segments;
     for (std::size_t s = 0; s < el.reduced_blocks.size(); ++s)
       segments.emplace_back(*elimination.reduced_offset[el.reduced_blocks[s]],
@@ -346,8 +346,8 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     T.topRows(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
     Eigen::Matrix3d const R_full = T.topLeftCorner(3, 3);
     Eigen::JacobiSVD<Eigen::Matrix3d> const svd(R_full, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Vector3d const sv = svd.singularValues();
-    Eigen::Matrix3d const U = svd.matrixU(), V = svd.matrixV();
+    Eigen::Vector3d const& sv = svd.singularValues();
+    Eigen::Matrix3d const &U = svd.matrixU(), &V = svd.matrixV();
     Eigen::MatrixXd const top = U.transpose() * T.topRightCorner(3, cols - 3);  // rotated [R_ps | y]
     pf.R_pinv.setZero();
     for (int j = 0; j < 3; ++j) {

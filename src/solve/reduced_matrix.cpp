@@ -155,7 +155,7 @@ ReducedPattern ReducedPattern::of(std::vector<int> const& dims, std::vector<std:
     }
   }
   zero.makeCompressed();
-  p.zero = std::move(zero);
+  p.zero.swap(zero);  // Eigen 3.4 has no move assignment for SparseMatrix
   return p;
 }
 

@@ -345,4 +345,21 @@ TEST(Determinism, SameInputSameBytesForAnyThreadCount) {
     EXPECT_EQ(r.out, first_report) << threads;
   }
 }
+
+// Every input that once crashed, hung or misled (found by hand or by scripts/fuzz.sh) keeps its
+// expected exit code: tests/regress/YYYY-MM-DD-what.exitN.yaml.
+TEST(Regress, EveryRecordedInputGivesItsExitCode) {
+  int count = 0;
+  for (auto const& entry : fs::directory_iterator(std::string(LEVERARM_SOURCE_DIR) + "/tests/regress")) {
+    std::string const name = entry.path().filename().string();
+    auto const at = name.rfind(".exit");
+    if (at == std::string::npos) continue;
+    int const expected = std::stoi(name.substr(at + 5));
+    CliRun const r = run("solve " + entry.path().string() + " -q");
+    EXPECT_EQ(r.exit_code, expected) << name << ":\n" << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << name << ":\n" << r.err;
+    ++count;
+  }
+  EXPECT_GE(count, 1);
+}
 }  // namespace

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets and runs each for SECONDS (default 60), seeded with the examples and
+# tests/regress/, at most 1 GB and 10 s per input (issue 8's bounds). A finding is left in
+# build/fuzz/findings/: reproduce it with `leverarm solve FILE`, fix it, and add it to
+# tests/regress/ as YYYY-MM-DD-what.exitN.yaml (N: the exit code it must give).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+cmake --preset fuzz > /dev/null && cmake --build --preset fuzz
+corpus=build/fuzz/corpus/project
+mkdir -p "$corpus" build/fuzz/findings
+build/fuzz/fuzz/project_reader_fuzz -max_total_time="$seconds" -timeout=10 -rss_limit_mb=1024 \
+  -max_len=65536 -print_final_stats=1 -dict=fuzz/project.dict -artifact_prefix=build/fuzz/findings/ \
+  "$corpus" examples examples/simav2022 tests/regress
