@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "leverarm/core/text.hpp"
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/io/write_file.hpp"
 #include "leverarm/report/findings.hpp"
@@ -35,7 +36,15 @@ int run_solve(SolveArgs const& args) {
   std::vector<io::FileIdentity> inputs;
   if (input.identity) inputs.push_back(*input.identity);
   std::optional<io::OutputFile> json_file;
-  if (!args.json.empty()) json_file = io::OutputFile::check(args.json, inputs);
+  if (args.json) {
+    // "--json -q" would otherwise write a file named "-q" and drop the flag.
+    if (args.json->size() > 1 && args.json->front() == '-')
+      throw Error(
+          fmt::format("--json {0}: a file name that starts with '-' looks like an option; give the file "
+                      "name after --json (write ./{0} if that is the name you mean)",
+                      printable(*args.json, 40)));
+    json_file = io::OutputFile::check(*args.json, inputs);
+  }
   Survey survey = io::parse_project(input.text, input.name);
   if (args.estimator) {
     survey.options.estimator = *parse_estimator(*args.estimator);  // CLI11 checked the name

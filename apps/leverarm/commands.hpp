@@ -15,7 +15,7 @@ inline constexpr int kExitInternal = 4;
 
 struct SolveArgs {
   std::string input;
-  std::string json;                      // empty: none; "-": standard output
+  std::optional<std::string> json;       // "-": standard output
   std::optional<std::string> estimator;  // overrides options.estimator
   bool quiet = false;
 };

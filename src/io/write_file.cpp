@@ -136,8 +136,8 @@ OutputFile OutputFile::check(std::string const& path, std::vector<FileIdentity> 
                         shown, via));
     }
     if (S_ISDIR(st.st_mode))
-      throw Error(fmt::format("{}{}: is a folder; give a file name inside it (e.g. {}/result.json)", shown,
-                              via, shown));
+      throw Error(fmt::format("{}{}: is a folder; give a file name inside it (e.g. {})", shown, via,
+                              printable((fs::path(path) / "result.json").string(), 0)));
     if (S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode))
       throw Error(fmt::format("{}{}: is {}; leverarm writes only files, character devices and pipes", shown,
                               via, kind_of(st.st_mode)));

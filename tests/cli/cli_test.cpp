@@ -362,4 +362,19 @@ TEST(Regress, EveryRecordedInputGivesItsExitCode) {
   }
   EXPECT_GE(count, 1);
 }
+
+TEST(Files, AnOptionOrNothingAfterJsonIsNotAFileName) {
+  fs::path const dir = scratch() / "json-args";
+  fs::create_directories(dir);
+  CliRun const option =
+      run_with("cd " + dir.string() + " &&", "solve " + kExamples + "corrected.yaml --json -q");
+  EXPECT_EQ(option.exit_code, 2);
+  EXPECT_NE(option.err.find("--json -q: a file name that starts with '-' looks like an option"),
+            std::string::npos)
+      << option.err;
+  EXPECT_FALSE(fs::exists(dir / "-q"));
+  CliRun const empty = run("solve " + kExamples + "corrected.yaml --json '' -q");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.err.find("an empty output file name"), std::string::npos) << empty.err;
+}
 }  // namespace
