@@ -7,7 +7,7 @@
 namespace leverarm {
 
 std::string SourceLocation::str() const {
-  std::string const name = printable(file, 0);  // a path with control characters or invalid bytes
+  std::string name = printable(file, 0);  // a path with control characters or invalid bytes
   if (line <= 0) return name;
   if (column <= 0) return fmt::format("{}:{}", name, line);
   return fmt::format("{}:{}:{}", name, line, column);

@@ -188,7 +188,6 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
   std::vector<double> total(components.size(), 1.0);
   solve::Adjustment current = adj;
   for (int iteration = 0; iteration < kMaxVceIterations; ++iteration) {
-    std::vector<ObservationTest> const tests = test_observations(current, {});
     Eigen::VectorXd factor = current.factor;
     double largest_change = 0.0;
     for (std::size_t g = 0; g < components.size(); ++g) {
@@ -196,7 +195,10 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
       for (std::size_t i : components[g].members) {
         auto const ii = static_cast<Eigen::Index>(i);
         vtpv += current.weight[ii] * current.residual[ii] * current.residual[ii];
-        r += tests[i].redundancy;
+        // r_i = 1 − p_i a_i Qxx a_iᵀ (Eq. M30), as test_observations computes it; only r is needed here.
+        if (current.factor[ii] <= 0.0) continue;
+        double const q = current.covariance->observation(*current.linearization, i);
+        r += std::clamp(1.0 - current.weight[ii] * q, 0.0, 1.0);
       }
       components[g].redundancy = r;
       // A group with less than one redundant observation cannot estimate its own variance.
