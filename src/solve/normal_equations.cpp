@@ -267,7 +267,10 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
         r0 += ob.rows;
       }
       if (!point_curved) {
-        pf.R_ps = R_pp.transpose().triangularView<Eigen::Lower>().solve(F);
+        // A point seen by no station (a marker known only from its drawing) has no local columns;
+        // Eigen's triangular solve must not be handed an empty right-hand side.
+        pf.R_ps = el.local_dim > 0 ? Eigen::MatrixXd(R_pp.transpose().triangularView<Eigen::Lower>().solve(F))
+                                   : Eigen::MatrixXd(3, 0);
         pf.y = Tp.block<3, 1>(0, 3);
         pf.R_pinv = R_pp.triangularView<Eigen::Upper>().solve(Eigen::Matrix3d::Identity());
         add_gram(ne, pf.R_ps, pf.y, segments, -1.0);
