@@ -96,7 +96,7 @@ std::optional<Pose> fit_rigid(std::vector<Eigen::Vector3d> const& instrument,
     H += (instrument[i] - v_mean) * (marker[i] - m_mean).transpose();
   Eigen::JacobiSVD<Eigen::Matrix3d> const svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   if (svd.singularValues()[1] < kDegenerate * svd.singularValues()[0]) return std::nullopt;
-  Eigen::Matrix3d const U = svd.matrixU(), V = svd.matrixV();
+  Eigen::Matrix3d const &U = svd.matrixU(), &V = svd.matrixV();
   Eigen::Vector3d const signs(1.0, 1.0, (V * U.transpose()).determinant() < 0.0 ? -1.0 : 1.0);
   Eigen::Matrix3d const marker_R_instrument = V * signs.asDiagonal() * U.transpose();
   // instrument_R_marker = Rz(ω)·F·Ry(θ)·Rx(φ) = F·Rz(±ω)·Ry(θ)·Rx(φ): a z-y-x Euler split of F·M.
@@ -131,7 +131,7 @@ std::optional<Pose> fit_resection(std::vector<double> const& directions,
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> const svd(M, Eigen::ComputeFullV);
   // min(k, 4) singular values; a small third one means a second null vector (degenerate).
-  Eigen::VectorXd const singular = svd.singularValues();
+  Eigen::VectorXd const& singular = svd.singularValues();
   if (singular[2] < kDegenerate * singular[0]) return std::nullopt;
   Eigen::Vector4d v = svd.matrixV().col(3);
   double const norm = std::hypot(v[0], v[1]);
@@ -215,6 +215,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
         tilt_known = true;
       } else {
         std::vector<Eigen::Vector3d> level;
+        level.reserve(marker.size());
         for (auto const& m : marker) level.push_back(R() * m);
         fitted = fit_yaw(instrument, level);
         if (!fitted) {
