@@ -64,6 +64,15 @@ void adjust_only(benchmark::State& state, Survey const& survey,
   state.counters["sparse"] = pattern->sparse ? 1.0 : 0.0;
   auto const predicted = solve::Elimination::of(net, solve::ReducedStorage::sparse).pattern;
   state.counters["flop_ratio"] = predicted->dense_flops / predicted->sparse_flops;
+  state.counters["reduced"] = static_cast<double>(predicted->dim);
+  state.counters["fill"] =
+      static_cast<double>(predicted->factor_nonzeros) /
+      (0.5 * static_cast<double>(predicted->dim) * static_cast<double>(predicted->dim + 1));
+}
+
+// Benchmark argument 1: the reduced system dense, 2: sparse.
+solve::ReducedStorage storage(std::int64_t arg) {
+  return arg == 1 ? solve::ReducedStorage::dense : solve::ReducedStorage::sparse;
 }
 
 void BM_NetworkAdjust(benchmark::State& state) {
@@ -83,42 +92,10 @@ BENCHMARK(BM_NetworkAdjustSparse)->DenseRange(0, 1)->Unit(benchmark::kMillisecon
 // adjustment alone with the reduced system dense (1) or sparse (2): the crossover of Eq. M18d.
 void BM_LocalNetworkAdjust(benchmark::State& state) {
   auto const stations = static_cast<int>(state.range(0));
-  test::NetworkSize size{stations, 10 * stations, 2 * stations, 12, 6, 50.0 * std::sqrt(double(stations)),
-                         7,        40.0};
-  model::Network const net = model::Network::from_survey(test::make_synthetic_network(size));
-  Eigen::VectorXd const x0 = solve::initial_values(net).x;
-  solve::SolveOptions options;
-  options.reduced_storage =
-      state.range(1) == 1 ? solve::ReducedStorage::dense : solve::ReducedStorage::sparse;
-  for (auto _ : state) {
-    solve::Adjustment adj = solve::adjust(net, x0, options);
-    benchmark::DoNotOptimize(adj.x.data());
-  }
-  auto const pattern = solve::Elimination::of(net).pattern;
-  state.counters["reduced"] = static_cast<double>(pattern->dim);
-  state.counters["fill"] = static_cast<double>(pattern->factor_nonzeros) /
-                           (0.5 * static_cast<double>(pattern->dim) * static_cast<double>(pattern->dim + 1));
-  state.counters["auto_sparse"] = pattern->sparse ? 1.0 : 0.0;
-  state.counters["flop_ratio"] = pattern->dense_flops / pattern->sparse_flops;
+  test::NetworkSize const size{
+      stations, 10 * stations, 2 * stations, 12, 6, 50.0 * std::sqrt(double(stations)), 7, 40.0};
+  adjust_only(state, test::make_synthetic_network(size), storage(state.range(1)));
 }
-// 200 stations in a 707 m square seeing points within a growing radius: the reduced system goes
-// from sparse to full, and the predicted flop ratio from ~1 000 to 1; where the paths cross.
-void BM_SightCrossover(benchmark::State& state) {
-  test::NetworkSize size{200, 2000, 400, 12, 6, 707.0, 7, static_cast<double>(state.range(0))};
-  model::Network const net = model::Network::from_survey(test::make_synthetic_network(size));
-  Eigen::VectorXd const x0 = solve::initial_values(net).x;
-  solve::SolveOptions options;
-  options.reduced_storage =
-      state.range(1) == 1 ? solve::ReducedStorage::dense : solve::ReducedStorage::sparse;
-  for (auto _ : state) {
-    solve::Adjustment adj = solve::adjust(net, x0, options);
-    benchmark::DoNotOptimize(adj.x.data());
-  }
-  auto const predicted = solve::Elimination::of(net, solve::ReducedStorage::sparse).pattern;
-  state.counters["flop_ratio"] = predicted->dense_flops / predicted->sparse_flops;
-}
-BENCHMARK(BM_SightCrossover)->ArgsProduct({{60, 100, 150, 250}, {1, 2}})->Unit(benchmark::kMillisecond);
-
 BENCHMARK(BM_LocalNetworkAdjust)
     ->ArgsProduct({{50, 100, 200, 400, 800}, {1, 2}})
     ->Unit(benchmark::kMillisecond);

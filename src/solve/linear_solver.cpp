@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 
 #ifdef LEVERARM_HAVE_LAPACKE
@@ -191,30 +192,27 @@ ReducedInverse::ReducedInverse(std::shared_ptr<ReducedPattern const> pattern, Ei
   Z_ = selected_inverse(L_);
 }
 
-bool ReducedInverse::in_pattern(Eigen::Index i, Eigen::Index j) const {
+std::optional<Eigen::Index> ReducedInverse::position(Eigen::Index i, Eigen::Index j) const {
   Eigen::Index const pi = pattern_->permuted_scalar[i], pj = pattern_->permuted_scalar[j];
-  Eigen::Index const r = std::max(pi, pj), c = std::min(pi, pj);
+  Eigen::Index const r = std::max(pi, pj), c = std::min(pi, pj);  // the lower triangle holds Z
   int const* first = Z_.innerIndexPtr() + Z_.outerIndexPtr()[c];
   int const* last = Z_.innerIndexPtr() + Z_.outerIndexPtr()[c + 1];
   int const* it = std::lower_bound(first, last, static_cast<int>(r));
-  return it != last && *it == r;
+  if (it == last || *it != r) return std::nullopt;
+  return it - Z_.innerIndexPtr();
 }
 
 double ReducedInverse::selected(Eigen::Index i, Eigen::Index j) const {
-  Eigen::Index const pi = pattern_->permuted_scalar[i], pj = pattern_->permuted_scalar[j];
-  Eigen::Index const r = std::max(pi, pj), c = std::min(pi, pj);
-  int const* first = Z_.innerIndexPtr() + Z_.outerIndexPtr()[c];
-  int const* last = Z_.innerIndexPtr() + Z_.outerIndexPtr()[c + 1];
-  int const* it = std::lower_bound(first, last, static_cast<int>(r));
-  LEVERARM_ASSERT(it != last && *it == r, "Q_ss outside the factor's pattern");
-  return scale_[i] * Z_.valuePtr()[it - Z_.innerIndexPtr()] * scale_[j];
+  auto const at = position(i, j);
+  LEVERARM_ASSERT(at.has_value(), "Q_ss outside the factor's pattern");
+  return scale_[i] * Z_.valuePtr()[*at] * scale_[j];
 }
 
 Eigen::MatrixXd ReducedInverse::block(Eigen::Index row, Eigen::Index col, int rows, int cols) const {
   if (!pattern_) return Q_.block(row, col, rows, cols);
   Eigen::MatrixXd out(rows, cols);
   // The pattern is block-dense: one scalar tells whether the whole block is in it.
-  if (in_pattern(row, col)) {
+  if (position(row, col)) {
     for (int j = 0; j < cols; ++j)
       for (int i = 0; i < rows; ++i) out(i, j) = selected(row + i, col + j);
     return out;

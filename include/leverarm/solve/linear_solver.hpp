@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -46,7 +47,8 @@ class ReducedInverse {
 
  private:
   [[nodiscard]] double selected(Eigen::Index i, Eigen::Index j) const;
-  [[nodiscard]] bool in_pattern(Eigen::Index i, Eigen::Index j) const;
+  // Where Q_ss(i, j) is held in Z, if it is in the factor's pattern.
+  [[nodiscard]] std::optional<Eigen::Index> position(Eigen::Index i, Eigen::Index j) const;
   Eigen::MatrixXd Q_;
   std::shared_ptr<ReducedPattern const> pattern_;
   Eigen::SparseMatrix<double> L_;  // factor of D S D, permuted
