@@ -28,7 +28,7 @@ struct CliRun {
 };
 
 fs::path scratch() {
-  fs::path const dir = fs::temp_directory_path() / ("leverarm-cli-" + std::to_string(::getpid()));
+  fs::path dir = fs::temp_directory_path() / ("leverarm-cli-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
 }
@@ -48,7 +48,7 @@ CliRun run(std::string const& args) {
 }
 
 fs::path write(std::string const& name, std::string const& text) {
-  fs::path const p = scratch() / name;
+  fs::path p = scratch() / name;
   std::ofstream(p) << text;
   return p;
 }

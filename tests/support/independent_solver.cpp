@@ -58,11 +58,12 @@ IndependentSolution independent_adjustment(Survey const& survey) {
       break;
     }
   }
-  for (auto const& t : survey.targets) x.segment<3>(4 * n_st + 3 * target_index[t.name]) = *t.approx_m;
+  for (auto const& t : survey.targets)
+    x.segment<3>(4 * Eigen::Index{n_st} + 3 * Eigen::Index{target_index[t.name]}) = *t.approx_m;
 
   auto point = [&](Eigen::VectorXd const& xx, std::string const& name) -> Eigen::Vector3d {
     if (fixed.count(name)) return fixed.at(name);
-    return xx.segment<3>(4 * n_st + 3 * target_index.at(name));
+    return xx.segment<3>(4 * Eigen::Index{n_st} + 3 * Eigen::Index{target_index.at(name)});
   };
   // Weighted residuals e_i = (f_i(x) − l_i)/σ_i.
   auto residuals = [&](Eigen::VectorXd const& xx) {
@@ -133,7 +134,8 @@ IndependentSolution independent_adjustment(Survey const& survey) {
     out.stations.push_back(x.segment<3>(4 * s));
     out.orientations_rad.push_back(x[4 * s + 3]);
   }
-  for (auto const& [name, j] : target_index) out.targets[name] = x.segment<3>(4 * n_st + 3 * j);
+  for (auto const& [name, j] : target_index)
+    out.targets[name] = x.segment<3>(4 * Eigen::Index{n_st} + 3 * Eigen::Index{j});
   return out;
 }
 

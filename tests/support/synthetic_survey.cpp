@@ -50,8 +50,8 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
       }
     }
   }
-  for (Eigen::Vector3d c : {Eigen::Vector3d(0.2, 0.0, 0.0), Eigen::Vector3d(-0.2, 0.0, 0.0),
-                            Eigen::Vector3d(0.0, 0.15, 0.0), Eigen::Vector3d(0.0, -0.15, 0.0)}) {
+  for (Eigen::Vector3d const& c : {Eigen::Vector3d(0.2, 0.0, 0.0), Eigen::Vector3d(-0.2, 0.0, 0.0),
+                                   Eigen::Vector3d(0.0, 0.15, 0.0), Eigen::Vector3d(0.0, -0.15, 0.0)}) {
     s.markers.push_back({"M" + std::to_string(++k), c, Eigen::Vector3d::Zero(), {}});
   }
   for (auto const& m : s.markers) out.truth[m.name] = m.xyz_m;
