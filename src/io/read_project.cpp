@@ -140,25 +140,6 @@ class Reader {
     return s;
   }
 
-  double positive(yaml::Node const& node, std::string const& what) const {
-    double const v = number(node, what);
-    if (!(v > 0.0)) fail(node, fmt::format("{}: must be greater than 0, got {}", what, node.Scalar()));
-    return v;
-  }
-
-  double non_negative(yaml::Node const& node, std::string const& what) const {
-    double const v = number(node, what);
-    if (v < 0.0) fail(node, fmt::format("{}: must not be negative, got {}", what, node.Scalar()));
-    return v;
-  }
-
-  double fraction(yaml::Node const& node, std::string const& what) const {
-    double const v = number(node, what);
-    if (!(v > 0.0 && v < 1.0))
-      fail(node, fmt::format("{}: must lie strictly between 0 and 1, got {}", what, node.Scalar()));
-    return v;
-  }
-
   std::string string(yaml::Node const& node, std::string const& what) const {
     if (!node.IsScalar() || node.Scalar().empty())
       fail(node, fmt::format("{}: expected a name, got {}", what, printable(text_of(node), 40)));

@@ -20,6 +20,10 @@ namespace fs = std::filesystem;
 
 std::string reason() { return std::strerror(errno); }
 
+FileIdentity identity_of(struct stat const& st) {
+  return {static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)};
+}
+
 // What a non-regular file is, in words.
 char const* kind_of(mode_t mode) {
   if (S_ISDIR(mode)) return "a folder";
@@ -80,7 +84,7 @@ InputText read_input(std::string const& path) {
     throw Error(fmt::format("{}: is {}, not a project file; give a file, or - to read standard input", shown,
                             kind_of(st.st_mode)));
   if (S_ISREG(st.st_mode)) {
-    in.identity = FileIdentity{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)};
+    in.identity = identity_of(st);
     if (static_cast<std::uint64_t>(st.st_size) > kMaxInputBytes)
       throw Error(fmt::format("{}: {:.1f} MiB is more than a project file may have ({} MiB, docs/format.md)",
                               shown, static_cast<double>(st.st_size) / (1 << 20), kMaxInputBytes >> 20));
@@ -127,7 +131,7 @@ OutputFile OutputFile::check(std::string const& path, std::vector<FileIdentity> 
                               : fmt::format(" (the link's target {})", printable(resolved.string(), 0));
   struct stat st {};
   if (::stat(resolved.c_str(), &st) == 0) {
-    FileIdentity const id{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)};
+    FileIdentity const id = identity_of(st);
     for (FileIdentity const& input : inputs) {
       if (input == id)
         throw Error(
@@ -196,8 +200,7 @@ void OutputFile::write(std::string const& content) const {
   struct stat st {};
   if (::stat(resolved_.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
     for (FileIdentity const& input : inputs_) {
-      if (input == FileIdentity{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)})
-        fail("it is the input file");
+      if (input == identity_of(st)) fail("it is the input file");
     }
     ::fchmod(fd.get(), st.st_mode & 07777);
   }

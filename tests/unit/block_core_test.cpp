@@ -115,13 +115,16 @@ TEST(BlockCore, SyntheticNetworkEqualsDenseAndRecoversSigma0) {
 // The sparse reduced system (Eq. M18d, M21d) against the dense one on the same network: the
 // solution, Qxx, the redundancy numbers and a point's rows of Q (external reliability). Both
 // paths factorize the same matrix, in different orders; 1e-9 is kDenseAgreement's margin.
+// The adjustment from the closed-form start with the reduced system held as `storage`.
+solve::Adjustment adjust_stored(model::Network const& net, solve::ReducedStorage storage) {
+  solve::SolveOptions options;
+  options.reduced_storage = storage;
+  return solve::adjust(net, solve::initial_values(net).x, options);
+}
+
 void expect_sparse_equals_dense(model::Network const& net, std::string const& what) {
-  Eigen::VectorXd const x0 = solve::initial_values(net).x;
-  solve::SolveOptions dense_opt, sparse_opt;
-  dense_opt.reduced_storage = solve::ReducedStorage::dense;
-  sparse_opt.reduced_storage = solve::ReducedStorage::sparse;
-  solve::Adjustment const d = solve::adjust(net, x0, dense_opt);
-  solve::Adjustment const s = solve::adjust(net, x0, sparse_opt);
+  solve::Adjustment const d = adjust_stored(net, solve::ReducedStorage::dense);
+  solve::Adjustment const s = adjust_stored(net, solve::ReducedStorage::sparse);
   ASSERT_TRUE(d.summary.usable()) << what << ": " << d.summary.message;
   ASSERT_TRUE(s.summary.usable()) << what << ": " << s.summary.message;
   EXPECT_LT((d.x - s.x).cwiseAbs().maxCoeff(), kDenseAgreement) << what;  // m, and rad (≪ 1e-9 m at 1 m)
@@ -227,12 +230,8 @@ TEST(BlockCore, SparseNullDirectionsNameTheSameDefect) {
   }
   s.stations.push_back(setup);
   model::Network const net = model::Network::from_survey(s);
-  Eigen::VectorXd const x0 = solve::initial_values(net).x;
-  solve::SolveOptions dense_opt, sparse_opt;
-  dense_opt.reduced_storage = solve::ReducedStorage::dense;
-  sparse_opt.reduced_storage = solve::ReducedStorage::sparse;
-  solve::Adjustment const d = solve::adjust(net, x0, dense_opt);
-  solve::Adjustment const sp = solve::adjust(net, x0, sparse_opt);
+  solve::Adjustment const d = adjust_stored(net, solve::ReducedStorage::dense);
+  solve::Adjustment const sp = adjust_stored(net, solve::ReducedStorage::sparse);
   ASSERT_EQ(d.summary.termination, solve::Termination::rank_deficient) << d.summary.message;
   ASSERT_EQ(sp.summary.termination, solve::Termination::rank_deficient) << sp.summary.message;
   EXPECT_EQ(d.summary.undetermined_sets, sp.summary.undetermined_sets);
