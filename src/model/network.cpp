@@ -363,6 +363,19 @@ Eigen::VectorXd Network::residuals(Eigen::VectorXd const& computed) const {
   return v;
 }
 
+Eigen::VectorXd Network::jacobian_times(Linearization const& lin, Eigen::VectorXd const& dx) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(observations_.size()));
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    ObservationBlock const& block = blocks_[b];
+    for (int t = 0; t < block.touched; ++t) {
+      ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[static_cast<std::size_t>(t)]];
+      out.segment(static_cast<Eigen::Index>(block.first_row), block.rows) +=
+          lin.J[b][static_cast<std::size_t>(t)] * dx.segment(static_cast<Eigen::Index>(pb.offset), pb.dim);
+    }
+  }
+  return out;
+}
+
 Eigen::MatrixXd Network::dense_jacobian(Linearization const& lin) const {
   auto const n = static_cast<Eigen::Index>(observations_.size());
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(parameter_count()));

@@ -34,6 +34,9 @@ constexpr double kMaxDamping = 1e10;
 constexpr double kMinStepFraction = 1.0 / 64.0;
 // A step is accepted when it does not raise the cost beyond rounding: cost·(1 + 1e-12) is ~1e4 ulp.
 constexpr double kCostRoundingSlack = 1e-12;
+// A reweighted step up to this long (0.1 mm) keeps the linear model (Eq. M46): f's curvature over
+// it is below |Δx|²/(2·d) = 5e-9 m at a sight d of 1 m, 1/200 000 of a millimetre σ.
+constexpr double kLinearStep_m = 1e-4;
 // The weights' σ are renewed at the solution until no σ changes by more than this fraction
 // (Eq. M20'): 1e-9 of a σ moves a lever arm by far less than a nanometre.
 constexpr double kSigmaTolerance = 1e-9;
@@ -407,21 +410,22 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
 
 Adjustment reweighted(model::Network const& network, Adjustment const& adjustment,
                       Eigen::VectorXd const& factor, SolveOptions const& options) {
-  LEVERARM_ASSERT(adjustment.summary.usable(), "reweighting needs a converged adjustment");
+  LEVERARM_ASSERT(adjustment.summary.usable() && adjustment.linearization,
+                  "reweighting needs a converged adjustment");
   // The structure is the network's: the adjustment being reweighted has it already.
   auto const shared_elim =
       adjustment.covariance
           ? adjustment.covariance->elimination()
           : std::make_shared<Elimination const>(Elimination::of(network, options.reduced_storage));
   Elimination const& elim = *shared_elim;
-  auto const shared = std::make_shared<model::Linearization const>(network.linearize(adjustment.x));
-  model::Linearization const& lin = *shared;
-  Eigen::VectorXd const v0 = network.residuals(lin.computed);
+  // The linear model at the solution (Eq. M46): its Jacobian, residuals and σ are the adjustment's.
+  model::Linearization const& lin = *adjustment.linearization;
+  Eigen::VectorXd const& v0 = adjustment.residual;
   Adjustment adj;
   adj.factor = factor;
   adj.active = (factor.array() > 0.0).count();
   adj.dof = adj.active - static_cast<Eigen::Index>(network.parameter_count());
-  Eigen::VectorXd const w = factor.cwiseQuotient(lin.sigma.cwiseProduct(lin.sigma));
+  Eigen::VectorXd const w = factor.cwiseQuotient(adjustment.sigma.cwiseProduct(adjustment.sigma));
   Factored f = factorize(network, elim, lin, v0, w, 0.0, options.rank_tolerance);
   if (!f.ok()) {
     undetermined_parameters(network, elim, f, options.rank_tolerance, adj.summary);
@@ -432,20 +436,28 @@ Adjustment reweighted(model::Network const& network, Adjustment const& adjustmen
   }
   Eigen::VectorXd const dx = step(network, elim, f);
   adj.x = adjustment.x + dx;
-  adj.summary.iterations.push_back({1, v0.cwiseProduct(v0).dot(w),
-                                    step_size_m(network, dx, longest_sight_m(network, lin.computed)), 0.0,
-                                    1.0});
-  model::Linearization const at = network.evaluate(adj.x);
-  adj.computed = at.computed;
-  adj.residual = network.residuals(at.computed);
-  adj.sigma = lin.sigma;
+  double const step_m = step_size_m(network, dx, longest_sight_m(network, lin.computed));
+  adj.summary.iterations.push_back({1, v0.cwiseProduct(v0).dot(w), step_m, 0.0, 1.0});
+  if (step_m > kLinearStep_m) {
+    // A long step (the weights changed much, or a blunder moved the solution): a fresh
+    // linearization, on which the next step and the final covariance are formed.
+    auto fresh = std::make_shared<model::Linearization const>(network.linearize(adj.x));
+    adj.computed = fresh->computed;
+    adj.residual = network.residuals(fresh->computed);
+    adj.linearization = std::move(fresh);
+  } else {
+    Eigen::VectorXd const change = network.jacobian_times(lin, dx);  // f(x + dx) − f(x) = A·dx
+    adj.computed = adjustment.computed + change;
+    adj.residual = v0 + change;
+    adj.linearization = adjustment.linearization;
+  }
+  adj.sigma = adjustment.sigma;
   adj.weight = w;
   adj.vtpv = adj.residual.cwiseProduct(adj.residual).dot(w);
   adj.summary.termination = Termination::converged;
   adj.summary.message = "one Gauss-Newton step with new weights";
   adj.covariance =
       std::make_shared<Covariance const>(network, shared_elim, f.normal, f.solver->take_inverse(f.scale));
-  adj.linearization = shared;
   return adj;
 }
 

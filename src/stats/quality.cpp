@@ -184,12 +184,15 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
 
   // Förstner's iteration: σ̂_g² = v_gᵀ P_g v_g / r_g, then P_g /= σ̂_g², until every σ̂_g² ≈ 1 (Eq. M46).
   constexpr int kMaxVceIterations = 50;
-  constexpr double kVceTolerance = 1e-4;  // relative change of a factor; far below its own sd
+  // Settled when each factor changed by less than 1 % of its own sd sqrt(2/r_g) (Eq. M47), or by
+  // less than 1e-4 (the printed digits) where that sd is tiny.
+  constexpr double kVceShareOfSd = 0.01;
+  constexpr double kVceTolerance = 1e-4;
   std::vector<double> total(components.size(), 1.0);
   solve::Adjustment current = adj;
   for (int iteration = 0; iteration < kMaxVceIterations; ++iteration) {
     Eigen::VectorXd factor = current.factor;
-    double largest_change = 0.0;
+    double change_over_tolerance = 0.0;
     for (std::size_t g = 0; g < components.size(); ++g) {
       double vtpv = 0.0, r = 0.0;
       for (std::size_t i : components[g].members) {
@@ -205,13 +208,11 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
       if (r < 1.0) continue;
       double const estimate = vtpv / r;
       total[g] *= estimate;
-      largest_change = std::max(largest_change, std::abs(estimate - 1.0));
+      double const tolerance = std::max(kVceTolerance, kVceShareOfSd * std::sqrt(2.0 / r));
+      change_over_tolerance = std::max(change_over_tolerance, std::abs(estimate - 1.0) / tolerance);
       for (std::size_t i : components[g].members) factor[static_cast<Eigen::Index>(i)] /= estimate;
     }
-    // Done when the weights have settled and the last reweighted step was negligible (Eq. M20).
-    bool const settled = current.summary.iterations.empty() ||
-                         current.summary.iterations.back().max_correction_m < options.convergence_m;
-    if (largest_change < kVceTolerance && settled) break;
+    if (change_over_tolerance < 1.0) break;
     solve::Adjustment next = solve::reweighted(network, current, factor, options);
     if (!next.summary.usable()) break;
     current = std::move(next);

@@ -151,6 +151,8 @@ class Network {
   [[nodiscard]] Linearization evaluate(Eigen::VectorXd const& x) const;
   /// v = f(x) − l for every observation, angles wrapped into (−π, π] (Eq. M15).
   [[nodiscard]] Eigen::VectorXd residuals(Eigen::VectorXd const& computed) const;
+  /// A·dx: the change of f that the linear model predicts for a step dx (A of Eq. M17).
+  [[nodiscard]] Eigen::VectorXd jacobian_times(Linearization const& lin, Eigen::VectorXd const& dx) const;
   /// The dense Jacobian A (n × u) of a linearization: for tests and small problems only.
   [[nodiscard]] Eigen::MatrixXd dense_jacobian(Linearization const& lin) const;
   /// The Jacobian blocks of polar observation i alone at x (for second derivatives, Eq. M19'').

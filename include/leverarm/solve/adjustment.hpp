@@ -85,11 +85,11 @@ struct Adjustment {
   }
 };
 
-/// One Gauss–Newton step of a usable adjustment with new weight factors: linearized at its x,
-/// factorized with the new weights, stepped; residuals at the new x and the covariance of that
-/// factorization. Iterated with the weights (Förstner's variance components, Eq. M46), the
-/// steps and the weights converge together to the nested iteration's fixed point at a fraction
-/// of its cost. `summary.iterations` holds the step (its size in the sense of Eq. M20).
+/// One step of a usable adjustment's linear model with new weight factors: its Jacobian,
+/// residuals and σ, factorized with the new weights and stepped; the residuals and the covariance
+/// follow that step. Iterated with the weights (Förstner's variance components, Eq. M46), it
+/// converges to the variance components of the linearized model at the solution.
+/// `summary.iterations` holds the step (its size in the sense of Eq. M20).
 [[nodiscard]] Adjustment reweighted(model::Network const& network, Adjustment const& adjustment,
                                     Eigen::VectorXd const& factor, SolveOptions const& options);
 
