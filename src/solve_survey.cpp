@@ -102,47 +102,56 @@ void compute_sensors(Result& result) {
   }
 
   // Eq. M39: a blunder ∇_i in observation i moves x by Qxx a_iᵀ p_i ∇_i; per sensor, Q(q, :) a_iᵀ.
-  auto const u = static_cast<Eigen::Index>(net.parameter_count());
   for (std::size_t first = 0; first < sensors.size(); first += kSensorBatch) {
     std::vector<std::size_t> batch;  // sensors with a parameter block
     for (std::size_t k = first; k < std::min(first + kSensorBatch, sensors.size()); ++k) {
       if (net.points()[result.sensors[k].point].parameter_block) batch.push_back(k);
     }
     if (batch.empty()) continue;
-    auto const rows = static_cast<Eigen::Index>(3 * batch.size());
-    Eigen::MatrixXd Q_batch(rows, u);  // Q(q, :) of each sensor, stacked
-    for (std::size_t b = 0; b < batch.size(); ++b)
-      Q_batch.middleRows(static_cast<Eigen::Index>(3 * b), 3) =
-          adj.covariance->rows_of(*net.points()[result.sensors[batch[b]].point].parameter_block);
+    std::vector<std::size_t> blocks;
+    for (std::size_t k : batch) blocks.push_back(*net.points()[result.sensors[k].point].parameter_block);
+    Eigen::MatrixXd const Q_batch = adj.covariance->rows_of(blocks);  // Q(q, :) of each sensor, stacked
     std::vector<double> largest(batch.size(), -1.0);
-    Eigen::VectorXd moved(rows);
-    for (std::size_t i = 0; i < result.tests.size(); ++i) {
-      auto const& t = result.tests[i];
-      if (t.control != stats::Control::uncontrolled && !t.mdb) continue;
-      auto const ii = static_cast<Eigen::Index>(i);
-      auto const& block = net.blocks()[net.observations()[i].block];
-      auto const r = static_cast<Eigen::Index>(i - block.first_row);
-      auto const& J = adj.linearization->J[net.observations()[i].block];
-      moved.setZero();
+    // Per observation block, Q(q, :) a_iᵀ of its rows at once: Σ_k Q(q, block k) J_kᵀ.
+    Eigen::MatrixXd moved(Q_batch.rows(), model::kMaxBlockRows);
+    for (std::size_t ob = 0; ob < net.blocks().size(); ++ob) {
+      auto const& block = net.blocks()[ob];
+      auto const& J = adj.linearization->J[ob];
+      bool needed = false;
+      for (int r = 0; r < block.rows; ++r) {
+        auto const& t = result.tests[block.first_row + static_cast<std::size_t>(r)];
+        needed = needed || t.control == stats::Control::uncontrolled || t.mdb;
+      }
+      if (!needed) continue;
+      auto G = moved.leftCols(block.rows);
+      G.setZero();
       for (int k = 0; k < block.touched; ++k) {
         auto const& pb = net.parameter_blocks()[block.parameter_blocks[static_cast<std::size_t>(k)]];
         auto const& Jk = J[static_cast<std::size_t>(k)];
-        for (int c = 0; c < pb.dim; ++c)
-          moved += Q_batch.col(static_cast<Eigen::Index>(pb.offset) + c) * Jk(r, c);
-      }
-      for (std::size_t b = 0; b < batch.size(); ++b) {
-        SensorResult& s = result.sensors[batch[b]];
-        Eigen::Vector3d const shift_per_unit =
-            result.imu_R_marker * moved.segment<3>(static_cast<Eigen::Index>(3 * b)) * adj.weight[ii];
-        if (t.control == stats::Control::uncontrolled) {
-          if (shift_per_unit.norm() * adj.sigma[ii] > 1e-9) s.uncontrolled_observations.push_back(i);
-          continue;
+        for (int c = 0; c < pb.dim; ++c) {  // column axpys: contiguous, vectorized
+          auto const q = Q_batch.col(static_cast<Eigen::Index>(pb.offset) + c);
+          for (int r = 0; r < block.rows; ++r) G.col(r) += q * Jk(r, c);
         }
-        Eigen::Vector3d const shift = shift_per_unit * *t.mdb;
-        if (shift.norm() > largest[b]) {
-          largest[b] = shift.norm();
-          s.mdb_effect_imu_m = shift.cwiseAbs();
-          s.mdb_effect_observation = i;
+      }
+      for (int r = 0; r < block.rows; ++r) {
+        std::size_t const i = block.first_row + static_cast<std::size_t>(r);
+        auto const& t = result.tests[i];
+        if (t.control != stats::Control::uncontrolled && !t.mdb) continue;
+        auto const ii = static_cast<Eigen::Index>(i);
+        for (std::size_t b = 0; b < batch.size(); ++b) {
+          SensorResult& s = result.sensors[batch[b]];
+          Eigen::Vector3d const shift_per_unit =
+              result.imu_R_marker * G.col(r).segment<3>(static_cast<Eigen::Index>(3 * b)) * adj.weight[ii];
+          if (t.control == stats::Control::uncontrolled) {
+            if (shift_per_unit.norm() * adj.sigma[ii] > 1e-9) s.uncontrolled_observations.push_back(i);
+            continue;
+          }
+          Eigen::Vector3d const shift = shift_per_unit * *t.mdb;
+          if (shift.norm() > largest[b]) {
+            largest[b] = shift.norm();
+            s.mdb_effect_imu_m = shift.cwiseAbs();
+            s.mdb_effect_observation = i;
+          }
         }
       }
     }

@@ -512,14 +512,23 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
   return q;
 }
 
-Eigen::MatrixXd Covariance::rows_of(std::size_t q) const {
+Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) const {
   std::size_t u = 0;
   for (auto const& pb : parameter_blocks_) u += static_cast<std::size_t>(pb.dim);
-  int const dq = parameter_blocks_[q].dim;
-  Eigen::MatrixXd out(dq, static_cast<Eigen::Index>(u));
+  // Row offset of each requested block in the stack.
+  std::vector<Eigen::Index> first_row;
+  Eigen::Index rows = 0;
+  for (std::size_t q : blocks) {
+    first_row.push_back(rows);
+    rows += parameter_blocks_[q].dim;
+  }
+  Eigen::MatrixXd out(rows, static_cast<Eigen::Index>(u));
   // Over the reduced parameters first; each eliminated point then follows as −Q(q, loc_p) Kᵀ,
-  // or Q_pp for q itself (Eqs. M21b, M21c).
-  Eigen::MatrixXd const reduced = reduced_row(q);
+  // or Q_pp for q itself (Eqs. M21b, M21c): one product per point for the whole stack.
+  Eigen::MatrixXd reduced(rows, static_cast<Eigen::Index>(elimination_->pattern->dim));
+  for (std::size_t k = 0; k < blocks.size(); ++k)
+    reduced.middleRows(first_row[k], parameter_blocks_[blocks[k]].dim) = reduced_row(blocks[k]);
+  Eigen::MatrixXd loc;
   for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
     auto const off = static_cast<Eigen::Index>(parameter_blocks_[b].offset);
     int const dim = parameter_blocks_[b].dim;
@@ -528,18 +537,16 @@ Eigen::MatrixXd Covariance::rows_of(std::size_t q) const {
       continue;
     }
     auto const e = static_cast<std::size_t>(elimination_->eliminated_index[b]);
-    if (b == q) {
-      out.middleCols(off, dim) = Qpp_[e];
-      continue;
-    }
     auto const& el = elimination_->eliminated[e];
-    Eigen::MatrixXd loc(dq, el.local_dim);
+    loc.resize(rows, el.local_dim);
     for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
       int const d = parameter_blocks_[el.reduced_blocks[k]].dim;
       loc.middleCols(el.local_offset[k], d) = reduced.middleCols(
           static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]), d);
     }
-    out.middleCols(off, dim) = -loc * K_[e].transpose();
+    out.middleCols(off, dim).noalias() = -loc * K_[e].transpose();
+    for (std::size_t k = 0; k < blocks.size(); ++k)  // the point's own rows: Q_pp
+      if (blocks[k] == b) out.block(first_row[k], off, dim, dim) = Qpp_[e];
   }
   return out;
 }

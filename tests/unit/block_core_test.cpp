@@ -146,6 +146,23 @@ void expect_sparse_equals_dense(model::Network const& net, std::string const& wh
     double const scale = Qd.diagonal().cwiseSqrt().maxCoeff() * std::sqrt(Qd.diagonal().maxCoeff());
     EXPECT_LT((rd - rs).cwiseAbs().maxCoeff() / scale, kDenseAgreement) << what << " block " << b;
   }
+  // Stacked rows of every block, in reverse order (one pass over the points for all), against
+  // Qxx assembled from its blocks.
+  std::vector<std::size_t> blocks(net.parameter_blocks().size());
+  for (std::size_t b = 0; b < blocks.size(); ++b) blocks[b] = blocks.size() - 1 - b;
+  for (solve::Adjustment const* a : {&d, &s}) {
+    Eigen::MatrixXd const stacked = a->covariance->rows_of(blocks);
+    Eigen::Index row = 0;
+    for (std::size_t b : blocks) {
+      auto const& pb = net.parameter_blocks()[b];
+      for (int c = 0; c < pb.dim; ++c, ++row) {
+        auto const j = static_cast<Eigen::Index>(pb.offset) + c;
+        for (Eigen::Index k = 0; k < Qd.cols(); ++k)
+          ASSERT_LT(std::abs(stacked(row, k) - Qd(j, k)) / std::sqrt(Qd(j, j) * Qd(k, k)), kDenseAgreement)
+              << what << " stacked Q(" << j << ", " << k << ")";
+      }
+    }
+  }
 }
 
 TEST(BlockCore, SparseReducedSystemEqualsDense) {

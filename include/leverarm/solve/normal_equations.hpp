@@ -125,7 +125,9 @@ class Covariance {
   [[nodiscard]] double observation(model::Linearization const& lin, std::size_t i) const;
   /// Q(q, :): the rows of Qxx of parameter block q over all parameters (dim_q × u), for the
   /// effect of every observation on one block (Eq. M39): Q(q, :) a_iᵀ.
-  [[nodiscard]] Eigen::MatrixXd rows_of(std::size_t q) const;
+  [[nodiscard]] Eigen::MatrixXd rows_of(std::size_t q) const { return rows_of(std::vector{q}); }
+  /// The rows of several blocks, stacked in the order given: one pass over the points for all.
+  [[nodiscard]] Eigen::MatrixXd rows_of(std::vector<std::size_t> const& blocks) const;
   /// The whole Qxx, dense (u × u): for tests and small problems only.
   [[nodiscard]] Eigen::MatrixXd dense() const;
 
