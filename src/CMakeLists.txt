@@ -51,6 +51,7 @@ endif()
 
 # leverarm::io: the project-file reader, JSON, atomic output files.
 add_library(leverarm_io
+  io/antex.cpp
   io/read_project.cpp
   io/yaml_tree.cpp
   io/write_project.cpp

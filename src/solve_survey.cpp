@@ -79,7 +79,7 @@ void compute_sensors(Result& result) {
   std::vector<Sensor> sensors = survey.sensors;
   if (sensors.empty()) {
     for (Target const& t : survey.targets)
-      sensors.push_back({t.name, t.name, Eigen::Vector3d::Zero(), t.where});
+      sensors.push_back({t.name, t.name, Eigen::Vector3d::Zero(), t.where, SensorType::other, std::nullopt});
   }
   result.sensors.resize(sensors.size());
   for (std::size_t k = 0; k < sensors.size(); ++k) {
@@ -91,8 +91,15 @@ void compute_sensors(Result& result) {
       throw InputError(sensor.where, fmt::format("sensor {}: unknown point '{}'", sensor.name, sensor.point));
     s.point = *p;
     // Eq. M37.
-    s.lever_arm_imu_m =
-        result.imu_R_marker * (net.point_position(adj.x, *p) - survey.imu.origin_m) + sensor.offset_imu_m;
+    s.type = sensor.type;
+    s.prism_lever_arm_imu_m = result.imu_R_marker * (net.point_position(adj.x, *p) - survey.imu.origin_m);
+    s.lever_arm_imu_m = s.prism_lever_arm_imu_m + sensor.offset_imu_m;
+    if (sensor.antenna) {
+      // Eq. M37a: north along the IMU's x, east to its right, up against gravity's "down" axis.
+      Eigen::Vector3d const& neu = sensor.antenna->pco_neu_m;
+      s.apc_lever_arm_imu_m =
+          s.lever_arm_imu_m + frd_R(survey.frame) * Eigen::Vector3d(neu.x(), neu.y(), -neu.z());
+    }
     if (auto const q = net.points()[*p].parameter_block) {
       Eigen::Matrix3d const cov_marker = adj.covariance->block(*q, *q);
       Eigen::Matrix3d const cov =

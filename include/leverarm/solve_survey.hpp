@@ -22,8 +22,15 @@ namespace leverarm {
 /// A sensor's lever arm: l_imu = imu_R_marker · (p_marker − o_marker) + offset_imu (Eq. M37).
 struct SensorResult {
   std::string name;
+  SensorType type = SensorType::other;
   std::size_t point = 0;  ///< index into Network::points
+  /// IMU origin to the sensor's reference point: the surveyed point plus `offset` (Eq. M37); for
+  /// a gnss sensor with an antenna, its antenna reference point (ARP).
   Eigen::Vector3d lever_arm_imu_m = Eigen::Vector3d::Zero();
+  /// IMU origin to the surveyed point itself (the prism), without the offset.
+  Eigen::Vector3d prism_lever_arm_imu_m = Eigen::Vector3d::Zero();
+  /// IMU origin to the antenna's phase centre, ARP + PCO (Eq. M37a), when an antenna is given.
+  std::optional<Eigen::Vector3d> apc_lever_arm_imu_m;
   Eigen::Matrix3d cov_apriori_imu = Eigen::Matrix3d::Zero();  ///< σ0 = 1 [m²] (Eq. M38)
   /// External reliability (Eq. M39): the largest shift of the lever arm that a just-undetectable
   /// blunder (one MDB) in any single controlled observation causes, and that observation.

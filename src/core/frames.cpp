@@ -14,6 +14,12 @@ std::optional<MarkerFrame> parse_marker_frame(std::string_view text) {
   return std::nullopt;
 }
 
+Eigen::Matrix3d frd_R(MarkerFrame frame) {
+  Eigen::Vector3d const signs =
+      frame == MarkerFrame::FRD ? Eigen::Vector3d(1.0, 1.0, 1.0) : Eigen::Vector3d(1.0, -1.0, -1.0);
+  return signs.asDiagonal();
+}
+
 Eigen::Matrix3d rotation_x(double angle_rad) {
   return Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -12,6 +13,7 @@
 
 #include "leverarm/core/limits.hpp"
 #include "leverarm/core/text.hpp"
+#include "leverarm/io/antex.hpp"
 #include "leverarm/io/write_file.hpp"
 #include "yaml_tree.hpp"
 
@@ -448,6 +450,49 @@ Imu read_imu(Reader const& r, yaml::Node const& node, AngleUnit unit) {
   return imu;
 }
 
+// `antenna: {type, atx, frequency}` (the PCO from an ANTEX file, relative to the project file's
+// folder) or `{pco_mm: [north, east, up]}` with an optional `type` as a label.
+Antenna read_antenna(Reader const& r, yaml::Node const& node, std::string const& what) {
+  r.require_map(node, what);
+  r.check_keys(node, {"type", "atx", "frequency", "pco_mm"}, what);
+  Antenna a;
+  a.where = r.where(node);
+  if (auto const& t = node["type"]; t) a.type = r.name(t, what + " type");
+  if (auto const& p = node["pco_mm"]; p) {
+    if (node["atx"]) r.fail(p, what + ": give either pco_mm or atx (with type and frequency), not both");
+    if (!p.IsSequence() || p.size() != 3) r.fail(p, what + " pco_mm: expected [north, east, up] in mm");
+    for (std::size_t k = 0; k < 3; ++k)
+      a.pco_neu_m[static_cast<Eigen::Index>(k)] =
+          1e-3 * r.in_range(p[k], what + " pco_mm", limits::kPco_mm, "mm");
+    return a;
+  }
+  if (!node["atx"])
+    r.fail(node,
+           what + ": give `atx: FILE` (an ANTEX file) with `type` and `frequency`, or `pco_mm: [n, e, u]`");
+  if (a.type.empty()) r.fail(node, what + ": `type` is missing: the antenna and radome as ANTEX names them");
+  a.atx = r.string(node["atx"], what + " atx");
+  a.frequency = node["frequency"] ? r.name(node["frequency"], what + " frequency") : "G01";
+  std::filesystem::path path(a.atx);
+  if (path.is_relative()) path = std::filesystem::path(r.source()).parent_path() / path;
+  InputText in;
+  try {
+    in = read_input(path.string());
+  } catch (Error const& e) {
+    r.fail(node["atx"], fmt::format("{} atx: {}", what, e.what()));
+  }
+  try {
+    a.pco_neu_m = antex_pco_neu_m(in.text, in.name, a.type, a.frequency);
+  } catch (InputError const& e) {
+    throw InputError(e.where(), fmt::format("{} (for {} at {})", e.message(), what, r.where(node).str()));
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (!limits::kPco_mm.contains(a.pco_neu_m[k] * 1e3))
+      r.fail(node,
+             fmt::format("{}: the ANTEX offset {:.1f} mm is outside ±1000 mm", what, a.pco_neu_m[k] * 1e3));
+  }
+  return a;
+}
+
 void read_sensors(Reader const& r, yaml::Node const& node, Survey& survey) {
   r.require_map(node, "sensors");
   for (auto const& item : node.entries()) {
@@ -456,7 +501,7 @@ void read_sensors(Reader const& r, yaml::Node const& node, Survey& survey) {
     s.where = r.where(item.first);
     std::string const what = "sensor " + s.name;
     r.require_map(item.second, what);
-    r.check_keys(item.second, {"point", "offset", "type"}, what);
+    r.check_keys(item.second, {"point", "offset", "type", "antenna"}, what);
     if (!item.second["point"])
       r.fail(item.second, what + ": `point` is missing (the target or marker it sits on)");
     s.point = r.name(item.second["point"], what + " point");
@@ -468,6 +513,12 @@ void read_sensors(Reader const& r, yaml::Node const& node, Survey& survey) {
       if (it == std::end(kSensorTypes))
         r.fail(t, fmt::format("{} type: '{}' is not gnss, odometer, lidar, camera or other", what, text));
       s.type = *it;
+    }
+    if (auto const& a = item.second["antenna"]; a) {
+      if (s.type != SensorType::gnss)
+        r.fail(a,
+               what + ": an antenna belongs to a `type: gnss` sensor; add `type: gnss` or remove `antenna`");
+      s.antenna = read_antenna(r, a, what + " antenna");
     }
     survey.sensors.push_back(s);
   }

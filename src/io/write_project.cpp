@@ -147,6 +147,14 @@ std::string write_project(Survey const& s, AngleUnit unit) {
           << YAML::Value << sensor.point << YAML::Key << "offset" << YAML::Value;
       vec(out, sensor.offset_imu_m);
       if (sensor.type != SensorType::other) out << YAML::Key << "type" << YAML::Value << name(sensor.type);
+      if (sensor.antenna) {
+        // The offset itself, so that the file stands alone (an ANTEX path was relative to another file).
+        out << YAML::Key << "antenna" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        if (!sensor.antenna->type.empty()) out << YAML::Key << "type" << YAML::Value << sensor.antenna->type;
+        out << YAML::Key << "pco_mm" << YAML::Value;
+        vec(out, sensor.antenna->pco_neu_m, kMmPerM);
+        out << YAML::EndMap;
+      }
       out << YAML::EndMap;
     }
     out << YAML::EndMap;

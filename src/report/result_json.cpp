@@ -232,7 +232,10 @@ std::string result_to_json(Result const& result) {
   for (SensorResult const& s : result.sensors) {
     j.key(s.name).begin_object();
     j.key("point").string(net.points()[s.point].name);
+    j.key("type").string(name(s.type));
     j.key("lever_arm").vec(s.lever_arm_imu_m);
+    j.key("lever_arm_prism").vec(s.prism_lever_arm_imu_m);
+    if (s.apc_lever_arm_imu_m) j.key("lever_arm_apc").vec(*s.apc_lever_arm_imu_m);
     j.key("sd").vec(s.cov_apriori_imu.diagonal().cwiseSqrt() * std::sqrt(vf));
     j.key("sd_apriori").vec(s.cov_apriori_imu.diagonal().cwiseSqrt());
     j.key("cov").mat(s.cov_apriori_imu * vf);

@@ -106,6 +106,34 @@ std::string text_report(Result const& r) {
                        s.lever_arm_imu_m.x(), s.lever_arm_imu_m.y(), s.lever_arm_imu_m.z(), sd.x(), sd.y(),
                        sd.z());
   }
+  // Prism, reference point (ARP) and phase centre side by side, where they differ.
+  for (std::size_t k = 0; k < r.sensors.size(); ++k) {
+    SensorResult const& s = r.sensors[k];
+    bool const offset = (s.lever_arm_imu_m - s.prism_lever_arm_imu_m).norm() > 0.0;
+    if (!offset && !s.apc_lever_arm_imu_m) continue;
+    auto vec = [](Eigen::Vector3d const& v) {
+      return fmt::format("[{:.4f}, {:.4f}, {:.4f}]", v.x(), v.y(), v.z());
+    };
+    bool const antenna = s.apc_lever_arm_imu_m.has_value();
+    out += fmt::format("  {}: prism {}, {} {}", s.name, vec(s.prism_lever_arm_imu_m),
+                       antenna ? "ARP" : "reference point", vec(s.lever_arm_imu_m));
+    if (antenna) {
+      Antenna const* a = nullptr;
+      for (Sensor const& sensor : r.survey.sensors)
+        if (sensor.name == s.name && sensor.antenna) a = &*sensor.antenna;
+      out += fmt::format(", APC {} m", vec(*s.apc_lever_arm_imu_m));
+      if (a != nullptr) {
+        out += fmt::format(" (PCO n/e/u {:.2f} / {:.2f} / {:.2f} mm", a->pco_neu_m.x() * kMmPerM,
+                           a->pco_neu_m.y() * kMmPerM, a->pco_neu_m.z() * kMmPerM);
+        if (!a->atx.empty())
+          out += fmt::format(", {} {} from {}", printable(a->type, 40), a->frequency, printable(a->atx, 60));
+        out += ")";
+      }
+      out += "\n";
+    } else {
+      out += " m\n";
+    }
+  }
   for (SensorResult const& s : r.sensors) {
     out += fmt::format("  {}: {:.0f} % confidence ellipsoid ({}), semi-axes {:.2f} / {:.2f} / {:.2f} mm\n",
                        s.name, s.region.level * 100.0, s.region.posterior ? "F(3, f)" : "chi-square(3)",

@@ -72,7 +72,7 @@ SyntheticSurvey make_synthetic_survey(SyntheticOptions const& opt) {
     if (opt.approximations)
       t.approx_m = p + Eigen::Vector3d(between(-0.05, 0.05), between(-0.05, 0.05), between(-0.05, 0.05));
     s.targets.push_back(t);
-    s.sensors.push_back({name, name, Eigen::Vector3d::Zero(), {}});
+    s.sensors.push_back({name, name, Eigen::Vector3d::Zero(), {}, SensorType::other, std::nullopt});
   }
   s.imu.origin_m = Eigen::Vector3d(0.01, -0.02, 0.03);
 

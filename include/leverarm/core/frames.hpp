@@ -20,6 +20,10 @@ enum class MarkerFrame {
 [[nodiscard]] std::string_view name(MarkerFrame frame);
 [[nodiscard]] std::optional<MarkerFrame> parse_marker_frame(std::string_view text);
 
+/// The axis change from a frame of convention `frame` to FRD: v_frd = frd_R(frame) · v
+/// (identity for FRD, diag(1, −1, −1) for FLU; its own inverse).
+[[nodiscard]] Eigen::Matrix3d frd_R(MarkerFrame frame);
+
 /// Active rotations about the coordinate axes by `angle_rad` (right-handed).
 [[nodiscard]] Eigen::Matrix3d rotation_x(double angle_rad);
 [[nodiscard]] Eigen::Matrix3d rotation_y(double angle_rad);

@@ -30,6 +30,8 @@ inline constexpr Range kTiltSigma_arcsec{1e-2, 36000.0};  // up to 10°
 // Angles: a tilt beyond ±90° is not a tilt; IMU mounting angles within two turns.
 inline constexpr Range kTilt_deg{-90.0, 90.0};
 inline constexpr Range kImuAngle_deg{-720.0, 720.0};
+// A GNSS antenna's phase-centre offset (geodetic antennas: up to ~0.2 m; a metre is a typo).
+inline constexpr Range kPco_mm{-1000.0, 1000.0};
 // A prism constant is a few centimetres; it must leave the corrected distance positive.
 inline constexpr Range kPrismConstant_mm{-1e3, 1e3};
 // Tests and estimation. Below 1e-9 the critical values leave double precision's tails; power must

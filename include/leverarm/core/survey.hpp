@@ -101,12 +101,24 @@ inline constexpr SensorType kSensorTypes[] = {SensorType::gnss, SensorType::odom
 [[nodiscard]] char const* name(SensorType type);
 
 /// A sensor whose lever arm is wanted: point `point` plus `offset_m` in IMU axes.
+/// A GNSS antenna's phase-centre offset (FORMAT.md `sensors.antenna`): from its antenna
+/// reference point (ARP) to its mean phase centre (APC), north, east and up of the antenna, as
+/// ANTEX gives it. Read from an ANTEX file when `atx` is given.
+struct Antenna {
+  std::string type;       ///< "NAME RADOME" as in ANTEX (empty when pco_mm was given alone)
+  std::string atx;        ///< the ANTEX file as written in the project (empty: pco_mm given)
+  std::string frequency;  ///< ANTEX frequency code, e.g. G01
+  Eigen::Vector3d pco_neu_m = Eigen::Vector3d::Zero();
+  SourceLocation where;
+};
+
 struct Sensor {
   std::string name;
   std::string point;
   Eigen::Vector3d offset_imu_m = Eigen::Vector3d::Zero();
   SourceLocation where;
   SensorType type = SensorType::other;
+  std::optional<Antenna> antenna;  ///< gnss only: the reference point is then the ARP
 };
 
 /// lsq: least squares, every observation tested and flagged, none removed; snooping: iterative

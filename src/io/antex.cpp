@@ -1,0 +1,124 @@
+#include "leverarm/io/antex.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "leverarm/core/error.hpp"
+#include "leverarm/core/text.hpp"
+
+namespace leverarm::io {
+namespace {
+
+// ANTEX records are 80 columns: data in 1–60, the label in 61–80.
+constexpr std::size_t kLabelColumn = 60;
+
+std::string trim(std::string_view s) {
+  auto const first = s.find_first_not_of(' ');
+  if (first == std::string_view::npos) return {};
+  auto const last = s.find_last_not_of(' ');
+  return std::string(s.substr(first, last - first + 1));
+}
+
+std::string label_of(std::string const& line) {
+  return line.size() > kLabelColumn ? trim(std::string_view(line).substr(kLabelColumn)) : std::string{};
+}
+
+std::string field(std::string const& line, std::size_t first, std::size_t count) {
+  return first < line.size() ? trim(std::string_view(line).substr(first, count)) : std::string{};
+}
+
+// "NAME RADOME" → {NAME, RADOME}; a missing radome is NONE (ANTEX's own spelling).
+std::pair<std::string, std::string> split_type(std::string const& type) {
+  std::istringstream in(type);
+  std::string name, radome;
+  in >> name >> radome;
+  return {name, radome.empty() ? "NONE" : radome};
+}
+
+}  // namespace
+
+Eigen::Vector3d antex_pco_neu_m(std::string const& text, std::string const& source_name,
+                                std::string const& type, std::string const& frequency) {
+  auto const [want_name, want_radome] = split_type(type);
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  // The antenna being read: whether it is the one wanted, and its serial number.
+  bool in_antenna = false, wanted = false;
+  std::string serial, current_frequency;
+  std::optional<Eigen::Vector3d> type_mean, individual;
+  std::vector<std::string> antennas, frequencies;
+  bool version_seen = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::string const label = label_of(line);
+    SourceLocation const where{source_name, line_no, 1};
+    if (label == "ANTEX VERSION / SYST") {
+      version_seen = true;
+    } else if (label == "START OF ANTENNA") {
+      in_antenna = true;
+      wanted = false;
+    } else if (label == "END OF ANTENNA") {
+      in_antenna = false;
+      wanted = false;
+    } else if (in_antenna && label == "TYPE / SERIAL NO") {
+      // A20 antenna type (16 characters of name, a blank, 4 of radome), A20 serial number.
+      std::string const name = field(line, 0, 16);
+      std::string radome = field(line, 16, 4);
+      if (radome.empty()) radome = "NONE";
+      serial = field(line, 20, 20);
+      wanted = name == want_name && radome == want_radome;
+      if (serial.empty()) antennas.push_back(name + " " + radome);  // receiver antennas, type means
+    } else if (in_antenna && wanted && label == "START OF FREQUENCY") {
+      current_frequency = field(line, 3, 3);
+      frequencies.push_back(current_frequency);
+    } else if (in_antenna && wanted && label == "NORTH / EAST / UP" && current_frequency == frequency) {
+      // 3F10.2, millimetres.
+      Eigen::Vector3d neu_mm;
+      for (int k = 0; k < 3; ++k) {
+        std::string const value = field(line, static_cast<std::size_t>(10 * k), 10);
+        char* end = nullptr;
+        neu_mm[k] = std::strtod(value.c_str(), &end);
+        if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(neu_mm[k]))
+          throw InputError(where, fmt::format("NORTH / EAST / UP: expected three numbers in mm in columns "
+                                              "1-30 (3F10.2), got '{}'",
+                                              printable(field(line, 0, 30), 40)));
+      }
+      (serial.empty() ? type_mean : individual) = neu_mm * 1e-3;
+    }
+  }
+  if (!version_seen)
+    throw InputError({source_name, 1, 1},
+                     "this is not an ANTEX file: no 'ANTEX VERSION / SYST' record in columns 61-80");
+  if (type_mean) return *type_mean;
+  if (individual) return *individual;
+  std::sort(antennas.begin(), antennas.end());
+  antennas.erase(std::unique(antennas.begin(), antennas.end()), antennas.end());
+  bool const known =
+      std::find(antennas.begin(), antennas.end(), want_name + " " + want_radome) != antennas.end();
+  if (known) {
+    std::string list;
+    for (auto const& f : frequencies) list += (list.empty() ? "" : ", ") + f;
+    throw InputError({source_name, 0, 0},
+                     fmt::format("antenna '{} {}' has no frequency {} here (it has {})", want_name,
+                                 want_radome, printable(frequency, 10), list.empty() ? "none" : list));
+  }
+  std::string list;
+  for (std::size_t k = 0; k < antennas.size() && k < 8; ++k) list += (k ? ", " : "") + antennas[k];
+  throw InputError({source_name, 0, 0},
+                   fmt::format("antenna '{} {}' is not in this file{}; write the type as in ANTEX: the "
+                               "name, a blank, the radome (NONE if none)",
+                               printable(want_name, 40), printable(want_radome, 10),
+                               list.empty() ? ""
+                                            : " (receiver antennas here: " + list +
+                                                  (antennas.size() > 8 ? ", ..." : "") + ")"));
+}
+
+}  // namespace leverarm::io
