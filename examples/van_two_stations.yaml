@@ -6,6 +6,8 @@
 #  - the IMU's own roll and pitch during the survey as an observed tilt {roll, pitch, sigma};
 #  - the IMU mounted backwards (imu rpy yaw 200 gon) at an origin off the marker frame's;
 #  - a sensor offset: GNSS1's antenna reference point 62.1 mm below the prism centre (IMU axes);
+#  - sensor types (two GNSS antennas, an odometer) for `leverarm export`, and the antennas'
+#    phase-centre offsets: GNSS1's from an ANTEX file (invented numbers), GNSS2's given in mm;
 #  - face-two rows (TS1's rows to S1), a prism constant and a per-row sigma (TS2's row to S3);
 #  - options: iterative data snooping.
 # Synthetic data: an IMU box 0.40 x 0.30 x 0.20 m with markers on corners and faces, 1 mm / 1"
@@ -73,9 +75,13 @@ imu:
   origin: [0.01, -0.02, 0.03]
   rpy: [0, 0, 200]
 sensors:
-  GNSS1: {point: S1, offset: [0, 0, -0.0621]}
-  GNSS2: {point: S2, offset: [0, 0, 0]}
-  ODO: {point: S3, offset: [0, 0, 0]}
+  GNSS1:
+    point: S1
+    offset: [0, 0, -0.0621]
+    type: gnss
+    antenna: {type: "LVA_GEODETIC1 NONE", atx: antennas/leverarm_demo.atx, frequency: G01}
+  GNSS2: {point: S2, offset: [0, 0, 0], type: gnss, antenna: {pco_mm: [-0.8, 1.1, 24.6]}}
+  ODO: {point: S3, offset: [0, 0, 0], type: odometer}
 options:
   estimator: snooping
   alpha: 0.001

@@ -52,6 +52,7 @@ endif()
 # leverarm::io: the project-file reader, JSON, atomic output files.
 add_library(leverarm_io
   io/antex.cpp
+  io/import_gsi.cpp
   io/read_project.cpp
   io/yaml_tree.cpp
   io/write_project.cpp
@@ -62,7 +63,7 @@ target_link_libraries(leverarm_io
   PRIVATE yaml yaml-cpp leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
-add_library(leverarm_report report/findings.cpp report/result_json.cpp report/text_report.cpp)
+add_library(leverarm_report report/export.cpp report/findings.cpp report/result_json.cpp report/text_report.cpp)
 add_library(leverarm::report ALIAS leverarm_report)
 target_link_libraries(leverarm_report
   PUBLIC leverarm::core

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace leverarm::app {
 
@@ -21,5 +22,21 @@ struct SolveArgs {
 };
 CLI::App* add_solve_command(CLI::App& app, SolveArgs& args);
 int run_solve(SolveArgs const& args);
+
+struct ExportArgs {
+  std::string input;
+  std::string target;  // a report::ExportTarget name
+};
+CLI::App* add_export_command(CLI::App& app, ExportArgs& args);
+int run_export(ExportArgs const& args);
+
+struct ImportArgs {
+  std::string format;  // gsi
+  std::vector<std::string> raw;
+  std::optional<std::string> into;    // BASE.yaml
+  std::optional<std::string> output;  // -o; standard output without
+};
+CLI::App* add_import_command(CLI::App& app, ImportArgs& args);
+int run_import(ImportArgs const& args);
 
 }  // namespace leverarm::app

@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   SolveArgs solve_args;
   CLI::App* solve = add_solve_command(app, solve_args);
+  ExportArgs export_args;
+  CLI::App* export_cmd = add_export_command(app, export_args);
+  ImportArgs import_args;
+  CLI::App* import_cmd = add_import_command(app, import_args);
   try {
     app.parse(argc, argv);
   } catch (CLI::ParseError const& e) {
@@ -30,6 +34,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (solve->parsed()) return run_solve(solve_args);
+    if (export_cmd->parsed()) return run_export(export_args);
+    if (import_cmd->parsed()) return run_import(import_args);
   } catch (leverarm::InputError const& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

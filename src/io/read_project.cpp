@@ -616,7 +616,7 @@ void check_names(Reader const& r, yaml::Node const& root, Survey const& survey) 
 }  // namespace
 
 namespace {
-Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name);
+Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name, bool base);
 }  // namespace
 
 namespace {
@@ -665,11 +665,20 @@ Survey parse_project(std::string const& text, std::string const& source_name) {
   if (!root.IsMap())
     throw InputError({source_name, 1, 1},
                      "a project file is a YAML mapping starting with `format: leverarm/1`");
-  return parse_root(r, root, source_name);
+  return parse_root(r, root, source_name, false);
+}
+
+Survey parse_base(std::string const& text, std::string const& source_name) {
+  Reader const r(source_name);
+  yaml::Node const root = yaml::parse(std::string(checked_text(text, source_name)), source_name);
+  if (!root.IsMap())
+    throw InputError({source_name, 1, 1},
+                     "a project file is a YAML mapping starting with `format: leverarm/1`");
+  return parse_root(r, root, source_name, true);
 }
 
 namespace {
-Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name) {
+Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name, bool base) {
   r.check_keys(root,
                {"format", "title", "angle_unit", "frame", "instrument", "markers", "targets", "stations",
                 "tilt", "imu", "sensors", "options"},
@@ -695,8 +704,8 @@ Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& so
   if (auto const& t = root["targets"]; t) {
     if (!t.IsNull()) read_targets(r, t, survey);
   }
-  if (!root["stations"]) r.fail(root, "stations are missing: at least one set-up with observations");
-  read_stations(r, root["stations"], survey.angle_unit, survey);
+  if (!root["stations"] && !base) r.fail(root, "stations are missing: at least one set-up with observations");
+  if (root["stations"]) read_stations(r, root["stations"], survey.angle_unit, survey);
   if (auto const& t = root["tilt"]; t) survey.tilt = read_tilt(r, t, survey.angle_unit);
   if (auto const& i = root["imu"]; i) survey.imu = read_imu(r, i, survey.angle_unit);
   if (auto const& s = root["sensors"]; s) read_sensors(r, s, survey);

@@ -20,6 +20,10 @@ namespace leverarm::io {
 /// The same from text already in memory; `source_name` is used in messages.
 [[nodiscard]] Survey parse_project(std::string const& text, std::string const& source_name);
 
+/// A project without stations, as the BASE of an import (markers, targets, tilt, IMU, sensors
+/// from the drawing); `stations`, if it has any, are read too.
+[[nodiscard]] Survey parse_base(std::string const& text, std::string const& source_name);
+
 /// The closest of `candidates` to `word` if it is plausibly a misspelling, else empty.
 [[nodiscard]] std::string did_you_mean(std::string const& word, std::vector<std::string> const& candidates);
 

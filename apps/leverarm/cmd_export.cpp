@@ -1,0 +1,47 @@
+// `leverarm export FILE --to FORMAT`: adjust, then print the lever arms in a target's syntax.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <vector>
+
+#include "commands.hpp"
+#include "leverarm/io/read_project.hpp"
+#include "leverarm/io/write_file.hpp"
+#include "leverarm/report/export.hpp"
+#include "leverarm/report/findings.hpp"
+#include "leverarm/solve_survey.hpp"
+
+namespace leverarm::app {
+
+CLI::App* add_export_command(CLI::App& app, ExportArgs& args) {
+  CLI::App* cmd =
+      app.add_subcommand("export", "Adjust a survey and print its lever arms in an INS's or ROS's syntax");
+  cmd->add_option("file", args.input, "Project file (format leverarm/1); - reads standard input")->required();
+  std::vector<std::string> targets;
+  for (report::ExportTarget t : report::kExportTargets) targets.emplace_back(report::name(t));
+  cmd->add_option("--to", args.target, "Target system (docs/exports.md)")
+      ->required()
+      ->check(CLI::IsMember(targets));
+  return cmd;
+}
+
+int run_export(ExportArgs const& args) {
+  io::InputText const input = io::read_input(args.input);
+  Result const result = solve_survey(io::parse_project(input.text, input.name));
+  if (!result.usable()) {
+    for (std::string const& problem : report::describe(result.problems, result.network))
+      std::cerr << "  - " << problem << "\n";
+    std::cerr << "leverarm: no usable solution (exit 3); run `leverarm solve` for the report\n";
+    return result.exit_code();
+  }
+  report::Exported const out = report::export_lever_arms(result, *report::parse_export_target(args.target));
+  for (std::string const& w : out.warnings) std::cerr << "warning: " << w << "\n";
+  if (result.exit_code() == kExitTestFailed)
+    std::cerr << "warning: the global test or an outlier test failed (exit 1); run `leverarm solve` for the "
+                 "report before using these lever arms\n";
+  std::cout << out.text << std::flush;
+  if (!std::cout) throw Error("standard output: writing the export failed (disk full, or closed?)");
+  return result.exit_code();
+}
+
+}  // namespace leverarm::app

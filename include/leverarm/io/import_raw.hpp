@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// Raw total-station files to project stations (FORMAT.md `leverarm import`). Each importer reads
+/// the setups a file holds, in SI units with each pointing's file and line, and says what it
+/// applied and where the file leaves a correction unclear. `merge_into` adds them to a BASE
+/// project (markers, targets, tilt, IMU and sensors from the drawing).
+
+#include <string>
+#include <vector>
+
+#include "leverarm/core/survey.hpp"
+
+namespace leverarm::io {
+
+struct RawImport {
+  std::vector<Setup> setups;
+  std::vector<std::string> notes;  ///< corrections applied or assumed, and warnings (for stderr)
+};
+
+/// Leica GSI-8 and GSI-16 (docs/import.md): measurement blocks (WI 11, 21, 22, 31, 32, 33, 51,
+/// 58, 59, 87, 88) and code blocks (WI 41 code 2, 42, 43) or station blocks (WI 84–86, 88 without
+/// a measurement) that start a setup. Every unit code is decoded (m, ft, 0.1 and 0.01 mm,
+/// 1/10000 ft; gon, degrees, DMS, mil). Without a setup mark the file is one setup named
+/// `default_station`. Two faces and repeated sets stay separate pointings.
+/// @throws InputError at file:line:column for a malformed word, with what was expected.
+[[nodiscard]] RawImport import_gsi(std::string const& text, std::string const& source_name,
+                                   std::string const& default_station);
+
+/// BASE plus the setups: a point that is neither a marker nor a target of BASE becomes a target
+/// without approximate coordinates. A setup whose name BASE already uses is refused (InputError).
+[[nodiscard]] Survey merge_into(Survey base, std::vector<Setup> const& setups);
+
+}  // namespace leverarm::io

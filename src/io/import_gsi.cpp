@@ -1,0 +1,336 @@
+// Leica GSI-8 / GSI-16 (docs/import.md; ../shared/reference/FORMATS.md §1.1). A block is a line;
+// words are separated by blanks. A word is WI (2 or 3 digits), info (the last info position is
+// the unit), the sign, then 8 (GSI-8) or 16 (GSI-16) data characters with implied decimals.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "leverarm/core/angle.hpp"
+#include "leverarm/core/error.hpp"
+#include "leverarm/core/text.hpp"
+#include "leverarm/io/import_raw.hpp"
+
+namespace leverarm::io {
+namespace {
+
+constexpr double kFoot_m = 0.3048;  // international foot (Leica's "ft")
+constexpr double kMil_rad = 2.0 * kPi / 6400.0;
+
+struct Word {
+  int wi = 0;
+  char unit = '.';
+  bool negative = false;
+  std::string data;  // after the sign
+  int column = 1;    // 1-based, for messages
+};
+
+class GsiReader {
+ public:
+  GsiReader(std::string source, RawImport& out) : source_(std::move(source)), out_(out) {}
+
+  [[noreturn]] void fail(int line, int column, std::string const& message) const {
+    throw InputError({source_, line, column}, message);
+  }
+
+  // One word; `first` words (WI 11, 41) carry a block number in positions 3–6 instead of info.
+  Word word(std::string const& text, int line, int column, bool first) const {
+    auto expected = [&](std::string const& what) {
+      fail(line, column,
+           fmt::format("GSI word '{}': {}; a word is WI (2 or 3 digits), info with the unit last, a sign and "
+                       "8 or 16 data characters, e.g. 21.322+0000000012345670",
+                       printable(text, 30), what));
+    };
+    if (text.size() < 8) expected("too short");
+    Word w;
+    w.column = column;
+    std::size_t sign_at = 6;
+    if (first) {
+      w.wi = (text[0] - '0') * 10 + (text[1] - '0');
+    } else if (text[2] == '.') {
+      w.wi = (text[0] - '0') * 10 + (text[1] - '0');
+    } else {
+      w.wi = (text[0] - '0') * 100 + (text[1] - '0') * 10 + (text[2] - '0');
+    }
+    for (std::size_t k = 0; k < (first || text[2] == '.' ? 2U : 3U); ++k)
+      if (text[k] < '0' || text[k] > '9') expected("the word index is not a number");
+    w.unit = first ? '.' : text[5];
+    if (text[sign_at] != '+' && text[sign_at] != '-') expected("no sign at position 7");
+    w.negative = text[sign_at] == '-';
+    w.data = text.substr(sign_at + 1);
+    if (w.data.size() != 8 && w.data.size() != 16)
+      expected(fmt::format("{} data characters, not 8 (GSI-8) or 16 (GSI-16)", w.data.size()));
+    return w;
+  }
+
+  std::int64_t digits(Word const& w, int line, std::string const& what) const {
+    std::int64_t v = 0;
+    for (char c : w.data) {
+      if (c < '0' || c > '9')
+        fail(line, w.column,
+             fmt::format("WI{} ({}): '{}' is not a number", w.wi, what, printable(w.data, 20)));
+      v = v * 10 + (c - '0');
+    }
+    return w.negative ? -v : v;
+  }
+
+  // A length by the unit digit: 0 mm, 1 1/1000 ft, 6 0.1 mm, 7 1/10000 ft, 8 0.01 mm.
+  double length_m(Word const& w, int line, std::string const& what) const {
+    auto const v = static_cast<double>(digits(w, line, what));
+    switch (w.unit) {
+      case '0':
+        return v * 1e-3;
+      case '1':
+        return v * 1e-3 * kFoot_m;
+      case '6':
+        return v * 1e-4;
+      case '7':
+        return v * 1e-4 * kFoot_m;
+      case '8':
+        return v * 1e-5;
+      default:
+        fail(line, w.column,
+             fmt::format("WI{} ({}): unit '{}' is not a length unit (0 mm, 1 ft/1000, 6 0.1 mm, 7 ft/10000, "
+                         "8 0.01 mm)",
+                         w.wi, what, w.unit));
+    }
+  }
+
+  // An angle by the unit digit: 2 gon, 3 degrees (5 decimals), 4 DDDMMSSs, 5 mil (4 decimals).
+  double angle_rad(Word const& w, int line, std::string const& what) const {
+    std::int64_t const v = digits(w, line, what);
+    switch (w.unit) {
+      case '2':
+        return to_rad(static_cast<double>(v) * 1e-5, AngleUnit::gon);
+      case '3':
+        return to_rad(static_cast<double>(v) * 1e-5, AngleUnit::deg);
+      case '4': {
+        std::int64_t const a = std::abs(v);
+        std::int64_t const tenths = a % 10, seconds = (a / 10) % 100, minutes = (a / 1000) % 100,
+                           degrees = a / 100000;
+        if (seconds >= 60 || minutes >= 60)
+          fail(line, w.column,
+               fmt::format("WI{} ({}): '{}' is not DDDMMSSs (minutes and seconds below 60)", w.wi, what,
+                           printable(w.data, 20)));
+        double const deg = static_cast<double>(degrees) + static_cast<double>(minutes) / 60.0 +
+                           (static_cast<double>(seconds) + static_cast<double>(tenths) / 10.0) / 3600.0;
+        return to_rad(v < 0 ? -deg : deg, AngleUnit::deg);
+      }
+      case '5':
+        return static_cast<double>(v) * 1e-4 * kMil_rad;
+      default:
+        fail(line, w.column,
+             fmt::format("WI{} ({}): unit '{}' is not an angle unit (2 gon, 3 degrees, 4 DMS, 5 mil)", w.wi,
+                         what, w.unit));
+    }
+  }
+
+  // A point id: the data without leading zeros (GSI pads with them).
+  static std::string point_id(Word const& w) {
+    std::size_t const first = w.data.find_first_not_of('0');
+    return first == std::string::npos ? "0" : w.data.substr(first);
+  }
+
+  // WI51 "ppm and prism constant": the data hold a second sign, e.g. +0000+034 or +00000008+0000000.
+  std::pair<double, double> ppm_and_constant_mm(Word const& w, int line) const {
+    std::size_t const at = w.data.find_first_of("+-");
+    if (at == std::string::npos || at == 0 || at + 1 >= w.data.size())
+      fail(line, w.column,
+           fmt::format("WI51: '{}' is not ppm and prism constant (sign, ppm, sign, mm: +0000+034)",
+                       printable(w.data, 20)));
+    auto number = [&](std::string const& s, bool negative) {
+      double v = 0.0;
+      for (char c : s) {
+        if (c < '0' || c > '9')
+          fail(line, w.column, fmt::format("WI51: '{}' holds a non-digit", printable(w.data, 20)));
+        v = v * 10.0 + (c - '0');
+      }
+      return negative ? -v : v;
+    };
+    return {number(w.data.substr(0, at), w.negative), number(w.data.substr(at + 1), w.data[at] == '-')};
+  }
+
+  void read(std::string const& text, std::string const& default_station) {
+    std::istringstream in(text);
+    std::string line;
+    int line_no = 0;
+    std::optional<Setup> current;
+    auto start = [&](std::string name, int at_line, double instrument_height_m) {
+      if (current) out_.setups.push_back(std::move(*current));
+      current = Setup{};
+      current->name = std::move(name);
+      current->where = {source_, at_line, 1};
+      if (instrument_height_m != 0.0)
+        note(
+            fmt::format("{}:{}: instrument height {:.4f} m not used: the station is free (its position is "
+                        "estimated), so the height does not enter",
+                        source_, at_line, instrument_height_m));
+    };
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      int column = 1;
+      std::string body = line;
+      if (body.front() == '*') {  // GSI-16
+        body.erase(0, 1);
+        column = 2;
+      }
+      // Words, with their columns.
+      std::vector<Word> words;
+      std::size_t pos = 0;
+      while (pos < body.size()) {
+        if (body[pos] == ' ') {
+          ++pos;
+          continue;
+        }
+        std::size_t const end = std::min(body.find(' ', pos), body.size());
+        words.push_back(
+            word(body.substr(pos, end - pos), line_no, column + static_cast<int>(pos), words.empty()));
+        pos = end;
+      }
+      if (words.empty()) continue;
+      std::map<int, Word> by_wi;
+      for (Word const& w : words) by_wi.emplace(w.wi, w);
+      auto has = [&](int wi) { return by_wi.count(wi) > 0; };
+      if (words.front().wi == 41) {
+        // A code block. GeoEasy's convention: code 2 starts a station, WI42 its name, WI43 the
+        // instrument height. Other codes are kept out.
+        if (point_id(words.front()) == "2") {
+          if (!has(42)) fail(line_no, 1, "code block 41 code 2 (a station) without WI42, the station's name");
+          start(point_id(by_wi.at(42)), line_no,
+                has(43) ? length_m(by_wi.at(43), line_no, "instrument height") : 0.0);
+        }
+        continue;
+      }
+      if (words.front().wi != 11)
+        fail(line_no, column,
+             fmt::format("a GSI block starts with WI11 (a point) or WI41 (a code), not WI{}",
+                         words.front().wi));
+      std::string const point = point_id(words.front());
+      bool const measured = has(21) || has(22) || has(31) || has(32) || has(33);
+      if (!measured) {
+        // A station block: the point is the instrument's (coordinates or instrument height).
+        if (has(84) || has(85) || has(86) || has(88))
+          start(point, line_no, has(88) ? length_m(by_wi.at(88), line_no, "instrument height") : 0.0);
+        continue;
+      }
+      if (!current) start(default_station, line_no, 0.0);
+      Pointing p;
+      p.target = point;
+      p.where = {source_, line_no, 1};
+      if (has(21)) p.direction_rad = angle_rad(by_wi.at(21), line_no, "horizontal direction");
+      if (has(22)) p.zenith_rad = angle_rad(by_wi.at(22), line_no, "zenith angle");
+      if (has(31)) {
+        p.distance_m = length_m(by_wi.at(31), line_no, "slope distance");
+      } else {
+        // Horizontal distance and height difference only where no slope distance is: they are
+        // computed from it and the zenith angle, not measured again.
+        if (has(32)) p.hdist_m = length_m(by_wi.at(32), line_no, "horizontal distance");
+        if (has(33)) p.dh_m = length_m(by_wi.at(33), line_no, "height difference");
+      }
+      if (p.distance_m && *p.distance_m <= 0.0)
+        fail(line_no, by_wi.at(31).column, "WI31: the slope distance is not positive");
+      if (has(31) && (has(32) || has(33))) derived_ignored_ = true;
+      if (has(51)) {
+        auto const [ppm, constant_mm] = ppm_and_constant_mm(by_wi.at(51), line_no);
+        seen_ppm_.insert(ppm);
+        seen_constant_mm_.insert(constant_mm);
+      }
+      if (has(58)) seen_constant_mm_.insert(length_m(by_wi.at(58), line_no, "prism constant") * 1e3);
+      if (has(59)) seen_ppm_.insert(length_m(by_wi.at(59), line_no, "ppm"));
+      if (has(87)) {
+        double const h = length_m(by_wi.at(87), line_no, "reflector height");
+        if (h != 0.0)
+          note(
+              fmt::format("{}:{}: reflector height {:.4f} m on {} not applied: leverarm measures to the "
+                          "prism itself; if the prism is on a pole above the point, survey the prism's point",
+                          source_, line_no, h, printable(point, 40)));
+      }
+      if (!p.measured_anything()) continue;
+      current->pointings.push_back(p);
+    }
+    if (current) out_.setups.push_back(std::move(*current));
+    if (out_.setups.empty())
+      throw InputError({source_, 0, 0},
+                       "no GSI measurement block (WI11 with WI21, WI22 or WI31) in this file");
+    summarize();
+  }
+
+ private:
+  void note(std::string n) { out_.notes.push_back(std::move(n)); }
+
+  void summarize() {
+    note(
+        fmt::format("{}: slope distances (WI31) as stored: the instrument applied its prism constant and "
+                    "atmospheric ppm; leverarm applied neither again. Directions and zenith angles as "
+                    "read, both faces kept",
+                    source_));
+    auto list = [](std::set<double> const& values, char const* unit) {
+      std::string s;
+      for (double v : values) s += fmt::format("{}{:g} {}", s.empty() ? "" : ", ", v, unit);
+      return s;
+    };
+    if (!seen_constant_mm_.empty() && (seen_constant_mm_.size() > 1 || *seen_constant_mm_.begin() != 0.0))
+      note(
+          fmt::format("{}: the instrument added prism constants {} (WI51/58; Leica's convention: absolute = "
+                      "Leica - 34.4 mm). If a prism other than the one set was used, correct those rows "
+                      "with prism_constant_mm",
+                      source_, list(seen_constant_mm_, "mm")));
+    if (!seen_ppm_.empty() && (seen_ppm_.size() > 1 || *seen_ppm_.begin() != 0.0))
+      note(
+          fmt::format("{}: atmospheric corrections {} were applied by the instrument (at 10 m, 10 ppm is "
+                      "0.1 mm)",
+                      source_, list(seen_ppm_, "ppm")));
+    if (seen_ppm_.empty())
+      note(
+          fmt::format("{}: the file does not record the ppm (no WI51/59): whether the instrument applied an "
+                      "atmospheric correction is unknown (at lever-arm ranges at most ~0.1 mm)",
+                      source_));
+    if (derived_ignored_)
+      note(
+          fmt::format("{}: horizontal distances and height differences (WI32, WI33) beside a slope "
+                      "distance were not imported: they are computed from it",
+                      source_));
+  }
+
+  std::string source_;
+  RawImport& out_;
+  std::set<double> seen_ppm_, seen_constant_mm_;
+  bool derived_ignored_ = false;
+};
+
+}  // namespace
+
+RawImport import_gsi(std::string const& text, std::string const& source_name,
+                     std::string const& default_station) {
+  RawImport out;
+  GsiReader reader(source_name, out);
+  reader.read(text, default_station);
+  return out;
+}
+
+Survey merge_into(Survey base, std::vector<Setup> const& setups) {
+  std::set<std::string> known, stations;
+  for (Marker const& m : base.markers) known.insert(m.name);
+  for (Target const& t : base.targets) known.insert(t.name);
+  for (Setup const& s : base.stations) stations.insert(s.name);
+  for (Setup const& s : setups) {
+    if (!stations.insert(s.name).second)
+      throw InputError(s.where,
+                       fmt::format("station '{}' is already in the project: rename the raw file or its "
+                                   "station, or remove the station from BASE",
+                                   printable(s.name, 40)));
+    for (Pointing const& p : s.pointings) {
+      if (known.insert(p.target).second) base.targets.push_back({p.target, std::nullopt, p.where});
+    }
+    base.stations.push_back(s);
+  }
+  return base;
+}
+
+}  // namespace leverarm::io
