@@ -27,7 +27,8 @@ leverarm_test(unit_tests
   unit/defects_test.cpp
   unit/encodings_test.cpp
   unit/general_survey_test.cpp
-  unit/block_core_test.cpp)
+  unit/block_core_test.cpp
+  unit/exchange_test.cpp)
 leverarm_test(paper_tests unit/paper_test.cpp unit/independent_solver_test.cpp)
 leverarm_test(simulation_tests unit/simulation_test.cpp)
 leverarm_test(cli_tests cli/cli_test.cpp)

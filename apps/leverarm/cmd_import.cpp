@@ -57,7 +57,7 @@ int run_import(ImportArgs const& args) {
     setups.insert(setups.end(), imported.setups.begin(), imported.setups.end());
   }
   Survey const merged = io::merge_into(std::move(base), setups);
-  std::string const text = io::write_project(merged, merged.angle_unit);
+  std::string const text = io::write_project(merged, merged.angle_unit, io::NumberStyle::rounded);
   if (args.into) {
     // What was written must read back as a project: a failure here is leverarm's, not the file's.
     (void)io::parse_project(text, "the imported project");

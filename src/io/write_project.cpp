@@ -9,8 +9,20 @@ namespace {
 
 constexpr double kMmPerM = 1e3;
 
-// The shortest text that reads back as the same double (fmt's default): exact and readable.
-std::string num(double v) { return fmt::format("{}", v); }
+// The style of this call of write_project (file-local, set for the call's duration).
+thread_local NumberStyle style = NumberStyle::exact;
+
+// exact: the shortest text that reads back as the same double (fmt's default). rounded: at most
+// ten decimals of the file's unit, trailing zeros dropped (1e-10 gon, 0.1 nm: far below any
+// instrument's resolution), so that 140.65462 gon read from a raw file is not written as
+// 140.65462000000005, the double that the unit conversions left.
+std::string num(double v) {
+  if (style == NumberStyle::exact) return fmt::format("{}", v);
+  std::string t = fmt::format("{:.10f}", v);
+  t.erase(t.find_last_not_of('0') + 1);
+  if (t.back() == '.') t.pop_back();
+  return t == "-0" ? "0" : t;
+}
 
 void vec(YAML::Emitter& out, Eigen::Vector3d const& v, double scale = 1.0) {
   out << YAML::Flow << YAML::BeginSeq << num(v.x() * scale) << num(v.y() * scale) << num(v.z() * scale)
@@ -71,7 +83,13 @@ void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
 
 }  // namespace
 
-std::string write_project(Survey const& s, AngleUnit unit) {
+std::string write_project(Survey const& s, AngleUnit unit, NumberStyle number_style) {
+  struct Scoped {
+    explicit Scoped(NumberStyle v) { style = v; }
+    ~Scoped() { style = NumberStyle::exact; }
+    Scoped(Scoped const&) = delete;
+    Scoped& operator=(Scoped const&) = delete;
+  } const scoped(number_style);
   double const to_unit = from_rad(1.0, unit);
   YAML::Emitter out;
   out << YAML::BeginMap;

@@ -1,4 +1,5 @@
 // The command line as a user runs it: exit codes, report, JSON schema, bad usage.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
@@ -67,6 +68,7 @@ TEST(Cli, EveryExampleSolves) {
   int count = 0;
   for (auto const& entry : fs::recursive_directory_iterator(std::string(LEVERARM_SOURCE_DIR) + "/examples")) {
     if (entry.path().extension() != ".yaml") continue;
+    if (entry.path().parent_path().filename() == "import") continue;  // BASE files: no stations
     ++count;
     fs::path const json_path = scratch() / "example.json";
     CliRun const r = run("solve " + entry.path().string() + " --json " + json_path.string());
@@ -378,3 +380,83 @@ TEST(Files, AnOptionOrNothingAfterJsonIsNotAFileName) {
   EXPECT_NE(empty.err.find("an empty output file name"), std::string::npos) << empty.err;
 }
 }  // namespace
+
+// --- Import and export (issue 9): the whole path from a raw file to an INS command.
+
+std::string const kImport = std::string(LEVERARM_SOURCE_DIR) + "/examples/import/";
+
+TEST(Import, TwoGsiSetupsAndABaseBecomeAProjectThatSolvesAndExports) {
+  fs::path const project = scratch() / "imported_van.yaml";
+  CliRun const imp = run("import gsi " + kImport + "TS1.gsi " + kImport + "TS2.gsi --into " + kImport +
+                         "van_base.yaml -o " + project.string());
+  ASSERT_EQ(imp.exit_code, 0) << imp.err;
+  EXPECT_NE(imp.err.find("imported 2 stations with 30 pointings"), std::string::npos) << imp.err;
+  EXPECT_NE(imp.err.find("-17.5 mm"), std::string::npos) << "the prism constant TS2.gsi records\n" << imp.err;
+  EXPECT_TRUE(imp.out.empty());
+  // Solves to the hand-written survey's lever arms: the same observations, but without TS2's own
+  // 2" instrument and one row's sigma, which a GSI file does not carry; 0.3 mm is about two of
+  // their sds.
+  fs::path const json = scratch() / "imported_van.json", json_ref = scratch() / "van.json";
+  CliRun const solved = run("solve " + project.string() + " --json " + json.string() + " -q");
+  ASSERT_TRUE(solved.exit_code == 0 || solved.exit_code == 1) << solved.err;
+  ASSERT_EQ(run("solve " + std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml --json " +
+                json_ref.string() + " -q")
+                .exit_code,
+            0);
+  nlohmann::json const a = nlohmann::json::parse(slurp(json)), b = nlohmann::json::parse(slurp(json_ref));
+  for (std::string const name : {"GNSS1", "GNSS2", "ODO"}) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(a["sensors"][name]["lever_arm"][k].get<double>(),
+                  b["sensors"][name]["lever_arm"][k].get<double>(), 3e-4)
+          << name;
+    }
+  }
+  // The three exports the issue names, for the two-antenna van with its ANTEX phase centres.
+  CliRun const novatel = run("export " + project.string() + " --to novatel");
+  EXPECT_EQ(novatel.exit_code, 0) << novatel.err;
+  EXPECT_EQ(std::count(novatel.out.begin(), novatel.out.end(), '\n'), 2) << novatel.out;
+  EXPECT_EQ(novatel.out.rfind("SETINSTRANSLATION ANT1 ", 0), 0U) << novatel.out;
+  double const apc_z = a["sensors"]["GNSS1"]["lever_arm_apc"][2].get<double>();
+  EXPECT_NE(novatel.out.find(fmt::format(" {:.4f} ", apc_z)), std::string::npos) << novatel.out << apc_z;
+  CliRun const tf = run("export " + project.string() + " --to ros-tf");
+  EXPECT_EQ(std::count(tf.out.begin(), tf.out.end(), '\n'), 3) << tf.out;
+  CliRun const ublox = run("export " + project.string() + " --to ublox");
+  EXPECT_EQ(ublox.exit_code, 0);
+  EXPECT_NE(ublox.out.find("CFG-SFIMU-IMU2ANT_LA_Z "), std::string::npos) << ublox.out;
+  EXPECT_NE(ublox.err.find("whole centimetres"), std::string::npos) << ublox.err;
+}
+
+TEST(Import, BadRawFilesAndUsageExitTwo) {
+  fs::path const bad =
+      write("bad.gsi", "*110001+0000000000000M01 21.322+0000000012345670\n*110002+0000000000000M01 21.3\n");
+  CliRun r = run("import gsi " + bad.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.gsi:2:"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  r = run("import landxml " + bad.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("supported: gsi"), std::string::npos) << r.err;
+  r = run("import gsi " + kImport + "TS1.gsi -o " + kImport + "TS1.gsi");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is the input file"), std::string::npos) << r.err;
+  // Without BASE the stations are written and the missing markers are pointed out.
+  r = run("import gsi " + kImport + "TS1.gsi");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("- name: TS1"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("no markers yet"), std::string::npos) << r.err;
+}
+
+TEST(Export, BadTargetOrNoSolution) {
+  CliRun r = run("export " + kExamples + "corrected.yaml --to garmin");
+  EXPECT_EQ(r.exit_code, 2);
+  std::string text = slurp(kExamples + "corrected.yaml");
+  text.replace(text.find("[Reflector, 10.866,"), 19, "[Reflector, ~,");
+  text.replace(text.find("90.023056, 87.895000]"), 21, "90.023056, ~]");
+  fs::path const input = write("undetermined_export.yaml", text);
+  r = run("export " + input.string() + " --to csv");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = run("export " + kExamples + "corrected.yaml --to novatel");  // sensors without a type
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("type: gnss"), std::string::npos) << r.err;
+}

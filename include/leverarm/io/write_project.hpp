@@ -11,6 +11,11 @@
 
 namespace leverarm::io {
 
-[[nodiscard]] std::string write_project(Survey const& survey, AngleUnit unit);
+/// How numbers are written: `exact` reads back bit for bit; `rounded` keeps ten decimals of the
+/// file's unit (metres, mm, the angle unit), for files that people read (imports).
+enum class NumberStyle { exact, rounded };
+
+[[nodiscard]] std::string write_project(Survey const& survey, AngleUnit unit,
+                                        NumberStyle number_style = NumberStyle::exact);
 
 }  // namespace leverarm::io

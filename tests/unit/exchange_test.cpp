@@ -1,0 +1,551 @@
+// Files in and out: ANTEX phase-centre offsets, GSI import, exports to INS and ROS syntax.
+// Every number is checked against an independent reading (the fixture's own text, the vendors'
+// documented syntax, the axis change written out), never against the code's earlier output.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "leverarm/core/angle.hpp"
+#include "leverarm/core/error.hpp"
+#include "leverarm/core/frames.hpp"
+#include "leverarm/io/antex.hpp"
+#include "leverarm/io/import_raw.hpp"
+#include "leverarm/io/read_project.hpp"
+#include "leverarm/io/write_project.hpp"
+#include "leverarm/report/export.hpp"
+#include "leverarm/solve_survey.hpp"
+#include "support/synthetic_survey.hpp"
+
+namespace {
+
+using namespace leverarm;
+
+std::string const kAntex = std::string(LEVERARM_SOURCE_DIR) + "/tests/data/antex/leverarm_test.atx";
+// ANTEX gives offsets to 0.01 mm (F10.2); the fixture's numbers are read back exactly up to the
+// mm → m conversion's rounding.
+constexpr double kExact_m = 1e-12;
+// Exports print metres with four decimals: half a unit of the last digit.
+constexpr double kPrinted_m = 0.5e-4 + 1e-12;
+// Imported angles and distances against the values the GSI words were made from: GSI-16 holds
+// 1e-5 gon (1.6e-7 rad) and 0.01 mm; the generator writes exactly representable integers, so
+// only the unit conversions' rounding (~1e-15 relative) remains.
+constexpr double kImported_rad = 1e-12, kImported_m = 1e-12;
+// Lever arms of the imported project against the same survey written by hand: the same
+// observations to 1e-12, so the adjustment's own convergence limit (1e-6 m) bounds nothing
+// here; agreement to 1e-9 m shows the two projects are the same.
+constexpr double kSameSolution_m = 1e-9;
+
+std::string slurp(std::string const& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string error_of(auto&& f) {
+  try {
+    f();
+  } catch (Error const& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// ---------------------------------------------------------------------------------------------
+// ANTEX
+
+TEST(Antex, ReadsTheTypeMeanOffsetOfEachFrequency) {
+  std::string const text = slurp(kAntex);
+  auto pco = [&](std::string const& type, std::string const& f) {
+    return io::antex_pco_neu_m(text, kAntex, type, f);
+  };
+  // The fixture's NORTH / EAST / UP records, in mm; the type mean, not the individual antenna 12345.
+  EXPECT_LT((pco("LVA_GEODETIC1 NONE", "G01") - Eigen::Vector3d(0.61, -0.42, 88.37) * 1e-3).norm(), kExact_m);
+  EXPECT_LT((pco("LVA_GEODETIC1 NONE", "G02") - Eigen::Vector3d(0.18, 0.27, 116.95) * 1e-3).norm(), kExact_m);
+  EXPECT_LT((pco("LVA_GEODETIC1  LVAD", "G01") - Eigen::Vector3d(0.72, -0.35, 91.04) * 1e-3).norm(),
+            kExact_m);
+  // No radome written: NONE, ANTEX's spelling.
+  EXPECT_LT((pco("LVA_PATCH", "G01") - Eigen::Vector3d(-0.80, 1.10, 24.60) * 1e-3).norm(), kExact_m);
+}
+
+TEST(Antex, SaysWhatTheFileHasWhenTheAntennaOrFrequencyIsMissing) {
+  std::string const text = slurp(kAntex);
+  std::string e = error_of([&] { (void)io::antex_pco_neu_m(text, "x.atx", "LVA_GEODETIC2 NONE", "G01"); });
+  EXPECT_NE(e.find("is not in this file"), std::string::npos) << e;
+  EXPECT_NE(e.find("LVA_GEODETIC1 NONE"), std::string::npos) << e;
+  EXPECT_EQ(e.find("BLOCK IIF"), std::string::npos) << "satellite antennas are not offered: " << e;
+  e = error_of([&] { (void)io::antex_pco_neu_m(text, "x.atx", "LVA_PATCH NONE", "G02"); });
+  EXPECT_NE(e.find("no frequency G02"), std::string::npos) << e;
+  EXPECT_NE(e.find("G01"), std::string::npos) << e;
+  e = error_of([&] { (void)io::antex_pco_neu_m("not an antex file\n", "x.atx", "LVA_PATCH", "G01"); });
+  EXPECT_NE(e.find("not an ANTEX file"), std::string::npos) << e;
+  std::string broken = text;
+  broken.replace(broken.find("     -0.80"), 10, "      abc ");
+  e = error_of([&] { (void)io::antex_pco_neu_m(broken, "x.atx", "LVA_PATCH", "G01"); });
+  EXPECT_NE(e.find("x.atx:"), std::string::npos) << e;
+  EXPECT_NE(e.find("NORTH / EAST / UP"), std::string::npos) << e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Antennas and exports on synthetic vans (FRD and FLU marker frames).
+
+struct Van {
+  Survey survey;
+  Result result;
+};
+
+// Two GNSS antennas and an odometer on a synthetic survey of two stations, both faces.
+Van van(MarkerFrame frame) {
+  test::SyntheticOptions opt;
+  opt.seed = 4242;
+  opt.stations = 2;
+  opt.sensors = 3;
+  opt.frame = frame;
+  opt.face_two = true;
+  opt.noise = true;
+  Survey s = test::make_synthetic_survey(opt).survey;
+  s.sensors[0].type = SensorType::gnss;
+  s.sensors[0].offset_imu_m = Eigen::Vector3d(0.0, 0.0, frame == MarkerFrame::FRD ? -0.0621 : 0.0621);
+  s.sensors[0].antenna =
+      Antenna{"LVA_GEODETIC1 NONE", "", "G01", Eigen::Vector3d(0.61, -0.42, 88.37) * 1e-3, {}};
+  s.sensors[1].type = SensorType::gnss;
+  s.sensors[1].antenna = Antenna{"", "", "", Eigen::Vector3d(-0.8, 1.1, 24.6) * 1e-3, {}};
+  s.sensors[2].type = SensorType::odometer;
+  Result r = solve_survey(s);
+  return {s, std::move(r)};
+}
+
+// The three numbers after each of `keys` in `text`.
+std::vector<double> numbers(std::string const& text) {
+  std::vector<double> out;
+  std::regex const number(R"([-+]?[0-9]+(\.[0-9]+)?)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), number); it != std::sregex_iterator(); ++it)
+    out.push_back(std::stod(it->str()));
+  return out;
+}
+
+TEST(Antennas, PhaseCentreIsArpPlusPcoWithTheAntennasUpAlongTheImusUp) {
+  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
+    Van const v = van(frame);
+    ASSERT_TRUE(v.result.usable()) << v.result.adjustment.summary.message;
+    SensorResult const& g = v.result.sensors[0];
+    ASSERT_TRUE(g.apc_lever_arm_imu_m.has_value());
+    // Written out per convention (M37a): FRD (n, e, −u), FLU (n, −e, u).
+    Eigen::Vector3d const pco = frame == MarkerFrame::FRD ? Eigen::Vector3d(0.61, -0.42, -88.37) * 1e-3
+                                                          : Eigen::Vector3d(0.61, 0.42, 88.37) * 1e-3;
+    EXPECT_LT((*g.apc_lever_arm_imu_m - g.lever_arm_imu_m - pco).norm(), kExact_m) << name(frame);
+    EXPECT_LT((g.lever_arm_imu_m - g.prism_lever_arm_imu_m - v.survey.sensors[0].offset_imu_m).norm(),
+              kExact_m);
+    EXPECT_FALSE(v.result.sensors[2].apc_lever_arm_imu_m.has_value());
+  }
+}
+
+TEST(Antennas, ProjectFileReadsAnAntexEntryRelativeToItself) {
+  Survey const s = io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
+  ASSERT_TRUE(s.sensors[0].antenna.has_value());
+  EXPECT_LT((s.sensors[0].antenna->pco_neu_m - Eigen::Vector3d(0.61, -0.42, 88.37) * 1e-3).norm(), kExact_m);
+  ASSERT_TRUE(s.sensors[1].antenna.has_value());
+  EXPECT_LT((s.sensors[1].antenna->pco_neu_m - Eigen::Vector3d(-0.8, 1.1, 24.6) * 1e-3).norm(), kExact_m);
+  // And the written project stands alone: the offset itself, not the ANTEX path.
+  Survey const again = io::parse_project(io::write_project(s, s.angle_unit), "/elsewhere/written.yaml");
+  EXPECT_LT((again.sensors[0].antenna->pco_neu_m - s.sensors[0].antenna->pco_neu_m).norm(), kExact_m);
+}
+
+TEST(Antennas, BadAntennaEntriesAreRefusedWithTheFix) {
+  std::string const base = slurp(std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
+  auto with = [&](std::string const& from, std::string const& to) {
+    std::string t = base;
+    t.replace(t.find(from), from.size(), to);
+    return error_of([&] {
+      (void)io::parse_project(t, std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
+    });
+  };
+  EXPECT_NE(with("LVA_GEODETIC1 NONE", "LVA_GEODETIC9 NONE").find("is not in this file"), std::string::npos);
+  EXPECT_NE(with("frequency: G01", "frequency: G05").find("no frequency G05"), std::string::npos);
+  EXPECT_NE(with("antennas/leverarm_demo.atx", "antennas/missing.atx").find("missing.atx"),
+            std::string::npos);
+  EXPECT_NE(with("{pco_mm: [-0.8, 1.1, 24.6]}", "{pco_mm: [1, 2]}").find("[north, east, up]"),
+            std::string::npos);
+  EXPECT_NE(with("type: odometer}", "type: odometer, antenna: {pco_mm: [0, 0, 1]}}").find("type: gnss"),
+            std::string::npos);
+}
+
+// The FRD ↔ FLU axis change is its own inverse, and the one exports use.
+TEST(Exports, AxisChangesRoundTrip) {
+  Eigen::Matrix3d const flu_R_frd = frd_R(MarkerFrame::FLU);
+  EXPECT_LT((flu_R_frd * flu_R_frd - Eigen::Matrix3d::Identity()).norm(), kExact_m);
+  Eigen::Vector3d const v(0.5, 0.2, -1.5);  // forward, right, up 1.5 m
+  EXPECT_LT((flu_R_frd * v - Eigen::Vector3d(0.5, -0.2, 1.5)).norm(), kExact_m);
+}
+
+// In FRD axes / FLU axes from the IMU frame of a project of convention `frame`.
+Eigen::Vector3d frd(Eigen::Vector3d const& l, MarkerFrame frame) { return frd_R(frame) * l; }
+Eigen::Vector3d flu(Eigen::Vector3d const& l, MarkerFrame frame) {
+  return frd_R(MarkerFrame::FLU) * frd_R(frame) * l;
+}
+
+TEST(Exports, NovatelWritesThePhaseCentresInImuAxesWithTheirSd) {
+  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
+    Van const v = van(frame);
+    report::Exported const e = report::export_lever_arms(v.result, report::ExportTarget::novatel);
+    // OEM7 syntax: SETINSTRANSLATION type x y z [sx sy sz] [input frame].
+    std::regex const line(R"(SETINSTRANSLATION ANT([12])( -?[0-9]+\.[0-9]{4}){6} IMUBODY)");
+    std::istringstream in(e.text);
+    std::string l;
+    int count = 0;
+    while (std::getline(in, l)) {
+      std::smatch m;
+      ASSERT_TRUE(std::regex_match(l, m, line)) << l;
+      SensorResult const& s = v.result.sensors[static_cast<std::size_t>(std::stoi(m[1]) - 1)];
+      std::vector<double> const n = numbers(l.substr(l.find("ANT") + 4));
+      ASSERT_EQ(n.size(), 6U);
+      Eigen::Vector3d const sd = (s.cov_apriori_imu * v.result.variance_factor()).diagonal().cwiseSqrt();
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(n[static_cast<std::size_t>(k)], (*s.apc_lever_arm_imu_m)[k], kPrinted_m) << l;
+        EXPECT_NEAR(n[static_cast<std::size_t>(k) + 3], sd[k], kPrinted_m) << l;
+      }
+      ++count;
+    }
+    EXPECT_EQ(count, 2);
+    EXPECT_TRUE(e.warnings.empty());
+  }
+}
+
+TEST(Exports, RosWritesTheReferencePointsInRep103Axes) {
+  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
+    Van const v = van(frame);
+    std::string const tf = report::export_lever_arms(v.result, report::ExportTarget::ros_tf).text;
+    std::regex const line(
+        R"(ros2 run tf2_ros static_transform_publisher --x (\S+) --y (\S+) --z (\S+) --roll 0 --pitch 0 --yaw 0 --frame-id imu_link --child-frame-id ([A-Za-z0-9_]+))");
+    std::istringstream in(tf);
+    std::string l;
+    std::size_t k = 0;
+    for (; std::getline(in, l); ++k) {
+      std::smatch m;
+      ASSERT_TRUE(std::regex_match(l, m, line)) << l;
+      ASSERT_LT(k, v.result.sensors.size());
+      Eigen::Vector3d const want = flu(v.result.sensors[k].lever_arm_imu_m, frame);
+      for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(std::stod(m[static_cast<std::size_t>(a) + 1]), want[a], kPrinted_m) << l;
+      EXPECT_EQ(m[4].str(), v.result.sensors[k].name + "_link");
+    }
+    EXPECT_EQ(k, v.result.sensors.size());
+    std::string const urdf = report::export_lever_arms(v.result, report::ExportTarget::ros_urdf).text;
+    std::regex const origin(R"x(<origin xyz="(\S+) (\S+) (\S+)" rpy="0 0 0"/>)x");
+    k = 0;
+    for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), origin); it != std::sregex_iterator();
+         ++it, ++k) {
+      Eigen::Vector3d const want = flu(v.result.sensors[k].lever_arm_imu_m, frame);
+      for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(std::stod((*it)[static_cast<std::size_t>(a) + 1]), want[a], kPrinted_m);
+    }
+    EXPECT_EQ(k, v.result.sensors.size());
+    EXPECT_EQ(urdf.find("<parent link=\"imu_link\"/>") != std::string::npos, true);
+  }
+}
+
+TEST(Exports, UbloxWritesWholeCentimetresOfTheFirstAntennaAndTheOdometerInFlu) {
+  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
+    Van const v = van(frame);
+    report::Exported const e = report::export_lever_arms(v.result, report::ExportTarget::ublox);
+    std::regex const line(R"((CFG-SFIMU-IMU2ANT_LA|CFG-SFODO-IMU2VRP_LA)_([XYZ]) (-?[0-9]+))");
+    std::istringstream in(e.text);
+    std::string l;
+    int count = 0;
+    while (std::getline(in, l)) {
+      std::smatch m;
+      ASSERT_TRUE(std::regex_match(l, m, line)) << l;
+      bool const antenna = m[1] == "CFG-SFIMU-IMU2ANT_LA";
+      SensorResult const& s = v.result.sensors[antenna ? 0 : 2];
+      Eigen::Vector3d const want = flu(antenna ? *s.apc_lever_arm_imu_m : s.lever_arm_imu_m, frame);
+      int const axis = m[2].str()[0] - 'X';
+      EXPECT_EQ(std::stoi(m[3]), static_cast<int>(std::lround(want[axis] * 100.0))) << l;
+      ++count;
+    }
+    EXPECT_EQ(count, 6);
+    // Millimetre-level sds against centimetre rounding: warned; and GNSS2 is not written.
+    bool rounding = false, second = false;
+    for (auto const& w : e.warnings) {
+      rounding = rounding || w.find("whole centimetres") != std::string::npos;
+      second = second || w.find(v.result.sensors[1].name + " is not written") != std::string::npos;
+    }
+    EXPECT_TRUE(rounding);
+    EXPECT_TRUE(second);
+  }
+}
+
+TEST(Exports, VendorsInFrdEachWithItsReferencePoint) {
+  Van const v = van(MarkerFrame::FLU);  // so that every export changes axes
+  auto const& s = v.result.sensors;
+  MarkerFrame const f = MarkerFrame::FLU;
+  // Septentrio: the ARP (the receiver applies the PCO itself), vehicle FRD.
+  std::vector<double> n = numbers(report::export_lever_arms(v.result, report::ExportTarget::septentrio).text);
+  ASSERT_EQ(n.size(), 3U);
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(n[static_cast<std::size_t>(a)], frd(s[0].lever_arm_imu_m, f)[a], kPrinted_m);
+  // Applanix: phase centres and the DMI, FRD.
+  n = numbers(report::export_lever_arms(v.result, report::ExportTarget::applanix).text);
+  ASSERT_EQ(n.size(), 10U);  // "Aux 1" holds a number too
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(n[static_cast<std::size_t>(a)], frd(*s[0].apc_lever_arm_imu_m, f)[a], kPrinted_m);
+    EXPECT_NEAR(n[static_cast<std::size_t>(a) + 4], frd(*s[1].apc_lever_arm_imu_m, f)[a], kPrinted_m);
+    EXPECT_NEAR(n[static_cast<std::size_t>(a) + 7], frd(s[2].lever_arm_imu_m, f)[a], kPrinted_m);
+  }
+  // VectorNav: $VNWRG,57 (antenna A) and 93 (B − A), each with a valid checksum.
+  std::string const vn = report::export_lever_arms(v.result, report::ExportTarget::vectornav).text;
+  std::istringstream in(vn);
+  std::string l;
+  int lines = 0;
+  while (std::getline(in, l)) {
+    ASSERT_EQ(l.front(), '$');
+    auto const star = l.find('*');
+    unsigned sum = 0;
+    for (char c : l.substr(1, star - 1)) sum ^= static_cast<unsigned char>(c);
+    EXPECT_EQ(std::stoul(l.substr(star + 1), nullptr, 16), sum) << l;
+    std::vector<double> const x = numbers(l.substr(10, star - 10));  // after "$VNWRG,57,"
+    Eigen::Vector3d const want = lines == 0 ? frd(*s[0].apc_lever_arm_imu_m, f)
+                                            : frd(*s[1].apc_lever_arm_imu_m - *s[0].apc_lever_arm_imu_m, f);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(x[static_cast<std::size_t>(a)], want[a], 2 * kPrinted_m) << l;
+    ++lines;
+  }
+  EXPECT_EQ(lines, 2);
+}
+
+TEST(Exports, CsvAndJsonCarryTheResultExactly) {
+  Van const v = van(MarkerFrame::FRD);
+  std::string const csv = report::export_lever_arms(v.result, report::ExportTarget::csv).text;
+  std::istringstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header.substr(0, 20), "name,type,x_m,y_m,z_");
+  for (SensorResult const& s : v.result.sensors) {
+    ASSERT_TRUE(std::getline(in, row));
+    std::vector<std::string> cells;
+    std::stringstream cs(row);
+    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+    EXPECT_EQ(cells[0], s.name);
+    EXPECT_EQ(cells[1], name(s.type));
+    for (int a = 0; a < 3; ++a)
+      EXPECT_EQ(std::stod(cells[static_cast<std::size_t>(2 + a)]), s.lever_arm_imu_m[a]);
+  }
+  std::string const json = report::export_lever_arms(v.result, report::ExportTarget::json).text;
+  EXPECT_NE(json.find("\"format\": \"leverarm-export/1\""), std::string::npos);
+  EXPECT_NE(json.find("\"lever_arm_apc\": null"), std::string::npos);  // the odometer
+}
+
+TEST(Exports, ATargetForAntennasNeedsAGnssSensor) {
+  test::SyntheticOptions opt;
+  opt.seed = 5;
+  Result const r = solve_survey(test::make_synthetic_survey(opt).survey);
+  ASSERT_TRUE(r.usable());
+  std::string const e = error_of([&] { (void)report::export_lever_arms(r, report::ExportTarget::novatel); });
+  EXPECT_NE(e.find("no `type: gnss` sensor"), std::string::npos) << e;
+  // Without an antenna a phase-centre target warns that it wrote the reference point.
+  Survey s = test::make_synthetic_survey(opt).survey;
+  s.sensors[0].type = SensorType::gnss;
+  report::Exported const x = report::export_lever_arms(solve_survey(s), report::ExportTarget::novatel);
+  ASSERT_EQ(x.warnings.size(), 1U);
+  EXPECT_NE(x.warnings[0].find("has no `antenna`"), std::string::npos) << x.warnings[0];
+}
+
+// ---------------------------------------------------------------------------------------------
+// GSI
+
+TEST(Gsi, DecodesTheSpecificationsExamples) {
+  // FORMATS.md §1.1: GSI-16, M01 in face I then face II (gon, 0.1 mm); GSI-8 in DMS and mm.
+  std::string const text =
+      "*110001+0000000000000M01 21.322+0000000012345670 22.322+0000000009876540 31...6+0000000000054321 "
+      "51....+000000000000+000 87...6+0000000000000000\n"
+      "*110002+0000000000000M01 21.322+0000000032345690 22.322+0000000030123480 31...6+0000000000054322 "
+      "51....+000000000000+000 87...6+0000000000000000\n"
+      "110003+00000M02 21.104+04530120 22.104+08812340 31..00+00005432 51..1.+0000+000 87..10+00000000\n";
+  io::RawImport const r = io::import_gsi(text, "spec.gsi", "TS");
+  ASSERT_EQ(r.setups.size(), 1U);
+  EXPECT_EQ(r.setups[0].name, "TS");
+  auto const& p = r.setups[0].pointings;
+  ASSERT_EQ(p.size(), 3U);
+  EXPECT_EQ(p[0].target, "M01");
+  EXPECT_NEAR(*p[0].direction_rad, to_rad(123.45670, AngleUnit::gon), kImported_rad);
+  EXPECT_NEAR(*p[0].zenith_rad, to_rad(98.76540, AngleUnit::gon), kImported_rad);
+  EXPECT_NEAR(*p[0].distance_m, 5.4321, kImported_m);
+  // Face II stays a separate pointing, as measured.
+  EXPECT_NEAR(*p[1].direction_rad, to_rad(323.45690, AngleUnit::gon), kImported_rad);
+  EXPECT_NEAR(*p[1].zenith_rad, to_rad(301.23480, AngleUnit::gon), kImported_rad);
+  EXPECT_NEAR(*p[1].distance_m, 5.4322, kImported_m);
+  EXPECT_EQ(p[2].target, "M02");
+  EXPECT_NEAR(*p[2].direction_rad, to_rad(45.0 + 30.0 / 60 + 12.0 / 3600, AngleUnit::deg), kImported_rad);
+  EXPECT_NEAR(*p[2].zenith_rad, to_rad(88.0 + 12.0 / 60 + 34.0 / 3600, AngleUnit::deg), kImported_rad);
+  EXPECT_NEAR(*p[2].distance_m, 5.432, kImported_m);
+  EXPECT_EQ(p[2].where.line, 3);
+}
+
+TEST(Gsi, DecodesEveryUnitCode) {
+  // One block per unit: angles 2 gon, 3 deg, 4 DMS, 5 mil; lengths 0 mm, 1 ft/1000, 6 0.1 mm,
+  // 7 ft/10000, 8 0.01 mm. The expected values are worked out from the words by hand.
+  std::string const text =
+      "*110001+00000000000000P1 21.322+0000000010000000 31...0+0000000000001234\n"
+      "*110002+00000000000000P2 21.323+0000000009000000 31...1+0000000000001234\n"
+      "*110003+00000000000000P3 21.324+0000000001030305 31...6+0000000000012345\n"
+      "*110004+00000000000000P4 21.325+0000000016000000 31...7+0000000000012345\n"
+      "*110005+00000000000000P5 22.322+0000000010000000 31...8+0000000000123456\n";
+  io::RawImport const r = io::import_gsi(text, "units.gsi", "TS");
+  auto const& p = r.setups.at(0).pointings;
+  ASSERT_EQ(p.size(), 5U);
+  EXPECT_NEAR(*p[0].direction_rad, kPi / 2.0, kImported_rad);  // 100 gon
+  EXPECT_NEAR(*p[1].direction_rad, kPi / 2.0, kImported_rad);  // 90.00000°
+  EXPECT_NEAR(*p[2].direction_rad, to_rad(10.0 + 30.0 / 60 + 30.5 / 3600, AngleUnit::deg), kImported_rad);
+  EXPECT_NEAR(*p[3].direction_rad, kPi / 2.0, kImported_rad);  // 1600 mil
+  EXPECT_NEAR(*p[4].zenith_rad, kPi / 2.0, kImported_rad);
+  EXPECT_NEAR(*p[0].distance_m, 1.234, kImported_m);
+  EXPECT_NEAR(*p[1].distance_m, 1.234 * 0.3048, kImported_m);
+  EXPECT_NEAR(*p[2].distance_m, 1.2345, kImported_m);
+  EXPECT_NEAR(*p[3].distance_m, 1.2345 * 0.3048, kImported_m);
+  EXPECT_NEAR(*p[4].distance_m, 1.23456, kImported_m);
+}
+
+TEST(Gsi, ReportsTheCorrectionsTheInstrumentApplied) {
+  // Both layouts of WI51 (GSI-8 ppm/mm; GSI-16 with the second sign embedded), WI58 and WI59.
+  std::string const text =
+      "110001+000000M1 21.102+10000000 31..00+00001234 51..1.+0012+034\n"
+      "*110002+00000000000000M2 21.322+0000000010000000 31...0+0000000000001234 51....+00000008+0000000\n"
+      "*110003+00000000000000M3 21.322+0000000010000000 31...0+0000000000001234 58..16+0000000000000020 "
+      "59..16+0000000002200000\n";
+  io::RawImport const r = io::import_gsi(text, "c.gsi", "TS");
+  std::string all;
+  for (auto const& n : r.notes) all += n + "\n";
+  EXPECT_NE(all.find("applied neither again"), std::string::npos) << all;
+  EXPECT_NE(all.find("34 mm"), std::string::npos) << all;
+  EXPECT_NE(all.find("2 mm"), std::string::npos) << all;     // WI58: 20 × 0.1 mm
+  EXPECT_NE(all.find("12 ppm"), std::string::npos) << all;   // GSI-8 WI51
+  EXPECT_NE(all.find("8 ppm"), std::string::npos) << all;    // GSI-16 WI51
+  EXPECT_NE(all.find("220 ppm"), std::string::npos) << all;  // WI59
+  EXPECT_NE(all.find("Leica - 34.4 mm"), std::string::npos) << all;
+}
+
+TEST(Gsi, MalformedWordsNameTheLineAndWhatWasExpected) {
+  auto e =
+      error_of([] { (void)io::import_gsi("*110001+0000000000000M01 21.322+00000000123\n", "b.gsi", "TS"); });
+  EXPECT_NE(e.find("b.gsi:1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("8 or 16 data characters"), std::string::npos) << e;
+  e = error_of([] {
+    (void)io::import_gsi("*110001+0000000000000M01\n*110002+0000000000000M01 21.329+0000000012345670\n",
+                         "b.gsi", "TS");
+  });
+  EXPECT_NE(e.find("b.gsi:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("not an angle unit"), std::string::npos) << e;
+  e = error_of(
+      [] { (void)io::import_gsi("*110001+0000000000000M01 31...0+00000000000x1234\n", "b.gsi", "TS"); });
+  EXPECT_NE(e.find("is not a number"), std::string::npos) << e;
+  e = error_of([] { (void)io::import_gsi("hello world\n", "b.gsi", "TS"); });
+  EXPECT_NE(e.find("b.gsi:1:"), std::string::npos) << e;
+  e = error_of([] { (void)io::import_gsi("", "b.gsi", "TS"); });
+  EXPECT_NE(e.find("no GSI measurement block"), std::string::npos) << e;
+}
+
+// A GSI-16 file of a survey's setups: a code block (41 code 2, 42 the name) per setup, then
+// one measurement block per pointing in gon (unit 2) and 0.01 mm (unit 8). The survey's values
+// are first rounded to those units, so that the file holds them exactly.
+std::string word16(std::string const& head, std::int64_t value) {
+  return fmt::format("{}{}{:016d}", head, value < 0 ? '-' : '+', std::llabs(value));
+}
+std::string id16(std::string const& head, std::string const& id) {
+  return fmt::format("{}+{:0>16}", head, id);
+}
+
+std::string to_gsi16(Survey& s) {
+  std::string out;
+  int block = 0;
+  for (leverarm::Setup& st : s.stations) {
+    out += "*" + id16(fmt::format("41{:04d}", ++block), "2") + " " + id16("42....", st.name) + "\n";
+    for (Pointing& p : st.pointings) {
+      out += "*" + id16(fmt::format("11{:04d}", ++block), p.target);
+      auto gon5 = [](double rad) { return std::llround(from_rad(rad, AngleUnit::gon) * 1e5); };
+      if (p.direction_rad) {
+        std::int64_t const v = gon5(*p.direction_rad);
+        p.direction_rad = to_rad(static_cast<double>(v) * 1e-5, AngleUnit::gon);
+        out += " " + word16("21.322", v);
+      }
+      if (p.zenith_rad) {
+        std::int64_t const v = gon5(*p.zenith_rad);
+        p.zenith_rad = to_rad(static_cast<double>(v) * 1e-5, AngleUnit::gon);
+        out += " " + word16("22.322", v);
+      }
+      if (p.distance_m) {
+        std::int64_t const v = std::llround(*p.distance_m * 1e5);
+        p.distance_m = static_cast<double>(v) * 1e-5;
+        out += " " + word16("31...8", v);
+      }
+      out += " " + word16("51....", 0).substr(0, 7) + "00000000+0000000";
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+TEST(Gsi, ImportedSetupsEqualTheirGeneratingSurveyAndSolveTheSame) {
+  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
+    test::SyntheticOptions opt;
+    opt.seed = 77;
+    opt.stations = 2;
+    opt.sensors = 2;
+    opt.frame = frame;
+    opt.face_two = true;
+    opt.noise = true;
+    opt.approximations = false;
+    Survey written = test::make_synthetic_survey(opt).survey;
+    for (leverarm::Setup& st : written.stations) st.approx_m.reset();
+    std::string const gsi = to_gsi16(written);  // rounds `written` to the file's units
+    io::RawImport const imported = io::import_gsi(gsi, "two_setups.gsi", "unused");
+    ASSERT_EQ(imported.setups.size(), written.stations.size());
+    Survey base = written;
+    base.stations.clear();
+    Survey const merged = io::merge_into(base, imported.setups);
+    for (std::size_t s = 0; s < written.stations.size(); ++s) {
+      leverarm::Setup const& a = written.stations[s];
+      leverarm::Setup const& b = merged.stations[s];
+      EXPECT_EQ(a.name, b.name);
+      ASSERT_EQ(a.pointings.size(), b.pointings.size());
+      for (std::size_t k = 0; k < a.pointings.size(); ++k) {
+        Pointing const &pa = a.pointings[k], &pb = b.pointings[k];
+        EXPECT_EQ(pa.target, pb.target);
+        ASSERT_EQ(pa.distance_m.has_value(), pb.distance_m.has_value());
+        if (pa.distance_m) {
+          EXPECT_NEAR(*pa.distance_m, *pb.distance_m, kImported_m);
+        }
+        if (pa.direction_rad) {
+          EXPECT_NEAR(*pa.direction_rad, *pb.direction_rad, kImported_rad);
+        }
+        if (pa.zenith_rad) {
+          EXPECT_NEAR(*pa.zenith_rad, *pb.zenith_rad, kImported_rad);
+        }
+        EXPECT_EQ(pb.where.line, static_cast<int>(2 + k + s * (a.pointings.size() + 1)));
+      }
+    }
+    // Through the project file, as `leverarm import` writes it, to the same lever arms.
+    Survey const reread = io::parse_project(io::write_project(merged, AngleUnit::gon), "imported.yaml");
+    Result const ra = solve_survey(written), rb = solve_survey(reread);
+    ASSERT_TRUE(ra.usable() && rb.usable());
+    for (std::size_t k = 0; k < ra.sensors.size(); ++k)
+      EXPECT_LT((ra.sensors[k].lever_arm_imu_m - rb.sensors[k].lever_arm_imu_m).norm(), kSameSolution_m);
+  }
+}
+
+TEST(Gsi, MergingAddsUnknownPointsAsTargetsAndRefusesATakenStationName) {
+  Survey base;
+  base.markers.push_back({"M1", Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), {}});
+  io::RawImport const r = io::import_gsi(
+      "*110001+00000000000000M1 21.322+0000000010000000\n*110002+00000000000000R7 "
+      "21.322+0000000010000000\n",
+      "a.gsi", "A");
+  Survey const merged = io::merge_into(base, r.setups);
+  ASSERT_EQ(merged.targets.size(), 1U);
+  EXPECT_EQ(merged.targets[0].name, "R7");
+  std::string const e = error_of([&] { (void)io::merge_into(merged, r.setups); });
+  EXPECT_NE(e.find("station 'A' is already in the project"), std::string::npos) << e;
+}
+
+}  // namespace
