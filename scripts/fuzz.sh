@@ -7,8 +7,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 cmake --preset fuzz > /dev/null && cmake --build --preset fuzz
-corpus=build/fuzz/corpus/project
-mkdir -p "$corpus" build/fuzz/findings
-build/fuzz/fuzz/project_reader_fuzz -max_total_time="$seconds" -timeout=10 -rss_limit_mb=1024 \
+mkdir -p build/fuzz/corpus/project build/fuzz/corpus/raw build/fuzz/findings
+# Two thirds of the time to the project reader and the whole job, a third to the raw readers.
+project_seconds=$(( seconds * 2 / 3 )); raw_seconds=$(( seconds - project_seconds ))
+build/fuzz/fuzz/project_reader_fuzz -max_total_time="$project_seconds" -timeout=10 -rss_limit_mb=1024 \
   -max_len=65536 -print_final_stats=1 -dict=fuzz/project.dict -artifact_prefix=build/fuzz/findings/ \
-  "$corpus" examples examples/simav2022 tests/regress
+  build/fuzz/corpus/project examples examples/simav2022 tests/regress
+build/fuzz/fuzz/raw_import_fuzz -max_total_time="$raw_seconds" -timeout=10 -rss_limit_mb=1024 \
+  -max_len=65536 -print_final_stats=1 -artifact_prefix=build/fuzz/findings/ \
+  build/fuzz/corpus/raw examples/import examples/antennas tests/data/antex

@@ -202,6 +202,9 @@ class GsiReader {
         // instrument height. Other codes are kept out.
         if (point_id(words.front()) == "2") {
           if (!has(42)) fail(line_no, 1, "code block 41 code 2 (a station) without WI42, the station's name");
+          if (control_character(point_id(by_wi.at(42)), false) || invalid_utf8(point_id(by_wi.at(42))))
+            fail(line_no, by_wi.at(42).column,
+                 "WI42: the station name holds a control character or invalid UTF-8");
           start(point_id(by_wi.at(42)), line_no,
                 has(43) ? length_m(by_wi.at(43), line_no, "instrument height") : 0.0);
         }
@@ -212,6 +215,8 @@ class GsiReader {
              fmt::format("a GSI block starts with WI11 (a point) or WI41 (a code), not WI{}",
                          words.front().wi));
       std::string const point = point_id(words.front());
+      if (control_character(point, false) || invalid_utf8(point))
+        fail(line_no, words.front().column, "WI11: the point id holds a control character or invalid UTF-8");
       bool const measured = has(21) || has(22) || has(31) || has(32) || has(33);
       if (!measured) {
         // A station block: the point is the instrument's (coordinates or instrument height).

@@ -1,0 +1,44 @@
+// libFuzzer target: the raw-file readers (GSI, ANTEX) and the project written from what they
+// accept (issue 9). Any input must end in a refusal (InputError: exit 2) or setups that write
+// and read back as a project; an InternalError, any other exception, a crash or a sanitizer
+// report is a bug.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "leverarm/core/error.hpp"
+#include "leverarm/io/antex.hpp"
+#include "leverarm/io/import_raw.hpp"
+#include "leverarm/io/read_project.hpp"
+#include "leverarm/io/write_project.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(std::uint8_t const* data, std::size_t size) {
+  std::string const text(reinterpret_cast<char const*>(data), size);
+  try {
+    (void)leverarm::io::antex_pco_neu_m(text, "fuzz.atx", "LVA_GEODETIC1 NONE", "G01");
+  } catch (leverarm::InternalError const&) {
+    throw;
+  } catch (leverarm::Error const&) {
+  }
+  leverarm::io::RawImport imported;
+  try {
+    imported = leverarm::io::import_gsi(text, "fuzz.gsi", "S1");
+  } catch (leverarm::InternalError const&) {
+    throw;
+  } catch (leverarm::Error const&) {
+    return 0;  // refused with a message: exit 2
+  }
+  leverarm::Survey base;
+  base.markers.push_back({"M1", Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), {}});
+  try {
+    leverarm::Survey const merged = leverarm::io::merge_into(base, imported.setups);
+    std::string const written =
+        leverarm::io::write_project(merged, leverarm::AngleUnit::gon, leverarm::io::NumberStyle::rounded);
+    (void)leverarm::io::parse_project(written, "fuzz-written.yaml");
+  } catch (leverarm::InternalError const&) {
+    throw;
+  } catch (leverarm::InputError const&) {
+    // A name GSI allows but a project refuses (e.g. a station named like a marker) is exit 2.
+  }
+  return 0;
+}
