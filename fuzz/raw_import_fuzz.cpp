@@ -1,4 +1,4 @@
-// libFuzzer target: the raw-file readers (GSI, ANTEX) and the project written from what they
+// libFuzzer target: the raw-file readers (GSI, CSV, ANTEX) and the project written from what they
 // accept (issue 9). Any input must end in a refusal (InputError: exit 2) or setups that write
 // and read back as a project; an InternalError, any other exception, a crash or a sanitizer
 // report is a bug.
@@ -22,7 +22,10 @@ extern "C" int LLVMFuzzerTestOneInput(std::uint8_t const* data, std::size_t size
   }
   leverarm::io::RawImport imported;
   try {
-    imported = leverarm::io::import_gsi(text, "fuzz.gsi", "S1");
+    // The first byte picks the reader, so that one corpus drives both.
+    imported = !text.empty() && text[0] == '*' ? leverarm::io::import_gsi(text, "fuzz.gsi", "S1")
+               : size % 2 == 0                 ? leverarm::io::import_gsi(text, "fuzz.gsi", "S1")
+                                               : leverarm::io::import_csv(text, "fuzz.csv", "S1");
   } catch (leverarm::InternalError const&) {
     throw;
   } catch (leverarm::Error const&) {

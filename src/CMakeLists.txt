@@ -52,6 +52,7 @@ endif()
 # leverarm::io: the project-file reader, JSON, atomic output files.
 add_library(leverarm_io
   io/antex.cpp
+  io/import_csv.cpp
   io/import_gsi.cpp
   io/read_project.cpp
   io/yaml_tree.cpp

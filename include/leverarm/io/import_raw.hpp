@@ -26,6 +26,15 @@ struct RawImport {
 [[nodiscard]] RawImport import_gsi(std::string const& text, std::string const& source_name,
                                    std::string const& default_station);
 
+/// Named-column CSV (docs/import.md): a header row of station, target, distance_m,
+/// direction_gon|deg|rad, zenith_gon|deg|rad, hdist_m, dh_m, prism_constant_mm, sigma_distance_mm,
+/// sigma_direction_arcsec, sigma_zenith_arcsec (any order, ',' ';' or tab; columns x_... are
+/// skipped), then one pointing per row; an empty cell is not measured. Without a station column
+/// the file is one setup named `default_station`. Values are taken as written.
+/// @throws InputError at file:line:column.
+[[nodiscard]] RawImport import_csv(std::string const& text, std::string const& source_name,
+                                   std::string const& default_station);
+
 /// BASE plus the setups: a point that is neither a marker nor a target of BASE becomes a target
 /// without approximate coordinates. A setup whose name BASE already uses is refused (InputError).
 [[nodiscard]] Survey merge_into(Survey base, std::vector<Setup> const& setups);
