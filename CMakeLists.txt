@@ -21,6 +21,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(RapidJSON REQUIRED)            # the result JSON's streaming writer
 find_package(nlohmann_json 3 REQUIRED)       # the tests' independent JSON parser
 find_package(CLI11 REQUIRED)
+find_package(tinyxml2 REQUIRED)             # LandXML and JobXML imports (keeps line numbers)
 
 add_subdirectory(src)
 add_subdirectory(apps/leverarm)

@@ -15,4 +15,4 @@ build/fuzz/fuzz/project_reader_fuzz -max_total_time="$project_seconds" -timeout=
   build/fuzz/corpus/project examples examples/simav2022 tests/regress
 build/fuzz/fuzz/raw_import_fuzz -max_total_time="$raw_seconds" -timeout=10 -rss_limit_mb=1024 \
   -max_len=65536 -print_final_stats=1 -artifact_prefix=build/fuzz/findings/ \
-  build/fuzz/corpus/raw examples/import examples/antennas tests/data/antex
+  build/fuzz/corpus/raw examples/import examples/antennas tests/data/antex tests/data/raw

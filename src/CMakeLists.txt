@@ -54,6 +54,7 @@ add_library(leverarm_io
   io/antex.cpp
   io/import_csv.cpp
   io/import_gsi.cpp
+  io/import_xml.cpp
   io/read_project.cpp
   io/yaml_tree.cpp
   io/write_project.cpp
@@ -61,7 +62,7 @@ add_library(leverarm_io
 add_library(leverarm::io ALIAS leverarm_io)
 target_link_libraries(leverarm_io
   PUBLIC leverarm::core
-  PRIVATE yaml yaml-cpp leverarm_warnings leverarm_sanitizers)
+  PRIVATE yaml yaml-cpp tinyxml2::tinyxml2 leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
 add_library(leverarm_report report/export.cpp report/findings.cpp report/result_json.cpp report/text_report.cpp)

@@ -16,7 +16,8 @@ namespace leverarm::app {
 CLI::App* add_import_command(CLI::App& app, ImportArgs& args) {
   CLI::App* cmd =
       app.add_subcommand("import", "Turn raw total-station files into a project file (docs/import.md)");
-  cmd->add_option("format", args.format, "Raw format: gsi (Leica GSI-8 and GSI-16) or csv (named columns)")
+  cmd->add_option("format", args.format,
+                  "Raw format: gsi (Leica GSI-8/16), landxml, jobxml (Trimble) or csv (named columns)")
       ->required();
   cmd->add_option("raw", args.raw,
                   "Raw files; each is one station named after the file, unless it marks its own")

@@ -433,7 +433,7 @@ TEST(Import, BadRawFilesAndUsageExitTwo) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.gsi:2:"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
-  r = run("import landxml " + bad.string());
+  r = run("import dbx " + bad.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("supported: gsi"), std::string::npos) << r.err;
   r = run("import gsi " + kImport + "TS1.gsi -o " + kImport + "TS1.gsi");

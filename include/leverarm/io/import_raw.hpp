@@ -35,6 +35,20 @@ struct RawImport {
 [[nodiscard]] RawImport import_csv(std::string const& text, std::string const& source_name,
                                    std::string const& default_station);
 
+/// LandXML 1.2 (docs/import.md): each InstrumentSetup is a setup (its stationName); each
+/// RawObservation (status="deleted" left out) a pointing to its TargetPoint, in the file's Units
+/// (radians, grads, decimal degrees, decimal dd.mm.ss; meter, millimeter, foot, USSurveyFoot).
+/// Slope distances as stored (LandXML does not say what was applied: a note says so).
+/// @throws InputError at file:line.
+[[nodiscard]] RawImport import_landxml(std::string const& text, std::string const& source_name);
+
+/// Trimble JobXML (docs/import.md): each StationRecord is a setup; each PointRecord with a Circle
+/// (not deleted, not a mean of rounds) a pointing. Angles in degrees, distances in metres, always;
+/// the raw EDM distance gets the TargetRecord's PrismConstant and the station's AtmosphereRecord
+/// PPM (unless ApplyPPMToRawDistances is false).
+/// @throws InputError at file:line.
+[[nodiscard]] RawImport import_jobxml(std::string const& text, std::string const& source_name);
+
 /// BASE plus the setups: a point that is neither a marker nor a target of BASE becomes a target
 /// without approximate coordinates. A setup whose name BASE already uses is refused (InputError).
 [[nodiscard]] Survey merge_into(Survey base, std::vector<Setup> const& setups);
