@@ -65,7 +65,7 @@ target_link_libraries(leverarm_io
   PRIVATE yaml yaml-cpp tinyxml2::tinyxml2 leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
-add_library(leverarm_report report/export.cpp report/findings.cpp report/result_json.cpp report/text_report.cpp)
+add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xml.cpp report/result_json.cpp report/text_report.cpp)
 add_library(leverarm::report ALIAS leverarm_report)
 target_link_libraries(leverarm_report
   PUBLIC leverarm::core

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 add_library(leverarm_test_support support/independent_solver.cpp)
 target_include_directories(leverarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(leverarm_test_support PUBLIC leverarm_synthetic leverarm::io leverarm::report nlohmann_json::nlohmann_json GTest::gtest
+target_link_libraries(leverarm_test_support PUBLIC leverarm_synthetic leverarm::io leverarm::report nlohmann_json::nlohmann_json tinyxml2::tinyxml2 GTest::gtest
                       PRIVATE leverarm_warnings leverarm_sanitizers)
 
 # leverarm_test(name source...): one gtest executable, its tests registered with CTest.

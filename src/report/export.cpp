@@ -10,6 +10,7 @@
 #include "leverarm/core/error.hpp"
 #include "leverarm/core/frames.hpp"
 #include "leverarm/core/text.hpp"
+#include "leverarm/report/gama_xml.hpp"
 
 namespace leverarm::report {
 
@@ -35,6 +36,8 @@ char const* name(ExportTarget target) {
       return "imar";
     case ExportTarget::microstrain:
       return "microstrain";
+    case ExportTarget::gama_xml:
+      return "gama-xml";
     case ExportTarget::csv:
       return "csv";
     case ExportTarget::json:
@@ -396,6 +399,9 @@ Exported export_lever_arms(Result const& result, ExportTarget target) {
       break;
     case ExportTarget::microstrain:
       out.text = microstrain(w);
+      break;
+    case ExportTarget::gama_xml:
+      out.text = gama_local_xml(result);
       break;
     case ExportTarget::csv:
       out.text = csv(w);

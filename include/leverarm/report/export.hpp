@@ -25,6 +25,7 @@ enum class ExportTarget {
   applanix,
   imar,
   microstrain,
+  gama_xml,
   csv,
   json,
 };
@@ -32,7 +33,8 @@ enum class ExportTarget {
 inline constexpr ExportTarget kExportTargets[] = {
     ExportTarget::novatel,    ExportTarget::ros_tf,      ExportTarget::ros_urdf,  ExportTarget::ublox,
     ExportTarget::septentrio, ExportTarget::sbg,         ExportTarget::vectornav, ExportTarget::applanix,
-    ExportTarget::imar,       ExportTarget::microstrain, ExportTarget::csv,       ExportTarget::json};
+    ExportTarget::imar,       ExportTarget::microstrain, ExportTarget::gama_xml,  ExportTarget::csv,
+    ExportTarget::json};
 [[nodiscard]] char const* name(ExportTarget target);
 [[nodiscard]] std::optional<ExportTarget> parse_export_target(std::string_view text);
 

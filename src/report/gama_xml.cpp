@@ -1,0 +1,178 @@
+#include "leverarm/report/gama_xml.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "leverarm/core/angle.hpp"
+#include "leverarm/core/error.hpp"
+#include "leverarm/core/frames.hpp"
+#include "leverarm/version.hpp"
+
+namespace leverarm::report {
+namespace {
+
+constexpr double kMmPerM = 1e3;
+constexpr double kCcPerGon = 1e4;  // gama-local's angular σ: centesimal seconds
+
+std::string xml_escaped(std::string const& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// Ten decimals of a gon (1.6e-11 rad) and 1e-8 m: the file adds no rounding that matters.
+std::string gon(double rad) { return fmt::format("{:.10f}", from_rad(rad, AngleUnit::gon)); }
+// σ to ten significant digits: rounded weights would move a solution with large residuals.
+std::string cc(double rad) { return fmt::format("{:.10g}", from_rad(rad, AngleUnit::gon) * kCcPerGon); }
+std::string mm(double m) { return fmt::format("{:.10g}", m * kMmPerM); }
+
+}  // namespace
+
+std::string gama_local_xml(Result const& result) {
+  Survey const& survey = result.survey;
+  model::Network const& net = result.network;
+  Eigen::VectorXd const& x = result.adjustment.x;
+  if (survey.tilt.mode != Tilt::Mode::level)
+    throw Error(
+        "gama-xml: gama-local has no roll and pitch parameters; the export covers levelled surveys "
+        "(tilt: level) only");
+  // gama's (x, y, z) = (level x, level y, −level z): north = forward, east = right, z up.
+  Eigen::Matrix3d const gama_R_marker =
+      Eigen::Vector3d(1.0, 1.0, -1.0).asDiagonal() * level_R_marker(survey.frame, 0.0, 0.0);
+  auto xyz = [&](Eigen::Vector3d const& marker) {
+    Eigen::Vector3d const g = gama_R_marker * marker;
+    return fmt::format("x=\"{:.8f}\" y=\"{:.8f}\" z=\"{:.8f}\"", g.x(), g.y(), g.z());
+  };
+  // Stations are points in gama: a name a point already has gets a suffix.
+  std::set<std::string> point_names;
+  for (model::Point const& p : net.points()) point_names.insert(p.name);
+  std::vector<std::string> station_id;
+  for (model::Station const& s : net.stations())
+    station_id.push_back(point_names.count(s.name) ? s.name + "_station" : s.name);
+
+  std::string out =
+      "<?xml version=\"1.0\" ?>\n<gama-local xmlns=\"http://www.gnu.org/software/gama/gama-local\">\n";
+  out += "<network axes-xy=\"ne\" angles=\"left-handed\">\n";
+  out += fmt::format(
+      "<description>\n{} -- written by leverarm {} from {}. x forward, y right, z up (the level frame); "
+      "markers fixed, targets and stations with leverarm's adjusted coordinates as approximations; each "
+      "observation's standard deviation as leverarm weighted it; face-two pointings reduced to face one.\n"
+      "</description>\n",
+      xml_escaped(survey.title.empty() ? "leverarm survey" : survey.title), kVersion,
+      xml_escaped(survey.source));
+  out += fmt::format("<parameters sigma-apr=\"1\" conf-pr=\"{}\" tol-abs=\"1000\" sigma-act=\"apriori\" />\n",
+                     survey.options.confidence);
+  out += "<points-observations>\n";
+  for (std::size_t p = 0; p < net.points().size(); ++p) {
+    model::Point const& pt = net.points()[p];
+    std::string const id = xml_escaped(pt.name);
+    if (pt.role == model::Point::Role::fixed_marker) {
+      out += fmt::format("<point id=\"{}\" {} fix=\"xyz\" />\n", id, xyz(pt.xyz_m));
+    } else {
+      out += fmt::format("<point id=\"{}\" {} adj=\"xyz\" />\n", id, xyz(net.point_position(x, p)));
+    }
+  }
+  for (std::size_t s = 0; s < net.stations().size(); ++s)
+    out += fmt::format("<point id=\"{}\" {} adj=\"xyz\" />\n", xml_escaped(station_id[s]),
+                       xyz(net.station_position(x, s)));
+
+  // The σ of the weight leverarm used: σ/√f with a robust estimator's factor f.
+  auto effective_sigma = [&](std::size_t i) {
+    return 1.0 / std::sqrt(result.adjustment.weight[static_cast<Eigen::Index>(i)]);
+  };
+  // Per station, its polar observations in file order.
+  std::map<std::size_t, std::vector<std::size_t>> of_station;
+  std::vector<std::size_t> coordinates;
+  for (std::size_t i = 0; i < net.observations().size(); ++i) {
+    model::Observation const& o = net.observations()[i];
+    if (result.adjustment.factor[static_cast<Eigen::Index>(i)] <= 0.0) continue;  // removed by snooping
+    if (o.polar()) of_station[o.station].push_back(i);
+    if (o.kind == model::ObservationKind::coordinate) coordinates.push_back(i);
+  }
+  for (auto const& [s, rows] : of_station) {
+    out += fmt::format("\n<obs from=\"{}\">\n", xml_escaped(station_id[s]));
+    std::string dh;
+    for (std::size_t i : rows) {
+      model::Observation const& o = net.observations()[i];
+      double const sigma = effective_sigma(i);
+      std::string const to = xml_escaped(net.points()[o.point].name);
+      switch (o.kind) {
+        case model::ObservationKind::distance:
+          out +=
+              fmt::format("  <s-distance to=\"{}\" val=\"{:.8f}\" stdev=\"{}\" />\n", to, o.value, mm(sigma));
+          break;
+        case model::ObservationKind::direction:
+          out +=
+              fmt::format("  <direction to=\"{}\" val=\"{}\" stdev=\"{}\" />\n", to, gon(o.value), cc(sigma));
+          break;
+        case model::ObservationKind::zenith:
+          out +=
+              fmt::format("  <z-angle to=\"{}\" val=\"{}\" stdev=\"{}\" />\n", to, gon(o.value), cc(sigma));
+          break;
+        case model::ObservationKind::hdist:
+          out +=
+              fmt::format("  <distance to=\"{}\" val=\"{:.8f}\" stdev=\"{}\" />\n", to, o.value, mm(sigma));
+          break;
+        case model::ObservationKind::dh:
+          dh += fmt::format("  <dh from=\"{}\" to=\"{}\" val=\"{:.8f}\" stdev=\"{}\" />\n",
+                            xml_escaped(station_id[s]), to, o.value, mm(sigma));
+          break;
+        default:
+          break;
+      }
+    }
+    out += "</obs>\n";
+    if (!dh.empty()) out += "<height-differences>\n" + dh + "</height-differences>\n";
+  }
+  if (!coordinates.empty()) {
+    // Markers known to their drawing tolerance: observed coordinates with a diagonal covariance
+    // (mm²). gama's axes are the marker axes up to sign for a level survey, so each coordinate
+    // keeps its axis; an axis that snooping removed is left out of the point and the matrix.
+    std::map<std::size_t, std::map<int, double>> sigma_of;  // point → axis → effective σ
+    for (std::size_t i : coordinates) {
+      model::Observation const& o = net.observations()[i];
+      sigma_of[o.point][o.axis] = effective_sigma(i);
+    }
+    out += "\n<coordinates>\n";
+    std::string variances;
+    std::size_t dim = 0;
+    for (auto const& [p, axes] : sigma_of) {
+      Eigen::Vector3d const g = gama_R_marker * net.points()[p].xyz_m;
+      out += fmt::format("  <point id=\"{}\"", xml_escaped(net.points()[p].name));
+      for (auto const& [axis, sigma] : axes) {
+        out += fmt::format(" {}=\"{:.8f}\"", "xyz"[axis], g[axis]);
+        variances += fmt::format(" {:.10g}", sigma * sigma * kMmPerM * kMmPerM);
+        ++dim;
+      }
+      out += " />\n";
+    }
+    out += fmt::format("  <cov-mat dim=\"{}\" band=\"0\">{} </cov-mat>\n</coordinates>\n", dim, variances);
+  }
+  out += "</points-observations>\n</network>\n</gama-local>\n";
+  return out;
+}
+
+}  // namespace leverarm::report
