@@ -21,7 +21,7 @@ CLI::App* add_export_command(CLI::App& app, ExportArgs& args) {
   for (report::ExportTarget t : report::kExportTargets) targets.emplace_back(report::name(t));
   cmd->add_option("--to", args.target, "Target system (docs/exports.md)")
       ->required()
-      ->check(CLI::IsMember(targets));
+      ->transform(CLI::IsMember(targets, CLI::ignore_case));
   return cmd;
 }
 

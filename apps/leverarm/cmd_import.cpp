@@ -29,10 +29,11 @@ CLI::App* add_import_command(CLI::App& app, ImportArgs& args) {
 }
 
 int run_import(ImportArgs const& args) {
-  if (args.format != "gsi")
+  if (args.format != "gsi" && args.format != "csv" && args.format != "landxml" && args.format != "jobxml")
     throw Error(
-        fmt::format("import: format '{}' is not supported; supported: gsi (Leica GSI-8 and GSI-16). "
-                    "LandXML, JobXML and CSV are planned (docs/import.md)",
+        fmt::format("import: format '{}' is not supported; supported: gsi (Leica GSI-8 and GSI-16), landxml "
+                    "(LandXML 1.2, also Leica's HeXML), jobxml (Trimble JobXML) and csv (named columns). "
+                    "For Leica DBX, export GSI-16 or LandXML from the instrument or Infinity",
                     printable(args.format, 20)));
   std::vector<io::FileIdentity> inputs;
   std::vector<io::InputText> raws;
@@ -53,8 +54,11 @@ int run_import(ImportArgs const& args) {
   std::vector<Setup> setups;
   for (std::size_t k = 0; k < raws.size(); ++k) {
     std::string const stem = std::filesystem::path(args.raw[k]).stem().string();
-    io::RawImport imported =
-        io::import_gsi(raws[k].text, raws[k].name, stem == "-" || stem.empty() ? "S1" : stem);
+    std::string const station = stem == "-" || stem.empty() ? "S1" : stem;
+    io::RawImport imported = args.format == "gsi"       ? io::import_gsi(raws[k].text, raws[k].name, station)
+                             : args.format == "csv"     ? io::import_csv(raws[k].text, raws[k].name, station)
+                             : args.format == "landxml" ? io::import_landxml(raws[k].text, raws[k].name)
+                                                        : io::import_jobxml(raws[k].text, raws[k].name);
     for (std::string const& n : imported.notes) std::cerr << "note: " << n << "\n";
     setups.insert(setups.end(), imported.setups.begin(), imported.setups.end());
   }

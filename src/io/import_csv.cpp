@@ -95,6 +95,10 @@ std::vector<std::string> cells(std::string const& line, char delimiter) {
 
 RawImport import_csv(std::string const& text, std::string const& source_name,
                      std::string const& default_station) {
+  if (looks_like_xml(text))
+    throw InputError({source_name, 1, 1},
+                     "this is an XML file, not CSV: import it with `leverarm import landxml` "
+                     "(LandXML, Leica HeXML) or `leverarm import jobxml` (Trimble JobXML)");
   RawImport out;
   std::istringstream in(text);
   std::string line;

@@ -313,10 +313,19 @@ class GsiReader {
 
 RawImport import_gsi(std::string const& text, std::string const& source_name,
                      std::string const& default_station) {
+  if (looks_like_xml(text))
+    throw InputError({source_name, 1, 1},
+                     "this is an XML file, not GSI: import it with `leverarm import landxml` "
+                     "(LandXML, Leica HeXML) or `leverarm import jobxml` (Trimble JobXML)");
   RawImport out;
   GsiReader reader(source_name, out);
   reader.read(text, default_station);
   return out;
+}
+
+bool looks_like_xml(std::string const& text) {
+  auto const first = text.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
+  return first != std::string::npos && text[first] == '<';
 }
 
 Survey merge_into(Survey base, std::vector<Setup> const& setups) {

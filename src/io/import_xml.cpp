@@ -180,6 +180,10 @@ RawImport import_landxml(std::string const& text, std::string const& source_name
     Setup s;
     s.name = r.name_of(e, name != nullptr ? name : id, "InstrumentSetup stationName");
     s.where = {source_name, e->GetLineNum(), 0};
+    if (auto h = r.number(e, "instrumentHeight"); h && *h != 0.0)
+      r.note(fmt::format(
+          "{}:{}: instrument height {:g} m not used: the station is free (its position is estimated)",
+          source_name, e->GetLineNum(), *h));
     if (!setup_of.emplace(id, out.setups.size()).second)
       r.fail(e, fmt::format("InstrumentSetup id '{}' appears twice", printable(id, 30)));
     out.setups.push_back(s);

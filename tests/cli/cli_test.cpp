@@ -12,6 +12,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "leverarm/io/write_project.hpp"
 #include "support/synthetic_network.hpp"
@@ -459,4 +460,27 @@ TEST(Export, BadTargetOrNoSolution) {
   r = run("export " + kExamples + "corrected.yaml --to novatel");  // sensors without a type
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("type: gnss"), std::string::npos) << r.err;
+}
+
+TEST(Import, EveryFormatFromTheCommandLine) {
+  std::string const raw = std::string(LEVERARM_SOURCE_DIR) + "/tests/data/raw/";
+  for (auto const& [format, file, station] :
+       {std::tuple{"csv", "columns.csv", "TS1"}, std::tuple{"landxml", "spec_landxml.xml", "STN1"},
+        std::tuple{"jobxml", "spec_jobxml.jxl", "TS1"},
+        std::tuple{"gsi", "../../../examples/import/TS1.gsi", "TS1"}}) {
+    CliRun const r = run(std::string("import ") + format + " " + raw + file);
+    EXPECT_EQ(r.exit_code, 0) << format << "\n" << r.err;
+    EXPECT_NE(r.out.find(std::string("- name: ") + station), std::string::npos) << format << "\n" << r.out;
+  }
+  // An XML file given to a line-based reader names the right importer.
+  CliRun const r = run("import gsi " + raw + "spec_landxml.xml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("import landxml"), std::string::npos) << r.err;
+}
+
+TEST(Export, TargetNamesIgnoreCase) {
+  CliRun const r =
+      run("export " + std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml --to NovAtel");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("SETINSTRANSLATION ANT1", 0), 0U) << r.out;
 }

@@ -49,6 +49,10 @@ struct RawImport {
 /// @throws InputError at file:line.
 [[nodiscard]] RawImport import_jobxml(std::string const& text, std::string const& source_name);
 
+/// True when the text's first character (after blanks and a BOM) is '<': an XML file given to
+/// a line-based reader, so that its message can name the right importer.
+[[nodiscard]] bool looks_like_xml(std::string const& text);
+
 /// BASE plus the setups: a point that is neither a marker nor a target of BASE becomes a target
 /// without approximate coordinates. A setup whose name BASE already uses is refused (InputError).
 [[nodiscard]] Survey merge_into(Survey base, std::vector<Setup> const& setups);
