@@ -21,10 +21,15 @@ extern "C" int LLVMFuzzerTestOneInput(std::uint8_t const* data, std::size_t size
   }
   leverarm::io::RawImport imported;
   try {
-    // The first byte picks the reader, so that one corpus drives both.
-    imported = !text.empty() && text[0] == '*' ? leverarm::io::import_gsi(text, "fuzz.gsi", "S1")
-               : size % 2 == 0                 ? leverarm::io::import_gsi(text, "fuzz.gsi", "S1")
-                                               : leverarm::io::import_csv(text, "fuzz.csv", "S1");
+    // The text picks the reader, so that one corpus drives all four.
+    if (leverarm::io::looks_like_xml(text)) {
+      imported = size % 2 == 0 ? leverarm::io::import_landxml(text, "fuzz.xml")
+                               : leverarm::io::import_jobxml(text, "fuzz.jxl");
+    } else {
+      imported = !text.empty() && text[0] == '*' ? leverarm::io::import_gsi(text, "fuzz.gsi", "S1")
+                 : size % 2 == 0                 ? leverarm::io::import_gsi(text, "fuzz.gsi", "S1")
+                                                 : leverarm::io::import_csv(text, "fuzz.csv", "S1");
+    }
   } catch (leverarm::InternalError const&) {
     throw;
   } catch (leverarm::Error const&) {

@@ -125,8 +125,8 @@ std::string text_report(Result const& r) {
       if (a != nullptr) {
         out += fmt::format(" (PCO n/e/u {:.2f} / {:.2f} / {:.2f} mm", a->pco_neu_m.x() * kMmPerM,
                            a->pco_neu_m.y() * kMmPerM, a->pco_neu_m.z() * kMmPerM);
-        if (!a->atx.empty())
-          out += fmt::format(", {} {} from {}", printable(a->type, 40), a->frequency, printable(a->atx, 60));
+        if (!a->type.empty()) out += ", " + printable(a->type, 40);
+        if (!a->atx.empty()) out += fmt::format(" {} from {}", a->frequency, printable(a->atx, 60));
         out += ")";
       }
       out += "\n";
