@@ -116,6 +116,7 @@ void compute_sensors(Result& result) {
     }
     if (batch.empty()) continue;
     std::vector<std::size_t> blocks;
+    blocks.reserve(batch.size());
     for (std::size_t k : batch) blocks.push_back(*net.points()[result.sensors[k].point].parameter_block);
     Eigen::MatrixXd const Q_batch = adj.covariance->rows_of(blocks);  // Q(q, :) of each sensor, stacked
     std::vector<double> largest(batch.size(), -1.0);

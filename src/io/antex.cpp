@@ -75,7 +75,8 @@ Eigen::Vector3d antex_pco_neu_m(std::string const& text, std::string const& sour
       if (radome.empty()) radome = "NONE";
       serial = field(line, 20, 20);
       wanted = name == want_name && radome == want_radome;
-      if (serial.empty()) antennas.push_back(name + " " + radome);  // receiver antennas, type means
+      if (serial.empty())
+        antennas.push_back(fmt::format("{} {}", name, radome));  // receiver antennas, type means
     } else if (in_antenna && wanted && label == "START OF FREQUENCY") {
       current_frequency = field(line, 3, 3);
       frequencies.push_back(current_frequency);
@@ -83,7 +84,7 @@ Eigen::Vector3d antex_pco_neu_m(std::string const& text, std::string const& sour
       // 3F10.2, millimetres.
       Eigen::Vector3d neu_mm;
       for (int k = 0; k < 3; ++k) {
-        std::string const value = field(line, static_cast<std::size_t>(10 * k), 10);
+        std::string const value = field(line, 10 * static_cast<std::size_t>(k), 10);
         char* end = nullptr;
         neu_mm[k] = std::strtod(value.c_str(), &end);
         if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(neu_mm[k]))

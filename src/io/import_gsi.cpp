@@ -48,15 +48,12 @@ class GsiReader {
     if (text.size() < 8) expected("too short");
     Word w;
     w.column = column;
-    std::size_t sign_at = 6;
-    if (first) {
-      w.wi = (text[0] - '0') * 10 + (text[1] - '0');
-    } else if (text[2] == '.') {
-      w.wi = (text[0] - '0') * 10 + (text[1] - '0');
-    } else {
-      w.wi = (text[0] - '0') * 100 + (text[1] - '0') * 10 + (text[2] - '0');
-    }
-    for (std::size_t k = 0; k < (first || text[2] == '.' ? 2U : 3U); ++k)
+    std::size_t const sign_at = 6;
+    // Two digits for the first word and where the third character is '.', else three.
+    bool const two_digits = first || text[2] == '.';
+    w.wi = two_digits ? (text[0] - '0') * 10 + (text[1] - '0')
+                      : (text[0] - '0') * 100 + (text[1] - '0') * 10 + (text[2] - '0');
+    for (std::size_t k = 0; k < (two_digits ? 2U : 3U); ++k)
       if (text[k] < '0' || text[k] > '9') expected("the word index is not a number");
     w.unit = first ? '.' : text[5];
     if (text[sign_at] != '+' && text[sign_at] != '-') expected("no sign at position 7");
