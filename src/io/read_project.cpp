@@ -435,18 +435,22 @@ Tilt read_tilt(Reader const& r, yaml::Node const& node, AngleUnit unit) {
 
 Imu read_imu(Reader const& r, yaml::Node const& node, AngleUnit unit) {
   r.require_map(node, "imu");
-  r.check_keys(node, {"origin", "rpy"}, "imu");
+  r.check_keys(node, {"origin", "rpy", "vehicle_rpy"}, "imu");
   Imu imu;
   if (auto const& o = node["origin"]; o) imu.origin_m = r.vec3(o, "imu origin");
-  if (auto const& a = node["rpy"]; a) {
+  auto angles = [&](yaml::Node const& a, std::string const& what) {
     if (!a.IsSequence() || a.size() != 3)
-      r.fail(a, fmt::format("imu rpy: expected [roll, pitch, yaw] in {}", name(unit)));
+      r.fail(a, fmt::format("{}: expected [roll, pitch, yaw] in {}", what, name(unit)));
     double const deg_per_unit = from_rad(to_rad(1.0, unit), AngleUnit::deg);
+    Eigen::Vector3d rpy_rad;
     for (int k = 0; k < 3; ++k)
-      imu.rpy_rad[k] = to_rad(r.in_range(a[static_cast<std::size_t>(k)], "imu rpy", limits::kImuAngle_deg,
-                                         std::string(name(unit)), deg_per_unit),
-                              unit);
-  }
+      rpy_rad[k] = to_rad(r.in_range(a[static_cast<std::size_t>(k)], what, limits::kImuAngle_deg,
+                                     std::string(name(unit)), deg_per_unit),
+                          unit);
+    return rpy_rad;
+  };
+  if (auto const& a = node["rpy"]; a) imu.rpy_rad = angles(a, "imu rpy");
+  if (auto const& v = node["vehicle_rpy"]; v) imu.vehicle_rpy_rad = angles(v, "imu vehicle_rpy");
   return imu;
 }
 

@@ -156,6 +156,10 @@ std::string write_project(Survey const& s, AngleUnit unit, NumberStyle number_st
   vec(out, s.imu.origin_m);
   out << YAML::Key << "rpy" << YAML::Value;
   vec(out, s.imu.rpy_rad, to_unit);
+  if (s.imu.vehicle_rpy_rad) {
+    out << YAML::Key << "vehicle_rpy" << YAML::Value;
+    vec(out, *s.imu.vehicle_rpy_rad, to_unit);
+  }
   out << YAML::EndMap;
 
   if (!s.sensors.empty()) {

@@ -57,8 +57,9 @@ namespace {
 constexpr double kCmPerM = 100.0;
 
 /// The axes a target writes in. IMU: the project's IMU frame as it is (FRD or FLU axes, as the
-/// project's `frame`); FRD and FLU: that frame with its axes changed to the convention.
-enum class Axes { imu, frd, flu };
+/// project's `frame`); FRD and FLU: that frame with its axes changed to the convention;
+/// vehicle_frd: the vehicle frame (imu.vehicle_rpy; the IMU frame without it) in FRD axes.
+enum class Axes { imu, frd, flu, vehicle_frd };
 
 /// One sensor's lever arm, as a target writes it.
 struct Arm {
@@ -68,8 +69,14 @@ struct Arm {
   [[nodiscard]] Eigen::Vector3d sd_m() const { return cov_m2.diagonal().cwiseSqrt(); }
 };
 
-Eigen::Matrix3d axes_R_imu(Axes axes, MarkerFrame frame) {
+Eigen::Matrix3d axes_R_imu(Axes axes, MarkerFrame frame,
+                           std::optional<Eigen::Vector3d> const& vehicle_rpy_rad) {
   switch (axes) {
+    case Axes::vehicle_frd:
+      // vehicle_R_imu = imu_R_vehicleᵀ, the vehicle axes taking the project's convention.
+      return frd_R(frame) * (vehicle_rpy_rad
+                                 ? Eigen::Matrix3d(rotation_from_rpy(*vehicle_rpy_rad).transpose())
+                                 : Eigen::Matrix3d::Identity());
     case Axes::imu:
       return Eigen::Matrix3d::Identity();
     case Axes::frd:
@@ -87,7 +94,14 @@ class Writer {
   /// The sensors of `type` (every sensor if nullopt), in file order, in `axes`, ending at `point`.
   std::vector<Arm> arms(std::optional<SensorType> type, Axes axes, ReferencePoint point) {
     std::vector<Arm> out;
-    Eigen::Matrix3d const R = axes_R_imu(axes, result_.survey.frame);
+    Eigen::Matrix3d const R = axes_R_imu(axes, result_.survey.frame, result_.survey.imu.vehicle_rpy_rad);
+    if (axes == Axes::vehicle_frd && !result_.survey.imu.vehicle_rpy_rad && !vehicle_warned_) {
+      vehicle_warned_ = true;
+      warnings_.push_back(
+          fmt::format("{} wants the vehicle frame (x forward, y right, z down); without "
+                      "imu.vehicle_rpy the IMU's axes were taken as the vehicle's",
+                      name(target_)));
+    }
     for (SensorResult const& s : result_.sensors) {
       if (type && s.type != *type) continue;
       Arm a;
@@ -138,6 +152,7 @@ class Writer {
   Result const& result_;
   ExportTarget target_;
   std::vector<std::string> warnings_;
+  bool vehicle_warned_ = false;
 };
 
 std::string xyz(Eigen::Vector3d const& v, char const* sep = " ") {
@@ -219,12 +234,12 @@ std::string ublox(Writer& w) {
 }
 
 std::string septentrio(Writer& w) {
-  std::vector<Arm> const a = w.antennas(Axes::frd, ReferencePoint::reference, 1);
+  std::vector<Arm> const a = w.antennas(Axes::vehicle_frd, ReferencePoint::reference, 1);
   return fmt::format("sial, {}\n", xyz(a[0].l_m, ", "));
 }
 
 std::string sbg(Writer& w) {
-  std::vector<Arm> const a = w.antennas(Axes::frd, ReferencePoint::phase_centre, 2);
+  std::vector<Arm> const a = w.antennas(Axes::vehicle_frd, ReferencePoint::phase_centre, 2);
   std::string out = "gnss:\n";
   char const* which[] = {"primary", "secondary"};
   for (std::size_t k = 0; k < a.size(); ++k) {
@@ -243,7 +258,7 @@ std::string vectornav(Writer& w) {
     // VN-300 register 93: antenna B relative to A, with its uncertainty (the difference's sd,
     // correlations of the two points included).
     Result const& r = w.result();
-    Eigen::Matrix3d const R = axes_R_imu(Axes::frd, r.survey.frame) * r.imu_R_marker;
+    Eigen::Matrix3d const R = axes_R_imu(Axes::frd, r.survey.frame, std::nullopt) * r.imu_R_marker;
     auto const pa = r.network.points()[a[0].sensor->point].parameter_block;
     auto const pb = r.network.points()[a[1].sensor->point].parameter_block;
     Eigen::Matrix3d cov = a[0].cov_m2 + a[1].cov_m2;
@@ -262,12 +277,12 @@ std::string vectornav(Writer& w) {
 
 std::string applanix(Writer& w) {
   std::string out = "# POSView lever arms, vehicle frame (x forward, y right, z down), metres\n";
-  std::vector<Arm> const a = w.antennas(Axes::frd, ReferencePoint::phase_centre, 2);
+  std::vector<Arm> const a = w.antennas(Axes::vehicle_frd, ReferencePoint::phase_centre, 2);
   char const* field[] = {"Reference to Primary GNSS lever arm", "Reference to Aux 1 GNSS lever arm"};
   for (std::size_t k = 0; k < a.size(); ++k)
     out +=
         fmt::format("{}: X {:.4f} Y {:.4f} Z {:.4f}\n", field[k], a[k].l_m.x(), a[k].l_m.y(), a[k].l_m.z());
-  std::vector<Arm> const dmi = w.arms(SensorType::odometer, Axes::frd, ReferencePoint::reference);
+  std::vector<Arm> const dmi = w.arms(SensorType::odometer, Axes::vehicle_frd, ReferencePoint::reference);
   if (!dmi.empty())
     out += fmt::format("Reference to DMI lever arm: X {:.4f} Y {:.4f} Z {:.4f}\n", dmi[0].l_m.x(),
                        dmi[0].l_m.y(), dmi[0].l_m.z());
@@ -286,7 +301,7 @@ std::string imar(Writer& w) {
 
 std::string microstrain(Writer& w) {
   std::string out = "# microstrain_inertial_driver parameters, vehicle frame (x forward, y right, z down)\n";
-  std::vector<Arm> const a = w.antennas(Axes::frd, ReferencePoint::phase_centre, 2);
+  std::vector<Arm> const a = w.antennas(Axes::vehicle_frd, ReferencePoint::phase_centre, 2);
   for (std::size_t k = 0; k < a.size(); ++k)
     out += fmt::format("gnss{}_antenna_offset: [{}]\n", k + 1, xyz(a[k].l_m, ", "));
   return out;

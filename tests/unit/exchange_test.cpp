@@ -901,3 +901,39 @@ TEST(GamaXml, WritesEveryActiveObservationInGamaUnitsAndRefusesATilt) {
 }
 
 }  // namespace
+
+namespace {
+
+// Vehicle-frame targets with imu.vehicle_rpy: the lever arm in the vehicle's axes, and back.
+TEST(Exports, VehicleFrameRoundTripsAndAHalfTurnIsWrittenOutByHand) {
+  Van v = van(MarkerFrame::FRD);
+  Eigen::Vector3d const arp = v.result.sensors[0].lever_arm_imu_m;
+  // A vehicle turned half round about the IMU's z: its x is the IMU's −x, its y the IMU's −y.
+  v.survey.imu.vehicle_rpy_rad = Eigen::Vector3d(0.0, 0.0, kPi);
+  Result r = solve_survey(v.survey);
+  std::vector<double> n = numbers(report::export_lever_arms(r, report::ExportTarget::septentrio).text);
+  ASSERT_EQ(n.size(), 3U);
+  EXPECT_NEAR(n[0], -arp.x(), kPrinted_m);
+  EXPECT_NEAR(n[1], -arp.y(), kPrinted_m);
+  EXPECT_NEAR(n[2], arp.z(), kPrinted_m);
+  // Any attitude: vehicle → IMU with imu_R_vehicle gives the IMU-frame lever arm back.
+  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
+    Van w = van(frame);
+    w.survey.imu.vehicle_rpy_rad = Eigen::Vector3d(0.1, -0.2, 1.3);
+    r = solve_survey(w.survey);
+    n = numbers(report::export_lever_arms(r, report::ExportTarget::septentrio).text);
+    ASSERT_EQ(n.size(), 3U);
+    Eigen::Vector3d const back =
+        rotation_from_rpy(*w.survey.imu.vehicle_rpy_rad) * (frd_R(frame) * Eigen::Vector3d(n[0], n[1], n[2]));
+    EXPECT_LT((back - r.sensors[0].lever_arm_imu_m).norm(), 2.0 * kPrinted_m) << name(frame);
+    // The vehicle attitude does not change a target in IMU axes.
+    std::vector<double> const nov = numbers(report::export_lever_arms(r, report::ExportTarget::novatel).text);
+    EXPECT_NEAR(nov[1], (*r.sensors[0].apc_lever_arm_imu_m).x(), kPrinted_m);  // nov[0]: ANT1's 1
+  }
+  // And the project file keeps it.
+  Survey const again = io::parse_project(io::write_project(v.survey, AngleUnit::deg), "v.yaml");
+  ASSERT_TRUE(again.imu.vehicle_rpy_rad.has_value());
+  EXPECT_NEAR((*again.imu.vehicle_rpy_rad).z(), kPi, 1e-12);
+}
+
+}  // namespace

@@ -92,6 +92,9 @@ struct Tilt {
 struct Imu {
   Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  ///< marker frame
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();   ///< marker → IMU axes, z-y-x (Eq. M2)
+  /// The vehicle frame's axes in the IMU frame, z-y-x (imu_R_vehicle = Rz·Ry·Rx, Eq. M2), for
+  /// the exports that want vehicle axes (docs/exports.md); empty: the IMU axes are the vehicle's.
+  std::optional<Eigen::Vector3d> vehicle_rpy_rad;
 };
 
 /// What a sensor is (FORMAT.md `sensors.type`): exports pick each target system's field by it.
