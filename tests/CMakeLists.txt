@@ -33,3 +33,9 @@ leverarm_test(paper_tests unit/paper_test.cpp unit/independent_solver_test.cpp)
 leverarm_test(simulation_tests unit/simulation_test.cpp)
 leverarm_test(cli_tests cli/cli_test.cpp)
 add_dependencies(cli_tests leverarm)
+
+# GCC 12 reports -Wmaybe-uninitialized inside <regex>'s std::function under the sanitizers (GCC
+# PR 105562, a false positive in the library); the exports' syntax checks use std::regex.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(unit/exchange_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
