@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "leverarm/core/limits.hpp"
 #include "leverarm/core/text.hpp"
@@ -170,31 +171,29 @@ class Reader {
 };
 
 constexpr double kMm = 1e-3;
+constexpr double kArcsecPerMgon = 3.24;  // 1 mgon = 1e-3 · 0.9° = 3.24″
 constexpr double kMaxDistance_m = limits::kMaxDistance_m;
 
 AngleUnit read_angle_unit(Reader const& r, yaml::Node const& root) {
   yaml::Node const& node = root["angle_unit"];
   if (!node) r.fail(root, "angle_unit is missing: add `angle_unit: deg` (or gon, rad) for the file's angles");
   std::string const text = r.string(node, "angle_unit");
-  auto const unit = parse_angle_unit(text);
-  if (!unit) {
-    // The other names of the three units.
-    static std::vector<std::pair<std::string, std::string>> const aliases = {
-        {"grad", "gon"},   {"grads", "gon"},   {"gons", "gon"},   {"gradian", "gon"}, {"gradians", "gon"},
-        {"degree", "deg"}, {"degrees", "deg"}, {"radian", "rad"}, {"radians", "rad"}};
-    for (auto const& [alias, unit_name] : aliases) {
-      if (text == alias)
-        r.fail(node,
-               fmt::format("angle_unit: '{}' is not a unit name here; did you mean '{}'?", text, unit_name));
-    }
-    r.fail(node, fmt::format("angle_unit: '{}' is not deg, gon or rad", printable(text, 40)));
-  }
-  return *unit;
+  if (auto const unit = parse_angle_unit(text)) return *unit;
+  // The other names of the three units (grad is gon's name in English and in LandXML).
+  static std::vector<std::pair<std::string, AngleUnit>> const aliases = {
+      {"grad", AngleUnit::gon},    {"grads", AngleUnit::gon},    {"gons", AngleUnit::gon},
+      {"gradian", AngleUnit::gon}, {"gradians", AngleUnit::gon}, {"degree", AngleUnit::deg},
+      {"degrees", AngleUnit::deg}, {"radian", AngleUnit::rad},   {"radians", AngleUnit::rad}};
+  for (auto const& [alias, unit] : aliases)
+    if (text == alias) return unit;
+  r.fail(node, fmt::format("angle_unit: '{}' is not deg, gon (grad) or rad", printable(text, 40)));
 }
 
 Accuracy read_accuracy(Reader const& r, yaml::Node const& node, std::string const& what) {
   r.require_map(node, what);
-  r.check_keys(node, {"distance_mm", "distance_ppm", "direction_arcsec", "zenith_arcsec", "centering_mm"},
+  r.check_keys(node,
+               {"distance_mm", "distance_ppm", "direction_arcsec", "zenith_arcsec", "direction_mgon",
+                "zenith_mgon", "centering_mm"},
                what);
   Accuracy a;
   if (auto const& n = node["distance_mm"]; n)
@@ -207,6 +206,16 @@ Accuracy read_accuracy(Reader const& r, yaml::Node const& node, std::string cons
   if (auto const& n = node["zenith_arcsec"]; n)
     a.zenith_rad =
         r.in_range(n, what + ".zenith_arcsec", limits::kInstrumentAngle_arcsec, "arcsec") * kArcsecond_rad;
+  // Milligon keys (1 mgon = 3.24″), the usual unit of instruments graduated in gon.
+  for (auto const& [key, arcsec_key, value] :
+       {std::tuple{"direction_mgon", "direction_arcsec", &a.direction_rad},
+        std::tuple{"zenith_mgon", "zenith_arcsec", &a.zenith_rad}}) {
+    auto const& n = node[key];
+    if (!n) continue;
+    if (node[arcsec_key]) r.fail(n, fmt::format("{}: give {} or {}, not both", what, arcsec_key, key));
+    *value = r.in_range(n, what + "." + key, limits::kInstrumentAngle_arcsec, "mgon", kArcsecPerMgon) *
+             kArcsecPerMgon * kArcsecond_rad;
+  }
   if (auto const& n = node["centering_mm"]; n)
     a.centering_m = r.in_range(n, what + ".centering_mm", limits::kCentering_mm, "mm") * kMm;
   bool const all_zero = a.distance_m.value_or(0.0) == 0.0 && a.distance_ppm.value_or(0.0) == 0.0 &&

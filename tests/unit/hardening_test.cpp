@@ -138,8 +138,8 @@ TEST(Hardening, TextAndSyntaxMessagesSayWhatIsInTheFile) {
   Refusal const latin1 = refusal("  C: [0, 1, 0]", "  C\xB0: [0, 1, 0]");
   EXPECT_EQ(latin1.line, 7);
   EXPECT_NE(latin1.message.find("byte 0xB0 is not UTF-8 text"), std::string::npos) << latin1.message;
-  Refusal const grad = refusal("angle_unit: deg", "angle_unit: grad");
-  EXPECT_NE(grad.message.find("did you mean 'gon'?"), std::string::npos) << grad.message;
+  Refusal const gradian = refusal("angle_unit: deg", "angle_unit: gradiens");
+  EXPECT_NE(gradian.message.find("not deg, gon (grad) or rad"), std::string::npos) << gradian.message;
   Refusal const empty = refusal("angle_unit: deg", "angle_unit:");
   EXPECT_EQ(empty.line, 2);
   EXPECT_NE(empty.message.find("got nothing"), std::string::npos) << empty.message;
@@ -222,6 +222,29 @@ TEST(Hardening, AReducedSystemBeyondTheMemoryLimitIsRefusedBeforeNumerics) {
   EXPECT_NE(r.problems[0].message.find("reduced system of 6000 unknowns"), std::string::npos)
       << r.problems[0].message;
   EXPECT_NE(r.problems[0].message.find("more than leverarm's limit of 1 GB"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+// Issue 10's unit traps: `grad` is gon, and instruments graduated in gon give mgon.
+TEST(Hardening, GradIsGonAndMilligonKeysAreArcsecondsTimes324) {
+  std::string text = kBase;
+  text.replace(text.find("angle_unit: deg"), 15, "angle_unit: grad");
+  EXPECT_EQ(io::parse_project(text, "g.yaml").angle_unit, AngleUnit::gon);
+  text = kBase;
+  text.replace(text.find("direction_arcsec: 1, zenith_arcsec: 1"), 37, "direction_mgon: 0.3, zenith_mgon: 1");
+  Survey const s = io::parse_project(text, "m.yaml");
+  // 1 mgon = 2π/400 000 rad, worked out without the 3.24 factor.
+  EXPECT_NEAR(*s.instrument.direction_rad, 0.3 * 2.0 * kPi / 400000.0, 1e-18);
+  EXPECT_NEAR(*s.instrument.zenith_rad, 2.0 * kPi / 400000.0, 1e-18);
+  Refusal const both = refusal("direction_arcsec: 1,", "direction_arcsec: 1, direction_mgon: 0.3,");
+  EXPECT_NE(both.message.find("not both"), std::string::npos) << both.message;
+  Refusal const range = refusal("direction_arcsec: 1,", "direction_mgon: 5000,");
+  EXPECT_NE(range.message.find("mgon"), std::string::npos) << range.message;
 }
 
 }  // namespace
