@@ -222,7 +222,11 @@ std::string result_to_json(Result const& result) {
     j.begin_object();
     j.key("index").integer(static_cast<std::int64_t>(i));
     j.key("kind").string(model::name(o.kind));
-    j.key("target").string(net.points()[o.point].name);
+    // FORMAT.md: rows that are not station observations have a null target and say what they
+    // are: a marker coordinate its `point` (and `axis`, in the residual rows), a tilt its `axis`.
+    j.key("target");
+    o.polar() ? j.string(net.points()[o.point].name) : j.null();
+    if (o.kind == model::ObservationKind::coordinate) j.key("point").string(net.points()[o.point].name);
     j.key("line").integer(o.where.line);
     j.key("station");
     o.polar() ? j.string(net.stations()[o.station].name) : j.null();

@@ -286,7 +286,9 @@ std::string text_report(Result const& r) {
       note += fmt::format(" weight x{:.3g}", adj.factor[ii]);
     if (o.face_two) note += " face II";
     out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9.2f} {:>5.2f} {:>7} {:>7} {:>8}  {}\n", i + 1,
-                       o.polar() ? net.stations()[o.station].name : "-", net.points()[o.point].name,
+                       o.polar() ? net.stations()[o.station].name : "-",
+                       o.kind == model::ObservationKind::tilt ? (o.axis == 0 ? "roll" : "pitch")
+                                                              : net.points()[o.point].name,
                        model::name(o.kind), observed, sign * adj.residual[ii] * scale, t.redundancy,
                        fmt_opt(t.w ? std::optional(sign * *t.w) : std::nullopt, "{:.2f}"),
                        fmt_opt(t.tau ? std::optional(sign * *t.tau) : std::nullopt, "{:.2f}"),

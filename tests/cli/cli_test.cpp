@@ -484,3 +484,28 @@ TEST(Export, TargetNamesIgnoreCase) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("SETINSTRANSLATION ANT1", 0), 0U) << r.out;
 }
+
+// FORMAT.md: rows that are not station observations have station and target null and say what
+// they are (issue 10: tilt rows were labelled with the first marker's name).
+TEST(Cli, TiltAndMarkerRowsSayWhatTheyAre) {
+  for (std::string const example : {"van_two_stations.yaml", "aircraft_free_tilt.yaml"}) {
+    fs::path const json = scratch() / "rows.json";
+    CliRun const r = run("solve " + std::string(LEVERARM_SOURCE_DIR) + "/examples/" + example + " --json " +
+                         json.string() + " -q");
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+    int special = 0;
+    nlohmann::json const result = nlohmann::json::parse(slurp(json));
+    for (auto const& row : result["residuals"]) {
+      std::string const kind = row["kind"];
+      if (kind != "tilt" && kind != "coordinate") continue;
+      ++special;
+      EXPECT_TRUE(row["station"].is_null()) << row;
+      EXPECT_TRUE(row["target"].is_null()) << row;
+      EXPECT_TRUE(row["axis"].is_string()) << row;
+      if (kind == "coordinate") {
+        EXPECT_TRUE(row["point"].is_string()) << row;
+      }
+    }
+    EXPECT_GT(special, 0) << example;
+  }
+}
