@@ -70,6 +70,9 @@ solve::Adjustment snoop(Result& result, solve::Adjustment adj, solve::SolveOptio
 // their rows of Q are stacked so that each observation's few Jacobian columns update all of
 // them with contiguous vector operations.
 constexpr std::size_t kSensorBatch = 16;
+// An uncontrolled observation concerns a sensor when one sigma of it moves the sensor by more
+// than a nanometre: far below any printed digit, far above rounding in Q a_iᵀ.
+constexpr double kUncontrolledShift_m = 1e-9;
 
 void compute_sensors(Result& result) {
   model::Network const& net = result.network;
@@ -119,7 +122,7 @@ void compute_sensors(Result& result) {
     blocks.reserve(batch.size());
     for (std::size_t k : batch) blocks.push_back(*net.points()[result.sensors[k].point].parameter_block);
     Eigen::MatrixXd const Q_batch = adj.covariance->rows_of(blocks);  // Q(q, :) of each sensor, stacked
-    std::vector<double> largest(batch.size(), -1.0);
+    std::vector<double> largest2(batch.size(), -1.0);                 // squared lengths
     // Per observation block, Q(q, :) a_iᵀ of its rows at once: Σ_k Q(q, block k) J_kᵀ.
     Eigen::MatrixXd moved(Q_batch.rows(), model::kMaxBlockRows);
     for (std::size_t ob = 0; ob < net.blocks().size(); ++ob) {
@@ -146,18 +149,22 @@ void compute_sensors(Result& result) {
         auto const& t = result.tests[i];
         if (t.control != stats::Control::uncontrolled && !t.mdb) continue;
         auto const ii = static_cast<Eigen::Index>(i);
+        // The rotation to the IMU frame keeps lengths: the largest shift is found in the marker
+        // frame, and only the winner is rotated.
+        bool const uncontrolled = t.control == stats::Control::uncontrolled;
+        double const scale = adj.weight[ii] * (uncontrolled ? adj.sigma[ii] : *t.mdb);
         for (std::size_t b = 0; b < batch.size(); ++b) {
-          SensorResult& s = result.sensors[batch[b]];
-          Eigen::Vector3d const shift_per_unit =
-              result.imu_R_marker * G.col(r).segment<3>(static_cast<Eigen::Index>(3 * b)) * adj.weight[ii];
-          if (t.control == stats::Control::uncontrolled) {
-            if (shift_per_unit.norm() * adj.sigma[ii] > 1e-9) s.uncontrolled_observations.push_back(i);
+          auto const g = G.col(r).segment<3>(static_cast<Eigen::Index>(3 * b));
+          double const length2 = g.squaredNorm() * scale * scale;
+          if (uncontrolled) {
+            if (length2 > kUncontrolledShift_m * kUncontrolledShift_m)
+              result.sensors[batch[b]].uncontrolled_observations.push_back(i);
             continue;
           }
-          Eigen::Vector3d const shift = shift_per_unit * *t.mdb;
-          if (shift.norm() > largest[b]) {
-            largest[b] = shift.norm();
-            s.mdb_effect_imu_m = shift.cwiseAbs();
+          if (length2 > largest2[b]) {
+            SensorResult& s = result.sensors[batch[b]];
+            largest2[b] = length2;
+            s.mdb_effect_imu_m = (result.imu_R_marker * g * scale).cwiseAbs();
             s.mdb_effect_observation = i;
           }
         }
