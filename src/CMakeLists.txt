@@ -21,6 +21,7 @@ add_library(leverarm_core
   solve/normal_equations.cpp
   solve/reduced_matrix.cpp
   solve/initial_values.cpp
+  stats/diagnosis.cpp
   stats/quality.cpp
   stats/testing.cpp
   solve_survey.cpp)

@@ -11,7 +11,6 @@
 namespace leverarm {
 
 bool Result::any_outlier() const {
-  if (!snooping.empty()) return true;
   for (std::size_t i = 0; i < tests.size(); ++i) {
     if (tests[i].outlier && tests[i].control != stats::Control::excluded) return true;
   }
@@ -58,10 +57,14 @@ solve::Adjustment snoop(Result& result, solve::Adjustment adj, solve::SolveOptio
                                  {},
                                  {*worst},
                                  {{"w", std::abs(*tests[*worst].w)}},
-                                 solve::name(next.summary.termination)});
+                                 solve::name(next.summary.termination),
+                                 {}});
       return adj;
     }
     result.snooping.push_back({*worst, *tests[*worst].w, critical});
+    stats::Suspect removed = stats::suspect(result.network, adj, tests, *worst);
+    removed.removed = true;
+    result.suspects.push_back(std::move(removed));
     adj = std::move(next);
   }
 }
@@ -221,7 +224,7 @@ std::vector<Finding> undetermined_findings(
   for (auto& [key, components] : owners) {
     std::sort(components.begin(), components.end());
     auto const [owner, index] = key;
-    Finding f{FindingKind::undetermined, Finding::Subject::tilt, index, components, {}, {}, {}};
+    Finding f{FindingKind::undetermined, Finding::Subject::tilt, index, components, {}, {}, {}, {}};
     if (owner == Owner::station) {
       if (++stations > kNamedOwners) continue;
       f.subject = Finding::Subject::station;
@@ -262,10 +265,17 @@ std::vector<Finding> undetermined_findings(
                    {},
                    {},
                    {},
+                   {},
                    {}});
   if (points > kNamedOwners)
-    out.push_back(
-        {FindingKind::undetermined, Finding::Subject::more_points, points - kNamedOwners, {}, {}, {}, {}});
+    out.push_back({FindingKind::undetermined,
+                   Finding::Subject::more_points,
+                   points - kNamedOwners,
+                   {},
+                   {},
+                   {},
+                   {},
+                   {}});
   return out;
 }
 
@@ -275,9 +285,9 @@ std::vector<Finding> failure_findings(model::Network const& net, solve::Summary 
                                       std::vector<Finding> const& hints) {
   std::vector<Finding> out;
   if (summary.termination == solve::Termination::too_large) {
-    out.push_back({FindingKind::too_large, Finding::Subject::none, 0, {}, {}, {}, summary.message});
+    out.push_back({FindingKind::too_large, Finding::Subject::none, 0, {}, {}, {}, summary.message, {}});
   } else if (summary.termination != solve::Termination::rank_deficient) {
-    out.push_back({FindingKind::not_converged, Finding::Subject::none, 0, {}, {}, {}, summary.message});
+    out.push_back({FindingKind::not_converged, Finding::Subject::none, 0, {}, {}, {}, summary.message, {}});
   } else {
     std::vector<std::pair<OwnerKey, std::vector<int>>> owners;
     for (auto const& set : summary.undetermined_sets) {
@@ -320,6 +330,7 @@ std::optional<Finding> weak_tilt(Survey const& survey) {
                  {0, 1},
                  {},
                  {{"offset_m", offset_m}, {"sigma_m", sigma_m}, {"roll_sd_rad", roll_sd_rad}},
+                 {},
                  {}};
 }
 
@@ -365,30 +376,170 @@ void reliability_findings(Result& result) {
   for (std::size_t p = 0; p < net.points().size(); ++p) {
     if (!uncontrolled[p].empty())
       result.findings.push_back(
-          {FindingKind::uncontrolled, Finding::Subject::point, p, {}, uncontrolled[p], {}, {}});
-  }
-  std::size_t flagged = 0, testable = 0;
-  for (auto const& t : result.tests) {
-    if (t.control == stats::Control::excluded || !t.w) continue;
-    ++testable;
-    if (t.outlier) ++flagged;
-  }
-  flagged += result.snooping.size();
-  std::size_t const tested = testable + result.snooping.size();
-  // A handful of blunders is plausible; a tenth of all observations failing is a model error.
-  if (testable > 0 && 10 * flagged > tested) {
-    result.findings.push_back(
-        {FindingKind::many_outliers,
-         Finding::Subject::none,
-         0,
-         {},
-         {},
-         {{"flagged", static_cast<double>(flagged)}, {"tested", static_cast<double>(tested)}},
-         {}});
+          {FindingKind::uncontrolled, Finding::Subject::point, p, {}, uncontrolled[p], {}, {}, {}});
   }
   if (!poorly.empty())
     result.findings.push_back(
-        {FindingKind::poorly_controlled, Finding::Subject::none, 0, {}, poorly, {}, {}});
+        {FindingKind::poorly_controlled, Finding::Subject::none, 0, {}, poorly, {}, {}, {}});
+}
+
+// The suspects listed, and the blunder findings among them.
+constexpr std::size_t kMaxSuspects = 10;
+constexpr std::size_t kMaxBlunderFindings = 3;
+// Flagged observations that the greedy ranking (Eq. M51') considers: its cost grows with their
+// square; a survey with more flags than this has a model error, not blunders.
+constexpr std::size_t kSuspectCandidates = 50;
+
+// Order of the warnings: what explains most first (a model error explains many flags at once,
+// a blunder one), then what the tests cannot see.
+int priority(FindingKind kind) {
+  switch (kind) {
+    case FindingKind::prism_constant:
+    case FindingKind::tilt_sign:
+      return 0;
+    case FindingKind::blunder:
+      return 1;
+    case FindingKind::not_settled:
+    case FindingKind::snooping_stopped:
+    case FindingKind::robust_disagrees:
+      return 2;
+    case FindingKind::many_outliers:
+    case FindingKind::sigma_realism:
+      return 3;
+    case FindingKind::uncontrolled:
+    case FindingKind::poor_geometry:
+      return 4;
+    default:
+      return 5;
+  }
+}
+
+// Suspects and model errors (Eqs. M51, M52). `least_squares` is the adjustment of every
+// observation with its a priori weight: where a constant error or a sign shows whole, and where
+// a robust estimator's down-weighted observation was tested with full weight.
+void diagnose(Result& result, solve::Adjustment const& least_squares, stats::TestingOptions const& testing) {
+  model::Network const& net = result.network;
+  bool const same = !result.robust.used && result.snooping.empty();
+  std::vector<stats::ObservationTest> const ls_tests =
+      same ? result.tests : stats::test_observations(least_squares, testing);
+  std::vector<Finding> model_errors =
+      stats::model_error_findings(net, least_squares, ls_tests, testing.alpha);
+
+  // What the final tests still flag, most significant first: removing the observation with the
+  // largest |w| lowers vᵀPv most (by w²).
+  std::vector<std::pair<double, std::size_t>> flagged;
+  for (std::size_t i = 0; i < result.tests.size(); ++i) {
+    auto const& t = result.tests[i];
+    if (!t.outlier || t.control == stats::Control::excluded) continue;
+    double const size = result.robust.used ? std::abs(result.robust.normalized[static_cast<Eigen::Index>(i)])
+                                           : std::abs(t.w.value_or(0.0));
+    flagged.emplace_back(size, i);
+  }
+  std::sort(flagged.begin(), flagged.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
+  if (result.robust.used) {
+    // What the robust estimator down-weighted, and what least squares flags, ranked where each was
+    // tested with full weight: a good observation that a blunder dragged below the robust
+    // threshold drops out once the blunder is accounted for.
+    std::vector<std::pair<double, std::size_t>> pool;
+    for (std::size_t i = 0; i < ls_tests.size(); ++i) {
+      bool const robust_flag = result.tests[i].outlier && result.tests[i].control != stats::Control::excluded;
+      if (ls_tests[i].w && ls_tests[i].control != stats::Control::excluded &&
+          (ls_tests[i].outlier || robust_flag))
+        pool.emplace_back(std::abs(*ls_tests[i].w), i);
+    }
+    std::sort(pool.begin(), pool.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
+    std::vector<std::size_t> candidates;
+    for (auto const& [size, i] : pool) {
+      if (candidates.size() < kSuspectCandidates) candidates.push_back(i);
+    }
+    result.suspects = stats::rank_suspects(net, least_squares, ls_tests, candidates,
+                                           stats::w_critical(testing.alpha), kMaxSuspects);
+    // Reliability is the design's at the a priori weights: a down-weighted observation's own
+    // weight (1e-10) would give it an MDB of kilometres.
+    for (std::size_t i = 0; i < ls_tests.size(); ++i) result.tests[i].mdb = ls_tests[i].mdb;
+    // Rejected (weight below a tenth) but no suspect: the estimator may have thrown out good data.
+    constexpr double kRejected = 0.1;
+    Finding f;
+    f.kind = FindingKind::robust_disagrees;
+    for (std::size_t i = 0; i < ls_tests.size(); ++i) {
+      double const factor = result.adjustment.factor[static_cast<Eigen::Index>(i)];
+      bool const suspected = std::any_of(result.suspects.begin(), result.suspects.end(),
+                                         [&](stats::Suspect const& s) { return s.observation == i; });
+      if (factor > 0.0 && factor < kRejected && !suspected) f.observations.push_back(i);
+    }
+    if (!f.observations.empty()) result.findings.push_back(std::move(f));
+  } else if (result.suspects.size() < kMaxSuspects) {
+    std::vector<std::size_t> candidates;
+    for (auto const& [size, i] : flagged) {
+      if (candidates.size() < kSuspectCandidates) candidates.push_back(i);
+    }
+    for (stats::Suspect& s :
+         stats::rank_suspects(net, result.adjustment, result.tests, candidates,
+                              stats::w_critical(testing.alpha), kMaxSuspects - result.suspects.size()))
+      result.suspects.push_back(std::move(s));
+  }
+
+  // A suspect that a model error explains is not reported as a blunder of its own.
+  auto explained = [&](std::size_t i) {
+    for (Finding const& f : model_errors)
+      if (std::find(f.observations.begin(), f.observations.end(), i) != f.observations.end()) return true;
+    return false;
+  };
+  std::vector<Finding> blunders;
+  for (stats::Suspect const& s : result.suspects) {
+    if (blunders.size() >= kMaxBlunderFindings) break;
+    if (explained(s.observation)) continue;
+    Finding f;
+    f.kind = FindingKind::blunder;
+    f.observations = {s.observation};
+    f.observations.insert(f.observations.end(), s.confounded_with.begin(), s.confounded_with.end());
+    f.values = {{"w", s.w},
+                {"estimate", s.estimate},
+                {"estimate_sd", s.estimate_sd},
+                {"removed", s.removed ? 1.0 : 0.0},
+                {"rank", static_cast<double>(blunders.size() + 1)}};
+    blunders.push_back(std::move(f));
+  }
+  result.findings.insert(result.findings.begin(), blunders.begin(), blunders.end());
+
+  // Many flags from one blunder smeared over its neighbours, or from one constant, are explained;
+  // many independent explanations (the ranking's limit, or a tenth of the tests) are a model error.
+  std::size_t flagged_count = 0, testable = 0;
+  for (auto const& t : result.tests) {
+    if (t.control == stats::Control::excluded || !t.w) continue;
+    ++testable;
+    if (t.outlier) ++flagged_count;
+  }
+  flagged_count += result.snooping.size();
+  std::size_t const tested = testable + result.snooping.size();
+  std::size_t const explanations = result.suspects.size() + model_errors.size();
+  if (testable > 0 && 10 * flagged_count > tested &&
+      (result.suspects.size() >= kMaxSuspects || 10 * explanations > tested)) {
+    Finding f;
+    f.kind = FindingKind::many_outliers;
+    f.values = {{"flagged", static_cast<double>(flagged_count)},
+                {"tested", static_cast<double>(tested)},
+                {"explanations", static_cast<double>(explanations)}};
+    result.findings.push_back(std::move(f));
+  }
+  result.findings.insert(result.findings.begin(), model_errors.begin(), model_errors.end());
+}
+
+// A group's variance factor that fails its test (Eq. M47').
+void realism_findings(Result& result, double alpha) {
+  for (auto const& c : result.variance_components) {
+    if (!c.factor || c.realistic) continue;
+    Finding f;
+    f.kind = FindingKind::sigma_realism;
+    f.group = c.group;
+    f.values = {{"factor", *c.factor},
+                {"lower", c.lower},
+                {"upper", c.upper},
+                {"redundancy", c.redundancy},
+                {"sigma_scale", std::sqrt(*c.factor)},
+                {"alpha", alpha}};
+    result.findings.push_back(std::move(f));
+  }
 }
 
 }  // namespace
@@ -436,6 +587,7 @@ Result solve_survey(Survey survey_in) {
     result.problems = failure_findings(result.network, result.adjustment.summary, hints);
     return result;
   }
+  solve::Adjustment const least_squares = adj;
   if (adj.summary.usable()) {
     if (options.estimator == Estimator::snooping) {
       adj = snoop(result, std::move(adj), solve_opts, testing);
@@ -464,7 +616,22 @@ Result solve_survey(Survey survey_in) {
     }
   }
   reliability_findings(result);
-  if (a.dof > 0) result.variance_components = stats::variance_components(result.network, a, solve_opts);
+  diagnose(result, least_squares, testing);
+  if (result.robust.used && !result.robust.converged) {
+    Finding f;
+    f.kind = FindingKind::not_settled;
+    f.message = result.robust.message;
+    f.values = {{"iterations", static_cast<double>(result.robust.iterations)},
+                {"change", result.robust.steps.empty() ? 0.0 : result.robust.steps.back().max_factor_change}};
+    result.findings.push_back(std::move(f));
+  }
+  if (a.dof > 0) {
+    result.variance_components =
+        stats::variance_components(result.network, a, solve_opts, options.alpha_global);
+    realism_findings(result, options.alpha_global);
+  }
+  std::stable_sort(result.findings.begin(), result.findings.end(),
+                   [](Finding const& x, Finding const& y) { return priority(x.kind) < priority(y.kind); });
   compute_sensors(result);
   return result;
 }

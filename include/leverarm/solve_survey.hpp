@@ -14,6 +14,7 @@
 #include "leverarm/core/survey.hpp"
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve/adjustment.hpp"
+#include "leverarm/stats/diagnosis.hpp"
 #include "leverarm/stats/quality.hpp"
 #include "leverarm/stats/testing.hpp"
 
@@ -59,6 +60,9 @@ struct Result {
   stats::GlobalTest global;
   std::vector<stats::ObservationTest> tests;
   std::vector<SnoopingStep> snooping;
+  /// The observations most likely to hold a blunder, most likely first (Eq. M51): what snooping
+  /// removed, in its order, then what the final tests still flag, by |w|.
+  std::vector<stats::Suspect> suspects;
   stats::RobustSummary robust;  ///< filled for huber and danish
   std::vector<stats::VarianceComponent> variance_components;
   std::vector<SensorResult> sensors;
@@ -68,8 +72,10 @@ struct Result {
   [[nodiscard]] bool usable() const { return adjustment.summary.usable(); }
   /// σ̂0² when it exists, else 1: the factor that turns Qxx into the a posteriori covariance.
   [[nodiscard]] double variance_factor() const { return sigma0 ? *sigma0 * *sigma0 : 1.0; }
+  /// An observation of the final solution fails its test (what snooping removed does not count).
   [[nodiscard]] bool any_outlier() const;
-  /// FORMAT.md's exit code: 0 done, 1 done but a test failed, 3 no usable solution.
+  /// FORMAT.md's exit code: 0 done and the final solution passes its tests (also after snooping
+  /// removed observations), 1 done but a test still fails, 3 no usable solution.
   [[nodiscard]] int exit_code() const;
 };
 

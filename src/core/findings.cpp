@@ -22,6 +22,20 @@ char const* name(FindingKind kind) {
       return "snooping_stopped";
     case FindingKind::too_large:
       return "too_large";
+    case FindingKind::blunder:
+      return "blunder";
+    case FindingKind::prism_constant:
+      return "prism_constant";
+    case FindingKind::tilt_sign:
+      return "tilt_sign";
+    case FindingKind::sigma_realism:
+      return "sigma_realism";
+    case FindingKind::not_settled:
+      return "not_settled";
+    case FindingKind::poor_geometry:
+      return "poor_geometry";
+    case FindingKind::robust_disagrees:
+      return "robust_disagrees";
   }
   return "?";
 }

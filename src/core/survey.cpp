@@ -6,6 +6,14 @@
 
 namespace leverarm {
 
+double pitch_sign(MarkerFrame frame, Tilt::Convention convention) {
+  return convention == Tilt::Convention::aerospace && frame == MarkerFrame::FLU ? -1.0 : 1.0;
+}
+
+char const* name(Tilt::Convention convention) {
+  return convention == Tilt::Convention::aerospace ? "aerospace" : "frame";
+}
+
 char const* name(Estimator estimator) {
   switch (estimator) {
     case Estimator::lsq:

@@ -425,13 +425,24 @@ Tilt read_tilt(Reader const& r, yaml::Node const& node, AngleUnit unit) {
     r.fail(node, fmt::format("tilt: '{}' is not level, free or {{roll, pitch, sigma}}", node.Scalar()));
   }
   r.require_map(node, "tilt");
-  r.check_keys(node, {"roll", "pitch", "sigma"}, "tilt");
+  r.check_keys(node, {"roll", "pitch", "sigma", "convention"}, "tilt");
   for (char const* key : {"roll", "pitch", "sigma"}) {
     if (!node[key])
       r.fail(node,
              fmt::format("tilt: `{}` is missing (all of roll, pitch and sigma, in {})", key, name(unit)));
   }
   t.mode = Tilt::Mode::observed;
+  if (auto const& c = node["convention"]; c) {
+    std::string const word = r.string(c, "tilt convention");
+    if (word == "aerospace") {
+      t.convention = Tilt::Convention::aerospace;
+    } else if (word != "frame") {
+      std::string const hint = did_you_mean(word, {"frame", "aerospace"});
+      r.fail(c, fmt::format("tilt: convention '{}' is not `frame` (the marker frame's own angles, the "
+                            "default) or `aerospace` (as an INS reports them: pitch positive nose up){}",
+                            word, hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)));
+    }
+  }
   // The ranges are in degrees and arc-seconds; the file's values in its angle_unit.
   double const deg_per_unit = from_rad(to_rad(1.0, unit), AngleUnit::deg);
   std::string const u(name(unit));
@@ -719,7 +730,10 @@ Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& so
   }
   if (!root["stations"] && !base) r.fail(root, "stations are missing: at least one set-up with observations");
   if (root["stations"]) read_stations(r, root["stations"], survey.angle_unit, survey);
-  if (auto const& t = root["tilt"]; t) survey.tilt = read_tilt(r, t, survey.angle_unit);
+  if (auto const& t = root["tilt"]; t) {
+    survey.tilt = read_tilt(r, t, survey.angle_unit);
+    survey.tilt.pitch_rad *= pitch_sign(survey.frame, survey.tilt.convention);  // to the frame's sense
+  }
   if (auto const& i = root["imu"]; i) survey.imu = read_imu(r, i, survey.angle_unit);
   if (auto const& s = root["sensors"]; s) read_sensors(r, s, survey);
   if (auto const& o = root["options"]; o) survey.options = read_options(r, o);

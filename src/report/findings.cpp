@@ -7,6 +7,7 @@
 #include <map>
 
 #include "leverarm/core/angle.hpp"
+#include "leverarm/stats/diagnosis.hpp"
 #include "leverarm/stats/testing.hpp"
 
 namespace leverarm {
@@ -105,9 +106,64 @@ std::string observation_list(std::vector<std::size_t> const& observations, model
   return list;
 }
 
+std::string angle_text(double value_rad, AngleUnit unit, bool sign) {
+  double const v = from_rad(value_rad, unit);
+  switch (unit) {
+    case AngleUnit::gon:
+      return sign ? fmt::format("{:+.5f} gon", v) : fmt::format("{:.5f} gon", v);
+    case AngleUnit::deg:
+      return sign ? fmt::format("{:+.5f} deg", v) : fmt::format("{:.5f} deg", v);
+    case AngleUnit::rad:
+      break;
+  }
+  return sign ? fmt::format("{:+.6f} rad", v) : fmt::format("{:.6f} rad", v);
+}
+
+std::string blunder(Finding const& f, model::Network const& net, AngleUnit unit) {
+  std::size_t const i = f.observations.front();
+  double const rank = f.value("rank").value_or(1.0);
+  double const sign = net.observations()[i].as_read_sign();  // in the sense of the value as read
+  std::string out =
+      fmt::format("{}: {}: w = {:.2f}; it is off by about {} ± {} (observed minus what the others say)",
+                  rank == 1.0 ? "prime suspect" : fmt::format("suspect {}", rank), observation_label(i, net),
+                  sign * f.value("w").value_or(0.0),
+                  observation_quantity(sign * f.value("estimate").value_or(0.0), i, net, unit),
+                  observation_quantity(f.value("estimate_sd").value_or(0.0), i, net, unit).substr(1));
+  if (f.observations.size() > 1) {
+    std::string others;
+    for (std::size_t k = 1; k < f.observations.size(); ++k)
+      others += (others.empty() ? "" : ", ") + observation_label(f.observations[k], net);
+    out += fmt::format("; the tests cannot tell it from {} (correlation of the tests above {})", others,
+                       stats::kConfounded);
+  }
+  out += f.value("removed").value_or(0.0) > 0.0
+             ? ". Data snooping removed it; check it in the field notes."
+             : ". Check it in the field notes, or measure it again; `estimator: snooping` removes it.";
+  return out;
+}
+
 }  // namespace
 
-std::string describe(Finding const& f, model::Network const& net) {
+std::string observation_label(std::size_t i, model::Network const& net) {
+  auto const& o = net.observations()[i];
+  std::string what;
+  if (o.polar()) {
+    what = fmt::format("{} {} -> {}", model::name(o.kind), net.stations()[o.station].name,
+                       net.points()[o.point].name);
+  } else if (o.kind == model::ObservationKind::tilt) {
+    what = o.axis == 0 ? "tilt roll" : "tilt pitch";
+  } else {
+    what = fmt::format("{} {} {}", model::name(o.kind), net.points()[o.point].name, "xyz"[o.axis]);
+  }
+  return fmt::format("#{} {} (line {})", i + 1, what, o.where.line);
+}
+
+std::string observation_quantity(double value, std::size_t i, model::Network const& net, AngleUnit unit) {
+  if (net.observations()[i].angular()) return angle_text(value, unit, true);
+  return fmt::format("{:+.1f} mm", value * 1e3);
+}
+
+std::string describe(Finding const& f, model::Network const& net, AngleUnit unit) {
   switch (f.kind) {
     case FindingKind::undetermined:
       return undetermined(f, net);
@@ -150,10 +206,13 @@ std::string describe(Finding const& f, model::Network const& net) {
     }
     case FindingKind::many_outliers:
       return fmt::format(
-          "{} of {} tested observations fail the w-test: that many blunders are unlikely. It points at a "
-          "model error: a priori standard deviations too small (see the variance components), a tilted "
+          "{} of {} tested observations fail the w-test, and it takes {}{} independent blunders to explain "
+          "them: that many are unlikely. It points at a model error: a priori standard deviations too small "
+          "(see the variance components), a tilted "
           "casing (try `tilt: free`) or marker coordinates off (give them a `sigma_mm`).",
-          f.value("flagged").value_or(0.0), f.value("tested").value_or(0.0));
+          f.value("flagged").value_or(0.0), f.value("tested").value_or(0.0),
+          f.value("explanations").value_or(0.0) >= 10.0 ? "at least " : "",
+          f.value("explanations").value_or(0.0));
     case FindingKind::poorly_controlled:
       return fmt::format(
           "{} observation{} poorly controlled (redundancy below {}: a blunder there shows in its residual at "
@@ -164,14 +223,78 @@ std::string describe(Finding const& f, model::Network const& net) {
       return fmt::format(
           "data snooping stopped: removing observation #{} (|w| = {:.1f}) would leave the adjustment {}",
           f.observations.front() + 1, f.value("w").value_or(0.0), f.message);
+    case FindingKind::blunder:
+      return blunder(f, net, unit);
+    case FindingKind::prism_constant: {
+      double const e_mm = f.value("estimate_m").value_or(0.0) * 1e3;
+      return fmt::format(
+          "prism constant? the {} distances to {} are all {:.1f} ± {:.1f} mm too {} (w = {:.1f}; one "
+          "constant explains them better than a blunder in any one, largest |w| {:.1f}). A forgotten or "
+          "wrong prism constant does this: add {:+.1f} mm to the prism constant of {}'s distances and solve "
+          "again.",
+          f.value("distances").value_or(0.0), net.points()[f.index].name, std::abs(e_mm),
+          f.value("sd_m").value_or(0.0) * 1e3, e_mm > 0.0 ? "long" : "short",
+          std::abs(f.value("w").value_or(0.0)), f.value("largest_single_w").value_or(0.0), -e_mm,
+          net.points()[f.index].name);
+    }
+    case FindingKind::tilt_sign: {
+      bool const pitch = !f.components.empty() && f.components.front() == 1;
+      Tilt const& tilt = net.tilt_setting();
+      // In the file's own convention: what the user typed.
+      double const s = pitch ? pitch_sign(net.frame(), tilt.convention) : 1.0;
+      std::string rule;
+      if (pitch) {
+        rule =
+            net.frame() == MarkerFrame::FLU && tilt.convention == Tilt::Convention::frame
+                ? " With `frame: FLU` and the default `convention: frame`, a positive pitch lowers the "
+                  "nose; an INS reports nose-up pitch as positive: add `convention: aerospace` to the tilt, "
+                  "or change its sign."
+                : " Change its sign (FORMAT.md, tilt: the sign rule of each convention).";
+      } else {
+        rule = " Roll is positive with the right side down in both conventions: change its sign.";
+      }
+      return fmt::format(
+          "tilt sign? the {} you gave, {}, fits the markers with the opposite sign: they say {} ± {} "
+          "(w = {:.1f}).{}",
+          pitch ? "pitch" : "roll", angle_text(s * f.value("observed_rad").value_or(0.0), unit, true),
+          angle_text(s * f.value("markers_rad").value_or(0.0), unit, true),
+          angle_text(f.value("sd_rad").value_or(0.0), unit, false), std::abs(f.value("w").value_or(0.0)),
+          rule);
+    }
+    case FindingKind::sigma_realism: {
+      double const factor = f.value("factor").value_or(1.0);
+      return fmt::format(
+          "a priori σ of '{}' too {}: its variance factor is {:.2f}, outside {:.2f} to {:.2f}, where {:.0f} "
+          "% "
+          "of factors fall when the σ are right (χ² with {:.1f} degrees of freedom); the data suggest σ × "
+          "{:.2f}{}",
+          f.group, factor > 1.0 ? "optimistic" : "pessimistic", factor, f.value("lower").value_or(0.0),
+          f.value("upper").value_or(0.0), 100.0 * (1.0 - f.value("alpha").value_or(0.05)),
+          f.value("redundancy").value_or(0.0), f.value("sigma_scale").value_or(1.0),
+          factor > 1.0 ? " (or a blunder or model error inflates it: see the suspects first)" : "");
+    }
+    case FindingKind::not_settled:
+      return fmt::format(
+          "the robust estimator did not settle ({}; weight factors still changing by {:.2g}): its "
+          "down-weighting is not a verdict. Solve with `estimator: snooping`, and check the suspects.",
+          f.message, f.value("change").value_or(0.0));
+    case FindingKind::poor_geometry:
+      return f.message;
+    case FindingKind::robust_disagrees:
+      return fmt::format(
+          "the robust estimator gave {} almost no weight, but least squares does not suspect {} once the "
+          "suspects are accounted for: a large blunder can drag good observations under the robust "
+          "threshold. Compare with `estimator: snooping`.",
+          observation_list(f.observations, net, true), f.observations.size() == 1 ? "it" : "them");
   }
   return "?";
 }
 
-std::vector<std::string> describe(std::vector<Finding> const& findings, model::Network const& net) {
+std::vector<std::string> describe(std::vector<Finding> const& findings, model::Network const& net,
+                                  AngleUnit unit) {
   std::vector<std::string> out;
   out.reserve(findings.size());
-  for (Finding const& f : findings) out.push_back(describe(f, net));
+  for (Finding const& f : findings) out.push_back(describe(f, net, unit));
   return out;
 }
 
@@ -180,8 +303,8 @@ std::string verdict(stats::VarianceComponent const& c) {
     return fmt::format("not estimable: the group's redundancy is {:.2f} (< 1)", c.redundancy);
   double const scale = std::sqrt(*c.factor);
   if (c.realistic)
-    return fmt::format("a priori σ realistic (estimated factor {:.2f} ± {:.2f} on σ²)", *c.factor,
-                       *c.factor_sd);
+    return fmt::format("a priori σ realistic (factor {:.2f} on σ², accepted {:.2f} to {:.2f})", *c.factor,
+                       c.lower, c.upper);
   if (*c.factor > 1.0) return fmt::format("a priori σ too optimistic: the data suggest σ × {:.2f}", scale);
   return fmt::format("a priori σ too pessimistic: the data suggest σ × {:.2f}", scale);
 }

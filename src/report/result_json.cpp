@@ -75,12 +75,12 @@ void strings(Json& j, std::vector<std::string> const& list) {
 }
 
 // FORMAT.md's `findings`: each {kind, message, ...} with what it concerns and its numbers.
-void findings(Json& j, std::vector<Finding> const& list, model::Network const& net) {
+void findings(Json& j, std::vector<Finding> const& list, model::Network const& net, AngleUnit unit) {
   j.key("findings").begin_array();
   for (Finding const& f : list) {
     j.begin_object();
     j.key("kind").string(name(f.kind));
-    j.key("message").string(describe(f, net));
+    j.key("message").string(describe(f, net, unit));
     switch (f.subject) {
       case Finding::Subject::station:
         j.key("station").string(net.stations()[f.index].name);
@@ -100,6 +100,7 @@ void findings(Json& j, std::vector<Finding> const& list, model::Network const& n
       case Finding::Subject::none:
         break;
     }
+    if (!f.group.empty()) j.key("group").string(f.group);
     if (!f.components.empty()) {
       bool const tilt = f.subject == Finding::Subject::tilt;
       j.key("components").begin_array();
@@ -109,7 +110,7 @@ void findings(Json& j, std::vector<Finding> const& list, model::Network const& n
     }
     if (!f.observations.empty()) {
       j.key("observations").begin_array();
-      for (std::size_t i : f.observations) j.integer(static_cast<std::int64_t>(i));
+      for (std::size_t i : f.observations) j.integer(static_cast<std::int64_t>(i + 1));
       j.end_array();
     }
     for (auto const& [key, value] : f.values) j.key(key).number(value);
@@ -170,8 +171,8 @@ std::string result_to_json(Result const& result) {
     j.key("undetermined");
     strings(j, undetermined_lines(adj.summary.undetermined_sets, net));
     j.key("problems");
-    strings(j, describe(result.problems, net));
-    findings(j, result.problems, net);
+    strings(j, describe(result.problems, net, unit));
+    findings(j, result.problems, net, unit);
     j.end_object();
     return j.text();
   }
@@ -198,16 +199,18 @@ std::string result_to_json(Result const& result) {
     j.key(net.stations()[s].name).begin_object();
     j.key("xyz").vec(net.station_position(adj.x, s));
     j.key("sd").vec(q.diagonal().head<3>().cwiseSqrt() * std::sqrt(vf));
-    j.key("orientation").number(from_rad(net.orientation(adj.x, s), unit));
+    j.key("orientation").number(from_rad(wrap_two_pi(net.orientation(adj.x, s)), unit));  // [0, full circle)
     j.key("orientation_sd").number(from_rad(std::sqrt(q(3, 3) * vf), unit));
     j.end_object();
   }
   j.end_object();
 
   if (auto const t = net.tilt_parameter()) {
-    Eigen::Vector2d const rp = net.tilt(adj.x);
+    Eigen::Vector2d rp = net.tilt(adj.x);
+    rp[1] *= pitch_sign(survey.frame, survey.tilt.convention);  // in the file's convention
     Eigen::Matrix2d const q = adj.Q(*t, 2);
     j.key("tilt").begin_object();
+    j.key("convention").string(name(survey.tilt.convention));
     j.key("roll").number(from_rad(rp[0], unit));
     j.key("pitch").number(from_rad(rp[1], unit));
     j.key("roll_sd").number(from_rad(std::sqrt(q(0, 0) * vf), unit));
@@ -220,7 +223,7 @@ std::string result_to_json(Result const& result) {
   auto observation_ref = [&](std::size_t i) {
     auto const& o = net.observations()[i];
     j.begin_object();
-    j.key("index").integer(static_cast<std::int64_t>(i));
+    j.key("index").integer(static_cast<std::int64_t>(i + 1));  // as the reports number it
     j.key("kind").string(model::name(o.kind));
     // FORMAT.md: rows that are not station observations have a null target and say what they
     // are: a marker coordinate its `point` (and `axis`, in the residual rows), a tilt its `axis`.
@@ -312,6 +315,21 @@ std::string result_to_json(Result const& result) {
     j.end_object();
   }
   j.end_array();
+  j.key("suspects").begin_array();
+  for (stats::Suspect const& s : result.suspects) {
+    auto const& o = net.observations()[s.observation];
+    double const to_file = o.angular() ? from_rad(1.0, unit) : 1.0;
+    observation_ref(s.observation);
+    j.key("w").number(s.w * o.as_read_sign());
+    j.key("estimate").number(s.estimate * o.as_read_sign() * to_file);
+    j.key("estimate_sd").number(s.estimate_sd * to_file);
+    j.key("removed").boolean(s.removed);
+    j.key("confounded_with").begin_array();
+    for (std::size_t c : s.confounded_with) j.integer(static_cast<std::int64_t>(c + 1));
+    j.end_array();
+    j.end_object();
+  }
+  j.end_array();
   if (result.robust.used) {
     j.key("robust").begin_object();
     j.key("k").number(result.robust.k);
@@ -336,8 +354,8 @@ std::string result_to_json(Result const& result) {
   }
   j.end_array();
   j.key("warnings");
-  strings(j, describe(result.findings, net));
-  findings(j, result.findings, net);
+  strings(j, describe(result.findings, net, unit));
+  findings(j, result.findings, net, unit);
   j.end_object();
   return j.text();
 }

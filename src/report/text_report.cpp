@@ -39,13 +39,20 @@ void header(std::string& out, Result const& r) {
   out += fmt::format("estimator {}\n\n", est);
 }
 
+// An orientation in [0, full circle) as printed with 6 decimals: one that rounds up to the full
+// circle prints as 0, so that −0.000074 gon and 399.999926 gon are one and the same 399.999926.
+double orientation_printed(double rad, AngleUnit unit) {
+  double const v = std::round(from_rad(wrap_two_pi(rad), unit) * 1e6) / 1e6;
+  return v >= full_circle(unit) ? v - full_circle(unit) : v;
+}
+
 }  // namespace
 
 std::string failure_report(Result const& r) {
   std::string out;
   header(out, r);
   out += "NO USABLE SOLUTION: " + r.adjustment.summary.message + "\n";
-  for (auto const& p : describe(r.problems, r.network)) out += "  - " + p + "\n";
+  for (auto const& p : describe(r.problems, r.network, r.survey.angle_unit)) out += "  - " + p + "\n";
   if (!r.adjustment.summary.undetermined_sets.empty()) {
     out += "  parameters that can change together without changing any observation:\n";
     for (auto const& line : undetermined_lines(r.adjustment.summary.undetermined_sets, r.network))
@@ -196,18 +203,24 @@ std::string text_report(Result const& r) {
         "  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}   orientation {:.6f} {} "
         "± {:.1f}{}\n",
         net.stations()[s].name, xyz.x(), xyz.y(), xyz.z(), sd.x(), sd.y(), sd.z(),
-        from_rad(net.orientation(adj.x, s), r.survey.angle_unit), name(r.survey.angle_unit),
+        orientation_printed(net.orientation(adj.x, s), r.survey.angle_unit), name(r.survey.angle_unit),
         std::sqrt(adj.Q(static_cast<std::size_t>(j), 4)(3, 3) * vf) * ad.per_rad, ad.unit);
   }
   if (auto const t = net.tilt_parameter()) {
     auto const j = static_cast<Eigen::Index>(*t);
-    Eigen::Vector2d const rp = net.tilt(adj.x);
+    Eigen::Vector2d rp = net.tilt(adj.x);
+    rp[1] *= pitch_sign(r.survey.frame, r.survey.tilt.convention);       // as the file gives it
     int const decimals = r.survey.angle_unit == AngleUnit::rad ? 7 : 5;  // ~0.02" either way
     out += fmt::format(
-        "TILT of the marker frame ({}): roll {:.{}f} ± {:.{}f}, pitch {:.{}f} ± {:.{}f} {}\n",
-        r.survey.tilt.mode == Tilt::Mode::free ? "free" : "observed", from_rad(rp[0], r.survey.angle_unit),
-        decimals, from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(0, 0) * vf), r.survey.angle_unit),
-        decimals, from_rad(rp[1], r.survey.angle_unit), decimals,
+        "TILT of the marker frame ({}, convention {}: {}): roll {:.{}f} ± {:.{}f}, pitch {:.{}f} ± {:.{}f} "
+        "{}\n",
+        r.survey.tilt.mode == Tilt::Mode::free ? "free" : "observed", name(r.survey.tilt.convention),
+        r.survey.frame == MarkerFrame::FLU && r.survey.tilt.convention == Tilt::Convention::frame
+            ? "positive roll lowers the right side, positive pitch the nose"
+            : "positive roll lowers the right side, positive pitch raises the nose",
+        from_rad(rp[0], r.survey.angle_unit), decimals,
+        from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(0, 0) * vf), r.survey.angle_unit), decimals,
+        from_rad(rp[1], r.survey.angle_unit), decimals,
         from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(1, 1) * vf), r.survey.angle_unit), decimals,
         name(r.survey.angle_unit));
   }
@@ -245,9 +258,30 @@ std::string text_report(Result const& r) {
     }
     out += "\n";
   }
+  if (!r.suspects.empty()) {
+    out +=
+        fmt::format("SUSPECTS (most likely blunder first; tests correlated above {} cannot be told apart)\n",
+                    stats::kConfounded);
+    for (std::size_t k = 0; k < r.suspects.size(); ++k) {
+      stats::Suspect const& s = r.suspects[k];
+      auto const sign = net.observations()[s.observation].as_read_sign();
+      out += fmt::format(
+          "  {:>2}. {}: w = {:.2f}, off by {} ± {}{}\n", k + 1, observation_label(s.observation, net),
+          sign * s.w, observation_quantity(sign * s.estimate, s.observation, net, r.survey.angle_unit),
+          observation_quantity(s.estimate_sd, s.observation, net, r.survey.angle_unit).substr(1),
+          s.removed ? " (removed by snooping)" : "");
+      if (!s.confounded_with.empty()) {
+        std::string list;
+        for (std::size_t j : s.confounded_with)
+          list += (list.empty() ? "" : ", ") + observation_label(j, net);
+        out += fmt::format("      cannot be told from {}\n", list);
+      }
+    }
+    out += "\n";
+  }
   if (!r.findings.empty()) {
-    out += "WARNINGS\n";
-    for (auto const& w : describe(r.findings, r.network)) out += "  - " + w + "\n";
+    out += "WARNINGS (most important first)\n";
+    for (auto const& w : describe(r.findings, r.network, r.survey.angle_unit)) out += "  - " + w + "\n";
     out += "\n";
   }
   if (!r.variance_components.empty()) {
@@ -274,14 +308,17 @@ std::string text_report(Result const& r) {
                                    : fmt::format("{:.4f}", o.as_read);
     if (o.kind == model::ObservationKind::coordinate) observed += fmt::format(" {}", "xyz"[o.axis]);
     std::string note;
+    for (std::size_t k = 0; k < r.suspects.size(); ++k) {
+      if (r.suspects[k].observation == i) note = fmt::format("SUSPECT {} ", k + 1);
+    }
     if (adj.factor[ii] <= 0.0)
-      note = "REMOVED";
+      note += "REMOVED";
     else if (t.outlier)
-      note = "OUTLIER";
+      note += "OUTLIER";
     else if (t.control == stats::Control::uncontrolled)
-      note = "uncontrolled";
+      note += "uncontrolled";
     else if (t.control == stats::Control::poorly_controlled)
-      note = "poorly controlled";
+      note += "poorly controlled";
     if (adj.factor[ii] > 0.0 && adj.factor[ii] < 0.999)
       note += fmt::format(" weight x{:.3g}", adj.factor[ii]);
     if (o.face_two) note += " face II";

@@ -304,7 +304,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
   if (known_count > 0) centroid /= known_count;
   for (std::size_t s = 0; s < stations.size(); ++s) {
     if (pose[s]) continue;
-    out.problems.push_back({FindingKind::not_placed, Finding::Subject::station, s, {}, {}, {}, {}});
+    out.problems.push_back({FindingKind::not_placed, Finding::Subject::station, s, {}, {}, {}, {}, {}});
     Pose guess{stations[s].approx_m.value_or(centroid + Eigen::Vector3d(10.0, 0.0, 0.0)), 0.0, std::nullopt};
     for (std::size_t p = 0; p < points.size() && !stations[s].approx_m; ++p) {
       Polar const& pp = polar[s][p];
@@ -318,7 +318,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
   }
   for (std::size_t p = 0; p < points.size(); ++p) {
     if (known[p] || !points[p].parameter) continue;
-    out.problems.push_back({FindingKind::not_placed, Finding::Subject::point, p, {}, {}, {}, {}});
+    out.problems.push_back({FindingKind::not_placed, Finding::Subject::point, p, {}, {}, {}, {}, {}});
     known[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
     for (std::size_t s = 0; s < stations.size(); ++s) {
       auto const dir = polar[s][p].direction();

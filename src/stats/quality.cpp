@@ -176,10 +176,10 @@ solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment
 
 std::vector<VarianceComponent> variance_components(model::Network const& network,
                                                    solve::Adjustment const& adj,
-                                                   solve::SolveOptions const& options) {
+                                                   solve::SolveOptions const& options, double alpha) {
   std::vector<VarianceComponent> components;
   for (auto const& [label, members] : observation_groups(network, adj.factor)) {
-    components.push_back({label, members, 0.0, std::nullopt, std::nullopt, true});
+    components.push_back({label, members, 0.0, std::nullopt, std::nullopt, 0.0, 0.0, true});
   }
 
   // Förstner's iteration: σ̂_g² = v_gᵀ P_g v_g / r_g, then P_g /= σ̂_g², until every σ̂_g² ≈ 1 (Eq. M46).
@@ -222,8 +222,12 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
     if (c.redundancy < 1.0) continue;  // not estimable: factor stays empty
     c.factor = total[g];
     c.factor_sd = total[g] * std::sqrt(2.0 / c.redundancy);  // Eq. M47
-    double const z = std::abs(*c.factor - 1.0) / *c.factor_sd;
-    c.realistic = z <= 1.96;  // the two-sided 95 % band of an approximately normal estimate
+    // Eq. M47': under the a priori σ, σ̂_g² is distributed about as χ²(r_g)/r_g. Its own sd
+    // (which grows with the estimate) would call 34 ± 18 "realistic".
+    boost::math::chi_squared const chi2(c.redundancy);
+    c.lower = boost::math::quantile(chi2, alpha / 2.0) / c.redundancy;
+    c.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0) / c.redundancy;
+    c.realistic = c.lower <= *c.factor && *c.factor <= c.upper;
   }
   return components;
 }

@@ -428,7 +428,6 @@ TEST(BlockCore, DirectionBlunderInAnyVanRowIsFoundNotFatal) {
           Result const r = solve_survey(s);
           ASSERT_TRUE(r.usable()) << blunder_gon << " gon in row " << k << " of " << s.stations[st].name
                                   << ": " << r.adjustment.summary.message;
-          EXPECT_EQ(r.exit_code(), 1);
           // The blundered observation: the direction of that row.
           std::optional<std::size_t> blunder;
           for (std::size_t i = 0; i < r.network.observations().size(); ++i) {
@@ -439,6 +438,13 @@ TEST(BlockCore, DirectionBlunderInAnyVanRowIsFoundNotFatal) {
           }
           ASSERT_TRUE(blunder.has_value());
           std::string const where = fmt::format("{} gon in {} row {}", blunder_gon, s.stations[st].name, k);
+          // Exit 1 while a test fails; 0 once snooping has removed what failed (FORMAT.md).
+          EXPECT_EQ(r.exit_code(), e == Estimator::lsq ? 1 : (r.any_outlier() || !r.global.passed ? 1 : 0))
+              << where;
+          ASSERT_FALSE(r.suspects.empty()) << where;
+          if (blunder_gon == 1.0) {
+            EXPECT_EQ(r.suspects.front().observation, *blunder) << where;
+          }
           if (e == Estimator::snooping) {
             ASSERT_FALSE(r.snooping.empty());
             // At 1 gon it goes first. At 10 gon (1 m across a 7 m sight) the linearized w-test of

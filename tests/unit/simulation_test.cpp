@@ -141,7 +141,7 @@ TEST(Simulation, VarianceComponentsRecoverTheFactors) {
     opt.sensors = 3;
     opt.noise_scale = Eigen::Vector3d(2.0, 0.7, 1.5);
     Trial const trial = run(test::make_synthetic_survey(opt).survey);
-    auto const components = stats::variance_components(trial.network, trial.adj, {});
+    auto const components = stats::variance_components(trial.network, trial.adj, {}, 0.05);
     ASSERT_EQ(components.size(), 3u);
     for (int g = 0; g < 3; ++g) {
       ASSERT_TRUE(components[static_cast<std::size_t>(g)].factor.has_value());

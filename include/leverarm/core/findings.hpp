@@ -23,6 +23,13 @@ enum class FindingKind {
   poorly_controlled,  ///< observations with redundancy below 0.1 (M34)
   snooping_stopped,   ///< removing `observations[0]` would leave the adjustment unusable (M36)
   too_large,          ///< the survey needs more memory than the limit; `message` says how much
+  blunder,            ///< observations[0] is a suspect (Eq. M51): values w, estimate, estimate_sd
+  prism_constant,     ///< a constant on the distances to a point (M52): estimate_m, sd_m, w
+  tilt_sign,          ///< the tilt row fits with the opposite sign (M52'): observed_rad, markers_rad
+  sigma_realism,      ///< a group's variance factor fails its test (M47'): factor, lower, upper
+  not_settled,        ///< the robust estimator's weights did not settle (M40'): iterations, change
+  poor_geometry,      ///< a point's sight lines nearly coincide or it is seen once (M53): remedy
+  robust_disagrees,   ///< observations the robust estimator rejected that no suspect ranking keeps
 };
 /// "undetermined", "not_converged", ... as in the JSON `findings[].kind`.
 [[nodiscard]] char const* name(FindingKind kind);
@@ -37,6 +44,7 @@ struct Finding {
   /// Named numbers in SI units (metres, radians) or counts: "markers_seen", "directions", "w", ...
   std::vector<std::pair<std::string, double>> values;
   std::string message;  ///< not_converged: the adjustment's own message, with its numbers
+  std::string group;    ///< sigma_realism: the observation group's name (Eq. M45)
 
   [[nodiscard]] std::optional<double> value(std::string_view key) const {
     for (auto const& [k, v] : values) {

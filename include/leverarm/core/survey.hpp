@@ -81,12 +81,21 @@ struct Setup {
 /// How the marker frame's xy plane relates to the level (FORMAT.md `tilt`).
 struct Tilt {
   enum class Mode { level, free, observed };
+  /// How the file gives roll and pitch: `frame`, the marker frame's own z-y-x angles (Eq. M3;
+  /// with FLU a positive pitch lowers the nose), or `aerospace`, as an INS reports them (roll
+  /// right side down, pitch nose up, whatever the frame). Stored always in the frame's sense.
+  enum class Convention { frame, aerospace };
   Mode mode = Mode::level;
+  Convention convention = Convention::frame;
   double roll_rad = 0.0;   ///< observed roll (Mode::observed)
   double pitch_rad = 0.0;  ///< observed pitch (Mode::observed)
   double sigma_rad = 0.0;  ///< σ of the observed roll and pitch
   SourceLocation where;
 };
+/// −1 where `convention`'s pitch runs opposite to the frame's (aerospace in FLU: the y axis points
+/// left, so a rotation about it by +θ lowers the nose), else +1. Roll agrees in both frames.
+[[nodiscard]] double pitch_sign(MarkerFrame frame, Tilt::Convention convention);
+[[nodiscard]] char const* name(Tilt::Convention convention);
 
 /// The IMU navigation frame within the marker frame.
 struct Imu {

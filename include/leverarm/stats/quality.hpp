@@ -80,13 +80,18 @@ struct VarianceComponent {
   double redundancy = 0.0;          ///< r_g = Σ r_i (Eq. M46)
   std::optional<double> factor;     ///< σ̂_g² (the a priori variances should be multiplied by it)
   std::optional<double> factor_sd;  ///< ≈ σ̂_g²·sqrt(2/r_g) (Eq. M47)
-  bool realistic = true;            ///< 1 inside factor ± 1.96·factor_sd
+  /// The factor's acceptance interval under the a priori σ: χ²_{α/2}(r_g)/r_g to χ²_{1−α/2}(r_g)/r_g
+  /// (Eq. M47'), α the global test's.
+  double lower = 0.0;
+  double upper = 0.0;
+  bool realistic = true;  ///< the factor lies in [lower, upper]
 };
 
 /// Förstner's iterative estimator over groups by kind, and by kind per station when there are
 /// several stations (Eq. M45). Diagnostic only: the reported solution keeps the a priori weights.
 [[nodiscard]] std::vector<VarianceComponent> variance_components(model::Network const& network,
                                                                  solve::Adjustment const& adj,
-                                                                 solve::SolveOptions const& options);
+                                                                 solve::SolveOptions const& options,
+                                                                 double alpha);
 
 }  // namespace leverarm::stats

@@ -1,0 +1,299 @@
+#include "leverarm/stats/diagnosis.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "leverarm/core/error.hpp"
+
+namespace leverarm::stats {
+
+namespace {
+
+// a_j · u: observation j's Jacobian row times a vector over all parameters.
+double row_dot(model::Network const& net, model::Linearization const& lin, std::size_t j,
+               Eigen::VectorXd const& u) {
+  auto const& o = net.observations()[j];
+  auto const& block = net.blocks()[o.block];
+  auto const r = static_cast<Eigen::Index>(j - block.first_row);
+  double sum = 0.0;
+  for (int t = 0; t < block.touched; ++t) {
+    auto const& pb = net.parameter_blocks()[block.parameter_blocks[static_cast<std::size_t>(t)]];
+    auto const& J = lin.J[o.block][static_cast<std::size_t>(t)];
+    sum += J.row(r).dot(u.segment(static_cast<Eigen::Index>(pb.offset), pb.dim));
+  }
+  return sum;
+}
+
+// cᵀPQvvPc below this share of cᵀPc: the parameters absorb ∇ (a constant on the distances to a
+// point seen from one station only is its range): the residuals carry no trace of it. Rounding
+// of gᵀQg is ~1e-12 relative; a real, weak test keeps a percent.
+constexpr double kNotEstimable = 1e-8;
+
+}  // namespace
+
+ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjustment const& adj,
+                                     Extension extension)
+    : network_(&network), adj_(&adj) {
+  LEVERARM_ASSERT(adj.summary.usable() && adj.covariance && adj.linearization,
+                  "an extension test needs a usable adjustment");
+  model::Linearization const& lin = *adj.linearization;
+  // g = Σ p_i c_i a_iᵀ, per parameter block (Eq. M49).
+  std::map<std::uint32_t, Eigen::VectorXd> g;
+  double cPc = 0.0, cPv = 0.0;
+  for (auto const& [i, c] : extension) {
+    auto const ii = static_cast<Eigen::Index>(i);
+    double const p = adj.weight[ii];
+    if (p <= 0.0) continue;
+    extension_.emplace_back(i, c);
+    cPc += p * c * c;
+    cPv += p * c * adj.residual[ii];
+    auto const& o = network.observations()[i];
+    auto const& block = network.blocks()[o.block];
+    auto const r = static_cast<Eigen::Index>(i - block.first_row);
+    for (int t = 0; t < block.touched; ++t) {
+      std::uint32_t const b = block.parameter_blocks[static_cast<std::size_t>(t)];
+      auto& gb = g[b];
+      if (gb.size() == 0) gb = Eigen::VectorXd::Zero(network.parameter_blocks()[b].dim);
+      gb += p * c * lin.J[o.block][static_cast<std::size_t>(t)].row(r).transpose();
+    }
+  }
+  g_.assign(g.begin(), g.end());
+  // gᵀQg from the Q blocks between the touched parameter blocks only.
+  double gQg = 0.0;
+  for (auto const& [a, ga] : g_) {
+    for (auto const& [b, gb] : g_) gQg += ga.dot(adj.covariance->block(a, b) * gb);
+  }
+  n_ = cPc - gQg;  // cᵀPQvvPc, Eq. M49
+  if (cPc > 0.0 && n_ > kNotEstimable * cPc) {
+    test_.estimable = true;
+    test_.estimate = -cPv / n_;
+    test_.sd = 1.0 / std::sqrt(n_);
+    test_.w = test_.estimate / test_.sd;
+  }
+}
+
+Eigen::VectorXd const& ExtensionAnalysis::Qg() const {
+  if (Qg_.size() != 0 || g_.empty()) return Qg_;
+  // Q·g = Σ_b Q(:, b) g_b = Σ_b Q(b, :)ᵀ g_b: the rows of the blocks g touches, stacked.
+  std::vector<std::size_t> blocks;
+  Eigen::Index rows = 0;
+  for (auto const& [b, gb] : g_) {
+    blocks.push_back(b);
+    rows += gb.size();
+  }
+  Eigen::VectorXd stacked(rows);
+  Eigen::Index at = 0;
+  for (auto const& [b, gb] : g_) {
+    stacked.segment(at, gb.size()) = gb;
+    at += gb.size();
+  }
+  Qg_ = adj_->covariance->rows_of(blocks).transpose() * stacked;
+  return Qg_;
+}
+
+double ExtensionAnalysis::correlation_with(ExtensionAnalysis const& other) const {
+  if (!test_.estimable || !other.test_.estimable) return 0.0;
+  // cᵀPQvvPc' = Σ p_i c_i c'_i − g'ᵀ(Q g)  (Eq. M50)
+  double common = 0.0;
+  for (auto const& [i, c] : extension_) {
+    for (auto const& [j, d] : other.extension_) {
+      if (i == j) common += adj_->weight[static_cast<Eigen::Index>(i)] * c * d;
+    }
+  }
+  Eigen::VectorXd const& q = Qg();
+  double gQg = 0.0;
+  for (auto const& [b, gb] : other.g_) {
+    auto const& pb = network_->parameter_blocks()[b];
+    gQg += gb.dot(q.segment(static_cast<Eigen::Index>(pb.offset), pb.dim));
+  }
+  return (common - gQg) / std::sqrt(n_ * other.n_);
+}
+
+double ExtensionAnalysis::correlation_with(std::size_t j) const {
+  auto const jj = static_cast<Eigen::Index>(j);
+  double const p = adj_->weight[jj];
+  if (!test_.estimable || p <= 0.0) return 0.0;
+  double c = 0.0;
+  for (auto const& [i, ci] : extension_) {
+    if (i == j) c += ci;
+  }
+  double const a_Qg = row_dot(*network_, *adj_->linearization, j, Qg());
+  double const q = adj_->covariance->observation(*adj_->linearization, j);
+  double const pr = p - p * p * q;  // p_j r_j
+  if (pr <= 0.0) return 0.0;
+  return (p * c - p * a_Qg) / std::sqrt(n_ * pr);  // Eq. M50
+}
+
+Suspect suspect(model::Network const& network, solve::Adjustment const& adj,
+                std::vector<ObservationTest> const& tests, std::size_t i) {
+  Suspect s;
+  s.observation = i;
+  s.w = tests[i].w.value_or(0.0);
+  ExtensionAnalysis const one(network, adj, {{i, 1.0}});
+  s.estimate = one.test().estimate;
+  s.estimate_sd = one.test().sd;
+  std::vector<std::pair<double, std::size_t>> close;
+  for (std::size_t j = 0; j < tests.size(); ++j) {
+    if (j == i || !tests[j].w || tests[j].control == Control::excluded) continue;
+    double const rho = std::abs(one.correlation_with(j));
+    if (rho >= kConfounded) close.emplace_back(rho, j);
+  }
+  std::sort(close.begin(), close.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
+  for (auto const& [rho, j] : close) s.confounded_with.push_back(j);
+  return s;
+}
+
+std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, double critical,
+                                    std::size_t limit) {
+  auto const m = static_cast<Eigen::Index>(pool.size());
+  std::vector<Chosen> out;
+  if (m == 0) return out;
+  Eigen::VectorXd z(m);  // the tests' w
+  Eigen::MatrixXd R(m, m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    auto const& a = pool[static_cast<std::size_t>(k)];
+    z[k] = a.test().estimable ? a.test().w : 0.0;
+    R(k, k) = 1.0;
+    for (Eigen::Index l = 0; l < k; ++l)
+      R(k, l) = R(l, k) = a.correlation_with(pool[static_cast<std::size_t>(l)]);
+  }
+  // Below this share of its variance left, a test is a combination of the chosen ones: it cannot
+  // say anything of its own.
+  constexpr double kLeftOver = 1e-6;
+  std::vector<Eigen::Index> chosen;
+  std::vector<bool> taken(static_cast<std::size_t>(m), false);
+  while (out.size() < limit) {
+    auto const s = static_cast<Eigen::Index>(chosen.size());
+    Eigen::MatrixXd Rss(s, s);
+    Eigen::VectorXd zs(s);
+    for (Eigen::Index a = 0; a < s; ++a) {
+      zs[a] = z[chosen[static_cast<std::size_t>(a)]];
+      for (Eigen::Index b = 0; b < s; ++b)
+        Rss(a, b) = R(chosen[static_cast<std::size_t>(a)], chosen[static_cast<std::size_t>(b)]);
+    }
+    Eigen::LDLT<Eigen::MatrixXd> const ldlt(Rss);
+    Eigen::VectorXd const Rinv_z = s > 0 ? Eigen::VectorXd(ldlt.solve(zs)) : Eigen::VectorXd();
+    Eigen::Index best = -1;
+    double best_w = 0.0, best_left = 1.0;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      if (taken[static_cast<std::size_t>(k)] || !pool[static_cast<std::size_t>(k)].test().estimable) continue;
+      Eigen::VectorXd rks(s);
+      for (Eigen::Index a = 0; a < s; ++a) rks[a] = R(k, chosen[static_cast<std::size_t>(a)]);
+      // Eq. M51': w(k | S) = (z_k − r_kSᵀ R_SS⁻¹ z_S) / sqrt(1 − r_kSᵀ R_SS⁻¹ r_kS).
+      double const left = s > 0 ? 1.0 - rks.dot(ldlt.solve(rks)) : 1.0;
+      if (left < kLeftOver) continue;
+      double const w = (z[k] - (s > 0 ? rks.dot(Rinv_z) : 0.0)) / std::sqrt(left);
+      if (std::abs(w) > std::abs(best_w)) best = k, best_w = w, best_left = left;
+    }
+    if (best < 0 || std::abs(best_w) <= critical) break;
+    Chosen c;
+    c.index = static_cast<std::size_t>(best);
+    c.test.estimable = true;
+    c.test.w = best_w;
+    c.test.sd = pool[c.index].test().sd / std::sqrt(best_left);
+    c.test.estimate = best_w * c.test.sd;
+    out.push_back(c);
+    chosen.push_back(best);
+    taken[c.index] = true;
+  }
+  return out;
+}
+
+std::vector<Suspect> rank_suspects(model::Network const& network, solve::Adjustment const& adj,
+                                   std::vector<ObservationTest> const& tests,
+                                   std::vector<std::size_t> const& candidates, double critical,
+                                   std::size_t limit) {
+  std::vector<ExtensionAnalysis> pool;
+  pool.reserve(candidates.size());
+  for (std::size_t i : candidates) pool.emplace_back(network, adj, Extension{{i, 1.0}});
+  std::vector<Suspect> out;
+  for (Chosen const& c : rank_extensions(pool, critical, limit)) {
+    Suspect s = suspect(network, adj, tests, candidates[c.index]);
+    s.w = -c.test.w;  // the w-test's sense: adjusted minus observed
+    s.estimate = c.test.estimate;
+    s.estimate_sd = c.test.sd;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::vector<Finding> model_error_findings(model::Network const& network, solve::Adjustment const& adj,
+                                          std::vector<ObservationTest> const& tests, double alpha) {
+  double const critical = w_critical(alpha);
+  // The pool: one constant on every distance to a point that passes its own test (Eq. M52), and
+  // the flagged single observations it competes with.
+  std::vector<Extension> distances(network.points().size());
+  for (std::size_t i = 0; i < network.observations().size(); ++i) {
+    auto const& o = network.observations()[i];
+    if (o.kind == model::ObservationKind::distance && adj.weight[static_cast<Eigen::Index>(i)] > 0.0)
+      distances[o.point].emplace_back(i, 1.0);
+  }
+  std::vector<ExtensionAnalysis> pool;
+  std::vector<std::optional<std::size_t>> point_of;  // per pool entry: the point, or none (single)
+  std::vector<std::size_t> single_of;
+  for (std::size_t p = 0; p < distances.size(); ++p) {
+    if (distances[p].size() < 2) continue;  // one distance: its own w-test says it all
+    ExtensionAnalysis a(network, adj, distances[p]);
+    if (!a.test().estimable || std::abs(a.test().w) <= critical) continue;
+    pool.push_back(std::move(a));
+    point_of.emplace_back(p);
+    single_of.push_back(0);
+  }
+  std::vector<std::pair<double, std::size_t>> flagged;
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    if (tests[i].outlier && tests[i].w && tests[i].control != Control::excluded)
+      flagged.emplace_back(std::abs(*tests[i].w), i);
+  }
+  std::sort(flagged.begin(), flagged.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
+  constexpr std::size_t kSingles = 50;  // the cost grows with the pool's square
+  for (std::size_t k = 0; k < std::min(kSingles, flagged.size()); ++k) {
+    pool.emplace_back(network, adj, Extension{{flagged[k].second, 1.0}});
+    point_of.emplace_back(std::nullopt);
+    single_of.push_back(flagged[k].second);
+  }
+  std::vector<Finding> out;
+  if (pool.empty()) return out;
+  constexpr std::size_t kExplanations = 10;
+  for (Chosen const& c : rank_extensions(pool, critical, kExplanations)) {
+    if (auto const p = point_of[c.index]) {
+      double largest_single = 0.0;
+      for (auto const& [i, unused] : distances[*p])
+        largest_single = std::max(largest_single, std::abs(tests[i].w.value_or(0.0)));
+      Finding f;
+      f.kind = FindingKind::prism_constant;
+      f.subject = Finding::Subject::point;
+      f.index = *p;
+      for (auto const& [i, unused] : distances[*p]) f.observations.push_back(i);
+      f.values = {{"estimate_m", c.test.estimate},
+                  {"sd_m", c.test.sd},
+                  {"w", c.test.w},
+                  {"distances", static_cast<double>(distances[*p].size())},
+                  {"largest_single_w", largest_single}};
+      out.push_back(std::move(f));
+      continue;
+    }
+    // Eq. M52': a chosen tilt observation l that fits as −l. A sign error is the blunder ∇ = 2l.
+    std::size_t const i = single_of[c.index];
+    auto const& o = network.observations()[i];
+    if (o.kind != model::ObservationKind::tilt) continue;
+    double const sign_error = 2.0 * o.value;
+    bool const fits_flipped = std::abs(c.test.estimate - sign_error) <= critical * c.test.sd;
+    bool const distinguishable = std::abs(sign_error) > critical * c.test.sd;
+    if (!fits_flipped || !distinguishable) continue;
+    Finding f;
+    f.kind = FindingKind::tilt_sign;
+    f.subject = Finding::Subject::tilt;
+    f.components = {o.axis};
+    f.observations = {i};
+    f.values = {{"observed_rad", o.value},
+                {"markers_rad", o.value - c.test.estimate},
+                {"sd_rad", c.test.sd},
+                {"w", c.test.w}};
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+}  // namespace leverarm::stats
