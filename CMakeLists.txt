@@ -22,6 +22,7 @@ find_package(RapidJSON REQUIRED)            # the result JSON's streaming writer
 find_package(nlohmann_json 3 REQUIRED)       # the tests' independent JSON parser
 find_package(CLI11 REQUIRED)
 find_package(tinyxml2 REQUIRED)             # LandXML and JobXML imports (keeps line numbers)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # the HTML report's SHA-256 of its input
 
 add_subdirectory(src)
 add_subdirectory(apps/leverarm)

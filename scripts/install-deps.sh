@@ -2,7 +2,8 @@
 # Installs the Debian packages leverarm needs, if any is missing. Safe to run again.
 set -euo pipefail
 packages=(cmake ninja-build g++ libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-          libboost-math-dev libgtest-dev libbenchmark-dev libopenblas-dev liblapacke-dev rapidjson-dev libyaml-dev libtinyxml2-dev
+          libboost-math-dev libgtest-dev libbenchmark-dev libopenblas-dev liblapacke-dev rapidjson-dev libyaml-dev libtinyxml2-dev libssl-dev
+          python3 chromium
           clang libclang-rt-14-dev clang-tidy)
 missing=()
 for p in "${packages[@]}"; do

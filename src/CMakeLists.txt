@@ -53,6 +53,7 @@ endif()
 # leverarm::io: the project-file reader, JSON, atomic output files.
 add_library(leverarm_io
   io/antex.cpp
+  io/digest.cpp
   io/import_csv.cpp
   io/import_gsi.cpp
   io/import_xml.cpp
@@ -63,10 +64,11 @@ add_library(leverarm_io
 add_library(leverarm::io ALIAS leverarm_io)
 target_link_libraries(leverarm_io
   PUBLIC leverarm::core
-  PRIVATE yaml yaml-cpp tinyxml2::tinyxml2 leverarm_warnings leverarm_sanitizers)
+  PRIVATE yaml yaml-cpp tinyxml2::tinyxml2 OpenSSL::Crypto leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
-add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xml.cpp report/result_json.cpp report/text_report.cpp)
+add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xml.cpp report/html_report.cpp
+  report/result_json.cpp report/text_report.cpp)
 add_library(leverarm::report ALIAS leverarm_report)
 target_link_libraries(leverarm_report
   PUBLIC leverarm::core

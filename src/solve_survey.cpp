@@ -178,6 +178,11 @@ void compute_sensors(Result& result) {
     Eigen::Matrix3d const cov = s.cov_apriori_imu * result.variance_factor();
     s.region = stats::confidence_region(cov, survey.options.confidence,
                                         result.sigma0 ? std::optional(result.adjustment.dof) : std::nullopt);
+    Eigen::Matrix3d const marker = result.imu_R_marker.transpose() * cov * result.imu_R_marker;
+    s.plan_marker = stats::standard_ellipse(marker.topLeftCorner<2, 2>());
+    Eigen::Matrix2d side;
+    side << marker(0, 0), marker(0, 2), marker(2, 0), marker(2, 2);
+    s.side_marker = stats::standard_ellipse(side);
   }
 }
 

@@ -40,3 +40,11 @@ add_dependencies(cli_tests leverarm)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(unit/exchange_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
+
+# The HTML report: well-formed, self-contained, and rendered by headless Chromium (Debian's
+# chromium, which scripts/install-deps.sh installs) with its figures.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Html.VanReportRendersInChromium
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/html/render_test.py $<TARGET_FILE:leverarm>
+                 ${PROJECT_SOURCE_DIR}/examples/van_two_stations.yaml)
+set_tests_properties(Html.VanReportRendersInChromium PROPERTIES TIMEOUT 180)

@@ -1,20 +1,44 @@
 // `leverarm solve FILE [--json OUT]`: read, adjust, test, report.
 #include <fmt/format.h>
 
+#include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <optional>
 #include <vector>
 
 #include "commands.hpp"
 #include "leverarm/core/text.hpp"
+#include "leverarm/io/digest.hpp"
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/io/write_file.hpp"
 #include "leverarm/report/findings.hpp"
+#include "leverarm/report/html_report.hpp"
 #include "leverarm/report/result_json.hpp"
 #include "leverarm/report/text_report.hpp"
 #include "leverarm/solve_survey.hpp"
 
 namespace leverarm::app {
+
+namespace {
+
+// Now, or SOURCE_DATE_EPOCH when it is set (reproducible builds' convention: the same input gives
+// the same page), as ISO 8601 UTC.
+std::string report_date() {
+  std::time_t t = std::time(nullptr);
+  if (char const* epoch = std::getenv("SOURCE_DATE_EPOCH")) {
+    char* end = nullptr;
+    long long const v = std::strtoll(epoch, &end, 10);
+    if (end != epoch && *end == '\0') t = static_cast<std::time_t>(v);
+  }
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+}  // namespace
 
 CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
   CLI::App* cmd = app.add_subcommand("solve", "Adjust a survey, test it and report the lever arms");
@@ -25,6 +49,7 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
     for (Estimator e : kEstimators) names.emplace_back(name(e));
     return names;
   }()));
+  cmd->add_option("--report", args.report, "Also write a self-contained HTML report to this file");
   cmd->add_flag("-q,--quiet", args.quiet, "Do not print the report");
   return cmd;
 }
@@ -45,6 +70,17 @@ int run_solve(SolveArgs const& args) {
                       printable(*args.json, 40)));
     json_file = io::OutputFile::check(*args.json, inputs);
   }
+  std::optional<io::OutputFile> html_file;
+  if (args.report) {
+    if (args.report->size() > 1 && args.report->front() == '-')
+      throw Error(
+          fmt::format("--report {0}: a file name that starts with '-' looks like an option; give the "
+                      "file name after --report (write ./{0} if that is the name you mean)",
+                      printable(*args.report, 40)));
+    if (*args.report == "-" && json_file && json_file->standard_output())
+      throw Error("--report - and --json -: only one of them can go to standard output");
+    html_file = io::OutputFile::check(*args.report, inputs);
+  }
   Survey survey = io::parse_project(input.text, input.name);
   if (args.estimator) {
     survey.options.estimator = *parse_estimator(*args.estimator);  // CLI11 checked the name
@@ -54,6 +90,8 @@ int run_solve(SolveArgs const& args) {
   std::string const report = report::text_report(result);
   bool const json_to_stdout = json_file && json_file->standard_output();
   if (json_file) json_file->write(report::result_to_json(result));
+  if (html_file)
+    html_file->write(report::html_report(result, {input.name, io::sha256_hex(input.text), report_date()}));
   if (!args.quiet) {
     std::ostream& out = json_to_stdout ? std::cerr : std::cout;
     out << report << std::flush;

@@ -18,6 +18,7 @@ struct SolveArgs {
   std::string input;
   std::optional<std::string> json;       // "-": standard output
   std::optional<std::string> estimator;  // overrides options.estimator
+  std::optional<std::string> report;     // the HTML report's file
   bool quiet = false;
 };
 CLI::App* add_solve_command(CLI::App& app, SolveArgs& args);

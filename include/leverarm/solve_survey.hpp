@@ -40,6 +40,10 @@ struct SensorResult {
   /// Observations with r_i < kUncontrolled whose blunder would move this lever arm unseen.
   std::vector<std::size_t> uncontrolled_observations;
   stats::ConfidenceRegion region;  ///< a posteriori (or a priori at zero redundancy)
+  /// The surveyed point's 1σ ellipses in the marker frame (x–y and x–z), scaled as `region`:
+  /// the plan and side views of the HTML report.
+  stats::Ellipse2D plan_marker;
+  stats::Ellipse2D side_marker;
 };
 
 /// One step of iterative data snooping: observation `observation` had the largest |w| and went.

@@ -34,7 +34,7 @@ constexpr double kNotEstimable = 1e-8;
 }  // namespace
 
 ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjustment const& adj,
-                                     Extension extension)
+                                     Extension const& extension)
     : network_(&network), adj_(&adj) {
   LEVERARM_ASSERT(adj.summary.usable() && adj.covariance && adj.linearization,
                   "an extension test needs a usable adjustment");

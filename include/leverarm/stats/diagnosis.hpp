@@ -38,7 +38,7 @@ struct ExtensionTest {
 /// Q·g over all parameters, computed on first use.
 class ExtensionAnalysis {
  public:
-  ExtensionAnalysis(model::Network const& network, solve::Adjustment const& adj, Extension extension);
+  ExtensionAnalysis(model::Network const& network, solve::Adjustment const& adj, Extension const& extension);
 
   [[nodiscard]] ExtensionTest const& test() const { return test_; }
   /// Correlation of the two tests (Eq. M50); 0 when either is not estimable.

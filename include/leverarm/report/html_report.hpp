@@ -1,0 +1,25 @@
+#pragma once
+/// @file
+/// The HTML report (`solve FILE --report OUT.html`): one self-contained page, inline CSS and SVG,
+/// no script, font or link to load. What it shows: the verdict, the lever arms with their sd and
+/// 95 % ellipsoids, the findings and suspects in words, plan and side views of stations, markers
+/// and sensors with lines of sight and exaggerated error ellipses, |w| of every observation
+/// against the critical value, the residuals per station, the variance components, and where it
+/// came from (input, its SHA-256, program version, date). Formats a Result; computes nothing.
+
+#include <string>
+
+#include "leverarm/solve_survey.hpp"
+
+namespace leverarm::report {
+
+/// What the page says about its origin; the caller reads the clock and hashes the input.
+struct HtmlContext {
+  std::string input_name;
+  std::string input_sha256;  ///< hex
+  std::string generated;     ///< ISO 8601 UTC
+};
+
+[[nodiscard]] std::string html_report(Result const& result, HtmlContext const& context);
+
+}  // namespace leverarm::report
