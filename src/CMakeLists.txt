@@ -23,6 +23,7 @@ add_library(leverarm_core
   solve/initial_values.cpp
   stats/diagnosis.cpp
   stats/quality.cpp
+  stats/remedies.cpp
   stats/testing.cpp
   solve_survey.cpp)
 add_library(leverarm::core ALIAS leverarm_core)

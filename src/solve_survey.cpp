@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "leverarm/solve/initial_values.hpp"
+#include "leverarm/stats/remedies.hpp"
 
 namespace leverarm {
 
@@ -621,6 +622,8 @@ Result solve_survey(Survey survey_in) {
     }
   }
   reliability_findings(result);
+  for (Finding& f : stats::remedy_findings(result.network, a, result.tests))
+    result.findings.push_back(std::move(f));
   diagnose(result, least_squares, testing);
   if (result.robust.used && !result.robust.converged) {
     Finding f;

@@ -278,8 +278,76 @@ std::string describe(Finding const& f, model::Network const& net, AngleUnit unit
           "the robust estimator did not settle ({}; weight factors still changing by {:.2g}): its "
           "down-weighting is not a verdict. Solve with `estimator: snooping`, and check the suspects.",
           f.message, f.value("change").value_or(0.0));
-    case FindingKind::poor_geometry:
-      return f.message;
+    case FindingKind::poor_geometry: {
+      if (f.subject == Finding::Subject::more_points) {  // markers, merged
+        std::string names;
+        std::vector<std::size_t> seen;
+        for (std::size_t i : f.observations) {
+          std::size_t const p = net.observations()[i].point;
+          if (std::find(seen.begin(), seen.end(), p) != seen.end()) continue;
+          seen.push_back(p);
+          names += (names.empty() ? "" : ", ") + net.points()[p].name;
+        }
+        auto const station = net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name;
+        return fmt::format(
+            "{} {}: {} poorly controlled or uncontrolled observation{} ({}): a direction or zenith angle is "
+            "checked only by the far less precise distances. Remedy: measure {} again {} (face two, or a "
+            "second "
+            "set); the smallest redundancy would rise from {:.2f} to {:.2f} (each marker alone, the stations "
+            "held "
+            "fixed).",
+            seen.size() == 1 ? "marker" : "markers", names, f.observations.size(),
+            f.observations.size() == 1 ? "" : "s", observation_list(f.observations, net, true),
+            f.observations.size() == 1 ? "it" : "them",
+            f.value("remedy").value_or(1.0) == 1.0 ? "from " + station : std::string("from every station"),
+            f.value("r_min_now").value_or(0.0), f.value("r_min_new").value_or(0.0));
+      }
+      auto const& point = net.points()[f.index];
+      double const seeing = f.value("stations_seeing").value_or(0.0);
+      double const crossing = f.value("crossing_deg").value_or(0.0);
+      std::string const cause =
+          seeing <= 1.0
+              ? fmt::format("it is seen from one station only ({}), so nothing checks those observations",
+                            net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name)
+          : crossing < 30.0
+              ? fmt::format(
+                    "its sight lines cross at only {:.0f}° (the stations stand nearly on one line with it)",
+                    crossing)
+              : "each direction and zenith angle is checked only by the distances from the other stations, "
+                "which "
+                "are far less precise";
+      auto const station = net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name;
+      std::string remedy;
+      switch (static_cast<int>(f.value("remedy").value_or(1.0))) {
+        case 1:
+          remedy = fmt::format("measure it again from {} (face two, or a second set)", station);
+          break;
+        case 4:
+          remedy = "measure it again from every station that sees it (face two, or a second set)";
+          break;
+        case 2:
+          remedy = fmt::format(
+              "observe it also from a second station at about ({:.2f}, {:.2f}, {:.2f}) m, 90° around "
+              "it from {}",
+              f.value("x_m").value_or(0.0), f.value("y_m").value_or(0.0), f.value("z_m").value_or(0.0),
+              station);
+          break;
+        default:
+          remedy = fmt::format(
+              "move {} to about ({:.2f}, {:.2f}, {:.2f}) m, so that the sight lines cross at 90°", station,
+              f.value("x_m").value_or(0.0), f.value("y_m").value_or(0.0), f.value("z_m").value_or(0.0));
+      }
+      return fmt::format(
+          "{} {}: {} of its observations {} poorly controlled or uncontrolled ({}): {}. Remedy: {}; the "
+          "smallest "
+          "redundancy of its observations would rise from {:.2f} to {:.2f} and its largest sd go from {:.2f} "
+          "to "
+          "{:.2f} mm ({} alone, the stations held fixed).",
+          point.role == model::Point::Role::target ? "target" : "marker", point.name, f.observations.size(),
+          f.observations.size() == 1 ? "is" : "are", observation_list(f.observations, net, false), cause,
+          remedy, f.value("r_min_now").value_or(0.0), f.value("r_min_new").value_or(0.0),
+          f.value("sd_now_m").value_or(0.0) * 1e3, f.value("sd_new_m").value_or(0.0) * 1e3, point.name);
+    }
     case FindingKind::robust_disagrees:
       return fmt::format(
           "the robust estimator gave {} almost no weight, but least squares does not suspect {} once the "

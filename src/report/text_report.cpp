@@ -147,11 +147,12 @@ std::string text_report(Result const& r) {
                        s.region.semi_axes_m[0] * kMmPerM, s.region.semi_axes_m[1] * kMmPerM,
                        s.region.semi_axes_m[2] * kMmPerM);
     out += fmt::format(
-        "  {}: 1-sigma ellipses: plan {:.2f} x {:.2f} mm at {:.1f} deg, side {:.2f} x {:.2f} mm at {:.1f} "
-        "deg\n",
+        "  {}: 1-sigma ellipses: plan {:.2f} x {:.2f} mm at {:.1f} {}, side {:.2f} x {:.2f} mm at {:.1f} "
+        "{}\n",
         s.name, s.region.plan.semi_major_m * kMmPerM, s.region.plan.semi_minor_m * kMmPerM,
-        s.region.plan.angle_rad * 180.0 / kPi, s.region.side.semi_major_m * kMmPerM,
-        s.region.side.semi_minor_m * kMmPerM, s.region.side.angle_rad * 180.0 / kPi);
+        from_rad(s.region.plan.angle_rad, r.survey.angle_unit), name(r.survey.angle_unit),
+        s.region.side.semi_major_m * kMmPerM, s.region.side.semi_minor_m * kMmPerM,
+        from_rad(s.region.side.angle_rad, r.survey.angle_unit), name(r.survey.angle_unit));
     {
       // The full covariance, as standard deviations and correlations (the JSON has it in m²).
       Eigen::Matrix3d const C = s.cov_apriori_imu * vf;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "leverarm/core/angle.hpp"
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "support/synthetic_survey.hpp"
@@ -217,6 +218,52 @@ TEST(Diagnosis, VarianceFactorTestIsTheChiSquareIntervalNotItsOwnSd) {
   EXPECT_GT(c->upper, 1.0);
   EXPECT_TRUE(std::any_of(r.findings.begin(), r.findings.end(), [&](Finding const& f) {
     return f.kind == FindingKind::sigma_realism && f.group == c->group;
+  }));
+}
+
+// A target seen from one station: its observations are uncontrolled. A second station does not
+// control its angles (two stations' directions and zenith angles intersect it exactly, only the
+// 1 mm distances check them); measuring it again does. The remedy says so, and a survey that
+// adds the repeat (observations from the truth) controls them as predicted.
+TEST(Diagnosis, OneStationRemedyIsARepeatThatControlsTheTarget) {
+  test::SyntheticOptions o;
+  o.seed = 9;
+  o.stations = 1;
+  o.sensors = 1;
+  test::SyntheticSurvey sim = test::make_synthetic_survey(o);
+  Survey s = sim.survey;
+  s.options.estimator = Estimator::lsq;
+  Result const r = solve_survey(s);
+  ASSERT_TRUE(r.usable());
+  auto const f = std::find_if(r.findings.begin(), r.findings.end(),
+                              [](Finding const& x) { return x.kind == FindingKind::poor_geometry; });
+  ASSERT_NE(f, r.findings.end());
+  EXPECT_EQ(*f->value("remedy"), 1.0) << "measure it again";
+  EXPECT_LT(*f->value("r_min_now"), stats::kUncontrolled);
+  EXPECT_GE(*f->value("r_min_new"), stats::kPoorlyControlled);
+  std::string const name = r.network.points()[f->index].name;
+  // The repeat, in face two, exact.
+  Eigen::Vector3d const e =
+      test::exact_polar(o.frame, 0.0, 0.0, sim.station_truth[0], sim.orientation_truth[0], sim.truth[name]);
+  Pointing again;
+  again.target = name;
+  again.distance_m = e[0];
+  again.direction_rad = wrap_two_pi(e[1] + kPi);
+  again.zenith_rad = 2.0 * kPi - e[2];
+  s.stations[0].pointings.push_back(again);
+  Result const both = solve_survey(s);
+  ASSERT_TRUE(both.usable());
+  double r_min = 1.0;
+  for (std::size_t i = 0; i < both.network.observations().size(); ++i) {
+    auto const& ob = both.network.observations()[i];
+    if (ob.polar() && both.network.points()[ob.point].name == name)
+      r_min = std::min(r_min, both.tests[i].redundancy);
+  }
+  // The local prediction holds the station; the adjustment also estimates it from the markers.
+  constexpr double kPredictionTol = 0.05;
+  EXPECT_NEAR(r_min, *f->value("r_min_new"), kPredictionTol);
+  EXPECT_TRUE(std::none_of(both.findings.begin(), both.findings.end(), [&](Finding const& x) {
+    return x.kind == FindingKind::poor_geometry && both.network.points()[x.index].name == name;
   }));
 }
 
