@@ -49,7 +49,7 @@ int run_import(ImportArgs const& args) {
     base = io::parse_base(in.text, in.name);
   }
   std::optional<io::OutputFile> out_file;
-  if (args.output) out_file = io::OutputFile::check(*args.output, inputs);
+  if (args.output) out_file = io::OutputFile::check(*args.output, inputs, "project.yaml");
 
   std::vector<Setup> setups;
   for (std::size_t k = 0; k < raws.size(); ++k) {

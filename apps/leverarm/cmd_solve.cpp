@@ -79,7 +79,7 @@ int run_solve(SolveArgs const& args) {
                       printable(*args.report, 40)));
     if (*args.report == "-" && json_file && json_file->standard_output())
       throw Error("--report - and --json -: only one of them can go to standard output");
-    html_file = io::OutputFile::check(*args.report, inputs);
+    html_file = io::OutputFile::check(*args.report, inputs, "report.html");
   }
   Survey survey = io::parse_project(input.text, input.name);
   if (args.estimator) {

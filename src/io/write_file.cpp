@@ -104,7 +104,8 @@ InputText read_input(std::string const& path) {
   return in;
 }
 
-OutputFile OutputFile::check(std::string const& path, std::vector<FileIdentity> const& inputs) {
+OutputFile OutputFile::check(std::string const& path, std::vector<FileIdentity> const& inputs,
+                             std::string const& example) {
   OutputFile out;
   out.requested_ = path;
   out.inputs_ = inputs;
@@ -136,12 +137,12 @@ OutputFile OutputFile::check(std::string const& path, std::vector<FileIdentity> 
       if (input == id)
         throw Error(
             fmt::format("{}{}: is the input file; writing there would destroy it. Give the output "
-                        "another name (e.g. result.json)",
-                        shown, via));
+                        "another name (e.g. {})",
+                        shown, via, example));
     }
     if (S_ISDIR(st.st_mode))
       throw Error(fmt::format("{}{}: is a folder; give a file name inside it (e.g. {})", shown, via,
-                              printable((fs::path(path) / "result.json").string(), 0)));
+                              printable((fs::path(path) / example).string(), 0)));
     if (S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode))
       throw Error(fmt::format("{}{}: is {}; leverarm writes only files, character devices and pipes", shown,
                               via, kind_of(st.st_mode)));

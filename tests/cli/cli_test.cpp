@@ -55,6 +55,32 @@ fs::path write(std::string const& name, std::string const& text) {
   return p;
 }
 
+TEST(Cli, HtmlReportNamesItsInputByHashAndIsWrittenOnlyOnSuccess) {
+  fs::path const page = scratch() / "report.html";
+  fs::remove(page);
+  std::string const input = std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml";
+  CliRun const r = run("solve " + input + " --report " + page.string() + " -q");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::string const html = slurp(page);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  // The SHA-256 as coreutils computes it.
+  std::string const hash_file = (scratch() / "sha.txt").string();
+  ASSERT_EQ(std::system(("sha256sum " + input + " > " + hash_file).c_str()), 0);
+  std::string const sha = slurp(hash_file).substr(0, 64);
+  EXPECT_NE(html.find(sha), std::string::npos) << sha;
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  // Bad input: exit 2 and no page.
+  fs::remove(page);
+  fs::path const bad = write("bad.yaml", "format: leverarm/1\nangle_unit: gon\nmarkers: {A: [0, 0]}\n");
+  CliRun const b = run("solve " + bad.string() + " --report " + page.string());
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_FALSE(fs::exists(page));
+  // A folder gets a file name suggestion that fits.
+  CliRun const d = run("solve " + input + " --report " + scratch().string());
+  EXPECT_EQ(d.exit_code, 2);
+  EXPECT_NE(d.err.find("report.html"), std::string::npos) << d.err;
+}
+
 TEST(Cli, SolvesBothPaperExamples) {
   for (std::string file : {"corrected.yaml", "as_printed.yaml"}) {
     CliRun const r = run("solve " + kExamples + file);

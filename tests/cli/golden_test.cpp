@@ -48,7 +48,8 @@ std::string difference(nlohmann::json const& a, nlohmann::json const& b, std::st
     return "";
   }
   if (a.is_array()) {
-    if (a.size() != b.size()) return where + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " items";
+    if (a.size() != b.size())
+      return where + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " items";
     for (std::size_t k = 0; k < a.size(); ++k) {
       if (auto d = difference(a[k], b[k], where + "[" + std::to_string(k) + "]"); !d.empty()) return d;
     }
@@ -81,7 +82,8 @@ TEST(Golden, EveryExampleSolvesAsRecorded) {
         << example << ": the text report changed; review it, then run scripts/update-golden.sh";
     auto const got = nlohmann::json::parse(slurp(json));
     auto const want = nlohmann::json::parse(slurp(golden / (name + ".json")));
-    EXPECT_EQ(difference(got, want, name), "") << "the JSON changed; review it, then run scripts/update-golden.sh";
+    EXPECT_EQ(difference(got, want, name), "")
+        << "the JSON changed; review it, then run scripts/update-golden.sh";
   }
   EXPECT_GE(count, 4);
   fs::remove_all(tmp);

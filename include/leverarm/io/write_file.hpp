@@ -44,7 +44,9 @@ class OutputFile {
  public:
   /// Resolves `path` (following symlinks) and refuses, by throwing Error, a target that is one of
   /// `inputs`, a folder, a block device, or in a folder that does not exist. `-` is standard output.
-  [[nodiscard]] static OutputFile check(std::string const& path, std::vector<FileIdentity> const& inputs);
+  /// `example` is the file name the messages suggest.
+  [[nodiscard]] static OutputFile check(std::string const& path, std::vector<FileIdentity> const& inputs,
+                                        std::string const& example = "result.json");
   /// Writes `content` whole (see the file comment). @throws Error naming the file and the reason.
   void write(std::string const& content) const;
 
