@@ -5,7 +5,11 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <map>
 
+#include "leverarm/core/angle.hpp"
+#include "leverarm/core/frames.hpp"
+#include "leverarm/model/observation_equations.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/stats/remedies.hpp"
 
@@ -550,9 +554,14 @@ void realism_findings(Result& result, double alpha) {
 
 }  // namespace
 
-Result solve_survey(Survey survey_in) {
+// The whole job; `plan`: the observations are exact values from the planned geometry (Eq. M54),
+// so only the a priori quantities (σ0 = 1) mean anything.
+namespace {
+
+Result run(Survey survey_in, bool plan) {
   model::Network network = model::Network::from_survey(survey_in);
   Result result{std::move(survey_in), std::move(network), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  result.planned = plan;
   Survey const& survey = result.survey;
   Options const& options = survey.options;
   solve::SolveOptions const solve_opts = solve_options(options);
@@ -609,8 +618,10 @@ Result solve_survey(Survey survey_in) {
   }
 
   solve::Adjustment const& a = result.adjustment;
-  result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);
-  result.global = stats::global_test(a.vtpv, a.dof, options.alpha_global);
+  if (!plan) {
+    result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);
+    result.global = stats::global_test(a.vtpv, a.dof, options.alpha_global);
+  }
   result.tests = stats::test_observations(a, testing);
   if (result.robust.used && result.robust.normalized.size() == a.residual.size()) {
     // A down-weighted observation's own w is small by construction (its weight is); what marks
@@ -633,7 +644,7 @@ Result solve_survey(Survey survey_in) {
                 {"change", result.robust.steps.empty() ? 0.0 : result.robust.steps.back().max_factor_change}};
     result.findings.push_back(std::move(f));
   }
-  if (a.dof > 0) {
+  if (a.dof > 0 && !plan) {
     result.variance_components =
         stats::variance_components(result.network, a, solve_opts, options.alpha_global);
     realism_findings(result, options.alpha_global);
@@ -642,6 +653,53 @@ Result solve_survey(Survey survey_in) {
                    [](Finding const& x, Finding const& y) { return priority(x.kind) < priority(y.kind); });
   compute_sensors(result);
   return result;
+}
+
+}  // namespace
+
+Result solve_survey(Survey survey) { return run(std::move(survey), false); }
+
+Result plan_survey(Survey survey) {
+  // Eq. M54: every planned pointing gets the exact distance, direction (orientation 0) and zenith
+  // angle from the planned station to the planned point, through the planned tilt.
+  std::map<std::string, Eigen::Vector3d> where;
+  for (Marker const& m : survey.markers) where[m.name] = m.xyz_m;
+  for (Target const& t : survey.targets) {
+    if (t.approx_m) where[t.name] = *t.approx_m;
+  }
+  double const roll = survey.tilt.mode == Tilt::Mode::observed ? survey.tilt.roll_rad : 0.0;
+  double const pitch = survey.tilt.mode == Tilt::Mode::observed ? survey.tilt.pitch_rad : 0.0;
+  Eigen::Matrix3d const R = level_R_marker(survey.frame, roll, pitch);
+  for (Setup& setup : survey.stations) {
+    if (!setup.approx_m)
+      throw InputError(setup.where,
+                       fmt::format("plan: station {} has no position; a plan needs each station's "
+                                   "planned position, `approx: [x, y, z]` in metres (marker frame)",
+                                   setup.name));
+    for (Pointing& p : setup.pointings) {
+      auto const it = where.find(p.target);
+      if (it == where.end()) {
+        bool const target = std::any_of(survey.targets.begin(), survey.targets.end(),
+                                        [&](Target const& t) { return t.name == p.target; });
+        throw InputError(p.where, target
+                                      ? fmt::format("plan: target {} has no coordinates; a plan needs its "
+                                                    "planned position (`{}: [x, y, z]` under targets)",
+                                                    p.target, p.target)
+                                      : fmt::format("plan: '{}' is neither a marker nor a target", p.target));
+      }
+      Eigen::Vector3d const d = R * (it->second - *setup.approx_m);
+      bool const face_two = p.zenith_rad && *p.zenith_rad > kPi;
+      bool const all = !p.measured_anything();
+      double const zenith = model::zenith_angle(d).value, direction = model::azimuth(d).value;
+      if (all || p.distance_m) p.distance_m = model::slant_distance(d).value - p.prism_constant_m;
+      if (all || p.direction_rad) p.direction_rad = face_two ? wrap_two_pi(direction + kPi) : direction;
+      if (all || p.zenith_rad) p.zenith_rad = face_two ? 2.0 * kPi - zenith : zenith;
+      if (p.hdist_m) p.hdist_m = model::horizontal_distance(d).value;
+      if (p.dh_m) p.dh_m = model::height_difference(d).value;
+    }
+  }
+  survey.options.estimator = Estimator::lsq;
+  return run(std::move(survey), true);
 }
 
 }  // namespace leverarm

@@ -24,6 +24,7 @@ leverarm_test(unit_tests
   unit/hardening_test.cpp
   unit/adjustment_test.cpp
   unit/diagnosis_test.cpp
+  unit/plan_test.cpp
   unit/stats_test.cpp
   unit/defects_test.cpp
   unit/encodings_test.cpp

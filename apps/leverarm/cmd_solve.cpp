@@ -54,6 +54,20 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& args) {
   return cmd;
 }
 
+CLI::App* add_plan_command(CLI::App& app, SolveArgs& args) {
+  CLI::App* cmd = app.add_subcommand(
+      "plan",
+      "Pre-analysis: predicted sds, ellipsoids and reliability of every lever arm from the planned geometry");
+  cmd->add_option(
+         "file", args.input,
+         "Project file with planning rows (a target name only), stations at `approx`, planned coordinates")
+      ->required();
+  cmd->add_option("--json", args.json, "Also write the plan as JSON to this file ('-' = standard output)");
+  cmd->add_option("--report", args.report, "Also write a self-contained HTML report to this file");
+  cmd->add_flag("-q,--quiet", args.quiet, "Do not print the report");
+  return cmd;
+}
+
 int run_solve(SolveArgs const& args) {
   // Inputs are read and outputs checked before any work: a refused output costs nothing, and
   // no output can replace the input (docs/format.md, "Files").
@@ -85,7 +99,7 @@ int run_solve(SolveArgs const& args) {
   if (args.estimator) {
     survey.options.estimator = *parse_estimator(*args.estimator);  // CLI11 checked the name
   }
-  Result const result = solve_survey(std::move(survey));
+  Result const result = args.plan ? plan_survey(std::move(survey)) : solve_survey(std::move(survey));
 
   std::string const report = report::text_report(result);
   bool const json_to_stdout = json_file && json_file->standard_output();

@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   SolveArgs solve_args;
   CLI::App* solve = add_solve_command(app, solve_args);
+  SolveArgs plan_args;
+  plan_args.plan = true;
+  CLI::App* plan = add_plan_command(app, plan_args);
   ExportArgs export_args;
   CLI::App* export_cmd = add_export_command(app, export_args);
   ImportArgs import_args;
@@ -34,6 +37,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (solve->parsed()) return run_solve(solve_args);
+    if (plan->parsed()) return run_solve(plan_args);
     if (export_cmd->parsed()) return run_export(export_args);
     if (import_cmd->parsed()) return run_import(import_args);
   } catch (leverarm::InputError const& e) {

@@ -72,6 +72,9 @@ struct Result {
   std::vector<SensorResult> sensors;
   std::vector<Finding> findings;  ///< what the tests cannot see, model errors, snooping's stops
   Eigen::Matrix3d imu_R_marker = Eigen::Matrix3d::Identity();
+  /// A plan (plan_survey): the observations are exact, σ0 is 1 and only a priori quantities
+  /// (sd_apriori, covariance, redundancy, MDB, mdb_effect, remedies) mean anything.
+  bool planned = false;
 
   [[nodiscard]] bool usable() const { return adjustment.summary.usable(); }
   /// σ̂0² when it exists, else 1: the factor that turns Qxx into the a posteriori covariance.
@@ -87,5 +90,11 @@ struct Result {
 /// numerical failure is a Result whose usable() is false, with the reason in `problems` or in
 /// the adjustment's summary.
 [[nodiscard]] Result solve_survey(Survey survey);
+
+/// Pre-analysis (`leverarm plan`, Eq. M54): the survey as planned, its rows naming only their
+/// target (or holding values, which are replaced), stations at their `approx` positions, markers
+/// and targets at their planned coordinates. Throws InputError for a station without a position
+/// or a target without coordinates.
+[[nodiscard]] Result plan_survey(Survey survey);
 
 }  // namespace leverarm

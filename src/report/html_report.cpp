@@ -266,7 +266,9 @@ std::string html_report(Result const& r, HtmlContext const& context) {
 
   // Verdict.
   int const code = r.exit_code();
-  std::string headline = code == 0 ? "The solution passes its tests." : "A test of the solution fails.";
+  std::string headline = r.planned   ? "Plan: every value is a priori (σ0 = 1), from the planned geometry."
+                         : code == 0 ? "The solution passes its tests."
+                                     : "A test of the solution fails.";
   if (!r.snooping.empty())
     headline += fmt::format(" Data snooping removed {} observation{}.", r.snooping.size(),
                             r.snooping.size() == 1 ? "" : "s");
@@ -357,16 +359,17 @@ std::string html_report(Result const& r, HtmlContext const& context) {
                     fmt::format("{}: |w| = {}", observation_label(i, net),
                                 t.w ? fmt::format("{:.2f}", std::abs(*t.w)) : std::string("n/a"))});
   }
-  h += "<h2>Tests of the observations</h2>\n<figure>" +
-       bar_chart(bars, critical, false, "|w| of each observation, in file order (hover for which)") +
-       "<figcaption>Red: suspects; orange: other failed tests; grey: removed (its predicted w); the dashed "
-       "line "
-       "is the critical value. Taller bars are cut at four times it, with their "
-       "value.</figcaption></figure>\n";
+  if (!r.planned)
+    h += "<h2>Tests of the observations</h2>\n<figure>" +
+         bar_chart(bars, critical, false, "|w| of each observation, in file order (hover for which)") +
+         "<figcaption>Red: suspects; orange: other failed tests; grey: removed (its predicted w); the dashed "
+         "line "
+         "is the critical value. Taller bars are cut at four times it, with their "
+         "value.</figcaption></figure>\n";
 
   // Residuals per station.
-  h += "<h2>Residuals per station</h2>\n";
-  for (std::size_t st = 0; st < net.stations().size(); ++st) {
+  if (!r.planned) h += "<h2>Residuals per station</h2>\n";
+  for (std::size_t st = 0; st < net.stations().size() && !r.planned; ++st) {
     std::vector<Bar> rows;
     for (std::size_t i = 0; i < net.observations().size(); ++i) {
       auto const& o = net.observations()[i];

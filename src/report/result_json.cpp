@@ -139,6 +139,7 @@ std::string result_to_json(Result const& result) {
   j.key("input").string(printable(survey.source, 0));  // a path need not be UTF-8
   j.key("angle_unit").string(name(unit));
   j.key("frame").string(name(survey.frame));
+  j.key("mode").string(result.planned ? "plan" : "solve");
   j.key("converged").boolean(usable);
   j.key("termination").string(solve::name(adj.summary.termination));
   j.key("message").string(adj.summary.message);
@@ -289,14 +290,18 @@ std::string result_to_json(Result const& result) {
     double const to_file = o.angular() ? from_rad(1.0, unit) : 1.0;
     double const sign = o.as_read_sign();
     observation_ref(i);
-    j.key("observed").number(o.as_read * to_file);
-    j.key("residual").number(sign * adj.residual[ii] * to_file);
+    if (!result.planned) {  // a plan's residuals carry redundancy and MDB only (FORMAT.md)
+      j.key("observed").number(o.as_read * to_file);
+      j.key("residual").number(sign * adj.residual[ii] * to_file);
+    }
     j.key("sigma").number(adj.sigma[ii] * to_file);
     j.key("redundancy").number(t.redundancy);
-    j.key("w").optional(t.w ? std::optional(sign * *t.w) : std::nullopt);
-    j.key("tau").optional(t.tau ? std::optional(sign * *t.tau) : std::nullopt);
+    if (!result.planned) {
+      j.key("w").optional(t.w ? std::optional(sign * *t.w) : std::nullopt);
+      j.key("tau").optional(t.tau ? std::optional(sign * *t.tau) : std::nullopt);
+    }
     j.key("mdb").optional(t.mdb ? std::optional(*t.mdb * to_file) : std::nullopt);
-    j.key("outlier").boolean(t.outlier);
+    if (!result.planned) j.key("outlier").boolean(t.outlier);
     j.key("control").string(stats::name(t.control));
     j.key("removed").boolean(adj.factor[ii] <= 0.0);
     j.key("weight_factor").number(adj.factor[ii]);

@@ -76,7 +76,11 @@ std::string text_report(Result const& r) {
   out += fmt::format("  observations {}{}, unknowns {}, redundancy {}\n", adj.active,
                      removed ? fmt::format(" ({} removed)", removed) : "", net.parameter_count(), adj.dof);
   out += fmt::format("  {}\n", adj.summary.message);
-  if (r.sigma0) {
+  if (r.planned) {
+    out +=
+        "  PLAN: every value is a priori (sigma0 = 1), from the planned geometry and the instrument's "
+        "accuracies; the planned observations are exact, so there is nothing to test yet\n";
+  } else if (r.sigma0) {
     out += fmt::format("  sigma0 a posteriori {:.3f} (a priori 1)\n", *r.sigma0);
     out += fmt::format(
         "  global test, chi-square({}) at alpha {}: vTPv = {:.2f}, accepted in [{:.2f}, {:.2f}]: {}\n",
@@ -294,8 +298,12 @@ std::string text_report(Result const& r) {
   }
 
   // Residual table.
-  out += fmt::format("RESIDUALS (adjusted - observed; distances in mm, angles in {})\n",
-                     r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds");
+  out += r.planned ? fmt::format(
+                         "PLANNED OBSERVATIONS (values computed from the plan; r and MDB as planned; "
+                         "distances in mm, angles in {})\n",
+                         r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds")
+                   : fmt::format("RESIDUALS (adjusted - observed; distances in mm, angles in {})\n",
+                                 r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds");
   out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9} {:>5} {:>7} {:>7} {:>8}  {}\n", "#",
                      "station", "target", "kind", "observed", "residual", "r", "w", "tau", "MDB", "note");
   for (std::size_t i = 0; i < net.observations().size(); ++i) {
@@ -327,9 +335,10 @@ std::string text_report(Result const& r) {
                        o.polar() ? net.stations()[o.station].name : "-",
                        o.kind == model::ObservationKind::tilt ? (o.axis == 0 ? "roll" : "pitch")
                                                               : net.points()[o.point].name,
-                       model::name(o.kind), observed, sign * adj.residual[ii] * scale, t.redundancy,
-                       fmt_opt(t.w ? std::optional(sign * *t.w) : std::nullopt, "{:.2f}"),
-                       fmt_opt(t.tau ? std::optional(sign * *t.tau) : std::nullopt, "{:.2f}"),
+                       model::name(o.kind), observed, r.planned ? 0.0 : sign * adj.residual[ii] * scale,
+                       t.redundancy,
+                       fmt_opt(t.w && !r.planned ? std::optional(sign * *t.w) : std::nullopt, "{:.2f}"),
+                       fmt_opt(t.tau && !r.planned ? std::optional(sign * *t.tau) : std::nullopt, "{:.2f}"),
                        fmt_opt(t.mdb ? std::optional(*t.mdb * scale) : std::nullopt, "{:.2f}"), note);
   }
   return out;
