@@ -25,6 +25,7 @@ add_library(leverarm_core
   stats/quality.cpp
   stats/remedies.cpp
   stats/testing.cpp
+  simulate.cpp
   solve_survey.cpp)
 add_library(leverarm::core ALIAS leverarm_core)
 target_include_directories(leverarm_core PUBLIC

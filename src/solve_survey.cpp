@@ -667,8 +667,9 @@ Result plan_survey(Survey survey) {
   for (Target const& t : survey.targets) {
     if (t.approx_m) where[t.name] = *t.approx_m;
   }
-  double const roll = survey.tilt.mode == Tilt::Mode::observed ? survey.tilt.roll_rad : 0.0;
-  double const pitch = survey.tilt.mode == Tilt::Mode::observed ? survey.tilt.pitch_rad : 0.0;
+  // A free tilt is planned at the values the survey holds (level unless a caller set them).
+  double const roll = survey.tilt.mode != Tilt::Mode::level ? survey.tilt.roll_rad : 0.0;
+  double const pitch = survey.tilt.mode != Tilt::Mode::level ? survey.tilt.pitch_rad : 0.0;
   Eigen::Matrix3d const R = level_R_marker(survey.frame, roll, pitch);
   for (Setup& setup : survey.stations) {
     if (!setup.approx_m)

@@ -16,6 +16,7 @@
 #include "leverarm/report/html_report.hpp"
 #include "leverarm/report/result_json.hpp"
 #include "leverarm/report/text_report.hpp"
+#include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
 
 namespace leverarm::app {
@@ -66,6 +67,37 @@ CLI::App* add_plan_command(CLI::App& app, SolveArgs& args) {
   cmd->add_option("--report", args.report, "Also write a self-contained HTML report to this file");
   cmd->add_flag("-q,--quiet", args.quiet, "Do not print the report");
   return cmd;
+}
+
+CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Monte Carlo: how often the reported ellipsoids hold the truth, bias, empirical sd, sigma0");
+  cmd->add_option("file", args.input, "Project file: a plan, or a survey whose adjustment is the truth")
+      ->required();
+  cmd->add_option("--trials", args.trials, "Number of trials")->required()->check(CLI::Range(1, 10000000));
+  cmd->add_option("--seed", args.seed, "Seed: the same seed gives the same numbers on any thread count")
+      ->required();
+  cmd->add_option("--threads", args.threads, "Threads (default: all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--json", args.json, "Also write the result as JSON to this file ('-' = standard output)");
+  cmd->add_flag("-q,--quiet", args.quiet, "Do not print the summary");
+  return cmd;
+}
+
+int run_simulate(SimulateArgs const& args) {
+  io::InputText const input = io::read_input(args.input);
+  std::vector<io::FileIdentity> inputs;
+  if (input.identity) inputs.push_back(*input.identity);
+  std::optional<io::OutputFile> json_file;
+  if (args.json) json_file = io::OutputFile::check(*args.json, inputs);
+  Survey survey = io::parse_project(input.text, input.name);
+  SimulationResult const sim = simulate(std::move(survey), {args.trials, args.seed, args.threads});
+  if (json_file) json_file->write(report::simulation_to_json(sim));
+  if (!args.quiet) {
+    std::ostream& out = json_file && json_file->standard_output() ? std::cerr : std::cout;
+    out << report::simulation_report(sim) << std::flush;
+  }
+  return kExitOk;
 }
 
 int run_solve(SolveArgs const& args) {

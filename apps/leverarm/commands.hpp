@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of the leverarm tool. Each parses its options, calls the library, writes.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,17 @@ struct SolveArgs {
 CLI::App* add_solve_command(CLI::App& app, SolveArgs& args);
 CLI::App* add_plan_command(CLI::App& app, SolveArgs& args);
 int run_solve(SolveArgs const& args);
+
+struct SimulateArgs {
+  std::string input;
+  int trials = 1000;
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+  std::optional<std::string> json;
+  bool quiet = false;
+};
+CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args);
+int run_simulate(SimulateArgs const& args);
 
 struct ExportArgs {
   std::string input;

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   SolveArgs plan_args;
   plan_args.plan = true;
   CLI::App* plan = add_plan_command(app, plan_args);
+  SimulateArgs simulate_args;
+  CLI::App* simulate = add_simulate_command(app, simulate_args);
   ExportArgs export_args;
   CLI::App* export_cmd = add_export_command(app, export_args);
   ImportArgs import_args;
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
   try {
     if (solve->parsed()) return run_solve(solve_args);
     if (plan->parsed()) return run_solve(plan_args);
+    if (simulate->parsed()) return run_simulate(simulate_args);
     if (export_cmd->parsed()) return run_export(export_args);
     if (import_cmd->parsed()) return run_import(import_args);
   } catch (leverarm::InputError const& e) {

@@ -121,7 +121,19 @@ void findings(Json& j, std::vector<Finding> const& list, model::Network const& n
 
 }  // namespace
 
-std::string result_to_json(Result const& result) {
+namespace {
+std::string to_json(Result const& result, SimulationResult const* sim);
+}
+
+std::string result_to_json(Result const& result) { return to_json(result, nullptr); }
+
+std::string simulation_to_json(SimulationResult const& simulation) {
+  return to_json(simulation.truth, &simulation);
+}
+
+namespace {
+
+std::string to_json(Result const& result, SimulationResult const* sim) {
   Survey const& survey = result.survey;
   model::Network const& net = result.network;
   solve::Adjustment const& adj = result.adjustment;
@@ -139,7 +151,17 @@ std::string result_to_json(Result const& result) {
   j.key("input").string(printable(survey.source, 0));  // a path need not be UTF-8
   j.key("angle_unit").string(name(unit));
   j.key("frame").string(name(survey.frame));
-  j.key("mode").string(result.planned ? "plan" : "solve");
+  j.key("mode").string(sim ? "simulate" : result.planned ? "plan" : "solve");
+  if (sim) {
+    j.key("trials").integer(sim->trials);
+    j.key("trials_usable").integer(sim->usable);
+    j.key("seed").integer(static_cast<std::int64_t>(sim->seed));
+    j.key("sigma0_quantiles").begin_object();
+    j.key("5").number(sim->sigma0_q05);
+    j.key("50").number(sim->sigma0_q50);
+    j.key("95").number(sim->sigma0_q95);
+    j.end_object();
+  }
   j.key("converged").boolean(usable);
   j.key("termination").string(solve::name(adj.summary.termination));
   j.key("message").string(adj.summary.message);
@@ -248,6 +270,14 @@ std::string result_to_json(Result const& result) {
     j.key("sd_apriori").vec(s.cov_apriori_imu.diagonal().cwiseSqrt());
     j.key("cov").mat(s.cov_apriori_imu * vf);
     j.key("mdb_effect").vec(s.mdb_effect_imu_m);
+    if (sim) {
+      for (SensorSimulation const& m : sim->sensors) {
+        if (m.name != s.name) continue;
+        j.key("coverage_95").number(m.coverage);
+        j.key("bias").vec(m.bias_imu_m);
+        j.key("sd_empirical").vec(m.sd_empirical_imu_m);
+      }
+    }
     j.key("mdb_effect_observation");
     if (s.mdb_effect_observation) {
       observation_ref(*s.mdb_effect_observation);
@@ -364,5 +394,7 @@ std::string result_to_json(Result const& result) {
   j.end_object();
   return j.text();
 }
+
+}  // namespace
 
 }  // namespace leverarm::report

@@ -344,4 +344,32 @@ std::string text_report(Result const& r) {
   return out;
 }
 
+std::string simulation_report(SimulationResult const& sim) {
+  Result const& r = sim.truth;
+  std::string out;
+  header(out, r);
+  out += fmt::format(
+      "MONTE CARLO: {} trials (seed {}), {} adjusted; noise from the a priori model around the {}\n",
+      sim.trials, sim.seed, sim.usable,
+      "true geometry (the plan, or the adjustment of the file's observations)");
+  out += fmt::format("  sigma0 a posteriori: 5 % {:.3f}, median {:.3f}, 95 % {:.3f} (should be about 1)\n",
+                     sim.sigma0_q05, sim.sigma0_q50, sim.sigma0_q95);
+  double const se = std::sqrt(sim.level * (1.0 - sim.level) / std::max(1, sim.usable));
+  out += fmt::format("  {:<12} {:>9} {:>26} {:>26} {:>26}\n", "sensor",
+                     fmt::format("in {:.0f} %", sim.level * 100.0), "bias x/y/z [mm]", "sd empirical [mm]",
+                     "sd predicted [mm]");
+  for (SensorSimulation const& s : sim.sensors) {
+    out += fmt::format(
+        "  {:<12} {:>8.2f}% {:>8.3f}{:>9.3f}{:>9.3f} {:>8.3f}{:>9.3f}{:>9.3f} {:>8.3f}{:>9.3f}{:>9.3f}\n",
+        s.name, 100.0 * s.coverage, s.bias_imu_m.x() * kMmPerM, s.bias_imu_m.y() * kMmPerM,
+        s.bias_imu_m.z() * kMmPerM, s.sd_empirical_imu_m.x() * kMmPerM, s.sd_empirical_imu_m.y() * kMmPerM,
+        s.sd_empirical_imu_m.z() * kMmPerM, s.sd_predicted_imu_m.x() * kMmPerM,
+        s.sd_predicted_imu_m.y() * kMmPerM, s.sd_predicted_imu_m.z() * kMmPerM);
+  }
+  out += fmt::format(
+      "  (a coverage within {:.1f} points of {:.0f} % is what {} trials can tell: 2 standard errors)\n",
+      200.0 * se, sim.level * 100.0, sim.usable);
+  return out;
+}
+
 }  // namespace leverarm::report

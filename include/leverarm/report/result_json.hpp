@@ -9,11 +9,15 @@
 
 #include <string>
 
+#include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
 
 namespace leverarm::report {
 
 /// The JSON text, indented by 2, with a final newline.
 [[nodiscard]] std::string result_to_json(Result const& result);
+/// `leverarm simulate`'s JSON (FORMAT.md): the truth's plan JSON with, per sensor, `coverage_95`,
+/// `bias`, `sd_empirical`, and at the top `trials`, `seed`, `sigma0_quantiles`.
+[[nodiscard]] std::string simulation_to_json(SimulationResult const& simulation);
 
 }  // namespace leverarm::report

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
 
 namespace leverarm::report {
@@ -15,5 +16,9 @@ namespace leverarm::report {
 
 /// The short explanation of a failed run (exit 3): what is undetermined or did not converge.
 [[nodiscard]] std::string failure_report(Result const& result);
+
+/// `leverarm simulate`'s summary: per sensor the coverage of the reported ellipsoids, the bias
+/// and the empirical against the predicted sd; σ̂0's quantiles.
+[[nodiscard]] std::string simulation_report(SimulationResult const& simulation);
 
 }  // namespace leverarm::report

@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// Monte Carlo (`leverarm simulate`, docs/method.md Eq. M55): noisy observations drawn from the
+/// stochastic model around a true geometry (the plan's, or the adjustment's when the file holds
+/// observations), each trial adjusted by least squares; per sensor, how often the reported
+/// confidence ellipsoid holds the truth, the bias and the empirical sd; the distribution of σ̂0.
+/// A trial's noise depends only on the seed and the trial's number: any thread count gives the
+/// same numbers.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "leverarm/solve_survey.hpp"
+
+namespace leverarm {
+
+struct SimulateOptions {
+  int trials = 1000;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores
+};
+
+struct SensorSimulation {
+  std::string name;
+  Eigen::Vector3d truth_imu_m = Eigen::Vector3d::Zero();
+  double coverage = 0.0;  ///< share of trials whose reported ellipsoid holds the truth
+  Eigen::Vector3d bias_imu_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sd_empirical_imu_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sd_predicted_imu_m = Eigen::Vector3d::Zero();  ///< a priori, from the truth
+};
+
+struct SimulationResult {
+  Result truth;  ///< the plan of the true geometry (a priori quantities)
+  int trials = 0;
+  int usable = 0;  ///< trials whose adjustment converged
+  std::uint64_t seed = 0;
+  double level = 0.95;
+  std::vector<SensorSimulation> sensors;
+  double sigma0_q05 = 0.0, sigma0_q50 = 0.0, sigma0_q95 = 0.0;
+};
+
+/// Throws InputError as plan_survey or solve_survey do, and when the true geometry has no usable
+/// solution.
+[[nodiscard]] SimulationResult simulate(Survey survey, SimulateOptions const& options);
+
+}  // namespace leverarm
