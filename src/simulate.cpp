@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <random>
 #include <thread>
@@ -149,9 +150,19 @@ SimulationResult simulate(Survey survey, SimulateOptions const& options) {
       1, options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()));
   {
     std::vector<std::thread> pool;
-    for (int w = 0; w < std::min(threads, options.trials); ++w) {
+    int const workers = std::min(threads, options.trials);
+    pool.reserve(static_cast<std::size_t>(workers));
+    for (int w = 0; w < workers; ++w) {
       pool.emplace_back([&, w] {
-        for (int i = w; i < options.trials; i += threads) trials[static_cast<std::size_t>(i)] = run_trial(i);
+        for (int i = w; i < options.trials; i += threads) {
+          // An exception must not leave a worker thread (std::terminate): the trial counts as not
+          // usable, which `usable` reports.
+          try {
+            trials[static_cast<std::size_t>(i)] = run_trial(i);
+          } catch (std::exception const&) {
+            trials[static_cast<std::size_t>(i)] = Trial{};
+          }
+        }
       });
     }
     for (auto& th : pool) th.join();
