@@ -9,6 +9,7 @@
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/error.hpp"
 #include "leverarm/core/frames.hpp"
+#include "leverarm/core/text.hpp"
 #include "leverarm/version.hpp"
 
 namespace leverarm::report {
@@ -16,32 +17,6 @@ namespace {
 
 constexpr double kMmPerM = 1e3;
 constexpr double kCcPerGon = 1e4;  // gama-local's angular σ: centesimal seconds
-
-std::string xml_escaped(std::string const& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 // Ten decimals of a gon (1.6e-11 rad) and 1e-8 m: the file adds no rounding that matters.
 std::string gon(double rad) { return fmt::format("{:.10f}", from_rad(rad, AngleUnit::gon)); }
@@ -81,14 +56,14 @@ std::string gama_local_xml(Result const& result) {
       "markers fixed, targets and stations with leverarm's adjusted coordinates as approximations; each "
       "observation's standard deviation as leverarm weighted it; face-two pointings reduced to face one.\n"
       "</description>\n",
-      xml_escaped(survey.title.empty() ? "leverarm survey" : survey.title), kVersion,
-      xml_escaped(survey.source));
+      markup_escaped(survey.title.empty() ? "leverarm survey" : survey.title), kVersion,
+      markup_escaped(survey.source));
   out += fmt::format("<parameters sigma-apr=\"1\" conf-pr=\"{}\" tol-abs=\"1000\" sigma-act=\"apriori\" />\n",
                      survey.options.confidence);
   out += "<points-observations>\n";
   for (std::size_t p = 0; p < net.points().size(); ++p) {
     model::Point const& pt = net.points()[p];
-    std::string const id = xml_escaped(pt.name);
+    std::string const id = markup_escaped(pt.name);
     if (pt.role == model::Point::Role::fixed_marker) {
       out += fmt::format("<point id=\"{}\" {} fix=\"xyz\" />\n", id, xyz(pt.xyz_m));
     } else {
@@ -96,7 +71,7 @@ std::string gama_local_xml(Result const& result) {
     }
   }
   for (std::size_t s = 0; s < net.stations().size(); ++s)
-    out += fmt::format("<point id=\"{}\" {} adj=\"xyz\" />\n", xml_escaped(station_id[s]),
+    out += fmt::format("<point id=\"{}\" {} adj=\"xyz\" />\n", markup_escaped(station_id[s]),
                        xyz(net.station_position(x, s)));
 
   // The σ of the weight leverarm used: σ/√f with a robust estimator's factor f.
@@ -113,12 +88,12 @@ std::string gama_local_xml(Result const& result) {
     if (o.kind == model::ObservationKind::coordinate) coordinates.push_back(i);
   }
   for (auto const& [s, rows] : of_station) {
-    out += fmt::format("\n<obs from=\"{}\">\n", xml_escaped(station_id[s]));
+    out += fmt::format("\n<obs from=\"{}\">\n", markup_escaped(station_id[s]));
     std::string dh;
     for (std::size_t i : rows) {
       model::Observation const& o = net.observations()[i];
       double const sigma = effective_sigma(i);
-      std::string const to = xml_escaped(net.points()[o.point].name);
+      std::string const to = markup_escaped(net.points()[o.point].name);
       switch (o.kind) {
         case model::ObservationKind::distance:
           out +=
@@ -138,7 +113,7 @@ std::string gama_local_xml(Result const& result) {
           break;
         case model::ObservationKind::dh:
           dh += fmt::format("  <dh from=\"{}\" to=\"{}\" val=\"{:.8f}\" stdev=\"{}\" />\n",
-                            xml_escaped(station_id[s]), to, o.value, mm(sigma));
+                            markup_escaped(station_id[s]), to, o.value, mm(sigma));
           break;
         default:
           break;
@@ -161,7 +136,7 @@ std::string gama_local_xml(Result const& result) {
     std::size_t dim = 0;
     for (auto const& [p, axes] : sigma_of) {
       Eigen::Vector3d const g = gama_R_marker * net.points()[p].xyz_m;
-      out += fmt::format("  <point id=\"{}\"", xml_escaped(net.points()[p].name));
+      out += fmt::format("  <point id=\"{}\"", markup_escaped(net.points()[p].name));
       for (auto const& [axis, sigma] : axes) {
         out += fmt::format(" {}=\"{:.8f}\"", "xyz"[axis], g[axis]);
         variances += fmt::format(" {:.10g}", sigma * sigma * kMmPerM * kMmPerM);

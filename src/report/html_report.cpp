@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "leverarm/core/angle.hpp"
+#include "leverarm/core/text.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/version.hpp"
 
@@ -19,32 +20,7 @@ namespace {
 
 constexpr double kMmPerM = 1000.0;
 
-std::string esc(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+std::string esc(std::string_view text) { return markup_escaped(text); }
 
 constexpr char const* kStyle = R"~(
 body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,"DejaVu Sans",sans-serif;margin:2em auto;max-width:1100px;color:#1d2630;line-height:1.45;padding:0 1em}

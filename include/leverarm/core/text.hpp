@@ -23,4 +23,8 @@ namespace leverarm {
 /// such), and, past `max_chars` characters, cut with "…" and the full length. 0: no cut.
 [[nodiscard]] std::string printable(std::string_view text, std::size_t max_chars = 60);
 
+/// `text` with & < > " ' as XML's (and HTML5's) entities: for attribute values and text in the
+/// gama-local XML and the HTML report.
+[[nodiscard]] std::string markup_escaped(std::string_view text);
+
 }  // namespace leverarm
