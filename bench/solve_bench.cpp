@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "leverarm/io/read_project.hpp"
+#include "leverarm/simulate.hpp"
 #include "leverarm/solve/adjustment.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
@@ -161,6 +162,24 @@ void BM_Linearize(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Linearize)->Unit(benchmark::kMicrosecond);
+
+// Monte Carlo trials of the seed paper's geometry on one thread (issue 11: 20 000 per second);
+// the truth's plan is made once per run, as `simulate` does. Reported as trials per second.
+void BM_SimulateSeedPaper(benchmark::State& state) {
+  Survey const survey =
+      io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/corrected.yaml");
+  SimulateOptions options;
+  options.trials = static_cast<int>(state.range(0));
+  options.seed = 2027;
+  options.threads = 1;
+  for (auto _ : state) {
+    SimulationResult const r = simulate(survey, options);
+    benchmark::DoNotOptimize(r.sigma0_q50);
+  }
+  state.counters["trials_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * options.trials, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SimulateSeedPaper)->Arg(2000)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,8 +1,10 @@
 // `leverarm solve FILE [--json OUT]`: read, adjust, test, report.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <ctime>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <vector>
@@ -79,10 +81,46 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
   cmd->add_option("--seed", args.seed, "Seed: the same seed gives the same numbers on any thread count")
       ->required();
   cmd->add_option("--threads", args.threads, "Threads (default: all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--blunder", args.blunder_mdb,
+                  "Put one blunder of this many MDBs in each trial, on a controlled observation drawn at "
+                  "random, and report how often the tests find it (1: the planned power)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--json", args.json, "Also write the result as JSON to this file ('-' = standard output)");
-  cmd->add_flag("-q,--quiet", args.quiet, "Do not print the summary");
+  cmd->add_option("--report", args.report, "Also write a self-contained HTML report to this file");
+  cmd->add_flag("-q,--quiet", args.quiet, "Do not print the summary, nor the progress bar");
   return cmd;
 }
+
+namespace {
+
+// A progress bar on standard error, only when it is a terminal (a log file gets no bar).
+class ProgressBar {
+ public:
+  ProgressBar(int total, bool wanted) : total_(total), on_(wanted && isatty(STDERR_FILENO) != 0) {}
+  ProgressBar(ProgressBar const&) = delete;
+  ProgressBar& operator=(ProgressBar const&) = delete;
+  ~ProgressBar() {
+    if (on_ && drawn_) std::cerr << "\r\033[K" << std::flush;  // leave the line clean
+  }
+  [[nodiscard]] std::function<void(int)> callback() {
+    if (!on_) return {};
+    return [this](int done) {
+      constexpr int kWidth = 40;
+      int const filled = static_cast<int>(static_cast<long long>(kWidth) * done / std::max(1, total_));
+      std::cerr << fmt::format("\rsimulate [{:<{}}] {}/{} trials",
+                               std::string(static_cast<std::size_t>(filled), '#'), kWidth, done, total_)
+                << std::flush;
+      drawn_ = true;
+    };
+  }
+
+ private:
+  int total_;
+  bool on_;
+  bool drawn_ = false;
+};
+
+}  // namespace
 
 int run_simulate(SimulateArgs const& args) {
   io::InputText const input = io::read_input(args.input);
@@ -90,11 +128,32 @@ int run_simulate(SimulateArgs const& args) {
   if (input.identity) inputs.push_back(*input.identity);
   std::optional<io::OutputFile> json_file;
   if (args.json) json_file = io::OutputFile::check(*args.json, inputs);
+  std::optional<io::OutputFile> html_file;
+  if (args.report) {
+    if (*args.report == "-" && json_file && json_file->standard_output())
+      throw Error("--report - and --json -: only one of them can go to standard output");
+    html_file = io::OutputFile::check(*args.report, inputs, "report.html");
+  }
   Survey survey = io::parse_project(input.text, input.name);
-  SimulationResult const sim = simulate(std::move(survey), {args.trials, args.seed, args.threads});
+  SimulationResult sim;
+  {
+    ProgressBar bar(args.trials, !args.quiet);
+    SimulateOptions options;
+    options.trials = args.trials;
+    options.seed = args.seed;
+    options.threads = args.threads;
+    options.blunder_mdb = args.blunder_mdb;
+    options.progress = bar.callback();
+    sim = simulate(std::move(survey), options);
+  }
   if (json_file) json_file->write(report::simulation_to_json(sim));
+  if (html_file)
+    html_file->write(report::html_report(sim, {input.name, io::sha256_hex(input.text), report_date()}));
   if (!args.quiet) {
-    std::ostream& out = json_file && json_file->standard_output() ? std::cerr : std::cout;
+    std::ostream& out =
+        (json_file && json_file->standard_output()) || (html_file && html_file->standard_output())
+            ? std::cerr
+            : std::cout;
     out << report::simulation_report(sim) << std::flush;
   }
   return kExitOk;

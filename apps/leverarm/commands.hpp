@@ -32,7 +32,9 @@ struct SimulateArgs {
   int trials = 1000;
   std::uint64_t seed = 1;
   int threads = 0;  // 0: all cores
+  std::optional<double> blunder_mdb;
   std::optional<std::string> json;
+  std::optional<std::string> report;
   bool quiet = false;
 };
 CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args);

@@ -9,7 +9,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "leverarm/solve_survey.hpp"
@@ -20,6 +23,29 @@ struct SimulateOptions {
   int trials = 1000;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
+  /// One blunder per trial of this many MDBs (Eq. M55'): on a controlled observation drawn at
+  /// random, with a random sign. Empty: noise only.
+  std::optional<double> blunder_mdb;
+  /// Called now and then with the trials done so far (from one worker thread at a time).
+  std::function<void(int done)> progress;
+};
+
+/// How often the tests found one blunder of a given size per trial (Eq. M55').
+struct BlunderSimulation {
+  double size_mdb = 0.0;       ///< the blunder's size in MDBs of its observation
+  int trials = 0;              ///< usable trials that carried one
+  double detected = 0.0;       ///< share whose w-test rejected the blundered observation
+  double identified = 0.0;     ///< ... and where it had the largest |w| of all (snooping's pick)
+  double planned_power = 0.0;  ///< P(|w| > k) for that size: the file's power at 1 MDB
+  /// Per observation kind ("distance", "direction", ...): trials and detections.
+  std::vector<std::tuple<std::string, int, int>> by_kind;
+};
+
+/// The trials' σ̂0 in bins, beside the counts that χ²(f)/f predicts (the histogram figure).
+struct Sigma0Histogram {
+  std::vector<double> edges;     ///< bins.size() + 1 edges
+  std::vector<int> counts;       ///< trials per bin
+  std::vector<double> expected;  ///< predicted trials per bin
 };
 
 struct SensorSimulation {
@@ -39,6 +65,8 @@ struct SimulationResult {
   double level = 0.95;
   std::vector<SensorSimulation> sensors;
   double sigma0_q05 = 0.0, sigma0_q50 = 0.0, sigma0_q95 = 0.0;
+  Sigma0Histogram sigma0_histogram;
+  std::optional<BlunderSimulation> blunder;
 };
 
 /// Throws InputError as plan_survey or solve_survey do, and when the true geometry has no usable

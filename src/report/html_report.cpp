@@ -212,9 +212,102 @@ std::string bar_chart(std::vector<Bar> const& bars, double critical, bool is_sig
 
 std::string mm(double m) { return fmt::format("{:.2f}", m * kMmPerM); }
 
+// σ̂0 of the trials: bars of counts, and the χ²(f)/f prediction as a line over them.
+std::string sigma0_histogram_svg(Sigma0Histogram const& hist) {
+  double const width = 1000, height = 240, left = 50, right = 10, top = 12, bottom = 34;
+  std::size_t const bins = hist.counts.size();
+  double top_count = 1.0;
+  for (std::size_t b = 0; b < bins; ++b)
+    top_count = std::max({top_count, static_cast<double>(hist.counts[b]), hist.expected[b]});
+  top_count *= 1.1;
+  double const plot_w = width - left - right, plot_h = height - top - bottom;
+  double const step = plot_w / static_cast<double>(bins);
+  auto Y = [&](double c) { return top + plot_h * (1.0 - c / top_count); };
+  std::string svg =
+      fmt::format(R"~(<svg width="{0}" height="{1}" viewBox="0 0 {0} {1}" role="img">)~", width, height);
+  for (std::size_t b = 0; b < bins; ++b) {
+    double const x = left + static_cast<double>(b) * step;
+    svg += fmt::format(
+        R"~(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}" fill="#7a9cc6"><title>{:.3f}–{:.3f}: {} trials ({:.1f} predicted)</title></rect>)~",
+        x + 0.05 * step, Y(hist.counts[b]), 0.9 * step, top + plot_h - Y(hist.counts[b]), hist.edges[b],
+        hist.edges[b + 1], hist.counts[b], hist.expected[b]);
+  }
+  std::string points;
+  for (std::size_t b = 0; b < bins; ++b)
+    points +=
+        fmt::format("{:.1f},{:.1f} ", left + (static_cast<double>(b) + 0.5) * step, Y(hist.expected[b]));
+  svg += fmt::format(R"~(<polyline points="{}" fill="none" stroke="#b3261e" stroke-width="2"/>)~", points);
+  svg += fmt::format(R"~(<line x1="{}" y1="{:.1f}" x2="{}" y2="{:.1f}" stroke="#556"/>)~", left, top + plot_h,
+                     width - right, top + plot_h);
+  for (std::size_t b = 0; b <= bins; b += 5) {
+    double const x = left + static_cast<double>(b) * step;
+    svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="10" text-anchor="middle">{:.2f}</text>)~",
+                       x, top + plot_h + 13, hist.edges[b]);
+  }
+  svg += fmt::format(
+      R"~(<text x="{}" y="{}" font-size="11">σ0 a posteriori of each trial (bars); red: what χ²(f)/f predicts</text>)~",
+      left, height - 4);
+  svg += "</svg>";
+  return svg;
+}
+
+// The Monte Carlo's own section (M55, M55'), placed after the lever arms.
+std::string simulation_section(SimulationResult const& sim) {
+  std::string h = fmt::format(
+      "<h2>Monte Carlo: {} trials (seed {}), {} adjusted</h2>\n<p>Noise from the a priori model around the "
+      "true geometry; each trial adjusted by least squares and its reported {:.0f} % ellipsoid checked "
+      "against the truth. σ0 a posteriori: 5 % {:.3f}, median {:.3f}, 95 % {:.3f}.</p>\n",
+      sim.trials, sim.seed, sim.usable, sim.level * 100.0, sim.sigma0_q05, sim.sigma0_q50, sim.sigma0_q95);
+  h += fmt::format(
+      "<table><tr><th class=\"l\">sensor</th><th>in the {:.0f} % ellipsoid</th><th>bias x / y / z [mm]</th>"
+      "<th>sd empirical [mm]</th><th>sd predicted [mm]</th></tr>\n",
+      sim.level * 100.0);
+  for (SensorSimulation const& s : sim.sensors) {
+    h += fmt::format(
+        "<tr><td class=\"l\">{}</td><td>{:.2f} %</td><td>{} / {} / {}</td><td>{} / {} / {}</td><td>{} / {} / "
+        "{}</td></tr>\n",
+        esc(s.name), 100.0 * s.coverage, mm(s.bias_imu_m.x()), mm(s.bias_imu_m.y()), mm(s.bias_imu_m.z()),
+        mm(s.sd_empirical_imu_m.x()), mm(s.sd_empirical_imu_m.y()), mm(s.sd_empirical_imu_m.z()),
+        mm(s.sd_predicted_imu_m.x()), mm(s.sd_predicted_imu_m.y()), mm(s.sd_predicted_imu_m.z()));
+  }
+  double const se = std::sqrt(sim.level * (1.0 - sim.level) / std::max(1, sim.usable));
+  h += fmt::format(
+      "</table><p class=\"meta\">A coverage within {:.1f} points of {:.0f} % is what {} trials can "
+      "tell (2 standard errors).</p>\n",
+      200.0 * se, sim.level * 100.0, sim.usable);
+  if (!sim.sigma0_histogram.counts.empty())
+    h += "<figure>" + sigma0_histogram_svg(sim.sigma0_histogram) +
+         "<figcaption>If the stochastic model holds, the bars follow the red line.</figcaption></figure>\n";
+  if (sim.blunder) {
+    BlunderSimulation const& b = *sim.blunder;
+    h += fmt::format(
+        "<p>One blunder of {:.2f} MDB per trial ({} trials): its w-test found it in <b>{:.1f} %</b> (planned "
+        "power {:.1f} %); it had the largest |w| in {:.1f} %. The coverage, bias and σ0 above are those of "
+        "surveys "
+        "with that blunder left in.</p>\n<table><tr><th class=\"l\">kind</th>"
+        "<th>trials</th><th>found</th></tr>\n",
+        b.size_mdb, b.trials, 100.0 * b.detected, 100.0 * b.planned_power, 100.0 * b.identified);
+    for (auto const& [kind, count, found] : b.by_kind)
+      h += fmt::format("<tr><td class=\"l\">{}</td><td>{}</td><td>{:.1f} %</td></tr>\n", esc(kind), count,
+                       100.0 * found / std::max(1, count));
+    h += "</table>\n";
+  }
+  return h;
+}
+
+std::string page(Result const& r, HtmlContext const& context, SimulationResult const* simulation);
+
 }  // namespace
 
-std::string html_report(Result const& r, HtmlContext const& context) {
+std::string html_report(Result const& r, HtmlContext const& context) { return page(r, context, nullptr); }
+
+std::string html_report(SimulationResult const& simulation, HtmlContext const& context) {
+  return page(simulation.truth, context, &simulation);
+}
+
+namespace {
+
+std::string page(Result const& r, HtmlContext const& context, SimulationResult const* simulation) {
   Survey const& survey = r.survey;
   model::Network const& net = r.network;
   AngleUnit const unit = survey.angle_unit;
@@ -282,6 +375,7 @@ std::string html_report(Result const& r, HtmlContext const& context) {
       fmt::format("</table><p class=\"meta\">Ellipsoids: {} ({}).</p>\n",
                   r.sensors.empty() ? "" : (r.sensors.front().region.posterior ? "a posteriori" : "a priori"),
                   r.sensors.empty() ? "" : (r.sensors.front().region.posterior ? "F(3, dof)" : "χ²(3)"));
+  if (simulation) h += simulation_section(*simulation);
 
   // Findings and suspects.
   h += "<h2>What the adjustment found</h2>\n";
@@ -397,5 +491,7 @@ std::string html_report(Result const& r, HtmlContext const& context) {
                    esc(context.input_name), esc(context.generated));
   return h;
 }
+
+}  // namespace
 
 }  // namespace leverarm::report

@@ -161,6 +161,36 @@ std::string to_json(Result const& result, SimulationResult const* sim) {
     j.key("50").number(sim->sigma0_q50);
     j.key("95").number(sim->sigma0_q95);
     j.end_object();
+    j.key("sigma0_histogram").begin_object();
+    j.key("edges").begin_array();
+    for (double e : sim->sigma0_histogram.edges) j.number(e);
+    j.end_array();
+    j.key("counts").begin_array();
+    for (int c : sim->sigma0_histogram.counts) j.integer(c);
+    j.end_array();
+    j.key("expected").begin_array();
+    for (double e : sim->sigma0_histogram.expected) j.number(e);
+    j.end_array();
+    j.end_object();
+    if (sim->blunder) {
+      BlunderSimulation const& b = *sim->blunder;
+      j.key("blunder").begin_object();
+      j.key("size_mdb").number(b.size_mdb);
+      j.key("trials").integer(b.trials);
+      j.key("detected").number(b.detected);
+      j.key("identified").number(b.identified);
+      j.key("planned_power").number(b.planned_power);
+      j.key("by_kind").begin_array();
+      for (auto const& [kind, count, found] : b.by_kind) {
+        j.begin_object();
+        j.key("kind").string(kind);
+        j.key("trials").integer(count);
+        j.key("detected").integer(found);
+        j.end_object();
+      }
+      j.end_array();
+      j.end_object();
+    }
   }
   j.key("converged").boolean(usable);
   j.key("termination").string(solve::name(adj.summary.termination));

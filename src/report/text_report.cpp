@@ -369,6 +369,19 @@ std::string simulation_report(SimulationResult const& sim) {
   out += fmt::format(
       "  (a coverage within {:.1f} points of {:.0f} % is what {} trials can tell: 2 standard errors)\n",
       200.0 * se, sim.level * 100.0, sim.usable);
+  if (sim.blunder) {
+    BlunderSimulation const& b = *sim.blunder;
+    double const bse = std::sqrt(b.planned_power * (1.0 - b.planned_power) / std::max(1, b.trials));
+    out += fmt::format(
+        "BLUNDER: one of {:.2f} MDB per trial, on a controlled observation drawn at random, random sign\n"
+        "  found by its w-test in {:.1f} % of {} trials (planned power {:.1f} %, 2 standard errors {:.1f} "
+        "points); it had the largest |w| in {:.1f} %\n",
+        b.size_mdb, 100.0 * b.detected, b.trials, 100.0 * b.planned_power, 200.0 * bse, 100.0 * b.identified);
+    out += "  (the coverage, bias and sigma0 above are those of surveys with that blunder left in)\n";
+    for (auto const& [kind, count, found] : b.by_kind)
+      out += fmt::format("  {:<12} {:>7} trials, found in {:.1f} %\n", kind, count,
+                         100.0 * found / std::max(1, count));
+  }
   return out;
 }
 

@@ -226,7 +226,7 @@ double step_size_m(model::Network const& network, Eigen::VectorXd const& dx, dou
 }  // namespace
 
 Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, SolveOptions const& options,
-                  Eigen::VectorXd const& factor) {
+                  Eigen::VectorXd const& factor, std::shared_ptr<Elimination const> structure) {
   auto const n = static_cast<Eigen::Index>(network.observations().size());
   auto const u = static_cast<Eigen::Index>(network.parameter_count());
   LEVERARM_ASSERT(x0.size() == u, "x0 has the wrong size");
@@ -238,7 +238,8 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   adj.active = (adj.factor.array() > 0.0).count();
   adj.dof = adj.active - u;
   auto const shared_elim =
-      std::make_shared<Elimination const>(Elimination::of(network, options.reduced_storage));
+      structure ? std::move(structure)
+                : std::make_shared<Elimination const>(Elimination::of(network, options.reduced_storage));
   Elimination const& elim = *shared_elim;
   if (double const bytes = reduced_bytes(*elim.pattern); bytes > kMaxReducedBytes) {
     adj.summary.termination = Termination::too_large;
@@ -309,9 +310,13 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     Eigen::VectorXd dx;
     State trial;
     bool accepted = false;
-    auto try_step = [&](Eigen::VectorXd const& candidate) {
+    // The first, full step is evaluated with its Jacobian: it is nearly always taken, and then
+    // that linearization is the next iteration's.
+    bool trial_has_jacobian = false;
+    auto try_step = [&](Eigen::VectorXd const& candidate, bool with_jacobian = false) {
       dx = candidate;
-      trial = evaluate(adj.x + dx, false);
+      trial = evaluate(adj.x + dx, with_jacobian);
+      trial_has_jacobian = with_jacobian;
       // A step below the convergence threshold is taken even if rounding raised the cost by a hair:
       // near an exact fit the cost is at the level of rounding noise and cannot decrease reliably.
       bool const negligible = step_size_m(network, dx, sight_m) < options.convergence_m;
@@ -338,7 +343,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     }
     if (damping == 0.0 && !accepted) {
       for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0)
-        accepted = try_step(fraction * gauss_newton);
+        accepted = try_step(fraction * gauss_newton, fraction == 1.0);
       if (!accepted) damping = kInitialDamping;
     }
     while (!accepted && damping <= kMaxDamping) {
@@ -356,7 +361,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       break;
     }
     adj.x += dx;
-    state = evaluate(adj.x, true);
+    state = trial_has_jacobian ? std::move(trial) : evaluate(adj.x, true);
     damping = damping / 10.0 < kInitialDamping ? 0.0 : damping / 10.0;
     // Judged on the full Gauss–Newton step, not on a shortened or damped one, which can be small
     // far from the solution (Eq. M20).

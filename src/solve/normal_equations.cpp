@@ -1,9 +1,9 @@
 #include "leverarm/solve/normal_equations.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_map>
 
@@ -112,6 +112,31 @@ Eigen::VectorXd Elimination::local(std::size_t e, std::vector<model::ParameterBl
 
 namespace {
 
+// Householder triangularization in place (Golub & Van Loan, Alg. 5.2.1): M becomes Qᵀ M, zero
+// below its diagonal. Unblocked: a point's rows are a few to a few dozen, its columns 4 to 20,
+// where Eigen's blocked HouseholderQR spends more on setting up than on the arithmetic.
+void triangularize(Eigen::Ref<Eigen::MatrixXd> M) {
+  Eigen::Index const rows = M.rows(), cols = M.cols();
+  for (Eigen::Index j = 0; j < std::min(rows, cols); ++j) {
+    Eigen::Index const below = rows - j - 1;
+    auto x = M.col(j).tail(rows - j);
+    double const norm = x.norm();
+    if (norm == 0.0) continue;
+    // v = x − α e1 with α = −sign(x0)·‖x‖ (no cancellation); vᵀv = 2‖x‖(‖x‖ + |x0|).
+    double const alpha = x[0] > 0.0 ? -norm : norm;
+    double const v0 = x[0] - alpha;
+    double const vtv = 2.0 * norm * (norm + std::abs(x[0]));
+    for (Eigen::Index k = j + 1; k < cols; ++k) {
+      auto c = M.col(k).tail(rows - j);
+      double const f = 2.0 * (v0 * c[0] + x.tail(below).dot(c.tail(below))) / vtv;
+      c[0] -= f * v0;
+      c.tail(below) -= f * x.tail(below);
+    }
+    x[0] = alpha;
+    x.tail(below).setZero();
+  }
+}
+
 // Adds Bᵀ B (B: rows × local columns, mapped to the reduced system by `segments`) and Bᵀ b,
 // both times sign.
 void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
@@ -156,33 +181,91 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
   ne.points.resize(elimination.eliminated.size());
   Eigen::VectorXd const root_w = weight.cwiseSqrt();
 
-  // The whitened reduced part of observation block k (its rows × the reduced columns it touches,
-  // `skip` left out) into S and the right-hand side.
   // The reduced part of observation block k (its rows × the reduced blocks it touches, `skip`
-  // left out), p_i·a_tᵀa_u and p_i·a_tᵀ(−v_i), accumulated in place: this runs per observation.
+  // left out), p_i·a_tᵀa_u and p_i·a_tᵀ(−v_i). Consecutive blocks that touch the same reduced
+  // blocks (a station's rows to fixed markers, the rows to its points) are summed in a small
+  // dense group and added to S once: this runs per observation.
+  constexpr int kGroupMax = model::kMaxTouched * model::kMaxBlockDim;
+  struct Group {
+    Eigen::Matrix<double, kGroupMax, kGroupMax> N;
+    Eigen::Matrix<double, kGroupMax, 1> b;
+    std::array<std::uint32_t, model::kMaxTouched> blocks{};
+    std::array<int, model::kMaxTouched> at{};  // first column of each block in N
+    int count = 0, size = 0;
+    bool filled = false;
+  } group;
+  auto flush = [&] {
+    if (!group.filled) return;
+    for (int c = 1; c < group.size; ++c) {
+      for (int r = 0; r < c; ++r) group.N(r, c) = group.N(c, r);
+    }
+    for (int t = 0; t < group.count; ++t) {
+      std::uint32_t const bt = group.blocks[static_cast<std::size_t>(t)];
+      auto const ot = static_cast<Eigen::Index>(*elimination.reduced_offset[bt]);
+      int const dt = pblocks[bt].dim, at = group.at[static_cast<std::size_t>(t)];
+      ne.rhs.segment(ot, dt) += group.b.segment(at, dt);
+      for (int u = 0; u < group.count; ++u) {
+        std::uint32_t const bu = group.blocks[static_cast<std::size_t>(u)];
+        ne.S.add(ot, static_cast<Eigen::Index>(*elimination.reduced_offset[bu]),
+                 group.N.block(at, group.at[static_cast<std::size_t>(u)], dt, pblocks[bu].dim));
+      }
+    }
+    group.filled = false;
+  };
   auto add_reduced_rows = [&](std::uint32_t k, std::optional<std::size_t> skip) {
     auto const& ob = oblocks[k];
+    std::array<std::uint32_t, model::kMaxTouched> blocks{};
+    std::array<int, model::kMaxTouched> touched{};  // index into ob's touched blocks
+    int count = 0;
+    for (int t = 0; t < ob.touched; ++t) {
+      std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
+      if (skip && bt == *skip) continue;
+      blocks[static_cast<std::size_t>(count)] = bt;
+      touched[static_cast<std::size_t>(count++)] = t;
+    }
+    if (count == 0) return;
+    bool same = group.filled && count == group.count;
+    for (int t = 0; t < count && same; ++t)
+      same = blocks[static_cast<std::size_t>(t)] == group.blocks[static_cast<std::size_t>(t)];
+    if (!same) {
+      flush();
+      group.blocks = blocks;
+      group.count = count;
+      group.size = 0;
+      for (int t = 0; t < count; ++t) {
+        group.at[static_cast<std::size_t>(t)] = group.size;
+        group.size += pblocks[blocks[static_cast<std::size_t>(t)]].dim;
+      }
+      group.N.setZero();
+      group.b.setZero();
+      group.filled = true;
+    }
+    // Plain loops over at most 12 entries (the lower triangle; flush mirrors it): Eigen's
+    // dynamic-size segments cost more than the sums.
+    int const d = group.size;
     for (int r = 0; r < ob.rows; ++r) {
       auto const i = static_cast<Eigen::Index>(ob.first_row) + r;
-      double const w = weight[i];
-      for (int t = 0; t < ob.touched; ++t) {
-        std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
-        if (skip && bt == *skip) continue;
-        auto const ot = static_cast<Eigen::Index>(*elimination.reduced_offset[bt]);
-        auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
-        ne.rhs.segment(ot, Jt.cols()).noalias() -= (w * v[i]) * Jt.row(r).transpose();
-        for (int u = 0; u < ob.touched; ++u) {
-          std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
-          if (skip && bu == *skip) continue;
-          auto const ou = static_cast<Eigen::Index>(*elimination.reduced_offset[bu]);
-          auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
-          ne.S.add(ot, ou, (w * Jt.row(r).transpose()) * Ju.row(r));
-        }
+      std::array<double, kGroupMax> a;  // NOLINT(cppcoreguidelines-pro-type-member-init): filled to d
+      for (int t = 0; t < count; ++t) {
+        auto const& J = lin.J[k][static_cast<std::size_t>(touched[static_cast<std::size_t>(t)])];
+        int const at = group.at[static_cast<std::size_t>(t)];
+        for (Eigen::Index c = 0; c < J.cols(); ++c) a[static_cast<std::size_t>(at + c)] = J(r, c);
+      }
+      double const w = weight[i], wv = w * v[i];
+      double* const b = group.b.data();
+      double* const N = group.N.data();
+      for (int c = 0; c < d; ++c) {
+        double const ac = a[static_cast<std::size_t>(c)];
+        b[c] -= wv * ac;
+        double const wc = w * ac;
+        double* const column = N + static_cast<std::ptrdiff_t>(c) * kGroupMax;
+        for (int rr = c; rr < d; ++rr) column[rr] += wc * a[static_cast<std::size_t>(rr)];
       }
     }
   };
   // Observation blocks that touch only reduced parameters: their whitened rows go straight in.
   for (std::uint32_t k : elimination.direct_blocks) add_reduced_rows(k, std::nullopt);
+  flush();
   // Second-order terms of blocks that touch only reduced parameters (Eq. M19'').
   for (auto const& [k, terms] : curved) {
     auto const& ob = oblocks[k];
@@ -231,10 +314,11 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     if (damping_rows) {
       for (int j = 0; j < 3; ++j) Mp(rows + j, j) = std::sqrt(damping) * pf.column_norm[j];
     }
-    Eigen::HouseholderQR<Eigen::MatrixXd> const qr_p(Mp);
+    Eigen::MatrixXd triangle = Mp;
+    triangularize(triangle);
     Eigen::Index const kp = std::min<Eigen::Index>(Mp.rows(), 4);
     Eigen::Matrix4d Tp = Eigen::Matrix4d::Zero();
-    Tp.topRows(kp) = qr_p.matrixQR().topRows(kp).triangularView<Eigen::Upper>();
+    Tp.topRows(kp) = triangle.topRows(kp).triangularView<Eigen::Upper>();
     Eigen::Matrix3d const R_pp = Tp.topLeftCorner<3, 3>();
     Eigen::JacobiSVD<Eigen::Matrix3d> const svd_p(R_pp);
     Eigen::Vector3d const& sv_p = svd_p.singularValues();
@@ -343,10 +427,10 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       }
       r0 += ob.rows;
     }
-    Eigen::HouseholderQR<Eigen::MatrixXd> const qr(M);
+    triangularize(M);
     Eigen::Index const k = std::min<Eigen::Index>(M.rows(), cols);
     Eigen::MatrixXd T = Eigen::MatrixXd::Zero(std::max<Eigen::Index>(k, 3), cols);
-    T.topRows(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
+    T.topRows(k) = M.topRows(k).triangularView<Eigen::Upper>();
     Eigen::Matrix3d const R_full = T.topLeftCorner(3, 3);
     Eigen::JacobiSVD<Eigen::Matrix3d> const svd(R_full, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Vector3d const& sv = svd.singularValues();
@@ -368,6 +452,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       add_gram(ne, T.block(3, 3, T.rows() - 3, el.local_dim), T.block(3, cols - 1, T.rows() - 3, 1),
                segments);
   }
+  flush();
   if (damping > 0.0) ne.S.scale_diagonal(1.0 + damping);
   return ne;
 }

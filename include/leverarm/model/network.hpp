@@ -131,6 +131,9 @@ class Network {
   [[nodiscard]] std::optional<std::size_t> tilt_parameter() const { return tilt_parameter_; }
   [[nodiscard]] std::optional<std::size_t> tilt_block() const { return tilt_block_; }
   [[nodiscard]] std::optional<std::size_t> find_point(std::string const& name) const;
+  /// Replaces observation i's value (in the model's sense: face one, prism constant applied):
+  /// a Monte Carlo trial re-adjusts the same model with new observations (Eq. M55).
+  void set_value(std::size_t i, double value) { observations_[i].value = value; }
   /// The parameter block that holds parameter j.
   [[nodiscard]] std::size_t block_of_parameter(std::size_t j) const { return block_of_parameter_[j]; }
 

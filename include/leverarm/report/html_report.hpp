@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
 
 namespace leverarm::report {
@@ -21,5 +22,8 @@ struct HtmlContext {
 };
 
 [[nodiscard]] std::string html_report(Result const& result, HtmlContext const& context);
+/// `simulate --report`: the truth's plan page with the Monte Carlo's section after the lever
+/// arms (coverage, bias, sds, the σ̂0 histogram against χ²(f)/f, the blunder detection rate).
+[[nodiscard]] std::string html_report(SimulationResult const& simulation, HtmlContext const& context);
 
 }  // namespace leverarm::report

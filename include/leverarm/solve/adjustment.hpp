@@ -94,8 +94,11 @@ struct Adjustment {
                                     Eigen::VectorXd const& factor, SolveOptions const& options);
 
 /// Adjusts `network` from `x0`. `factor` (empty = all 1) scales each observation's weight; 0
-/// removes it. Never throws for numerical reasons: the outcome is in the Summary.
+/// removes it. `structure`, when given, is the network's Elimination::of (its ordering and
+/// symbolic analysis), reused by repeated adjustments of one model (Monte Carlo trials).
+/// Never throws for numerical reasons: the outcome is in the Summary.
 [[nodiscard]] Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0,
-                                SolveOptions const& options, Eigen::VectorXd const& factor = {});
+                                SolveOptions const& options, Eigen::VectorXd const& factor = {},
+                                std::shared_ptr<Elimination const> structure = {});
 
 }  // namespace leverarm::solve
