@@ -26,6 +26,7 @@ add_library(leverarm_core
   stats/remedies.cpp
   stats/testing.cpp
   simulate.cpp
+  suggest.cpp
   solve_survey.cpp)
 add_library(leverarm::core ALIAS leverarm_core)
 target_include_directories(leverarm_core PUBLIC

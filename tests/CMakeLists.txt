@@ -25,6 +25,7 @@ leverarm_test(unit_tests
   unit/adjustment_test.cpp
   unit/diagnosis_test.cpp
   unit/plan_test.cpp
+  unit/suggest_test.cpp
   unit/stats_test.cpp
   unit/defects_test.cpp
   unit/encodings_test.cpp
@@ -47,5 +48,12 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Html.VanReportRendersInChromium
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/html/render_test.py $<TARGET_FILE:leverarm>
-                 ${PROJECT_SOURCE_DIR}/examples/van_two_stations.yaml)
-set_tests_properties(Html.VanReportRendersInChromium PROPERTIES TIMEOUT 180)
+                 solve ${PROJECT_SOURCE_DIR}/examples/van_two_stations.yaml)
+add_test(NAME Html.MonteCarloPageRendersInChromium
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/html/render_test.py $<TARGET_FILE:leverarm>
+                 simulate ${PROJECT_SOURCE_DIR}/examples/van_two_stations.yaml)
+add_test(NAME Html.SuggestPageRendersInChromium
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/html/render_test.py $<TARGET_FILE:leverarm>
+                 suggest ${PROJECT_SOURCE_DIR}/examples/plan/car_suggest.yaml)
+set_tests_properties(Html.VanReportRendersInChromium Html.MonteCarloPageRendersInChromium
+                     Html.SuggestPageRendersInChromium PROPERTIES TIMEOUT 180)

@@ -20,6 +20,7 @@
 #include "leverarm/report/text_report.hpp"
 #include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "leverarm/suggest.hpp"
 
 namespace leverarm::app {
 
@@ -67,6 +68,9 @@ CLI::App* add_plan_command(CLI::App& app, SolveArgs& args) {
       ->required();
   cmd->add_option("--json", args.json, "Also write the plan as JSON to this file ('-' = standard output)");
   cmd->add_option("--report", args.report, "Also write a self-contained HTML report to this file");
+  cmd->add_flag("--suggest", args.suggest,
+                "Also rank the file's `candidates` (station positions) and say what a second station, "
+                "a second face or one more marker would gain");
   cmd->add_flag("-q,--quiet", args.quiet, "Do not print the report");
   return cmd;
 }
@@ -190,13 +194,31 @@ int run_solve(SolveArgs const& args) {
   if (args.estimator) {
     survey.options.estimator = *parse_estimator(*args.estimator);  // CLI11 checked the name
   }
+  std::optional<Suggestion> suggestion;
+  if (args.suggest) {
+    suggestion = suggest_stations(survey);
+    if (survey.stations.empty()) {
+      if (!suggestion->best_survey) {
+        // Nothing to plan: the ranking says why.
+        if (!args.quiet) std::cout << report::suggestion_report(*suggestion) << std::flush;
+        std::cerr << "leverarm: no candidate can be a set-up of its own (exit 3)\n";
+        return 3;
+      }
+      survey = *suggestion->best_survey;  // the plan printed is the best candidate's
+    }
+  }
+  survey.candidates.reset();
   Result const result = args.plan ? plan_survey(std::move(survey)) : solve_survey(std::move(survey));
 
-  std::string const report = report::text_report(result);
+  std::string report = report::text_report(result);
+  if (suggestion) report += report::suggestion_report(*suggestion);
   bool const json_to_stdout = json_file && json_file->standard_output();
-  if (json_file) json_file->write(report::result_to_json(result));
+  if (json_file)
+    json_file->write(suggestion ? report::suggestion_to_json(result, *suggestion)
+                                : report::result_to_json(result));
   if (html_file)
-    html_file->write(report::html_report(result, {input.name, io::sha256_hex(input.text), report_date()}));
+    html_file->write(report::html_report(result, {input.name, io::sha256_hex(input.text), report_date()},
+                                         suggestion ? &*suggestion : nullptr));
   if (!args.quiet) {
     std::ostream& out = json_to_stdout ? std::cerr : std::cout;
     out << report << std::flush;

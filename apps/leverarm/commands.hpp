@@ -21,7 +21,8 @@ struct SolveArgs {
   std::optional<std::string> estimator;  // overrides options.estimator
   std::optional<std::string> report;     // the HTML report's file
   bool quiet = false;
-  bool plan = false;  // `leverarm plan`: the same outputs from the planned geometry
+  bool plan = false;     // `leverarm plan`: the same outputs from the planned geometry
+  bool suggest = false;  // `plan --suggest`: rank the file's candidate set-ups
 };
 CLI::App* add_solve_command(CLI::App& app, SolveArgs& args);
 CLI::App* add_plan_command(CLI::App& app, SolveArgs& args);

@@ -634,12 +634,148 @@ void check_names(Reader const& r, yaml::Node const& root, Survey const& survey) 
                                    s.name, it->second.line));
     if (!names.count(s.point)) unknown(s.point, s.where, "sensor " + s.name);
   }
+  if (survey.candidates) {
+    std::set<std::string> candidate_names;
+    for (Setup const& s : survey.stations) candidate_names.insert(s.name);
+    for (Candidate const& c : survey.candidates->positions) {
+      if (!candidate_names.insert(c.name).second)
+        throw InputError(c.where, fmt::format("candidate '{}': the name is taken by another station or "
+                                              "candidate",
+                                              c.name));
+      for (std::string const& p : c.sees.value_or(std::vector<std::string>{})) {
+        if (!names.count(p)) unknown(p, c.where, "candidate " + c.name);
+      }
+    }
+    for (Candidates::Normal const& n : survey.candidates->normals) {
+      if (!names.count(n.point)) unknown(n.point, n.where, "candidates normals");
+    }
+  }
   if (survey.markers.empty()) r.fail(root, "markers: at least one reference point is needed");
 }
 
 }  // namespace
 
 namespace {
+
+// `candidates` (docs/format.md): a ring, a grid and named positions, in metres of the marker frame.
+Candidates read_candidates(Reader const& r, yaml::Node const& node, Survey const& survey) {
+  r.require_map(node, "candidates");
+  r.check_keys(node, {"ring", "grid", "at", "min_sight", "normals", "max_incidence"}, "candidates");
+  Candidates c;
+  c.where = r.where(node);
+  // The points' centroid: a ring's default centre.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (Marker const& m : survey.markers) centroid += m.xyz_m, ++count;
+  for (Target const& t : survey.targets) {
+    if (t.approx_m) centroid += *t.approx_m, ++count;
+  }
+  if (count > 0) centroid /= count;
+  auto length = [&](yaml::Node const& n, std::string const& what, double low, double high) {
+    double const v = r.number(n, what);
+    if (!(v >= low && v <= high))
+      r.fail(n,
+             fmt::format("{}: {} m is outside {:g} to {:g} m", what, printable(n.Scalar(), 40), low, high));
+    return v;
+  };
+  if (auto const& ring = node["ring"]; ring) {
+    r.require_map(ring, "candidates ring");
+    r.check_keys(ring, {"radius", "count", "centre", "z"}, "candidates ring");
+    if (!ring["radius"]) r.fail(ring, "candidates ring: `radius` (m) is missing: how far from the centre");
+    double const radius = length(ring["radius"], "candidates ring radius", 0.5, 1000.0);
+    double count_value = 12;
+    if (auto const& n = ring["count"]; n) count_value = r.number(n, "candidates ring count");
+    if (count_value < 3 || count_value > 360 || count_value != std::floor(count_value))
+      r.fail(ring["count"], "candidates ring count: a whole number from 3 to 360");
+    Eigen::Vector2d centre = centroid.head<2>();
+    if (auto const& ce = ring["centre"]; ce) {
+      if (!ce.IsSequence() || ce.size() != 2) r.fail(ce, "candidates ring centre: expected [x, y] in metres");
+      centre = {r.number(ce[0], "centre x"), r.number(ce[1], "centre y")};
+    }
+    if (!ring["z"])
+      r.fail(ring, "candidates ring: `z` (m, marker frame) is missing: the instrument's height");
+    double const z = r.number(ring["z"], "candidates ring z");
+    auto const n = static_cast<int>(count_value);
+    for (int k = 0; k < n; ++k) {
+      double const a = 2.0 * kPi * k / n;
+      c.positions.push_back({fmt::format("R{:02d}", k + 1),
+                             {centre.x() + radius * std::cos(a), centre.y() + radius * std::sin(a), z},
+                             std::nullopt,
+                             r.where(ring)});
+    }
+  }
+  if (auto const& grid = node["grid"]; grid) {
+    r.require_map(grid, "candidates grid");
+    r.check_keys(grid, {"x", "y", "spacing", "z"}, "candidates grid");
+    auto range = [&](char const* key) {
+      yaml::Node const& g = grid[key];
+      if (!g || !g.IsSequence() || g.size() != 2 ||
+          r.number(g[0], std::string("grid ") + key) >= r.number(g[1], std::string("grid ") + key))
+        r.fail(g ? g : grid, fmt::format("candidates grid: `{}: [from, to]` in metres, from below to", key));
+      return std::pair{r.number(g[0], key), r.number(g[1], key)};
+    };
+    auto const [x0, x1] = range("x");
+    auto const [y0, y1] = range("y");
+    if (!grid["spacing"]) r.fail(grid, "candidates grid: `spacing` (m) is missing");
+    double const step = length(grid["spacing"], "candidates grid spacing", 0.1, 1000.0);
+    if (!grid["z"])
+      r.fail(grid, "candidates grid: `z` (m, marker frame) is missing: the instrument's height");
+    double const z = r.number(grid["z"], "candidates grid z");
+    double const columns = std::floor((x1 - x0) / step) + 1, lines = std::floor((y1 - y0) / step) + 1;
+    if (columns * lines > 2500)
+      r.fail(grid, fmt::format("candidates grid: {:.0f} positions; at most 2500 (a larger spacing)",
+                               columns * lines));
+    int k = 0;
+    for (int j = 0; j < static_cast<int>(lines); ++j) {
+      for (int i = 0; i < static_cast<int>(columns); ++i)
+        c.positions.push_back(
+            {fmt::format("G{:03d}", ++k), {x0 + i * step, y0 + j * step, z}, std::nullopt, r.where(grid)});
+    }
+  }
+  if (auto const& at = node["at"]; at) {
+    r.require_map(at, "candidates at");
+    for (auto const& item : at.entries()) {
+      Candidate one;
+      one.name = r.name(item.first, "candidate");
+      one.where = r.where(item.first);
+      std::string const what = "candidate " + one.name;
+      if (item.second.IsMap()) {
+        r.check_keys(item.second, {"xyz", "sees"}, what);
+        if (!item.second["xyz"]) r.fail(item.second, what + ": `xyz: [x, y, z]` (m) is missing");
+        one.xyz_m = r.vec3(item.second["xyz"], what + " xyz");
+        if (auto const& sees = item.second["sees"]; sees) {
+          if (!sees.IsSequence()) r.fail(sees, what + " sees: expected a list of marker and target names");
+          std::vector<std::string> names;
+          for (std::size_t k = 0; k < sees.size(); ++k) names.push_back(r.name(sees[k], what + " sees"));
+          one.sees = names;
+        }
+      } else {
+        one.xyz_m = r.vec3(item.second, what);
+      }
+      c.positions.push_back(one);
+    }
+  }
+  if (c.positions.empty())
+    r.fail(node, "candidates: no position; give a `ring`, a `grid` or named positions under `at`");
+  if (auto const& m = node["min_sight"]; m) c.min_sight_m = length(m, "candidates min_sight", 0.0, 1000.0);
+  if (auto const& n = node["normals"]; n) {
+    r.require_map(n, "candidates normals");
+    for (auto const& item : n.entries()) {
+      std::string const point = r.name(item.first, "normal");
+      Eigen::Vector3d const v = r.vec3(item.second, "normal of " + point);
+      if (v.norm() == 0.0) r.fail(item.second, "normal of " + point + ": a zero vector has no direction");
+      c.normals.push_back({point, v.normalized(), r.where(item.first)});
+    }
+  }
+  if (auto const& a = node["max_incidence"]; a) {
+    double const deg_per_unit = from_rad(to_rad(1.0, survey.angle_unit), AngleUnit::deg);
+    c.max_incidence_rad = to_rad(r.in_range(a, "candidates max_incidence", limits::Range{1.0, 90.0},
+                                            std::string(name(survey.angle_unit)), deg_per_unit),
+                                 survey.angle_unit);
+  }
+  return c;
+}
+
 Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name, bool base);
 }  // namespace
 
@@ -702,10 +838,11 @@ Survey parse_base(std::string const& text, std::string const& source_name) {
 }
 
 namespace {
+
 Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& source_name, bool base) {
   r.check_keys(root,
                {"format", "title", "angle_unit", "frame", "instrument", "markers", "targets", "stations",
-                "tilt", "imu", "sensors", "options"},
+                "tilt", "imu", "sensors", "options", "candidates"},
                "project");
   if (!root["format"]) r.fail(root, "`format: leverarm/1` is missing");
   if (!root["format"].IsScalar() || root["format"].Scalar() != "leverarm/1") {
@@ -728,7 +865,8 @@ Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& so
   if (auto const& t = root["targets"]; t) {
     if (!t.IsNull()) read_targets(r, t, survey);
   }
-  if (!root["stations"] && !base) r.fail(root, "stations are missing: at least one set-up with observations");
+  if (!root["stations"] && !base && !root["candidates"])
+    r.fail(root, "stations are missing: at least one set-up with observations (or `candidates` to plan)");
   if (root["stations"]) read_stations(r, root["stations"], survey.angle_unit, survey);
   if (auto const& t = root["tilt"]; t) {
     survey.tilt = read_tilt(r, t, survey.angle_unit);
@@ -737,6 +875,7 @@ Survey parse_root(Reader const& r, yaml::Node const& root, std::string const& so
   if (auto const& i = root["imu"]; i) survey.imu = read_imu(r, i, survey.angle_unit);
   if (auto const& s = root["sensors"]; s) read_sensors(r, s, survey);
   if (auto const& o = root["options"]; o) survey.options = read_options(r, o);
+  if (auto const& c = root["candidates"]; c) survey.candidates = read_candidates(r, c, survey);
   check_names(r, root, survey);
   return survey;
 }

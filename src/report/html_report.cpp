@@ -295,19 +295,122 @@ std::string simulation_section(SimulationResult const& sim) {
   return h;
 }
 
-std::string page(Result const& r, HtmlContext const& context, SimulationResult const* simulation);
+// Plan view of the candidate set-ups (M56): each coloured by its predicted worst sd, from green
+// (the best) to red (the worst usable), grey where it cannot be a set-up; the best is labelled.
+std::string candidates_svg(Survey const& survey, Suggestion const& sug) {
+  bool const flu = survey.frame == MarkerFrame::FLU;
+  double const sv = flu ? -1.0 : 1.0;
+  std::vector<std::pair<double, double>> uv;
+  for (Marker const& m : survey.markers) uv.emplace_back(m.xyz_m.x(), m.xyz_m.y());
+  for (Target const& t : survey.targets) {
+    if (t.approx_m) uv.emplace_back(t.approx_m->x(), t.approx_m->y());
+  }
+  for (CandidateResult const& c : sug.candidates) uv.emplace_back(c.xyz_m.x(), c.xyz_m.y());
+  View const view = fit(uv, 1.0, sv, 640, 460);
+  std::string svg = fmt::format(R"~(<svg width="{0}" height="{1}" viewBox="0 0 {0} {1}" role="img">)~",
+                                view.width, view.height);
+  for (Marker const& m : survey.markers)
+    svg += fmt::format(R"~(<rect x="{:.1f}" y="{:.1f}" width="5" height="5" fill="#4a6fa5"/>)~",
+                       view.X(m.xyz_m.x()) - 2.5, view.Y(m.xyz_m.y()) - 2.5);
+  for (Target const& t : survey.targets) {
+    if (!t.approx_m) continue;
+    double const x = view.X(t.approx_m->x()), y = view.Y(t.approx_m->y());
+    svg += fmt::format(R"~(<circle cx="{:.1f}" cy="{:.1f}" r="3.5" fill="#e8710a"/>)~", x, y);
+    svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="11" fill="#7a3b00">{}</text>)~", x + 5,
+                       y - 5, esc(t.name));
+  }
+  std::vector<int> rank(sug.candidates.size(), -1);
+  for (std::size_t r = 0; r < sug.ranking.size(); ++r) rank[sug.ranking[r]] = static_cast<int>(r);
+  double const last = std::max<double>(1.0, static_cast<double>(sug.ranking.size()) - 1.0);
+  for (std::size_t k = 0; k < sug.candidates.size(); ++k) {
+    CandidateResult const& c = sug.candidates[k];
+    double const x = view.X(c.xyz_m.x()), y = view.Y(c.xyz_m.y());
+    std::string colour = "#b8c2cc";
+    if (rank[k] >= 0) {
+      double const t = rank[k] / last;  // 0 best … 1 worst
+      colour =
+          fmt::format("rgb({},{},{})", static_cast<int>(40 + 180 * t), static_cast<int>(150 - 100 * t), 60);
+    }
+    std::string const tip =
+        rank[k] >= 0 ? fmt::format("{}: rank {}, worst sd {:.2f} mm", c.name, rank[k] + 1,
+                                   c.quality.worst_sd_m * kMmPerM)
+                     : fmt::format("{}: cannot be a set-up ({} markers seen)", c.name, c.markers_seen.size());
+    svg += fmt::format(
+        R"~(<circle cx="{:.1f}" cy="{:.1f}" r="{}" fill="{}" stroke="#1d2630" stroke-width="{}"><title>{}</title></circle>)~",
+        x, y, rank[k] == 0 ? 9 : 6, colour, rank[k] == 0 ? 2 : 0.5, esc(tip));
+    if (rank[k] >= 0 && rank[k] < 3)
+      svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="12" font-weight="600">{} ({})</text>)~",
+                         x + 9, y + 4, esc(c.name), rank[k] + 1);
+  }
+  double const bar_m = nice_below(0.25 * (view.width - 2 * view.margin) / view.scale);
+  double const by = view.height - 14;
+  svg += fmt::format(
+      R"~(<line x1="20" y1="{0:.1f}" x2="{1:.1f}" y2="{0:.1f}" stroke="#1d2630" stroke-width="2"/>)~", by,
+      20 + bar_m * view.scale);
+  svg += fmt::format(R"~(<text x="20" y="{:.1f}" font-size="11">{} m</text>)~", by - 5, bar_m);
+  svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="end">x →   y {}</text>)~",
+                     view.width - 10, by, sv > 0 ? "↓" : "↑");
+  svg += "</svg>";
+  return svg;
+}
+
+std::string quality_cells(PlannedQuality const& q) {
+  if (!q.usable) return "<td colspan=\"3\" class=\"l\">" + esc(q.problem) + "</td>";
+  return fmt::format("<td>{} ({} {})</td><td>{}</td><td>{}</td>", mm(q.worst_sd_m), esc(q.worst_sensor),
+                     "xyz"[q.worst_axis], mm(q.worst_mdb_effect_m), q.uncontrolled);
+}
+
+// `plan --suggest`'s section: the candidates' plan view, their ranking and the gains.
+std::string suggestion_section(Survey const& survey, Suggestion const& sug) {
+  std::string h = "<h2>Where to set up (candidates)</h2>\n<figure>" + candidates_svg(survey, sug) +
+                  "<figcaption>Candidate set-ups in plan: green the best, red the worst that works, grey "
+                  "those that cannot be a set-up of their own; markers ■, targets ●.</figcaption></figure>\n";
+  h += "<table><tr><th>rank</th><th class=\"l\">candidate</th><th>x / y / z [m]</th><th>markers / targets "
+       "seen</th><th>worst sd [mm]</th><th>worst blunder effect [mm]</th><th>uncontrolled</th></tr>\n";
+  for (std::size_t r = 0; r < std::min<std::size_t>(sug.ranking.size(), 15); ++r) {
+    CandidateResult const& c = sug.candidates[sug.ranking[r]];
+    h += fmt::format(
+        "<tr><td>{}</td><td class=\"l\">{}</td><td>{:.2f} / {:.2f} / {:.2f}</td><td>{} / {}</td>{}</tr>\n",
+        r + 1, esc(c.name), c.xyz_m.x(), c.xyz_m.y(), c.xyz_m.z(), c.markers_seen.size(),
+        c.targets_seen.size(), quality_cells(c.quality));
+  }
+  h += "</table>\n";
+  if (sug.file_stations)
+    h += "<table><tr><th class=\"l\">the file's own stations</th><th>worst sd [mm]</th><th>worst blunder "
+         "effect [mm]</th><th>uncontrolled</th></tr><tr><td class=\"l\">as planned</td>" +
+         quality_cells(*sug.file_stations) + "</tr></table>\n";
+  if (!sug.ranking.empty() && !sug.gains.empty()) {
+    CandidateResult const& best = sug.candidates[sug.ranking.front()];
+    h += fmt::format(
+        "<table><tr><th class=\"l\">at {}, adding</th><th>worst sd [mm]</th><th>worst blunder "
+        "effect [mm]</th><th>uncontrolled</th></tr>\n<tr><td class=\"l\">nothing</td>{}</tr>\n",
+        esc(best.name), quality_cells(best.quality));
+    for (Gain const& g : sug.gains)
+      h += fmt::format("<tr><td class=\"l\">{}{}</td>{}</tr>\n",
+                       esc(g.change) + (g.what.empty() ? std::string() : fmt::format(" {}", esc(g.what))), "",
+                       quality_cells(g.after));
+    h += "</table>\n";
+  }
+  return h;
+}
+
+std::string page(Result const& r, HtmlContext const& context, SimulationResult const* simulation,
+                 Suggestion const* suggestion);
 
 }  // namespace
 
-std::string html_report(Result const& r, HtmlContext const& context) { return page(r, context, nullptr); }
+std::string html_report(Result const& r, HtmlContext const& context, Suggestion const* suggestion) {
+  return page(r, context, nullptr, suggestion);
+}
 
 std::string html_report(SimulationResult const& simulation, HtmlContext const& context) {
-  return page(simulation.truth, context, &simulation);
+  return page(simulation.truth, context, &simulation, nullptr);
 }
 
 namespace {
 
-std::string page(Result const& r, HtmlContext const& context, SimulationResult const* simulation) {
+std::string page(Result const& r, HtmlContext const& context, SimulationResult const* simulation,
+                 Suggestion const* suggestion) {
   Survey const& survey = r.survey;
   model::Network const& net = r.network;
   AngleUnit const unit = survey.angle_unit;
@@ -376,6 +479,7 @@ std::string page(Result const& r, HtmlContext const& context, SimulationResult c
                   r.sensors.empty() ? "" : (r.sensors.front().region.posterior ? "a posteriori" : "a priori"),
                   r.sensors.empty() ? "" : (r.sensors.front().region.posterior ? "F(3, dof)" : "χ²(3)"));
   if (simulation) h += simulation_section(*simulation);
+  if (suggestion) h += suggestion_section(survey, *suggestion);
 
   // Findings and suspects.
   h += "<h2>What the adjustment found</h2>\n";

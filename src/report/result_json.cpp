@@ -122,8 +122,60 @@ void findings(Json& j, std::vector<Finding> const& list, model::Network const& n
 }  // namespace
 
 namespace {
-std::string to_json(Result const& result, SimulationResult const* sim);
+std::string to_json(Result const& result, SimulationResult const* sim,
+                    Suggestion const* suggestion = nullptr);
+
+void quality(Json& j, PlannedQuality const& q) {
+  j.begin_object();
+  j.key("usable").boolean(q.usable);
+  if (!q.usable) {
+    j.key("problem").string(q.problem);
+  } else {
+    j.key("worst_sd").number(q.worst_sd_m);
+    j.key("worst_sensor").string(q.worst_sensor);
+    j.key("worst_axis").string(std::string(1, "xyz"[q.worst_axis]));
+    j.key("worst_mdb_effect").number(q.worst_mdb_effect_m);
+    j.key("uncontrolled").integer(q.uncontrolled);
+  }
+  j.end_object();
 }
+
+void suggestion_json(Json& j, Suggestion const& s) {
+  j.key("suggest").begin_object();
+  j.key("candidates").begin_array();
+  for (CandidateResult const& c : s.candidates) {
+    j.begin_object();
+    j.key("name").string(c.name);
+    j.key("xyz").vec(c.xyz_m);
+    j.key("markers_seen");
+    strings(j, c.markers_seen);
+    j.key("targets_seen");
+    strings(j, c.targets_seen);
+    j.key("plan");
+    quality(j, c.quality);
+    j.end_object();
+  }
+  j.end_array();
+  j.key("ranking").begin_array();
+  for (std::size_t k : s.ranking) j.string(s.candidates[k].name);
+  j.end_array();
+  if (s.file_stations) {
+    j.key("file_stations");
+    quality(j, *s.file_stations);
+  }
+  j.key("gains").begin_array();
+  for (Gain const& g : s.gains) {
+    j.begin_object();
+    j.key("change").string(g.change);
+    j.key("what").string(g.what);
+    j.key("plan");
+    quality(j, g.after);
+    j.end_object();
+  }
+  j.end_array();
+  j.end_object();
+}
+}  // namespace
 
 std::string result_to_json(Result const& result) { return to_json(result, nullptr); }
 
@@ -131,9 +183,13 @@ std::string simulation_to_json(SimulationResult const& simulation) {
   return to_json(simulation.truth, &simulation);
 }
 
+std::string suggestion_to_json(Result const& plan, Suggestion const& suggestion) {
+  return to_json(plan, nullptr, &suggestion);
+}
+
 namespace {
 
-std::string to_json(Result const& result, SimulationResult const* sim) {
+std::string to_json(Result const& result, SimulationResult const* sim, Suggestion const* suggestion) {
   Survey const& survey = result.survey;
   model::Network const& net = result.network;
   solve::Adjustment const& adj = result.adjustment;
@@ -421,6 +477,7 @@ std::string to_json(Result const& result, SimulationResult const* sim) {
   j.key("warnings");
   strings(j, describe(result.findings, net, unit));
   findings(j, result.findings, net, unit);
+  if (suggestion) suggestion_json(j, *suggestion);
   j.end_object();
   return j.text();
 }

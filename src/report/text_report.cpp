@@ -385,4 +385,64 @@ std::string simulation_report(SimulationResult const& sim) {
   return out;
 }
 
+namespace {
+
+std::string quality_text(PlannedQuality const& q) {
+  if (!q.usable) return "cannot be planned: " + q.problem;
+  return fmt::format("worst sd {:.2f} mm ({} {}), worst blunder effect {:.2f} mm, {} uncontrolled",
+                     q.worst_sd_m * kMmPerM, q.worst_sensor, "xyz"[q.worst_axis],
+                     q.worst_mdb_effect_m * kMmPerM, q.uncontrolled);
+}
+
+}  // namespace
+
+std::string suggestion_report(Suggestion const& sug) {
+  std::string out = fmt::format(
+      "\nSUGGESTED SET-UPS ({} candidates, each measuring every point it sees in one face; ranked by the "
+      "predicted worst lever-arm sd, then the worst effect of an undetected blunder)\n",
+      sug.candidates.size());
+  out += fmt::format("  {:>4} {:<10} {:>8} {:>8} {:>8} {:>7} {:>7} {:>22} {:>12} {:>12}\n", "rank",
+                     "candidate", "x [m]", "y [m]", "z [m]", "markers", "targets", "worst sd [mm] (of)",
+                     "blunder [mm]", "uncontrolled");
+  for (std::size_t r = 0; r < sug.ranking.size(); ++r) {
+    CandidateResult const& c = sug.candidates[sug.ranking[r]];
+    PlannedQuality const& q = c.quality;
+    out += fmt::format(
+        "  {:>4} {:<10} {:>8.2f} {:>8.2f} {:>8.2f} {:>7} {:>7} {:>8.2f} {:<13} {:>12.2f} {:>12}\n", r + 1,
+        c.name, c.xyz_m.x(), c.xyz_m.y(), c.xyz_m.z(), c.markers_seen.size(), c.targets_seen.size(),
+        q.worst_sd_m * kMmPerM, fmt::format("{} {}", q.worst_sensor, "xyz"[q.worst_axis]),
+        q.worst_mdb_effect_m * kMmPerM, q.uncontrolled);
+  }
+  std::string unusable;
+  std::size_t count = 0;
+  for (CandidateResult const& c : sug.candidates) {
+    if (c.quality.usable) continue;
+    if (++count <= 8)
+      unusable += fmt::format("{}{} (sees {} marker{}, {} target{})", unusable.empty() ? "" : ", ", c.name,
+                              c.markers_seen.size(), c.markers_seen.size() == 1 ? "" : "s",
+                              c.targets_seen.size(), c.targets_seen.size() == 1 ? "" : "s");
+  }
+  if (count > 8) unusable += fmt::format(" and {} more", count - 8);
+  if (count > 0)
+    out += fmt::format("  {} of {} candidates cannot be a set-up of their own (too few markers seen): {}\n",
+                       count, sug.candidates.size(), unusable);
+  if (sug.file_stations) out += "  the file's own stations: " + quality_text(*sug.file_stations) + "\n";
+  if (sug.ranking.empty()) {
+    out += "  no candidate can be a set-up of its own: give positions that see at least two markers\n";
+    return out;
+  }
+  CandidateResult const& best = sug.candidates[sug.ranking.front()];
+  out += fmt::format("WHAT WOULD HELP at {} ({}):\n", best.name, quality_text(best.quality));
+  for (Gain const& g : sug.gains) {
+    std::string const what =
+        g.change == "second station" ? fmt::format("a second station at {}", g.what)
+        : g.change == "one more marker"
+            ? fmt::format("one more marker, {} (hidden from {} now: by its face or too near)", g.what,
+                          best.name)
+            : fmt::format("measuring in two faces at {}", best.name);
+    out += fmt::format("  {}: {}\n", what, quality_text(g.after));
+  }
+  return out;
+}
+
 }  // namespace leverarm::report

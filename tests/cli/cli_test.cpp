@@ -96,6 +96,7 @@ TEST(Cli, EveryExampleSolves) {
   for (auto const& entry : fs::recursive_directory_iterator(std::string(LEVERARM_SOURCE_DIR) + "/examples")) {
     if (entry.path().extension() != ".yaml") continue;
     if (entry.path().parent_path().filename() == "import") continue;  // BASE files: no stations
+    if (entry.path().parent_path().filename() == "plan") continue;    // plans: no observations
     ++count;
     fs::path const json_path = scratch() / "example.json";
     CliRun const r = run("solve " + entry.path().string() + " --json " + json_path.string());
@@ -106,6 +107,38 @@ TEST(Cli, EveryExampleSolves) {
     EXPECT_FALSE(j["sensors"].empty()) << entry.path();
   }
   EXPECT_GE(count, 4);
+}
+
+// `plan --suggest`: the ranking in text, JSON and HTML; the plan shown is the file's stations'.
+TEST(Cli, PlanSuggestRanksTheCandidatesEverywhere) {
+  fs::path const json_path = scratch() / "suggest.json", page = scratch() / "suggest.html";
+  CliRun const r =
+      run("plan " + std::string(LEVERARM_SOURCE_DIR) + "/examples/plan/car_suggest.yaml --suggest --json " +
+          json_path.string() + " --report " + page.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("SUGGESTED SET-UPS (16 candidates"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("WHAT WOULD HELP at "), std::string::npos);
+  EXPECT_NE(r.out.find("the file's own stations: worst sd"), std::string::npos);
+  nlohmann::json const j = nlohmann::json::parse(slurp(json_path));
+  EXPECT_EQ(j["mode"], "plan");
+  ASSERT_TRUE(j.contains("suggest"));
+  EXPECT_EQ(j["suggest"]["candidates"].size(), 16U);
+  ASSERT_FALSE(j["suggest"]["ranking"].empty());
+  EXPECT_TRUE(j["suggest"]["file_stations"]["usable"].get<bool>());
+  EXPECT_EQ(j["suggest"]["gains"].size(), 3U);
+  std::string const html = slurp(page);
+  EXPECT_NE(html.find("Where to set up (candidates)"), std::string::npos);
+  EXPECT_NE(html.find(j["suggest"]["ranking"][0].get<std::string>() + " (1)"), std::string::npos);
+  // Without stations the plan shown is the best candidate's.
+  fs::path const alone = scratch() / "alone.yaml";
+  std::string text = slurp(std::string(LEVERARM_SOURCE_DIR) + "/examples/plan/car_suggest.yaml");
+  text.erase(text.find("stations:"), text.find("candidates:") - text.find("stations:"));
+  std::ofstream(alone) << text;
+  CliRun const a = run("plan " + alone.string() + " --suggest");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("STATIONS (marker frame)\n  " + j["suggest"]["ranking"][0].get<std::string>()),
+            std::string::npos)
+      << a.out;
 }
 
 TEST(Cli, JsonHasTheSchemaKeys) {

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """The HTML report is one self-contained, well-formed page that Chromium renders with its figures.
 
-usage: render_test.py LEVERARM PROJECT.yaml
+usage: render_test.py LEVERARM solve|simulate|suggest PROJECT.yaml
 
-1. `leverarm solve PROJECT --report OUT.html` writes it (exit 0 or 1);
+1. `leverarm solve PROJECT --report OUT.html` writes it (exit 0 or 1); `simulate` writes the
+   Monte Carlo page (500 trials, with a blunder per trial), `suggest` the page of
+   `plan --suggest`;
 2. html.parser reads it: every element closed in order, no script, no external resource
    (src/href to a network or file, @import, url(...));
 3. headless Chromium (Debian's chromium) renders it to a PNG, decoded here with zlib: the page
@@ -98,11 +100,23 @@ def png_pixels(path):
     return width, height, channels, rows
 
 
+# Per mode: the command's arguments and the headings its page must have.
+MODES = {
+    "solve": (["solve"], ["SHA-256", "Lever arms", "Geometry", "Tests of the observations", "Residuals per station"]),
+    "simulate": (["simulate", "--trials", "500", "--seed", "1", "--blunder", "1"],
+                 ["SHA-256", "Lever arms", "Monte Carlo: 500 trials", "the bars follow the red line",
+                  "One blunder of 1.00 MDB"]),
+    "suggest": (["plan", "--suggest"], ["SHA-256", "Lever arms", "Where to set up (candidates)", "at R"]),
+}
+
+
 def main():
-    leverarm, project = sys.argv[1], sys.argv[2]
+    leverarm, mode, project = sys.argv[1], sys.argv[2], sys.argv[3]
+    command, needed_headings = MODES[mode]
     with tempfile.TemporaryDirectory() as tmp:
         page = os.path.join(tmp, "report.html")
-        run = subprocess.run([leverarm, "solve", project, "--report", page, "-q"], capture_output=True, text=True)
+        run = subprocess.run([leverarm, command[0], project] + command[1:] + ["--report", page, "-q"],
+                             capture_output=True, text=True)
         assert run.returncode in (0, 1), f"exit {run.returncode}: {run.stderr}"
         text = open(page, encoding="utf-8").read()
         checker = Checker()
@@ -110,8 +124,10 @@ def main():
         checker.close()
         assert not checker.errors, "\n".join(checker.errors)
         assert not checker.stack, f"unclosed: {checker.stack}"
-        assert checker.svgs >= 4, f"{checker.svgs} figures"
-        for needed in ("SHA-256", "Lever arms", "Geometry", "Tests of the observations", "Residuals per station"):
+        # solve: plan and side views, |w| and residual charts; a plan page has no tests to chart,
+        # its own figure instead (the σ0 histogram, the candidates' plan view).
+        assert checker.svgs >= (4 if mode == "solve" else 3), f"{checker.svgs} figures"
+        for needed in needed_headings:
             assert needed in text, f"no '{needed}'"
 
         png = os.path.join(tmp, "report.png")
@@ -129,7 +145,9 @@ def main():
                     coloured += 1
         total = width * height
         print(f"{width}x{height} px, {coloured} coloured ({100.0 * coloured / total:.2f} %)")
-        assert coloured > 0.002 * total, "the page renders without its figures"
+        # The solve and Monte Carlo pages fill bars and ellipses (measured 1.6 %); the candidates'
+        # page only marks points (measured 0.1 %): either is far above a blank page's 0.
+        assert coloured > (0.0005 if mode == "suggest" else 0.002) * total, "the page renders without its figures"
 
 
 if __name__ == "__main__":

@@ -161,6 +161,30 @@ struct Options {
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
+/// Where the total station could stand (`candidates`, for `plan --suggest`): positions in the
+/// marker frame, and which points each can see (docs/format.md, "Candidates").
+struct Candidate {
+  std::string name;
+  Eigen::Vector3d xyz_m = Eigen::Vector3d::Zero();
+  std::optional<std::vector<std::string>> sees;  ///< an explicit list; empty: by the rule below
+  SourceLocation where;
+};
+struct Candidates {
+  std::vector<Candidate> positions;  ///< the ring's and grid's expanded, then those given by name
+  /// A point nearer than this cannot be sighted (the telescope's shortest focus) [m].
+  double min_sight_m = 1.5;
+  /// Outward normals of faces that carry points (marker frame, unit): such a point is seen only
+  /// from where the sight makes at most max_incidence_rad with its normal.
+  struct Normal {
+    std::string point;
+    Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+    SourceLocation where;
+  };
+  std::vector<Normal> normals;
+  double max_incidence_rad = 75.0 * kPi / 180.0;
+  SourceLocation where;
+};
+
 /// The whole project.
 struct Survey {
   std::string source;  ///< the file it was read from (for messages)
@@ -175,6 +199,7 @@ struct Survey {
   Imu imu;
   std::vector<Sensor> sensors;  ///< empty in the file: every target is reported as a sensor
   Options options;
+  std::optional<Candidates> candidates;  ///< station positions for `plan --suggest`
 };
 
 }  // namespace leverarm

@@ -11,6 +11,7 @@
 
 #include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "leverarm/suggest.hpp"
 
 namespace leverarm::report {
 
@@ -21,7 +22,10 @@ struct HtmlContext {
   std::string generated;     ///< ISO 8601 UTC
 };
 
-[[nodiscard]] std::string html_report(Result const& result, HtmlContext const& context);
+/// With a suggestion (`plan --suggest`), a plan view of the candidates coloured by their rank and
+/// the ranking's table follow the lever arms.
+[[nodiscard]] std::string html_report(Result const& result, HtmlContext const& context,
+                                      Suggestion const* suggestion = nullptr);
 /// `simulate --report`: the truth's plan page with the Monte Carlo's section after the lever
 /// arms (coverage, bias, sds, the σ̂0 histogram against χ²(f)/f, the blunder detection rate).
 [[nodiscard]] std::string html_report(SimulationResult const& simulation, HtmlContext const& context);

@@ -11,6 +11,7 @@
 
 #include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "leverarm/suggest.hpp"
 
 namespace leverarm::report {
 
@@ -19,5 +20,8 @@ namespace leverarm::report {
 /// `leverarm simulate`'s JSON (FORMAT.md): the truth's plan JSON with, per sensor, `coverage_95`,
 /// `bias`, `sd_empirical`, and at the top `trials`, `seed`, `sigma0_quantiles`.
 [[nodiscard]] std::string simulation_to_json(SimulationResult const& simulation);
+/// `leverarm plan --suggest`'s JSON: the plan JSON of `plan` (the file's stations, or the best
+/// candidate's when the file has none) with `suggest` (docs/format.md).
+[[nodiscard]] std::string suggestion_to_json(Result const& plan, Suggestion const& suggestion);
 
 }  // namespace leverarm::report

@@ -9,6 +9,7 @@
 
 #include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "leverarm/suggest.hpp"
 
 namespace leverarm::report {
 
@@ -20,5 +21,7 @@ namespace leverarm::report {
 /// `leverarm simulate`'s summary: per sensor the coverage of the reported ellipsoids, the bias
 /// and the empirical against the predicted sd; σ̂0's quantiles.
 [[nodiscard]] std::string simulation_report(SimulationResult const& simulation);
+/// `leverarm plan --suggest`'s ranking of the candidate set-ups and what would help the best one.
+[[nodiscard]] std::string suggestion_report(Suggestion const& suggestion);
 
 }  // namespace leverarm::report
