@@ -88,7 +88,16 @@ CLI::App* add_simulate_command(CLI::App& app, SimulateArgs& args) {
   cmd->add_option("--blunder", args.blunder_mdb,
                   "Put one blunder of this many MDBs in each trial, on a controlled observation drawn at "
                   "random, and report how often the tests find it (1: the planned power)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            char* end = nullptr;
+            double const v = std::strtod(text.c_str(), &end);
+            bool const ok = end != text.c_str() && *end == '\0' && v > 0.0 && v <= 100.0;
+            return ok ? std::string()
+                      : "'" + text +
+                            "' is not a blunder size in MDBs (a number above 0, at most 100; 1 is the MDB)";
+          },
+          "MDBs", "blunder size"));
   cmd->add_option("--json", args.json, "Also write the result as JSON to this file ('-' = standard output)");
   cmd->add_option("--report", args.report, "Also write a self-contained HTML report to this file");
   cmd->add_flag("-q,--quiet", args.quiet, "Do not print the summary, nor the progress bar");

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <filesystem>
@@ -660,7 +661,8 @@ namespace {
 // `candidates` (docs/format.md): a ring, a grid and named positions, in metres of the marker frame.
 Candidates read_candidates(Reader const& r, yaml::Node const& node, Survey const& survey) {
   r.require_map(node, "candidates");
-  r.check_keys(node, {"ring", "grid", "at", "min_sight", "normals", "max_incidence"}, "candidates");
+  r.check_keys(node, {"ring", "grid", "at", "keep_out", "min_sight", "normals", "max_incidence"},
+               "candidates");
   Candidates c;
   c.where = r.where(node);
   // The points' centroid: a ring's default centre.
@@ -671,6 +673,26 @@ Candidates read_candidates(Reader const& r, yaml::Node const& node, Survey const
     if (t.approx_m) centroid += *t.approx_m, ++count;
   }
   if (count > 0) centroid /= count;
+  // `key: [from, to]` in metres, from < to.
+  auto interval = [&](yaml::Node const& map, char const* key, char const* what) {
+    yaml::Node const& g = map[key];
+    if (!g || !g.IsSequence() || g.size() != 2 ||
+        r.number(g[0], fmt::format("{} {}", what, key)) >= r.number(g[1], fmt::format("{} {}", what, key)))
+      r.fail(g ? g : map, fmt::format("{}: `{}: [from, to]` in metres, with from < to", what, key));
+    return std::pair{r.number(g[0], key), r.number(g[1], key)};
+  };
+  // The vehicle's footprint: no ring or grid position inside it.
+  std::optional<std::array<double, 4>> keep_out;
+  if (auto const& k = node["keep_out"]; k) {
+    r.require_map(k, "candidates keep_out");
+    r.check_keys(k, {"x", "y"}, "candidates keep_out");
+    auto const [x0, x1] = interval(k, "x", "candidates keep_out");
+    auto const [y0, y1] = interval(k, "y", "candidates keep_out");
+    keep_out = std::array<double, 4>{x0, x1, y0, y1};
+  }
+  auto outside = [&](double x, double y) {
+    return !keep_out || x < (*keep_out)[0] || x > (*keep_out)[1] || y < (*keep_out)[2] || y > (*keep_out)[3];
+  };
   auto length = [&](yaml::Node const& n, std::string const& what, double low, double high) {
     double const v = r.number(n, what);
     if (!(v >= low && v <= high))
@@ -698,22 +720,15 @@ Candidates read_candidates(Reader const& r, yaml::Node const& node, Survey const
     auto const n = static_cast<int>(count_value);
     for (int k = 0; k < n; ++k) {
       double const a = 2.0 * kPi * k / n;
-      c.positions.push_back({fmt::format("R{:02d}", k + 1),
-                             {centre.x() + radius * std::cos(a), centre.y() + radius * std::sin(a), z},
-                             std::nullopt,
-                             r.where(ring)});
+      double const x = centre.x() + radius * std::cos(a), y = centre.y() + radius * std::sin(a);
+      if (outside(x, y))
+        c.positions.push_back({fmt::format("R{:02d}", k + 1), {x, y, z}, std::nullopt, r.where(ring)});
     }
   }
   if (auto const& grid = node["grid"]; grid) {
     r.require_map(grid, "candidates grid");
     r.check_keys(grid, {"x", "y", "spacing", "z"}, "candidates grid");
-    auto range = [&](char const* key) {
-      yaml::Node const& g = grid[key];
-      if (!g || !g.IsSequence() || g.size() != 2 ||
-          r.number(g[0], std::string("grid ") + key) >= r.number(g[1], std::string("grid ") + key))
-        r.fail(g ? g : grid, fmt::format("candidates grid: `{}: [from, to]` in metres, from below to", key));
-      return std::pair{r.number(g[0], key), r.number(g[1], key)};
-    };
+    auto range = [&](char const* key) { return interval(grid, key, "candidates grid"); };
     auto const [x0, x1] = range("x");
     auto const [y0, y1] = range("y");
     if (!grid["spacing"]) r.fail(grid, "candidates grid: `spacing` (m) is missing");
@@ -727,9 +742,12 @@ Candidates read_candidates(Reader const& r, yaml::Node const& node, Survey const
                                columns * lines));
     int k = 0;
     for (int j = 0; j < static_cast<int>(lines); ++j) {
-      for (int i = 0; i < static_cast<int>(columns); ++i)
-        c.positions.push_back(
-            {fmt::format("G{:03d}", ++k), {x0 + i * step, y0 + j * step, z}, std::nullopt, r.where(grid)});
+      for (int i = 0; i < static_cast<int>(columns); ++i) {
+        ++k;  // a position's name stays the same whatever the keep-out removes
+        if (outside(x0 + i * step, y0 + j * step))
+          c.positions.push_back(
+              {fmt::format("G{:03d}", k), {x0 + i * step, y0 + j * step, z}, std::nullopt, r.where(grid)});
+      }
     }
   }
   if (auto const& at = node["at"]; at) {
@@ -756,7 +774,8 @@ Candidates read_candidates(Reader const& r, yaml::Node const& node, Survey const
     }
   }
   if (c.positions.empty())
-    r.fail(node, "candidates: no position; give a `ring`, a `grid` or named positions under `at`");
+    r.fail(node, keep_out ? "candidates: every ring and grid position lies inside keep_out"
+                          : "candidates: no position; give a `ring`, a `grid` or named positions under `at`");
   if (auto const& m = node["min_sight"]; m) c.min_sight_m = length(m, "candidates min_sight", 0.0, 1000.0);
   if (auto const& n = node["normals"]; n) {
     r.require_map(n, "candidates normals");

@@ -267,16 +267,28 @@ Eigen::Matrix3d Network::level_R_marker(Eigen::VectorXd const& x) const {
   return leverarm::level_R_marker(frame_, rp[0], rp[1]);
 }
 
-Linearization Network::linearize(Eigen::VectorXd const& x) const { return compute(x, true); }
-Linearization Network::evaluate(Eigen::VectorXd const& x) const { return compute(x, false); }
+Linearization Network::linearize(Eigen::VectorXd const& x) const {
+  Linearization lin;
+  compute_into(x, true, lin);
+  return lin;
+}
 
-Linearization Network::compute(Eigen::VectorXd const& x, bool with_jacobian) const {
+Linearization Network::evaluate(Eigen::VectorXd const& x) const {
+  Linearization lin;
+  compute_into(x, false, lin);
+  return lin;
+}
+
+void Network::compute_into(Eigen::VectorXd const& x, bool with_jacobian, Linearization& lin) const {
   LEVERARM_ASSERT(static_cast<std::size_t>(x.size()) == parameters_.size(), "parameter vector size");
   auto const n = static_cast<Eigen::Index>(observations_.size());
-  Linearization lin;
   lin.computed.resize(n);
   lin.sigma.resize(n);
-  if (with_jacobian) lin.J.resize(blocks_.size());
+  if (with_jacobian) {
+    lin.J.resize(blocks_.size());
+  } else {
+    lin.J.clear();
+  }
 
   Rotations const rotations = rotations_at(x);
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
@@ -303,7 +315,6 @@ Linearization Network::compute(Eigen::VectorXd const& x, bool with_jacobian) con
     lin.computed[i0] = value;
     lin.sigma[i0] = sigma;
   }
-  return lin;
 }
 
 Network::Rotations Network::rotations_at(Eigen::VectorXd const& x) const {

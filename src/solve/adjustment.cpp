@@ -262,17 +262,17 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   // followed each iterate (the centring term c/h of a direction) made the iteration circle around
   // a blunder's large residual instead of converging.
   Eigen::VectorXd sigma_fixed;
-  auto evaluate = [&](Eigen::VectorXd const& x, bool with_jacobian) {
-    State s;
-    s.lin = with_jacobian ? network.linearize(x) : network.evaluate(x);
+  // Into s, reusing its storage: an iteration keeps two States, the current and the trial.
+  auto evaluate = [&](State& s, Eigen::VectorXd const& x, bool with_jacobian) {
+    network.compute_into(x, with_jacobian, s.lin);
     s.v = network.residuals(s.lin.computed);
     if (sigma_fixed.size() == 0) sigma_fixed = s.lin.sigma;
     s.w = adj.factor.cwiseQuotient(sigma_fixed.cwiseProduct(sigma_fixed));
     s.cost = s.v.cwiseProduct(s.v).dot(s.w);
-    return s;
   };
 
-  State state = evaluate(adj.x, true);
+  State state, trial;
+  evaluate(state, adj.x, true);
   double damping = 0.0;
   Summary& summary = adj.summary;
   auto finish = [&](Termination termination, std::string message) {
@@ -308,14 +308,13 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     // Levenberg–Marquardt damping, which also turns the step toward the gradient (Eq. M19').
     double const sight_m = longest_sight_m(network, state.lin.computed);
     Eigen::VectorXd dx;
-    State trial;
     bool accepted = false;
     // The first, full step is evaluated with its Jacobian: it is nearly always taken, and then
     // that linearization is the next iteration's.
     bool trial_has_jacobian = false;
     auto try_step = [&](Eigen::VectorXd const& candidate, bool with_jacobian = false) {
       dx = candidate;
-      trial = evaluate(adj.x + dx, with_jacobian);
+      evaluate(trial, adj.x + dx, with_jacobian);
       trial_has_jacobian = with_jacobian;
       // A step below the convergence threshold is taken even if rounding raised the cost by a hair:
       // near an exact fit the cost is at the level of rounding noise and cannot decrease reliably.
@@ -361,7 +360,11 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       break;
     }
     adj.x += dx;
-    state = trial_has_jacobian ? std::move(trial) : evaluate(adj.x, true);
+    if (trial_has_jacobian) {
+      std::swap(state, trial);
+    } else {
+      evaluate(state, adj.x, true);
+    }
     damping = damping / 10.0 < kInitialDamping ? 0.0 : damping / 10.0;
     // Judged on the full Gauss–Newton step, not on a shortened or damped one, which can be small
     // far from the solution (Eq. M20).

@@ -109,6 +109,15 @@ TEST(Suggest, ExplicitListsAndErrorsNameTheLine) {
   ASSERT_EQ(sug.candidates.size(), 1U);
   EXPECT_EQ(sug.candidates[0].markers_seen, (std::vector<std::string>{"A", "B"}));
   EXPECT_EQ(sug.candidates[0].targets_seen, (std::vector<std::string>{"T"}));
+  // A grid of 5 × 5 around the casing, its middle 3 × 3 kept out (the vehicle): 16 positions,
+  // named by their place in the full grid.
+  Survey const g = io::parse_project(base +
+                                         "candidates:\n  grid: {x: [-2, 2], y: [-2, 2], spacing: 1, z: -1}\n "
+                                         " keep_out: {x: [-1.5, 1.5], y: [-1.5, 1.5]}\n",
+                                     "g.yaml");
+  ASSERT_EQ(g.candidates->positions.size(), 16U);
+  EXPECT_EQ(g.candidates->positions[5].name, "G006");
+  EXPECT_EQ(g.candidates->positions[6].name, "G010");
   auto message = [&](std::string const& tail) {
     try {
       static_cast<void>(io::parse_project(base + tail, "x.yaml"));

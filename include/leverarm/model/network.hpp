@@ -152,6 +152,9 @@ class Network {
   [[nodiscard]] Linearization linearize(Eigen::VectorXd const& x) const;
   /// f(x) and σ only: what a cost needs (line search, choice of start).
   [[nodiscard]] Linearization evaluate(Eigen::VectorXd const& x) const;
+  /// linearize or evaluate into `out`, reusing its storage (an iteration's buffers); without the
+  /// Jacobian, out.J is emptied.
+  void compute_into(Eigen::VectorXd const& x, bool with_jacobian, Linearization& out) const;
   /// v = f(x) − l for every observation, angles wrapped into (−π, π] (Eq. M15).
   [[nodiscard]] Eigen::VectorXd residuals(Eigen::VectorXd const& computed) const;
   /// A·dx: the change of f that the linear model predicts for a step dx (A of Eq. M17).
@@ -163,7 +166,6 @@ class Network {
                                                                       std::size_t i) const;
 
  private:
-  [[nodiscard]] Linearization compute(Eigen::VectorXd const& x, bool with_jacobian) const;
   // level_R_marker and its derivatives by roll and pitch at x (Eqs. M3, M4).
   struct Rotations {
     Eigen::Matrix3d R, dR_droll, dR_dpitch;
