@@ -1,6 +1,5 @@
 #include "leverarm/stats/diagnosis.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -112,6 +111,13 @@ double ExtensionAnalysis::correlation_with(ExtensionAnalysis const& other) const
 }
 
 double ExtensionAnalysis::correlation_with(std::size_t j) const {
+  double const p = adj_->weight[static_cast<Eigen::Index>(j)];
+  if (!test_.estimable || p <= 0.0) return 0.0;
+  // r_j = 1 − p_j a_j Q a_jᵀ (Eq. M30), unclamped: rounding may take it below 0.
+  return correlation_with(j, 1.0 - p * adj_->covariance->observation(*adj_->linearization, j));
+}
+
+double ExtensionAnalysis::correlation_with(std::size_t j, double redundancy) const {
   auto const jj = static_cast<Eigen::Index>(j);
   double const p = adj_->weight[jj];
   if (!test_.estimable || p <= 0.0) return 0.0;
@@ -119,10 +125,9 @@ double ExtensionAnalysis::correlation_with(std::size_t j) const {
   for (auto const& [i, ci] : extension_) {
     if (i == j) c += ci;
   }
-  double const a_Qg = row_dot(*network_, *adj_->linearization, j, Qg());
-  double const q = adj_->covariance->observation(*adj_->linearization, j);
-  double const pr = p - p * p * q;  // p_j r_j
+  double const pr = p * redundancy;  // p_j r_j
   if (pr <= 0.0) return 0.0;
+  double const a_Qg = row_dot(*network_, *adj_->linearization, j, Qg());
   return (p * c - p * a_Qg) / std::sqrt(n_ * pr);  // Eq. M50
 }
 
@@ -137,7 +142,7 @@ Suspect suspect(model::Network const& network, solve::Adjustment const& adj,
   std::vector<std::pair<double, std::size_t>> close;
   for (std::size_t j = 0; j < tests.size(); ++j) {
     if (j == i || !tests[j].w || tests[j].control == Control::excluded) continue;
-    double const rho = std::abs(one.correlation_with(j));
+    double const rho = std::abs(one.correlation_with(j, tests[j].redundancy));
     if (rho >= kConfounded) close.emplace_back(rho, j);
   }
   std::sort(close.begin(), close.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
@@ -162,41 +167,41 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, 
   // Below this share of its variance left, a test is a combination of the chosen ones: it cannot
   // say anything of its own.
   constexpr double kLeftOver = 1e-6;
-  std::vector<Eigen::Index> chosen;
+  // Eq. M51' with R_SS = L Lᵀ grown one chosen test at a time: per candidate k, y_k = L⁻¹ r_kS
+  // and its variance left 1 − |y_k|²; u = L⁻¹ z_S. Then r_kSᵀ R_SS⁻¹ z_S = y_kᵀ u, and a step
+  // costs one new entry per candidate instead of a factorization and a solve each.
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(m, std::min(static_cast<Eigen::Index>(limit), m));
+  Eigen::VectorXd left = Eigen::VectorXd::Ones(m), u(Y.cols());
   std::vector<bool> taken(static_cast<std::size_t>(m), false);
   while (out.size() < limit) {
-    auto const s = static_cast<Eigen::Index>(chosen.size());
-    Eigen::MatrixXd Rss(s, s);
-    Eigen::VectorXd zs(s);
-    for (Eigen::Index a = 0; a < s; ++a) {
-      zs[a] = z[chosen[static_cast<std::size_t>(a)]];
-      for (Eigen::Index b = 0; b < s; ++b)
-        Rss(a, b) = R(chosen[static_cast<std::size_t>(a)], chosen[static_cast<std::size_t>(b)]);
-    }
-    Eigen::LDLT<Eigen::MatrixXd> const ldlt(Rss);
-    Eigen::VectorXd const Rinv_z = s > 0 ? Eigen::VectorXd(ldlt.solve(zs)) : Eigen::VectorXd();
+    auto const s = static_cast<Eigen::Index>(out.size());
     Eigen::Index best = -1;
-    double best_w = 0.0, best_left = 1.0;
+    double best_w = 0.0;
     for (Eigen::Index k = 0; k < m; ++k) {
       if (taken[static_cast<std::size_t>(k)] || !pool[static_cast<std::size_t>(k)].test().estimable) continue;
-      Eigen::VectorXd rks(s);
-      for (Eigen::Index a = 0; a < s; ++a) rks[a] = R(k, chosen[static_cast<std::size_t>(a)]);
+      if (left[k] < kLeftOver) continue;
       // Eq. M51': w(k | S) = (z_k − r_kSᵀ R_SS⁻¹ z_S) / sqrt(1 − r_kSᵀ R_SS⁻¹ r_kS).
-      double const left = s > 0 ? 1.0 - rks.dot(ldlt.solve(rks)) : 1.0;
-      if (left < kLeftOver) continue;
-      double const w = (z[k] - (s > 0 ? rks.dot(Rinv_z) : 0.0)) / std::sqrt(left);
-      if (std::abs(w) > std::abs(best_w)) best = k, best_w = w, best_left = left;
+      double const w = (z[k] - Y.row(k).head(s).dot(u.head(s))) / std::sqrt(left[k]);
+      if (std::abs(w) > std::abs(best_w)) best = k, best_w = w;
     }
     if (best < 0 || std::abs(best_w) <= critical) break;
     Chosen c;
     c.index = static_cast<std::size_t>(best);
     c.test.estimable = true;
     c.test.w = best_w;
-    c.test.sd = pool[c.index].test().sd / std::sqrt(best_left);
+    c.test.sd = pool[c.index].test().sd / std::sqrt(left[best]);
     c.test.estimate = best_w * c.test.sd;
     out.push_back(c);
-    chosen.push_back(best);
     taken[c.index] = true;
+    if (s + 1 >= Y.cols()) continue;  // the last one: nothing more is chosen
+    // L's new row [y_bᵀ, d], d = sqrt(left_b); each candidate's new entry of y_k.
+    double const d = std::sqrt(left[best]);
+    u[s] = (z[best] - Y.row(best).head(s).dot(u.head(s))) / d;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      if (taken[static_cast<std::size_t>(k)]) continue;
+      Y(k, s) = (R(k, best) - Y.row(k).head(s).dot(Y.row(best).head(s))) / d;
+      left[k] -= Y(k, s) * Y(k, s);
+    }
   }
   return out;
 }

@@ -45,6 +45,8 @@ class ExtensionAnalysis {
   [[nodiscard]] double correlation_with(ExtensionAnalysis const& other) const;
   /// Correlation with observation j's w-test; 0 for excluded observations.
   [[nodiscard]] double correlation_with(std::size_t j) const;
+  /// The same, with observation j's redundancy number r_j already known (its test's).
+  [[nodiscard]] double correlation_with(std::size_t j, double redundancy) const;
 
  private:
   [[nodiscard]] Eigen::VectorXd const& Qg() const;
