@@ -230,6 +230,7 @@ SimulationResult simulate(Survey survey, SimulateOptions const& options) {
   truth.structure = exact.covariance->elimination();
   truth.solve_options.max_iterations = survey.options.max_iterations;
   truth.solve_options.convergence_m = survey.options.convergence_m;
+  truth.solve_options.covariance_at_last_iterate = true;  // a coverage count cannot see 1e-7 of Q
   truth.imu_R_marker = out.truth.imu_R_marker;
   for (SensorResult const& s : out.truth.sensors) {
     truth.sensor_point.push_back(s.point);

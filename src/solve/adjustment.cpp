@@ -281,6 +281,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   };
 
   bool converged = false;
+  std::optional<Factored> last;  // the last iteration's, for covariance_at_last_iterate
   // Newton's terms are used once Gauss–Newton shows linear convergence (Eq. M19''): a full step
   // more than kLinearRate of the one before. Far from the solution the steps shrink faster.
   bool newton_mode = false;
@@ -291,7 +292,9 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
              fmt::format("the residuals became non-finite at iteration {}", iteration));
       break;
     }
-    Factored const f = factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
+    last.reset();
+    Factored const& f =
+        last.emplace(factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance));
     if (!f.ok()) {
       undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
       finish(
@@ -403,7 +406,9 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   if (converged) {
     // Covariance at the solution (Eq. M21): the reduced inverse Q_ss = D (D S D)⁻¹ D and the point
     // factors; the blocks are formed on demand (Eqs. M21a–M21c).
-    Factored f = factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
+    Factored f = options.covariance_at_last_iterate && last && last->ok()
+                     ? std::move(*last)
+                     : factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
     if (!f.ok()) {
       undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
       finish(Termination::rank_deficient, "the normal matrix became singular at the solution");

@@ -27,6 +27,10 @@ struct SolveOptions {
   double rank_tolerance = 1e-10;
   /// Dense or sparse reduced system: by the predicted cost unless forced (Eq. M18d).
   ReducedStorage reduced_storage = ReducedStorage::automatic;
+  /// The covariance from the last iteration's factorization, at the iterate before the solution
+  /// (within convergence_m of it: Q changes by |Δx|/D, 1e-7 relative at 10 m), instead of a new
+  /// one at the solution. For Monte Carlo trials (Eq. M55), whose coverage counts cannot see that.
+  bool covariance_at_last_iterate = false;
 };
 
 enum class Termination {
