@@ -68,6 +68,15 @@ double nice_below(double x) {
   return p;
 }
 
+// A scale bar of 1, 2 or 5 × 10^k m, about a quarter of the drawing wide, at the bottom left.
+std::string scale_bar(View const& view, double y) {
+  double const bar_m = nice_below(0.25 * (view.width - 2 * view.margin) / view.scale);
+  return fmt::format(
+             R"~(<line x1="20" y1="{0:.1f}" x2="{1:.1f}" y2="{0:.1f}" stroke="#1d2630" stroke-width="2"/>)~",
+             y, 20 + bar_m * view.scale) +
+         fmt::format(R"~(<text x="20" y="{:.1f}" font-size="11">{} m</text>)~", y - 5, bar_m);
+}
+
 struct Geometry {
   model::Network const& net;
   Result const& r;
@@ -148,12 +157,8 @@ std::string geometry_svg(Geometry const& g, int a, int b, bool plan) {
   }
   // Axes and scale bar.
   char const* const names = "xyz";
-  double const bar_m = nice_below(0.25 * (view.width - 2 * view.margin) / view.scale);
   double const by = view.height - 14;
-  svg += fmt::format(
-      R"~(<line x1="20" y1="{0:.1f}" x2="{1:.1f}" y2="{0:.1f}" stroke="#1d2630" stroke-width="2"/>)~", by,
-      20 + bar_m * view.scale);
-  svg += fmt::format(R"~(<text x="20" y="{:.1f}" font-size="11">{} m</text>)~", by - 5, bar_m);
+  svg += scale_bar(view, by);
   svg += fmt::format(
       R"~(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="end">{} →   {} {}   ellipses: 95 % × {}</text>)~",
       view.width - 10, by, names[a], names[b], sv > 0 ? "↓" : "↑", exaggeration);
@@ -342,12 +347,8 @@ std::string candidates_svg(Survey const& survey, Suggestion const& sug) {
       svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="12" font-weight="600">{} ({})</text>)~",
                          x + 9, y + 4, esc(c.name), rank[k] + 1);
   }
-  double const bar_m = nice_below(0.25 * (view.width - 2 * view.margin) / view.scale);
   double const by = view.height - 14;
-  svg += fmt::format(
-      R"~(<line x1="20" y1="{0:.1f}" x2="{1:.1f}" y2="{0:.1f}" stroke="#1d2630" stroke-width="2"/>)~", by,
-      20 + bar_m * view.scale);
-  svg += fmt::format(R"~(<text x="20" y="{:.1f}" font-size="11">{} m</text>)~", by - 5, bar_m);
+  svg += scale_bar(view, by);
   svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="end">x →   y {}</text>)~",
                      view.width - 10, by, sv > 0 ? "↓" : "↑");
   svg += "</svg>";
