@@ -5,7 +5,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
+#include <thread>
 
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/frames.hpp"
@@ -120,12 +122,15 @@ void compute_sensors(Result& result) {
   }
 
   // Eq. M39: a blunder ∇_i in observation i moves x by Qxx a_iᵀ p_i ∇_i; per sensor, Q(q, :) a_iᵀ.
-  for (std::size_t first = 0; first < sensors.size(); first += kSensorBatch) {
-    std::vector<std::size_t> batch;  // sensors with a parameter block
-    for (std::size_t k = first; k < std::min(first + kSensorBatch, sensors.size()); ++k) {
-      if (net.points()[result.sensors[k].point].parameter_block) batch.push_back(k);
-    }
-    if (batch.empty()) continue;
+  std::vector<std::vector<std::size_t>> batches;  // sensors with a parameter block
+  for (std::size_t k = 0; k < sensors.size(); ++k) {
+    if (!net.points()[result.sensors[k].point].parameter_block) continue;
+    if (batches.empty() || batches.back().size() == kSensorBatch) batches.emplace_back();
+    batches.back().push_back(k);
+  }
+  // Each batch writes only its own sensors' results, from its own rows of Q: the batches run on
+  // the machine's cores, with the same numbers for any number of them.
+  auto one_batch = [&](std::vector<std::size_t> const& batch) {
     std::vector<std::size_t> blocks;
     blocks.reserve(batch.size());
     for (std::size_t k : batch) blocks.push_back(*net.points()[result.sensors[k].point].parameter_block);
@@ -178,7 +183,24 @@ void compute_sensors(Result& result) {
         }
       }
     }
+  };
+  std::size_t const workers =
+      std::min<std::size_t>(batches.size(), std::max(1U, std::thread::hardware_concurrency()));
+  std::vector<std::exception_ptr> failed(workers);
+  auto work = [&](std::size_t w) {
+    try {
+      for (std::size_t b = w; b < batches.size(); b += workers) one_batch(batches[b]);
+    } catch (...) {  // an exception must not leave a thread (std::terminate): rethrown below
+      failed[w] = std::current_exception();
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
+    if (workers > 0) work(0);
   }
+  for (auto const& e : failed)
+    if (e) std::rethrow_exception(e);
   for (SensorResult& s : result.sensors) {
     Eigen::Matrix3d const cov = s.cov_apriori_imu * result.variance_factor();
     s.region = stats::confidence_region(cov, survey.options.confidence,

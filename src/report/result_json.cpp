@@ -17,9 +17,23 @@ namespace {
 
 // A thin layer over RapidJSON's PrettyWriter: keys, numbers (non-finite as null), optionals,
 // vectors and matrices, all written in order as they come.
+// RapidJSON's output stream concept over a std::string: the text is built once, in the string
+// that is returned (a StringBuffer and a copy of it took twice the memory: 48 MB of JSON at
+// 500 stations, docs/performance.md).
+class StringOut {
+ public:
+  using Ch = char;
+  void Put(char c) { text_.push_back(c); }
+  void Flush() {}
+  std::string take() && { return std::move(text_); }
+
+ private:
+  std::string text_;
+};
+
 class Json {
  public:
-  Json() : writer_(buffer_) {
+  Json() : writer_(out_) {
     writer_.SetIndent(' ', 2);
     writer_.SetFormatOptions(rapidjson::kFormatSingleLineArray);
   }
@@ -53,11 +67,15 @@ class Json {
   void end_object() { writer_.EndObject(); }
   void begin_array() { writer_.StartArray(); }
   void end_array() { writer_.EndArray(); }
-  std::string text() const { return std::string(buffer_.GetString(), buffer_.GetSize()) + "\n"; }
+  std::string text() && {
+    std::string out = std::move(out_).take();
+    out += '\n';
+    return out;
+  }
 
  private:
-  rapidjson::StringBuffer buffer_;
-  rapidjson::PrettyWriter<rapidjson::StringBuffer> writer_;
+  StringOut out_;
+  rapidjson::PrettyWriter<StringOut> writer_;
 };
 
 void ellipse(Json& j, stats::Ellipse2D const& e, AngleUnit unit) {
@@ -283,7 +301,7 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
     strings(j, describe(result.problems, net, unit));
     findings(j, result.problems, net, unit);
     j.end_object();
-    return j.text();
+    return std::move(j).text();
   }
 
   j.key("points").begin_object();
@@ -479,7 +497,7 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
   findings(j, result.findings, net, unit);
   if (suggestion) suggestion_json(j, *suggestion);
   j.end_object();
-  return j.text();
+  return std::move(j).text();
 }
 
 }  // namespace

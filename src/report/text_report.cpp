@@ -1,8 +1,11 @@
 #include "leverarm/report/text_report.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <cmath>
+#include <iterator>
+#include <string_view>
 
 #include "leverarm/core/text.hpp"
 #include "leverarm/report/findings.hpp"
@@ -24,9 +27,22 @@ AngleDisplay angle_display(AngleUnit unit) {
   return {1.0 / kArcsecond_rad, "\""};
 }
 
-std::string fmt_opt(std::optional<double> const& v, char const* spec) {
-  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("-");
-}
+// A residual-table cell: "{:.2f}" of v, or "-", formatted in place (the table has a row per
+// observation, 30 000 at 200 stations: no allocation and no format parsing per cell).
+class Cell {
+ public:
+  explicit Cell(std::optional<double> const& v) {
+    if (v) {
+      fmt::format_to(std::back_inserter(text_), FMT_COMPILE("{:.2f}"), *v);
+    } else {
+      text_.push_back('-');
+    }
+  }
+  [[nodiscard]] std::string_view view() const { return {text_.data(), text_.size()}; }
+
+ private:
+  fmt::basic_memory_buffer<char, 32> text_;
+};
 
 void header(std::string& out, Result const& r) {
   out += fmt::format("leverarm {} — {}\n", kVersion,
@@ -313,9 +329,17 @@ std::string text_report(Result const& r) {
     double const sign = o.as_read_sign();
     bool const angular = o.angular();
     double const scale = angular ? ad.per_rad : kMmPerM;
-    std::string observed = angular ? fmt::format("{:.6f}", from_rad(o.as_read, r.survey.angle_unit))
-                                   : fmt::format("{:.4f}", o.as_read);
-    if (o.kind == model::ObservationKind::coordinate) observed += fmt::format(" {}", "xyz"[o.axis]);
+    fmt::basic_memory_buffer<char, 32> observed;
+    if (angular) {
+      fmt::format_to(std::back_inserter(observed), FMT_COMPILE("{:.6f}"),
+                     from_rad(o.as_read, r.survey.angle_unit));
+    } else {
+      fmt::format_to(std::back_inserter(observed), FMT_COMPILE("{:.4f}"), o.as_read);
+    }
+    if (o.kind == model::ObservationKind::coordinate) {
+      observed.push_back(' ');
+      observed.push_back("xyz"[o.axis]);
+    }
     std::string note;
     for (std::size_t k = 0; k < r.suspects.size(); ++k) {
       if (r.suspects[k].observation == i) note = fmt::format("SUSPECT {} ", k + 1);
@@ -331,15 +355,19 @@ std::string text_report(Result const& r) {
     if (adj.factor[ii] > 0.0 && adj.factor[ii] < 0.999)
       note += fmt::format(" weight x{:.3g}", adj.factor[ii]);
     if (o.face_two) note += " face II";
-    out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9.2f} {:>5.2f} {:>7} {:>7} {:>8}  {}\n", i + 1,
-                       o.polar() ? net.stations()[o.station].name : "-",
-                       o.kind == model::ObservationKind::tilt ? (o.axis == 0 ? "roll" : "pitch")
-                                                              : net.points()[o.point].name,
-                       model::name(o.kind), observed, r.planned ? 0.0 : sign * adj.residual[ii] * scale,
-                       t.redundancy,
-                       fmt_opt(t.w && !r.planned ? std::optional(sign * *t.w) : std::nullopt, "{:.2f}"),
-                       fmt_opt(t.tau && !r.planned ? std::optional(sign * *t.tau) : std::nullopt, "{:.2f}"),
-                       fmt_opt(t.mdb ? std::optional(*t.mdb * scale) : std::nullopt, "{:.2f}"), note);
+    Cell const w(t.w && !r.planned ? std::optional(sign * *t.w) : std::nullopt);
+    Cell const tau(t.tau && !r.planned ? std::optional(sign * *t.tau) : std::nullopt);
+    Cell const mdb(t.mdb ? std::optional(*t.mdb * scale) : std::nullopt);
+    std::string_view const station = o.polar() ? std::string_view(net.stations()[o.station].name) : "-";
+    std::string_view const target = o.kind == model::ObservationKind::tilt
+                                        ? (o.axis == 0 ? "roll" : "pitch")
+                                        : std::string_view(net.points()[o.point].name);
+    fmt::format_to(
+        std::back_inserter(out),
+        FMT_COMPILE("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9.2f} {:>5.2f} {:>7} {:>7} {:>8}  {}\n"), i + 1,
+        station, target, model::name(o.kind), std::string_view(observed.data(), observed.size()),
+        r.planned ? 0.0 : sign * adj.residual[ii] * scale, t.redundancy, w.view(), tau.view(), mdb.view(),
+        note);
   }
   return out;
 }

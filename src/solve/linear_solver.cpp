@@ -6,9 +6,11 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <random>
+#include <string_view>
 
 #ifdef LEVERARM_HAVE_LAPACKE
 #include <lapacke.h>
@@ -17,6 +19,12 @@
 // OpenBLAS's thread count, when the BLAS is OpenBLAS (a weak symbol: absent with another BLAS).
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 
+// OpenBLAS's kernel choice (weak: absent with another BLAS). gotoblas_dynamic_init and _quit are
+// what OpenBLAS's own constructor runs in its run-time dispatching ("DYNAMIC_ARCH") builds.
+extern "C" char* openblas_get_corename() __attribute__((weak));
+extern "C" void gotoblas_dynamic_init() __attribute__((weak));
+extern "C" void gotoblas_dynamic_quit() __attribute__((weak));
+
 namespace leverarm::solve {
 
 namespace {
@@ -24,9 +32,38 @@ namespace {
 // One BLAS thread: a threaded dgemm sums in an order that depends on the thread count, so the
 // last digits of every result would too (issue 8: the same input gives byte-identical output on
 // any machine setting). Measured, the second thread gained 10 % at order 2 000 and spun a core.
+//
+// And kernels for the processor: Debian 12's OpenBLAS (0.3.21) chooses its kernels by CPU model
+// and falls back to its SSE3 ones ("Prescott") for a model newer than itself, such as this
+// project's Xeon (family 6, model 207). There a Cholesky and inverse of order 2 000 take 3.5
+// times longer than with the AVX-512 kernels it has (docs/performance.md). OpenBLAS reads
+// OPENBLAS_CORETYPE in its constructor, before main, so the choice is made again here, once,
+// before the first BLAS call: only on that fallback, only when the user did not choose, and
+// only for kernels whose instructions the processor and the kernel (xgetbv) support.
+[[maybe_unused]] void blas_kernels_for_this_processor() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (!openblas_get_corename || !gotoblas_dynamic_init || !gotoblas_dynamic_quit) return;
+  if (std::getenv("OPENBLAS_CORETYPE") != nullptr) return;
+  if (std::string_view(openblas_get_corename()) != "Prescott") return;
+  char const* core = nullptr;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl")) {
+    core = "SkylakeX";
+  } else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    core = "Haswell";
+  }
+  if (core == nullptr) return;
+  setenv("OPENBLAS_CORETYPE", core, 0);  // NOLINT(concurrency-mt-unsafe): once, before any BLAS call
+  gotoblas_dynamic_quit();
+  gotoblas_dynamic_init();
+  unsetenv("OPENBLAS_CORETYPE");  // NOLINT(concurrency-mt-unsafe): leave the environment as it was
+#endif
+}
+
 [[maybe_unused]] void single_threaded_blas() {
   static bool const once = [] {
     if (openblas_set_num_threads) openblas_set_num_threads(1);
+    blas_kernels_for_this_processor();
     return true;
   }();
   (void)once;
@@ -223,13 +260,18 @@ Eigen::MatrixXd ReducedInverse::block(Eigen::Index row, Eigen::Index col, int ro
 Eigen::MatrixXd ReducedInverse::combination(std::vector<std::pair<Eigen::Index, int>> const& segments,
                                             Eigen::MatrixXd const& C) const {
   if (!pattern_) {
-    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(C.rows(), Q_.cols());
+    // Q_ss is symmetric: its columns (contiguous) instead of its rows, as column axpys. A
+    // general matrix product would pack a segment's m × 4 columns for 3 rows of C each time.
+    Eigen::MatrixXd outT = Eigen::MatrixXd::Zero(Q_.rows(), C.rows());
     int c = 0;
     for (auto const& [first, count] : segments) {
-      out.noalias() += C.middleCols(c, count) * Q_.middleRows(first, count);
+      for (int j = 0; j < count; ++j) {
+        auto const q = Q_.col(first + j);
+        for (Eigen::Index r = 0; r < C.rows(); ++r) outT.col(r) += q * C(r, c + j);
+      }
       c += count;
     }
-    return out;
+    return outT.transpose();
   }
   // (Q_ss B)ᵀ with B = Σ_a E_a C_aᵀ: |C| columns, two triangular solves each.
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(pattern_->dim, C.rows());

@@ -479,12 +479,11 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
     Eigen::MatrixXd Q_loc(el.local_dim, el.local_dim);
     for (std::size_t a = 0; a < el.reduced_blocks.size(); ++a) {
       for (std::size_t b = 0; b < el.reduced_blocks.size(); ++b) {
-        Q_loc.block(el.local_offset[a], el.local_offset[b], parameter_blocks_[el.reduced_blocks[a]].dim,
-                    parameter_blocks_[el.reduced_blocks[b]].dim) =
-            Qss_.block(static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[a]]),
-                       static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[b]]),
-                       parameter_blocks_[el.reduced_blocks[a]].dim,
-                       parameter_blocks_[el.reduced_blocks[b]].dim);
+        int const da = parameter_blocks_[el.reduced_blocks[a]].dim;
+        int const db = parameter_blocks_[el.reduced_blocks[b]].dim;
+        Qss_.copy_block(static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[a]]),
+                        static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[b]]), da,
+                        db, Q_loc.block(el.local_offset[a], el.local_offset[b], da, db));
       }
     }
     Qps_[e] = -K_[e] * Q_loc;
@@ -613,7 +612,6 @@ Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) cons
   Eigen::MatrixXd reduced(rows, static_cast<Eigen::Index>(elimination_->pattern->dim));
   for (std::size_t k = 0; k < blocks.size(); ++k)
     reduced.middleRows(first_row[k], parameter_blocks_[blocks[k]].dim) = reduced_row(blocks[k]);
-  Eigen::MatrixXd loc;
   for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
     auto const off = static_cast<Eigen::Index>(parameter_blocks_[b].offset);
     int const dim = parameter_blocks_[b].dim;
@@ -623,13 +621,19 @@ Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) cons
     }
     auto const e = static_cast<std::size_t>(elimination_->eliminated_index[b]);
     auto const& el = elimination_->eliminated[e];
-    loc.resize(rows, el.local_dim);
+    auto const& K = K_[e];
+    // −Q(:, loc_p) Kᵀ as column axpys over the stack (contiguous): a general matrix product's
+    // packing costs more than the product at these sizes (rows × 4 per reduced block, × 3).
+    auto Qp = out.middleCols(off, dim);
+    Qp.setZero();
     for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
       int const d = parameter_blocks_[el.reduced_blocks[k]].dim;
-      loc.middleCols(el.local_offset[k], d) = reduced.middleCols(
-          static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]), d);
+      auto const ro = static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]);
+      for (int j = 0; j < d; ++j) {
+        auto const q = reduced.col(ro + j);
+        for (int c = 0; c < dim; ++c) Qp.col(c) -= q * K(c, el.local_offset[k] + j);
+      }
     }
-    out.middleCols(off, dim).noalias() = -loc * K_[e].transpose();
     for (std::size_t k = 0; k < blocks.size(); ++k)  // the point's own rows: Q_pp
       if (blocks[k] == b) out.block(first_row[k], off, dim, dim) = Qpp_[e];
   }

@@ -40,6 +40,16 @@ class ReducedInverse {
   }
   /// Q_ss(row.., col..) for a rows × cols block; any block.
   [[nodiscard]] Eigen::MatrixXd block(Eigen::Index row, Eigen::Index col, int rows, int cols) const;
+  /// The same block written into `out` (rows × cols): no temporary when Q_ss is dense, for
+  /// callers that gather many small blocks (a point's local Q_ss, Eq. M21b).
+  template <class Out>
+  void copy_block(Eigen::Index row, Eigen::Index col, int rows, int cols, Out&& out) const {
+    if (pattern_) {
+      out = block(row, col, rows, cols);
+    } else {
+      out = Q_.block(row, col, rows, cols);
+    }
+  }
   /// Σ_a C_a Q_ss(segment_a, :): C's columns stacked over the segments (first scalar, count);
   /// rows(C) × m. A point's rows of Q (Eq. M21c) without forming Q_ss's rows one by one.
   [[nodiscard]] Eigen::MatrixXd combination(std::vector<std::pair<Eigen::Index, int>> const& segments,
