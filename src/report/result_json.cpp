@@ -23,13 +23,28 @@ namespace {
 class StringOut {
  public:
   using Ch = char;
-  void Put(char c) { text_.push_back(c); }
+  void Put(char c) {
+    Reserve(1);
+    PutUnsafe(c);
+  }
+  void Reserve(std::size_t count) {
+    if (size_ + count > text_.size()) text_.resize(std::max(2 * text_.size(), size_ + count + 4096));
+  }
+  void PutUnsafe(char c) { text_[size_++] = c; }
   void Flush() {}
-  std::string take() && { return std::move(text_); }
+  std::string take() && {
+    text_.resize(size_);
+    return std::move(text_);
+  }
 
  private:
-  std::string text_;
+  std::string text_;  // its size is the capacity; size_ chars are written
+  std::size_t size_ = 0;
 };
+// Found by argument-dependent lookup from RapidJSON's writer, before its generic (one Put per
+// character) versions: a number's or key's characters are reserved once, then stored.
+void PutReserve(StringOut& out, std::size_t count) { out.Reserve(count); }
+void PutUnsafe(StringOut& out, char c) { out.PutUnsafe(c); }
 
 class Json {
  public:
