@@ -17,6 +17,7 @@ add_library(leverarm_core
   model/kinds/table.cpp
   model/kinds/zenith.cpp
   solve/adjustment.cpp
+  solve/column_kernel.cpp
   solve/linear_solver.cpp
   solve/normal_equations.cpp
   solve/reduced_matrix.cpp
@@ -36,6 +37,9 @@ target_compile_features(leverarm_core PUBLIC cxx_std_20)
 target_link_libraries(leverarm_core
   PUBLIC Eigen3::Eigen Boost::headers fmt::fmt
   PRIVATE leverarm_warnings leverarm_sanitizers)
+# The column kernel is compiled for several instruction sets (target_clones); without contraction
+# into fused multiply-adds each of them rounds alike.
+set_source_files_properties(solve/column_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The reduced normal matrix is factorized by LAPACK (OpenBLAS) when it is there: blocked kernels
 # for the machine's vector units, several times faster than Eigen's generic build (docs/performance.md).
 if(NOT DEFINED BLA_VENDOR)

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -12,6 +13,7 @@
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/frames.hpp"
 #include "leverarm/model/observation_equations.hpp"
+#include "leverarm/solve/column_kernel.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/stats/remedies.hpp"
 
@@ -149,13 +151,14 @@ void compute_sensors(Result& result) {
       if (!needed) continue;
       auto G = moved.leftCols(block.rows);
       G.setZero();
-      for (int k = 0; k < block.touched; ++k) {
+      for (int k = 0; k < block.touched; ++k) {  // column axpys: contiguous, vectorized
         auto const& pb = net.parameter_blocks()[block.parameter_blocks[static_cast<std::size_t>(k)]];
         auto const& Jk = J[static_cast<std::size_t>(k)];
-        for (int c = 0; c < pb.dim; ++c) {  // column axpys: contiguous, vectorized
-          auto const q = Q_batch.col(static_cast<Eigen::Index>(pb.offset) + c);
-          for (int r = 0; r < block.rows; ++r) G.col(r) += q * Jk(r, c);
-        }
+        std::array<std::ptrdiff_t, model::kMaxBlockDim> cols{};
+        for (int c = 0; c < pb.dim; ++c)
+          cols[static_cast<std::size_t>(c)] = static_cast<std::ptrdiff_t>(pb.offset) + c;
+        solve::add_column_combination({Q_batch.data(), Q_batch.rows(), Q_batch.rows()}, cols.data(), pb.dim,
+                                      Jk.data(), 1, Jk.rows(), block.rows, G.data(), moved.rows());
       }
       for (int r = 0; r < block.rows; ++r) {
         std::size_t const i = block.first_row + static_cast<std::size_t>(r);

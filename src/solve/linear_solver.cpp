@@ -12,6 +12,8 @@
 #include <random>
 #include <string_view>
 
+#include "leverarm/solve/column_kernel.hpp"
+
 #ifdef LEVERARM_HAVE_LAPACKE
 #include <lapacke.h>
 #endif
@@ -263,14 +265,12 @@ Eigen::MatrixXd ReducedInverse::combination(std::vector<std::pair<Eigen::Index, 
     // Q_ss is symmetric: its columns (contiguous) instead of its rows, as column axpys. A
     // general matrix product would pack a segment's m × 4 columns for 3 rows of C each time.
     Eigen::MatrixXd outT = Eigen::MatrixXd::Zero(Q_.rows(), C.rows());
-    int c = 0;
-    for (auto const& [first, count] : segments) {
-      for (int j = 0; j < count; ++j) {
-        auto const q = Q_.col(first + j);
-        for (Eigen::Index r = 0; r < C.rows(); ++r) outT.col(r) += q * C(r, c + j);
-      }
-      c += count;
-    }
+    std::vector<std::ptrdiff_t> cols;
+    for (auto const& [first, count] : segments)
+      for (int j = 0; j < count; ++j) cols.push_back(first + j);
+    LEVERARM_ASSERT(static_cast<Eigen::Index>(cols.size()) == C.cols(), "one coefficient column per column");
+    add_column_combination({Q_.data(), Q_.rows(), Q_.rows()}, cols.data(), static_cast<int>(cols.size()),
+                           C.data(), 1, C.rows(), static_cast<int>(C.rows()), outT.data(), outT.rows());
     return outT.transpose();
   }
   // (Q_ss B)ᵀ with B = Σ_a E_a C_aᵀ: |C| columns, two triangular solves each.

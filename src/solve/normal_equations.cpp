@@ -7,6 +7,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "leverarm/solve/column_kernel.hpp"
+
 namespace leverarm::solve {
 
 using model::ParameterInfo;
@@ -612,6 +614,8 @@ Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) cons
   Eigen::MatrixXd reduced(rows, static_cast<Eigen::Index>(elimination_->pattern->dim));
   for (std::size_t k = 0; k < blocks.size(); ++k)
     reduced.middleRows(first_row[k], parameter_blocks_[blocks[k]].dim) = reduced_row(blocks[k]);
+  std::vector<std::ptrdiff_t> cols;  // a point's local columns in `reduced`
+  Eigen::MatrixXd minus_K;
   for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
     auto const off = static_cast<Eigen::Index>(parameter_blocks_[b].offset);
     int const dim = parameter_blocks_[b].dim;
@@ -626,14 +630,15 @@ Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) cons
     // packing costs more than the product at these sizes (rows × 4 per reduced block, × 3).
     auto Qp = out.middleCols(off, dim);
     Qp.setZero();
+    cols.resize(static_cast<std::size_t>(el.local_dim));
     for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
       int const d = parameter_blocks_[el.reduced_blocks[k]].dim;
-      auto const ro = static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]);
-      for (int j = 0; j < d; ++j) {
-        auto const q = reduced.col(ro + j);
-        for (int c = 0; c < dim; ++c) Qp.col(c) -= q * K(c, el.local_offset[k] + j);
-      }
+      auto const ro = static_cast<std::ptrdiff_t>(*elimination_->reduced_offset[el.reduced_blocks[k]]);
+      for (int j = 0; j < d; ++j) cols[static_cast<std::size_t>(el.local_offset[k] + j)] = ro + j;
     }
+    minus_K = -K;
+    add_column_combination({reduced.data(), reduced.rows(), reduced.rows()}, cols.data(), el.local_dim,
+                           minus_K.data(), 1, minus_K.rows(), dim, Qp.data(), out.rows());
     for (std::size_t k = 0; k < blocks.size(); ++k)  // the point's own rows: Q_pp
       if (blocks[k] == b) out.block(first_row[k], off, dim, dim) = Qpp_[e];
   }

@@ -12,6 +12,7 @@
 #include "leverarm/model/network.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/solve/adjustment.hpp"
+#include "leverarm/solve/column_kernel.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "leverarm/stats/testing.hpp"
@@ -541,6 +542,49 @@ TEST(Settings, OneNameTableAndValidate) {
   // The solver's and the tests' defaults are the project file's.
   EXPECT_EQ(solve::SolveOptions{}.max_iterations, Options{}.max_iterations);
   EXPECT_EQ(stats::TestingOptions{}.alpha, Options{}.alpha);
+}
+
+}  // namespace
+}  // namespace leverarm
+
+namespace leverarm {
+namespace {
+
+// The column kernel (one of its instruction-set clones, the one this machine runs) against the
+// plain loop in the same order: bit for bit, since neither contracts o + a·q into a fused
+// multiply-add. Sizes that are no multiple of any vector width, strides larger than the rows,
+// repeated columns.
+TEST(BlockCore, ColumnKernelSumsScaledColumnsExactly) {
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  for (std::ptrdiff_t const rows : {1, 3, 7, 48, 61, 2002}) {
+    std::ptrdiff_t const stride = rows + 5;
+    int const columns = 9, count = 6, outputs = 3;
+    std::vector<double> Q(static_cast<std::size_t>(stride * columns));
+    for (double& q : Q) q = value(random);
+    std::vector<std::ptrdiff_t> const cols = {4, 0, 8, 4, 2, 7};
+    std::vector<double> coef(static_cast<std::size_t>(outputs * count));  // column-major 3 × 6
+    for (double& c : coef) c = value(random);
+    std::ptrdiff_t const out_stride = rows + 2;
+    std::vector<double> out(static_cast<std::size_t>(out_stride * outputs));
+    for (double& o : out) o = value(random);
+    std::vector<double> expected = out;
+    for (int r = 0; r < outputs; ++r) {
+      for (int c = 0; c < count; ++c) {
+        double const a = coef[static_cast<std::size_t>(r + c * outputs)];
+        for (std::ptrdiff_t i = 0; i < rows; ++i) {
+          auto& e = expected[static_cast<std::size_t>(r * out_stride + i)];
+          double const product =
+              a * Q[static_cast<std::size_t>(cols[static_cast<std::size_t>(c)] * stride + i)];
+          e = e + product;
+        }
+      }
+    }
+    solve::add_column_combination({Q.data(), rows, stride}, cols.data(), count, coef.data(), 1, outputs,
+                                  outputs, out.data(), out_stride);
+    for (std::size_t k = 0; k < out.size(); ++k)
+      ASSERT_EQ(out[k], expected[k]) << "rows " << rows << " at " << k;
+  }
 }
 
 }  // namespace
