@@ -146,10 +146,22 @@ void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
               std::vector<std::pair<std::size_t, int>> const& segments, double sign = 1.0) {
   Eigen::MatrixXd const G = sign * (B.transpose() * B);
   Eigen::VectorXd const g = sign * (B.transpose() * b);
+  // Dense storage: consecutive segments that are adjacent in the reduced layout too (a point seen
+  // from a run of stations) are added as one block, not as a 4 × 4 block per pair of them.
+  std::vector<std::pair<std::size_t, int>> runs;
+  runs.reserve(segments.size());
+  for (auto const& [o, d] : segments) {
+    if (!ne.S.sparse() && !runs.empty() &&
+        runs.back().first + static_cast<std::size_t>(runs.back().second) == o) {
+      runs.back().second += d;
+    } else {
+      runs.emplace_back(o, d);
+    }
+  }
   int li = 0;
-  for (auto const& [oi, di] : segments) {
+  for (auto const& [oi, di] : runs) {
     int lj = 0;
-    for (auto const& [oj, dj] : segments) {
+    for (auto const& [oj, dj] : runs) {
       ne.S.add(static_cast<Eigen::Index>(oi), static_cast<Eigen::Index>(oj), G.block(li, lj, di, dj));
       lj += dj;
     }
@@ -634,7 +646,8 @@ Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) cons
     for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
       int const d = parameter_blocks_[el.reduced_blocks[k]].dim;
       auto const ro = static_cast<std::ptrdiff_t>(*elimination_->reduced_offset[el.reduced_blocks[k]]);
-      for (int j = 0; j < d; ++j) cols[static_cast<std::size_t>(el.local_offset[k] + j)] = ro + j;
+      auto const local = static_cast<std::size_t>(el.local_offset[k]);
+      for (int j = 0; j < d; ++j) cols[local + static_cast<std::size_t>(j)] = ro + j;
     }
     minus_K = -K;
     add_column_combination({reduced.data(), reduced.rows(), reduced.rows()}, cols.data(), el.local_dim,
