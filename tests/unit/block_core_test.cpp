@@ -571,7 +571,8 @@ TEST(BlockCore, ColumnKernelSumsScaledColumnsExactly) {
     std::vector<double> expected = out;
     for (int r = 0; r < outputs; ++r) {
       for (int c = 0; c < count; ++c) {
-        double const a = coef[static_cast<std::size_t>(r + c * outputs)];
+        double const a = coef[static_cast<std::size_t>(r) +
+                              static_cast<std::size_t>(c) * static_cast<std::size_t>(outputs)];
         for (std::ptrdiff_t i = 0; i < rows; ++i) {
           auto& e = expected[static_cast<std::size_t>(r * out_stride + i)];
           double const product =
