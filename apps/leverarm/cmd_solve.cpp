@@ -222,9 +222,12 @@ int run_solve(SolveArgs const& args) {
   std::string report = report::text_report(result);
   if (suggestion) report += report::suggestion_report(*suggestion);
   bool const json_to_stdout = json_file && json_file->standard_output();
-  if (json_file)
-    json_file->write(suggestion ? report::suggestion_to_json(result, *suggestion)
-                                : report::result_to_json(result));
+  if (json_file) {
+    // Written as it is formed: a large survey's JSON is never held whole (docs/performance.md).
+    json_file->write([&](report::TextSink const& sink) {
+      report::write_result_json(result, suggestion ? &*suggestion : nullptr, sink);
+    });
+  }
   if (html_file)
     html_file->write(report::html_report(result, {input.name, io::sha256_hex(input.text), report_date()},
                                          suggestion ? &*suggestion : nullptr));

@@ -34,7 +34,7 @@ char const* kind_of(mode_t mode) {
   return "not a regular file";
 }
 
-void write_all(int fd, std::string const& content, std::string const& name) {
+void write_all(int fd, std::string_view content, std::string const& name) {
   std::size_t done = 0;
   while (done < content.size()) {
     ssize_t const n = ::write(fd, content.data() + done, content.size() - done);
@@ -160,15 +160,20 @@ OutputFile OutputFile::check(std::string const& path, std::vector<FileIdentity> 
 }
 
 void OutputFile::write(std::string const& content) const {
+  write([&](std::function<void(std::string_view)> const& sink) { sink(content); });
+}
+
+void OutputFile::write(
+    std::function<void(std::function<void(std::string_view)> const& sink)> const& produce) const {
   std::string const shown = standard_output() ? "standard output" : printable(requested_, 0);
   if (kind_ == Kind::standard_output) {
-    write_all(STDOUT_FILENO, content, shown);
+    produce([&](std::string_view piece) { write_all(STDOUT_FILENO, piece, shown); });
     return;
   }
   if (kind_ == Kind::stream) {
     Descriptor fd(::open(resolved_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY));
     if (fd.get() < 0) throw Error(fmt::format("{}: cannot open it for writing: {}", shown, reason()));
-    write_all(fd.get(), content, shown);
+    produce([&](std::string_view piece) { write_all(fd.get(), piece, shown); });
     if (!fd.close()) throw Error(fmt::format("{}: writing failed: {}", shown, reason()));
     return;
   }
@@ -194,9 +199,13 @@ void OutputFile::write(std::string const& content) const {
     throw Error(fmt::format("{}: {}; the file was not changed", shown, what));
   };
   try {
-    write_all(fd.get(), content, shown);
+    produce([&](std::string_view piece) { write_all(fd.get(), piece, shown); });
   } catch (Error const&) {
     fail(fmt::format("writing failed: {}", reason()));
+  } catch (...) {  // the text could not be formed (out of memory): no half-written file either
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
   }
   struct stat st {};
   if (::stat(resolved_.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {

@@ -19,25 +19,38 @@ namespace {
 // vectors and matrices, all written in order as they come.
 // RapidJSON's output stream concept over a std::string: the text is built once, in the string
 // that is returned (a StringBuffer and a copy of it took twice the memory: 48 MB of JSON at
-// 500 stations, docs/performance.md).
+// 500 stations, docs/performance.md). With a sink, the text goes to it in pieces of about
+// kPiece bytes as it is formed, and only one piece is ever held.
 class StringOut {
  public:
   using Ch = char;
+  explicit StringOut(TextSink const* sink) : sink_(sink) {}
   void Put(char c) {
     Reserve(1);
     PutUnsafe(c);
   }
   void Reserve(std::size_t count) {
+    if (sink_ && size_ + count > kPiece) hand_over();
     if (size_ + count > text_.size()) text_.resize(std::max(2 * text_.size(), size_ + count + 4096));
   }
   void PutUnsafe(char c) { text_[size_++] = c; }
   void Flush() {}
   std::string take() && {
+    if (sink_) {
+      hand_over();
+      return {};
+    }
     text_.resize(size_);
     return std::move(text_);
   }
 
  private:
+  static constexpr std::size_t kPiece = std::size_t{1} << 16;
+  void hand_over() {
+    if (size_ > 0) (*sink_)(std::string_view(text_.data(), size_));
+    size_ = 0;
+  }
+  TextSink const* sink_;
   std::string text_;  // its size is the capacity; size_ chars are written
   std::size_t size_ = 0;
 };
@@ -48,7 +61,7 @@ void PutUnsafe(StringOut& out, char c) { out.PutUnsafe(c); }
 
 class Json {
  public:
-  Json() : writer_(out_) {
+  explicit Json(TextSink const* sink = nullptr) : out_(sink), writer_(out_) {
     writer_.SetIndent(' ', 2);
     writer_.SetFormatOptions(rapidjson::kFormatSingleLineArray);
   }
@@ -83,9 +96,8 @@ class Json {
   void begin_array() { writer_.StartArray(); }
   void end_array() { writer_.EndArray(); }
   std::string text() && {
-    std::string out = std::move(out_).take();
-    out += '\n';
-    return out;
+    out_.Put('\n');
+    return std::move(out_).take();
   }
 
  private:
@@ -155,8 +167,8 @@ void findings(Json& j, std::vector<Finding> const& list, model::Network const& n
 }  // namespace
 
 namespace {
-std::string to_json(Result const& result, SimulationResult const* sim,
-                    Suggestion const* suggestion = nullptr);
+std::string to_json(Result const& result, SimulationResult const* sim, Suggestion const* suggestion = nullptr,
+                    TextSink const* sink = nullptr);
 
 void quality(Json& j, PlannedQuality const& q) {
   j.begin_object();
@@ -220,9 +232,14 @@ std::string suggestion_to_json(Result const& plan, Suggestion const& suggestion)
   return to_json(plan, nullptr, &suggestion);
 }
 
+void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink) {
+  (void)to_json(result, nullptr, suggestion, &sink);
+}
+
 namespace {
 
-std::string to_json(Result const& result, SimulationResult const* sim, Suggestion const* suggestion) {
+std::string to_json(Result const& result, SimulationResult const* sim, Suggestion const* suggestion,
+                    TextSink const* sink) {
   Survey const& survey = result.survey;
   model::Network const& net = result.network;
   solve::Adjustment const& adj = result.adjustment;
@@ -230,7 +247,7 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
   double const vf = result.variance_factor();
   bool const usable = result.usable();
 
-  Json j;
+  Json j(sink);
   j.begin_object();
   j.key("format").string("leverarm-result/1");
   j.key("program").begin_object();

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "leverarm/io/write_file.hpp"
 #include "leverarm/io/write_project.hpp"
 #include "support/synthetic_network.hpp"
 
@@ -314,6 +315,29 @@ TEST(Files, AFailedWriteLeavesTheOldFileAndNoTemporaryFile) {
   EXPECT_NE(r.err.find(target.string() + ": writing failed"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the file was not changed"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(target), "old");
+  EXPECT_TRUE(no_leftovers(dir));
+}
+
+// The JSON is written as it is formed (OutputFile::write with a producer): when forming it fails
+// part-way, after pieces were written, the old file stays and no temporary file is left.
+TEST(Files, AProducerThatFailsLeavesTheOldFileAndNoTemporaryFile) {
+  fs::path const dir = scratch() / "producer";
+  fs::create_directories(dir);
+  fs::path const target = dir / "result.json";
+  std::ofstream(target) << "old";
+  auto const out = leverarm::io::OutputFile::check(target.string(), {});
+  EXPECT_THROW(out.write([](std::function<void(std::string_view)> const& sink) {
+    sink(std::string(1 << 17, 'x'));
+    throw std::bad_alloc();
+  }),
+               std::bad_alloc);
+  EXPECT_EQ(slurp(target), "old");
+  EXPECT_TRUE(no_leftovers(dir));
+  out.write([](std::function<void(std::string_view)> const& sink) {
+    sink("new ");
+    sink("text\n");
+  });
+  EXPECT_EQ(slurp(target), "new text\n");
   EXPECT_TRUE(no_leftovers(dir));
 }
 

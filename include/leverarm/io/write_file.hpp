@@ -13,8 +13,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace leverarm::io {
@@ -49,6 +51,9 @@ class OutputFile {
                                         std::string const& example = "result.json");
   /// Writes `content` whole (see the file comment). @throws Error naming the file and the reason.
   void write(std::string const& content) const;
+  /// Writes what `produce` hands to its sink, piece by piece, with the same guarantees: a
+  /// regular file is replaced only once all of it is written; if `produce` throws, nothing is.
+  void write(std::function<void(std::function<void(std::string_view)> const& sink)> const& produce) const;
 
   [[nodiscard]] std::string const& name() const { return requested_; }
   [[nodiscard]] bool standard_output() const { return requested_ == "-"; }

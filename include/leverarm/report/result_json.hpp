@@ -7,7 +7,9 @@
 /// Written by RapidJSON's streaming writer (no document is built: docs/performance.md); numbers
 /// as the shortest text that reads back to the same double, non-finite numbers as null.
 
+#include <functional>
 #include <string>
+#include <string_view>
 
 #include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
@@ -23,5 +25,12 @@ namespace leverarm::report {
 /// `leverarm plan --suggest`'s JSON: the plan JSON of `plan` (the file's stations, or the best
 /// candidate's when the file has none) with `suggest` (docs/format.md).
 [[nodiscard]] std::string suggestion_to_json(Result const& plan, Suggestion const& suggestion);
+
+/// Receives text in order, one piece at a time.
+using TextSink = std::function<void(std::string_view)>;
+/// The text of result_to_json (or of suggestion_to_json when `suggestion` is given), handed to
+/// `sink` in pieces of 64 KiB as it is formed: a large survey's JSON (48 MB at 500 stations) is
+/// never held whole.
+void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink);
 
 }  // namespace leverarm::report
