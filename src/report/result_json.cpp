@@ -228,10 +228,6 @@ std::string simulation_to_json(SimulationResult const& simulation) {
   return to_json(simulation.truth, &simulation);
 }
 
-std::string suggestion_to_json(Result const& plan, Suggestion const& suggestion) {
-  return to_json(plan, nullptr, &suggestion);
-}
-
 void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink) {
   (void)to_json(result, nullptr, suggestion, &sink);
 }

@@ -22,15 +22,12 @@ namespace leverarm::report {
 /// `leverarm simulate`'s JSON (FORMAT.md): the truth's plan JSON with, per sensor, `coverage_95`,
 /// `bias`, `sd_empirical`, and at the top `trials`, `seed`, `sigma0_quantiles`.
 [[nodiscard]] std::string simulation_to_json(SimulationResult const& simulation);
-/// `leverarm plan --suggest`'s JSON: the plan JSON of `plan` (the file's stations, or the best
-/// candidate's when the file has none) with `suggest` (docs/format.md).
-[[nodiscard]] std::string suggestion_to_json(Result const& plan, Suggestion const& suggestion);
-
 /// Receives text in order, one piece at a time.
 using TextSink = std::function<void(std::string_view)>;
-/// The text of result_to_json (or of suggestion_to_json when `suggestion` is given), handed to
-/// `sink` in pieces of 64 KiB as it is formed: a large survey's JSON (48 MB at 500 stations) is
-/// never held whole.
+/// The text of result_to_json, handed to `sink` in pieces of 64 KiB as it is formed: a large
+/// survey's JSON (48 MB at 500 stations) is never held whole. With `suggestion`, `leverarm plan
+/// --suggest`'s JSON: the plan JSON of `result` (the file's stations, or the best candidate's
+/// when the file has none) with `suggest` (docs/format.md).
 void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink);
 
 }  // namespace leverarm::report
