@@ -59,8 +59,11 @@ Survey plan_of_adjusted(Survey s, Result const& solved) {
       // Keep which kinds the row measured (their values are replaced by the plan).
       bare.distance_m = p.distance_m ? std::optional(0.0) : std::nullopt;
       bare.direction_rad = p.direction_rad ? std::optional(0.0) : std::nullopt;
-      bare.zenith_rad =
-          p.zenith_rad ? std::optional(*p.zenith_rad > kPi ? 1.5 * kPi : 0.5 * kPi) : std::nullopt;
+      // A vertical sight stays one (Eq. M7c): its plan keeps the reading 0 or π.
+      bool const vertical = p.zenith_rad && (*p.zenith_rad == 0.0 || *p.zenith_rad == kPi);
+      bare.zenith_rad = !p.zenith_rad ? std::nullopt
+                        : vertical    ? p.zenith_rad
+                                      : std::optional(*p.zenith_rad > kPi ? 1.5 * kPi : 0.5 * kPi);
       p = bare;
     }
   }

@@ -249,7 +249,7 @@ std::vector<Finding> undetermined_findings(
     }
     PointCounts& c = counts[o.point];
     c.directions += o.kind == model::ObservationKind::direction;
-    c.zeniths += o.kind == model::ObservationKind::zenith;
+    c.zeniths += o.kind == model::ObservationKind::zenith && o.axis == 0;  // a vertical sight's x (M7c)
     c.distances += o.kind == model::ObservationKind::distance || o.kind == model::ObservationKind::hdist ||
                    o.kind == model::ObservationKind::dh;
     if (c.last_station != o.station) ++c.stations, c.last_station = o.station;
@@ -715,11 +715,13 @@ Result plan_survey(Survey survey) {
       }
       Eigen::Vector3d const d = R * (it->second - *setup.approx_m);
       bool const face_two = p.zenith_rad && *p.zenith_rad > kPi;
+      // A zenith angle given as 0 or π plans a vertical sight (Eq. M7c): it stays one.
+      bool const vertical = p.zenith_rad && (*p.zenith_rad == 0.0 || *p.zenith_rad == kPi);
       bool const all = !p.measured_anything();
       double const zenith = model::zenith_angle(d).value, direction = model::azimuth(d).value;
       if (all || p.distance_m) p.distance_m = model::slant_distance(d).value - p.prism_constant_m;
       if (all || p.direction_rad) p.direction_rad = face_two ? wrap_two_pi(direction + kPi) : direction;
-      if (all || p.zenith_rad) p.zenith_rad = face_two ? 2.0 * kPi - zenith : zenith;
+      if ((all || p.zenith_rad) && !vertical) p.zenith_rad = face_two ? 2.0 * kPi - zenith : zenith;
       if (p.hdist_m) p.hdist_m = model::horizontal_distance(d).value;
       if (p.dh_m) p.dh_m = model::height_difference(d).value;
     }

@@ -379,11 +379,12 @@ Pointing read_pointing(Reader const& r, yaml::Node const& row, AngleUnit unit, s
     p.direction_rad = to_rad(*v, unit);
   }
   if (auto v = optional_number(r, zenith, at + ": zenith angle")) {
-    if (*v <= 0.0 || *v >= circle) {
-      r.fail(*zenith, fmt::format("{}: zenith angle {} is outside (0, {}) {}", at, zenith->Scalar(), circle,
+    if (*v < 0.0 || *v >= circle) {
+      r.fail(*zenith, fmt::format("{}: zenith angle {} is outside [0, {}) {}", at, zenith->Scalar(), circle,
                                   name(unit)));
     }
-    p.zenith_rad = to_rad(*v, unit);
+    // Exactly straight down stays exactly π: the model tells a vertical sight by it (Eq. M7c).
+    p.zenith_rad = *v == circle / 2.0 ? kPi : to_rad(*v, unit);
   }
   return p;
 }

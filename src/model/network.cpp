@@ -119,6 +119,9 @@ Network Network::from_survey(Survey const& survey) {
       }
       // Face two (Eq. M8): a zenith angle beyond the half circle.
       bool const face_two = row.zenith_rad && *row.zenith_rad > kPi;
+      // A vertical sight (Eq. M7c): its direction reading has no meaning, its zenith angle
+      // puts the target on the plumb line in both horizontal components.
+      bool const vertical = row.zenith_rad && (*row.zenith_rad == 0.0 || *row.zenith_rad == kPi);
       Observation base;
       base.station = s;
       base.point = *p;
@@ -148,7 +151,7 @@ Network Network::from_survey(Survey const& survey) {
         o.sigma_base = distance_sigma(row.sigma_distance_m, o.value, "distance", "sigma_distance_mm");
         add_polar(o);
       }
-      if (row.direction_rad) {
+      if (row.direction_rad && !vertical) {
         Observation o = base;
         o.kind = ObservationKind::direction;
         o.as_read = *row.direction_rad;
@@ -164,7 +167,17 @@ Network Network::from_survey(Survey const& survey) {
         o.value = face_two ? 2.0 * kPi - *row.zenith_rad : *row.zenith_rad;
         o.sigma_base = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "zenith angle",
                                               "zenith_arcsec", row.where);
-        add_polar(o);
+        if (vertical) {
+          o.vertical = true;
+          o.value = 0.0;
+          for (int axis = 0; axis < 2; ++axis) {
+            o.axis = axis;
+            o.direction_unused = axis == 0 && row.direction_rad.has_value();
+            add_polar(o);
+          }
+        } else {
+          add_polar(o);
+        }
       }
       if (row.hdist_m) {
         Observation o = base;
@@ -334,7 +347,7 @@ std::pair<double, double> Network::polar(Eigen::VectorXd const& x, Observation c
   PolarKind const& kind = *polar_kind(o.kind);
   Eigen::Vector3d const delta_marker = point_position(x, o.point) - station_position(x, o.station);
   Eigen::Vector3d const d_level = rot.R * delta_marker;
-  Linearized f = kind.evaluate(d_level);
+  Linearized f = kind.evaluate(o, d_level);
   if (kind.uses_orientation) f.value = wrap_two_pi(f.value + orientation(x, o.station));  // Eq. M6
   double const sigma = std::sqrt(kind.variance(o, d_level));
   if (!J) return {f.value, sigma};

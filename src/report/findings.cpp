@@ -148,8 +148,9 @@ std::string observation_label(std::size_t i, model::Network const& net) {
   auto const& o = net.observations()[i];
   std::string what;
   if (o.polar()) {
-    what = fmt::format("{} {} -> {}", model::name(o.kind), net.stations()[o.station].name,
-                       net.points()[o.point].name);
+    what = fmt::format("{} {} -> {}{}", model::name(o.kind), net.stations()[o.station].name,
+                       net.points()[o.point].name,
+                       o.vertical ? (o.axis == 0 ? " (vertical, x)" : " (vertical, y)") : "");
   } else if (o.kind == model::ObservationKind::tilt) {
     what = o.axis == 0 ? "tilt roll" : "tilt pitch";
   } else {

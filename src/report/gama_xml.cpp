@@ -104,8 +104,10 @@ std::string gama_local_xml(Result const& result) {
               fmt::format("  <direction to=\"{}\" val=\"{}\" stdev=\"{}\" />\n", to, gon(o.value), cc(sigma));
           break;
         case model::ObservationKind::zenith:
-          out +=
-              fmt::format("  <z-angle to=\"{}\" val=\"{}\" stdev=\"{}\" />\n", to, gon(o.value), cc(sigma));
+          // A vertical sight's two rows are one reading, 0 or π (Eq. M7c).
+          if (o.vertical && o.axis == 1) break;
+          out += fmt::format("  <z-angle to=\"{}\" val=\"{}\" stdev=\"{}\" />\n", to,
+                             gon(o.vertical ? o.as_read : o.value), cc(sigma));
           break;
         case model::ObservationKind::hdist:
           out +=

@@ -468,7 +468,9 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
     j.key("removed").boolean(adj.factor[ii] <= 0.0);
     j.key("weight_factor").number(adj.factor[ii]);
     j.key("face").integer(o.face_two ? 2 : 1);
-    if (o.kind == model::ObservationKind::coordinate) j.key("axis").string(std::string(1, "xyz"[o.axis]));
+    if (o.kind == model::ObservationKind::coordinate || o.vertical)
+      j.key("axis").string(std::string(1, "xyz"[o.axis]));
+    if (o.vertical) j.key("vertical").boolean(true);
     if (o.kind == model::ObservationKind::tilt) j.key("axis").string(o.axis == 0 ? "roll" : "pitch");
     j.end_object();
   }

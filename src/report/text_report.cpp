@@ -336,7 +336,7 @@ std::string text_report(Result const& r) {
     } else {
       fmt::format_to(std::back_inserter(observed), FMT_COMPILE("{:.4f}"), o.as_read);
     }
-    if (o.kind == model::ObservationKind::coordinate) {
+    if (o.kind == model::ObservationKind::coordinate || o.vertical) {
       observed.push_back(' ');
       observed.push_back("xyz"[o.axis]);
     }
@@ -355,6 +355,8 @@ std::string text_report(Result const& r) {
     if (adj.factor[ii] > 0.0 && adj.factor[ii] < 0.999)
       note += fmt::format(" weight x{:.3g}", adj.factor[ii]);
     if (o.face_two) note += " face II";
+    if (o.vertical) note += o.direction_unused ? "; vertical sight, direction not used" : "; vertical sight";
+    if (note.starts_with(';')) note.erase(0, 2);
     Cell const w(t.w && !r.planned ? std::optional(sign * *t.w) : std::nullopt);
     Cell const tau(t.tau && !r.planned ? std::optional(sign * *t.tau) : std::nullopt);
     Cell const mdb(t.mdb ? std::optional(*t.mdb * scale) : std::nullopt);

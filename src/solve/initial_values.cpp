@@ -22,6 +22,7 @@ struct Polar {
   double distance_sum = 0.0, zenith_sum = 0.0, hdist_sum = 0.0, dh_sum = 0.0;
   int distances = 0, zeniths = 0, hdists = 0, dhs = 0;
   std::complex<double> direction_sum{0.0, 0.0};
+  bool vertical = false;  // a vertical sight (Eq. M7c): it points the same way at every azimuth
   [[nodiscard]] std::optional<double> distance() const {
     if (distances) return distance_sum / distances;
     if (hdists && dhs) return std::hypot(hdist_sum / hdists, dh_sum / dhs);
@@ -38,7 +39,12 @@ struct Polar {
   [[nodiscard]] std::optional<double> direction() const {
     return std::abs(direction_sum) > 0.0 ? std::optional(std::arg(direction_sum)) : std::nullopt;
   }
-  [[nodiscard]] bool full() const { return distance() && zenith() && std::abs(direction_sum) > 0.0; }
+  /// The azimuth that places the target: its direction, or any for a vertical sight.
+  [[nodiscard]] std::optional<double> pointing() const {
+    if (auto const d = direction()) return d;
+    return vertical ? std::optional(0.0) : std::nullopt;
+  }
+  [[nodiscard]] bool full() const { return distance() && zenith() && pointing(); }
 };
 
 // The level-frame vector (Eq. M23) of a pointing at azimuth `azimuth_rad`.
@@ -187,7 +193,8 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     if (!o.polar()) continue;  // marker coordinates and tilt: not pointings
     Polar& pp = polar[o.station][o.point];
     if (o.kind == ObservationKind::distance) pp.distance_sum += o.value, ++pp.distances;
-    if (o.kind == ObservationKind::zenith) pp.zenith_sum += o.value, ++pp.zeniths;
+    if (o.kind == ObservationKind::zenith && !o.vertical) pp.zenith_sum += o.value, ++pp.zeniths;
+    if (o.vertical && o.axis == 0) pp.zenith_sum += o.as_read, ++pp.zeniths, pp.vertical = true;
     if (o.kind == ObservationKind::direction) pp.direction_sum += std::polar(1.0, o.value);
     if (o.kind == ObservationKind::hdist) pp.hdist_sum += o.value, ++pp.hdists;
     if (o.kind == ObservationKind::dh) pp.dh_sum += o.value, ++pp.dhs;
@@ -205,7 +212,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
       for (std::size_t p = 0; p < points.size(); ++p) {
         Polar const& pp = polar[s][p];
         if (!known[p] || !pp.full()) continue;
-        instrument.push_back(level_vector(*pp.distance(), *pp.direction(), *pp.zenith()));
+        instrument.push_back(level_vector(*pp.distance(), *pp.pointing(), *pp.zenith()));
         marker.push_back(*known[p]);
       }
       std::optional<Pose> fitted;
@@ -263,8 +270,8 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
       int rays = 0;
       for (std::size_t s = 0; s < stations.size(); ++s) {
         Polar const& pp = polar[s][p];
-        if (!pose[s] || !pp.direction() || !pp.zenith()) continue;
-        double const az = *pp.direction() - pose[s]->orientation_rad;
+        if (!pose[s] || !pp.pointing() || !pp.zenith()) continue;
+        double const az = *pp.pointing() - pose[s]->orientation_rad;
         Eigen::Vector3d const ray = R().transpose() * level_vector(1.0, az, *pp.zenith());
         if (pp.distance()) {
           sum += pose[s]->position_m + *pp.distance() * ray;
@@ -310,7 +317,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
       Polar const& pp = polar[s][p];
       if (known[p] && pp.full()) {
         guess.position_m =
-            *known[p] - R().transpose() * level_vector(*pp.distance(), *pp.direction(), *pp.zenith());
+            *known[p] - R().transpose() * level_vector(*pp.distance(), *pp.pointing(), *pp.zenith());
         break;
       }
     }
@@ -321,7 +328,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     out.problems.push_back({FindingKind::not_placed, Finding::Subject::point, p, {}, {}, {}, {}, {}});
     known[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
     for (std::size_t s = 0; s < stations.size(); ++s) {
-      auto const dir = polar[s][p].direction();
+      auto const dir = polar[s][p].pointing();
       if (!dir) continue;
       double const az = *dir - pose[s]->orientation_rad;
       double const zen = polar[s][p].zenith().value_or(kPi / 2);

@@ -14,7 +14,7 @@ constexpr double kPiHere = 3.141592653589793238462643383280;
 struct Row {
   std::size_t station;
   std::string point;
-  int kind;  // 0 distance, 1 direction, 2 zenith
+  int kind;  // 0 distance, 1 direction, 2 zenith, 3 and 4 a vertical sight's x and y, 5 pole: nadir
   double value;
   double sigma;
 };
@@ -36,6 +36,14 @@ IndependentSolution independent_adjustment(Survey const& survey) {
     for (auto const& p : survey.stations[s].pointings) {
       bool const face_two = p.zenith_rad && *p.zenith_rad > kPiHere;
       if (p.distance_m) rows.push_back({s, p.target, 0, *p.distance_m, *acc.distance_m});
+      if (p.zenith_rad && (*p.zenith_rad == 0.0 || *p.zenith_rad == kPiHere)) {
+        // A vertical sight: the target's offset from the plumb line, observed as zero; the row's
+        // direction has no meaning there. Value: the pole (0 zenith, 1 nadir).
+        double const nadir = *p.zenith_rad == 0.0 ? 0.0 : 1.0;
+        rows.push_back({s, p.target, 3, nadir, *acc.zenith_rad});
+        rows.push_back({s, p.target, 4, nadir, *acc.zenith_rad});
+        continue;
+      }
       if (p.direction_rad) {
         double const r = face_two ? std::fmod(*p.direction_rad + kPiHere, kTwoPi) : *p.direction_rad;
         rows.push_back({s, p.target, 1, r, *acc.direction_rad});
@@ -80,9 +88,18 @@ IndependentSolution independent_adjustment(Survey const& survey) {
       } else if (r.kind == 1) {
         f = std::atan2(d.y(), d.x()) + xx[4 * s + 3];
         diff = std::remainder(f - r.value, kTwoPi);
-      } else {
+      } else if (r.kind == 2) {
         f = std::acos(-d.z() / D);
         diff = f - r.value;
+      } else {
+        // The angle from the pole by the chord, 2·asin(|u − pole|/2), along the horizontal
+        // direction of the offset.
+        Eigen::Vector3d const unit = d / D;
+        Eigen::Vector3d const pole(0.0, 0.0, r.value == 0.0 ? -1.0 : 1.0);
+        double const theta = 2.0 * std::asin((unit - pole).norm() / 2.0);
+        double const h = std::hypot(unit.x(), unit.y());
+        f = h > 0.0 ? theta * (r.kind == 3 ? unit.x() : unit.y()) / h : 0.0;
+        diff = f;
       }
       e[static_cast<Eigen::Index>(i)] = diff / r.sigma;
     }

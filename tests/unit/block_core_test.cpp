@@ -16,6 +16,7 @@
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "leverarm/stats/testing.hpp"
+#include "support/independent_solver.hpp"
 #include "support/numdiff.hpp"
 #include "support/synthetic_network.hpp"
 #include "support/synthetic_survey.hpp"
@@ -296,6 +297,136 @@ TEST(BlockCore, TargetsArcSecondsFromTheZenithAreSolved) {
       EXPECT_LT((r.network.point_position(r.adjustment.x, p) - truth).norm(), 1e-9) << offset_arcsec;
     }
   }
+}
+
+// A zenith angle read as exactly 0 or 180° (Eq. M7c): the target is on the plumb line, its
+// direction reading means nothing. Seen from that station alone it is determined by its distance
+// and the plumb line; seen from two, the second station's rays add to it.
+TEST(BlockCore, TargetsExactlyAtTheZenithOrNadirAreSolved) {
+  for (double up : {1.0, -1.0}) {
+    for (int seen_by : {1, 2}) {
+      SCOPED_TRACE(fmt::format("{}, seen from {} station(s)", up > 0 ? "zenith" : "nadir", seen_by));
+      test::SyntheticOptions opt;
+      opt.seed = 43;
+      opt.stations = 2;
+      opt.sensors = 1;
+      test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+      Survey& s = syn.survey;
+      double const height_m = 1.5;
+      Eigen::Vector3d const truth = syn.station_truth[0] + Eigen::Vector3d(0.0, 0.0, -up * height_m);  // FRD
+      std::string const name = s.targets[0].name;
+      syn.truth[name] = truth;
+      s.targets[0].approx_m.reset();
+      for (std::size_t st = 0; st < s.stations.size(); ++st) {
+        auto& rows = s.stations[st].pointings;
+        if (st == 1 && seen_by == 1)
+          std::erase_if(rows, [&](Pointing const& row) { return row.target == name; });
+        for (Pointing& row : rows) {
+          if (row.target != name) continue;
+          Eigen::Vector3d const polar =
+              test::exact_polar(s.frame, 0.0, 0.0, syn.station_truth[st], syn.orientation_truth[st], truth);
+          row.distance_m = polar[0];
+          row.direction_rad = st == 0 ? 1.234 : polar[1];  // straight up, any reading will do
+          row.zenith_rad = st == 0 ? (up > 0 ? 0.0 : kPi) : polar[2];
+        }
+      }
+      s.options.convergence_m = 1e-10;
+      Result const r = solve_survey(s);
+      ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
+      model::Network const& net = r.network;
+      auto const p = *net.find_point(name);
+      // Exact observations: the solution is the truth to rounding (1e-9 m, as the round trips).
+      EXPECT_LT((net.point_position(r.adjustment.x, p) - truth).norm(), 1e-9);
+      // Two rows per vertical sight, no direction (M7c).
+      int vertical = 0, directions = 0;
+      for (model::Observation const& o : net.observations()) {
+        if (o.polar() && o.point == p && o.station == 0) {
+          vertical += o.vertical;
+          directions += o.kind == model::ObservationKind::direction;
+        }
+      }
+      EXPECT_EQ(vertical, 2);
+      EXPECT_EQ(directions, 0);
+      if (seen_by == 1) {
+        // Closed form: p = s + (D·f_x, D·f_y, ∓D) with f the plumb offsets, so horizontally
+        // Q_p = Q_s + D²σ_z²·I and vertically Q_p = Q_s + σ_D² (σ0 = 1; the rows to the target
+        // determine nothing else, so they add no correlation with the station).
+        Eigen::Matrix3d const Qp = r.adjustment.Q(*net.points()[p].parameter, 3);
+        Eigen::Matrix3d const Qs = r.adjustment.Q(net.stations()[0].parameter, 3);
+        double const sz = opt.sigma_angle_rad * height_m, sd = opt.sigma_distance_m;
+        // Relative to the smallest term: rounding of a well-conditioned inverse, ~1e-12.
+        constexpr double kClosedForm = 1e-9;
+        EXPECT_NEAR(Qp(0, 0) - Qs(0, 0), sz * sz, kClosedForm * sz * sz);
+        EXPECT_NEAR(Qp(1, 1) - Qs(1, 1), sz * sz, kClosedForm * sz * sz);
+        EXPECT_NEAR(Qp(2, 2) - Qs(2, 2), sd * sd, kClosedForm * sd * sd);
+      }
+    }
+  }
+}
+
+// The plumb offsets' Jacobian (Eq. M7c) against central differences, on the plumb line, near it
+// (where the series holds), and far from it (the closed form), above and below.
+TEST(BlockCore, PlumbOffsetJacobianMatchesCentralDifferences) {
+  // Step 1e-6 m on sights of about 2 m: truncation ≈ step²·|f⁽³⁾|/6 ≈ 1e-13, rounding ε/step ≈ 1e-10.
+  constexpr double kJacobianTol = 1e-8;
+  constexpr double kStep = 1e-6;
+  for (bool up : {true, false}) {
+    for (double t : {0.0, 1e-6, 3e-3, 0.0099, 0.0101, 0.3, 2.0}) {
+      double const w = 1.7;
+      Eigen::Vector3d const d(0.6 * t * w, -0.8 * t * w, up ? -w : w);
+      for (int axis = 0; axis < 2; ++axis) {
+        model::Linearized const f = model::plumb_offset(d, up, axis);
+        Eigen::RowVector3d numeric;
+        for (int k = 0; k < 3; ++k) {
+          Eigen::Vector3d dp = d, dm = d;
+          dp[k] += kStep;
+          dm[k] -= kStep;
+          numeric[k] = (model::plumb_offset(dp, up, axis).value - model::plumb_offset(dm, up, axis).value) /
+                       (2.0 * kStep);
+        }
+        EXPECT_LT((numeric - f.J_value_d).cwiseAbs().maxCoeff(), kJacobianTol)
+            << "t " << t << " axis " << axis;
+        // The value is the angle from the pole, atan(t), along the offset's horizontal direction.
+        EXPECT_NEAR(f.value, (axis == 0 ? 0.6 : -0.8) * std::atan(t), 1e-15) << t;
+      }
+    }
+  }
+}
+
+// A noisy survey with a vertical sight, against the independent solver (its own equations,
+// numeric Jacobians, QR): the same minimum.
+TEST(BlockCore, VerticalSightEqualsIndependentSolver) {
+  test::SyntheticOptions opt;
+  opt.seed = 44;
+  opt.stations = 2;
+  opt.sensors = 1;
+  test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+  Survey& s = syn.survey;
+  std::string const name = s.targets[0].name;
+  Eigen::Vector3d const truth = syn.station_truth[0] + Eigen::Vector3d(0.0, 0.0, -1.2);
+  s.targets[0].approx_m = truth + Eigen::Vector3d(0.01, -0.02, 0.01);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (std::size_t st = 0; st < s.stations.size(); ++st) {
+    for (Pointing& row : s.stations[st].pointings) {
+      if (row.target != name) continue;
+      Eigen::Vector3d const polar =
+          test::exact_polar(s.frame, 0.0, 0.0, syn.station_truth[st], syn.orientation_truth[st], truth);
+      row.distance_m = polar[0] + opt.sigma_distance_m * noise(rng);
+      row.direction_rad = polar[1] + opt.sigma_angle_rad * noise(rng);
+      row.zenith_rad = st == 0 ? 0.0 : polar[2] + opt.sigma_angle_rad * noise(rng);
+    }
+  }
+  s.options.convergence_m = 1e-10;
+  Result const r = solve_survey(s);
+  ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
+  test::IndependentSolution const ind = test::independent_adjustment(s);
+  ASSERT_TRUE(ind.converged);
+  // As in the seed paper's comparison: both minimize the same Σ p v², to 1e-8 m.
+  constexpr double kSolverAgreement_m = 1e-8;
+  auto const p = *r.network.find_point(name);
+  EXPECT_LT((r.network.point_position(r.adjustment.x, p) - ind.targets.at(name)).norm(), kSolverAgreement_m);
+  EXPECT_NEAR(r.adjustment.vtpv, ind.vtpv, 1e-6 * ind.vtpv);
 }
 
 // hdist and dh (Eqs. M7a, M7b): their Jacobians against central differences, and a survey that

@@ -88,7 +88,7 @@ TEST(Reader, OutOfRangeAnglesAreRejected) {
   std::string text = kMinimal;
   text.replace(text.find("100.0, 105.0"), 12, "100.0, 400.0");
   InputError const e = parse_error(text);
-  EXPECT_NE(e.message().find("zenith angle 400.0 is outside (0, 400) gon"), std::string::npos) << e.what();
+  EXPECT_NE(e.message().find("zenith angle 400.0 is outside [0, 400) gon"), std::string::npos) << e.what();
   EXPECT_EQ(e.where().line, 16);
 }
 

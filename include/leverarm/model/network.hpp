@@ -32,14 +32,18 @@ struct Observation {
   ObservationKind kind = ObservationKind::distance;
   std::size_t station = 0;  ///< polar kinds: index into Network::stations
   std::size_t point = 0;    ///< polar and coordinate kinds: index into Network::points
-  int axis = 0;             ///< coordinate: 0 x, 1 y, 2 z; tilt: 0 roll, 1 pitch
+  int axis = 0;             ///< coordinate: 0 x, 1 y, 2 z; tilt: 0 roll, 1 pitch; vertical: 0 x, 1 y
   double value = 0.0;       ///< reduced to face one (Eq. M8), prism constant applied (Eq. M9)
   double as_read = 0.0;     ///< the value as written in the file (SI)
   bool face_two = false;
-  double sigma_base = 0.0;       ///< a priori σ without centring [m or rad] (Eq. M10)
-  double sigma_angle_rad = 0.0;  ///< dh only: a zenith σ whose effect H·σ_z adds (Eq. M10b)
-  double centering_m = 0.0;      ///< target-centring σ, turned into an angle at the sight length
-  std::size_t block = 0;         ///< index of its observation block
+  /// A zenith angle read as exactly 0 or 180°: one of two rows, the level x (axis 0) or y
+  /// (axis 1) component of the target's offset from the plumb line, observed as 0 (Eq. M7c).
+  bool vertical = false;
+  bool direction_unused = false;  ///< vertical, axis 0: its row's direction is not adjusted (M7c)
+  double sigma_base = 0.0;        ///< a priori σ without centring [m or rad] (Eq. M10)
+  double sigma_angle_rad = 0.0;   ///< dh only: a zenith σ whose effect H·σ_z adds (Eq. M10b)
+  double centering_m = 0.0;       ///< target-centring σ, turned into an angle at the sight length
+  std::size_t block = 0;          ///< index of its observation block
   SourceLocation where;
   [[nodiscard]] bool polar() const { return polar_kind(kind) != nullptr; }
   [[nodiscard]] bool angular() const { return model::angular(kind); }

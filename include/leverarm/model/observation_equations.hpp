@@ -22,6 +22,10 @@ struct Linearized {
 [[nodiscard]] Linearized azimuth(Eigen::Vector3d const& d_level);
 /// Zenith angle of d in [0, π] rad, 0 straight up (Eq. M7). Gradient zero when d is vertical.
 [[nodiscard]] Linearized zenith_angle(Eigen::Vector3d const& d_level);
+/// One level-frame component (`axis` 0 x, 1 y) of a vertical sight's offset from the plumb line
+/// through the instrument, as the angle seen from the pole (`up`: the zenith, else the nadir):
+/// θ·d_axis/h with θ the angle between d and the pole, in rad (Eq. M7c). Smooth at h = 0.
+[[nodiscard]] Linearized plumb_offset(Eigen::Vector3d const& d_level, bool up, int axis);
 /// Horizontal distance sqrt(d_x² + d_y²) in metres (Eq. M7a). Gradient zero when d is vertical.
 [[nodiscard]] Linearized horizontal_distance(Eigen::Vector3d const& d_level);
 /// Height of the target above the instrument's trunnion axis, −d_z, in metres (Eq. M7b).

@@ -32,8 +32,9 @@ struct PolarKind {
   char const* name;       ///< as in the JSON `kind`
   bool angular;           ///< value in radians (residuals wrapped into (−π, π], Eq. M15)
   bool uses_orientation;  ///< f = g(d) + ω (directions): ∂f/∂ω = 1 (Eq. M11)
-  /// f(d) and ∂f/∂d, d the level-frame sight [m].
-  Linearized (*evaluate)(Eigen::Vector3d const& d_level);
+  /// f(d) and ∂f/∂d of observation `o`, d the level-frame sight [m] (a zenith angle at a
+  /// vertical sight is the offset from the plumb line, Eq. M7c).
+  Linearized (*evaluate)(Observation const& o, Eigen::Vector3d const& d_level);
   /// The a priori variance of observation `o` at sight d (Eq. M10): its base σ (instrument or
   /// per-row, without centring) and the effect of the target centring `o.centering_m`.
   double (*variance)(Observation const& o, Eigen::Vector3d const& d_level);

@@ -25,7 +25,9 @@ double variance(Observation const& o, Eigen::Vector3d const& d) {
   return v;
 }
 }  // namespace
-PolarKind const kDirection{"direction", true, true, &azimuth, &variance};
+PolarKind const kDirection{"direction", true, true,
+                           [](Observation const&, Eigen::Vector3d const& d) { return azimuth(d); },
+                           &variance};
 }  // namespace kinds
 
 }  // namespace leverarm::model

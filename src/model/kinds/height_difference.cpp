@@ -24,7 +24,9 @@ double variance(Observation const& o, Eigen::Vector3d const& d) {
   return o.sigma_base * o.sigma_base + o.sigma_angle_rad * o.sigma_angle_rad * h * h;
 }
 }  // namespace
-PolarKind const kHeightDifference{"dh", false, false, &height_difference, &variance};
+PolarKind const kHeightDifference{
+    "dh", false, false, [](Observation const&, Eigen::Vector3d const& d) { return height_difference(d); },
+    &variance};
 }  // namespace kinds
 
 }  // namespace leverarm::model

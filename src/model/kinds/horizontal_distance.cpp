@@ -16,7 +16,9 @@ Linearized horizontal_distance(Eigen::Vector3d const& d_level) {
 
 namespace kinds {
 // Eq. M10a: σ_H² = σ_base² + c², as for a slant distance: the centring acts in the horizontal.
-PolarKind const kHorizontalDistance{"hdist", false, false, &horizontal_distance, &distance_variance};
+PolarKind const kHorizontalDistance{
+    "hdist", false, false,
+    [](Observation const&, Eigen::Vector3d const& d) { return horizontal_distance(d); }, &distance_variance};
 }  // namespace kinds
 
 }  // namespace leverarm::model

@@ -18,7 +18,9 @@ namespace kinds {
 double distance_variance(Observation const& o, Eigen::Vector3d const&) {
   return o.sigma_base * o.sigma_base + o.centering_m * o.centering_m;
 }
-PolarKind const kSlantDistance{"distance", false, false, &slant_distance, &distance_variance};
+PolarKind const kSlantDistance{"distance", false, false,
+                               [](Observation const&, Eigen::Vector3d const& d) { return slant_distance(d); },
+                               &distance_variance};
 }  // namespace kinds
 
 }  // namespace leverarm::model
