@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <exception>
+#include <future>
 #include <map>
 #include <thread>
 
@@ -643,6 +644,14 @@ Result run(Survey survey_in, bool plan) {
   }
 
   solve::Adjustment const& a = result.adjustment;
+  // The variance components (M46) read only the model and the final adjustment, as the tests
+  // and the diagnosis do: they run on a second core meanwhile, and their findings join after.
+  std::future<std::vector<stats::VarianceComponent>> components;
+  if (a.dof > 0 && !plan) {
+    components = std::async(std::launch::async, [&network = result.network, &a, &solve_opts, &options] {
+      return stats::variance_components(network, a, solve_opts, options.alpha_global);
+    });
+  }
   if (!plan) {
     result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);
     result.global = stats::global_test(a.vtpv, a.dof, options.alpha_global);
@@ -669,9 +678,8 @@ Result run(Survey survey_in, bool plan) {
                 {"change", result.robust.steps.empty() ? 0.0 : result.robust.steps.back().max_factor_change}};
     result.findings.push_back(std::move(f));
   }
-  if (a.dof > 0 && !plan) {
-    result.variance_components =
-        stats::variance_components(result.network, a, solve_opts, options.alpha_global);
+  if (components.valid()) {
+    result.variance_components = components.get();
     realism_findings(result, options.alpha_global);
   }
   std::stable_sort(result.findings.begin(), result.findings.end(),

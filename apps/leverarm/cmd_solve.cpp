@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <functional>
+#include <future>
 #include <iostream>
 #include <optional>
 #include <vector>
@@ -219,8 +220,12 @@ int run_solve(SolveArgs const& args) {
   survey.candidates.reset();
   Result const result = args.plan ? plan_survey(std::move(survey)) : solve_survey(std::move(survey));
 
-  std::string report = report::text_report(result);
-  if (suggestion) report += report::suggestion_report(*suggestion);
+  // The text report is formed on a second core while the JSON is written (both only read).
+  std::future<std::string> text = std::async(std::launch::async, [&] {
+    std::string out = report::text_report(result);
+    if (suggestion) out += report::suggestion_report(*suggestion);
+    return out;
+  });
   bool const json_to_stdout = json_file && json_file->standard_output();
   if (json_file) {
     // Written as it is formed: a large survey's JSON is never held whole (docs/performance.md).
@@ -231,6 +236,7 @@ int run_solve(SolveArgs const& args) {
   if (html_file)
     html_file->write(report::html_report(result, {input.name, io::sha256_hex(input.text), report_date()},
                                          suggestion ? &*suggestion : nullptr));
+  std::string const report = text.get();
   if (!args.quiet) {
     std::ostream& out = json_to_stdout ? std::cerr : std::cout;
     out << report << std::flush;

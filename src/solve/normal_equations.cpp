@@ -503,6 +503,11 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
     Qps_[e] = -K_[e] * Q_loc;
     Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();
   }
+  if (network.parameter_count() <= kDenseCovarianceUpTo) {
+    std::vector<std::size_t> all(parameter_blocks_.size());
+    for (std::size_t b = 0; b < all.size(); ++b) all[b] = b;
+    whole_ = rows_from_factors(all);  // blocks are laid out in parameter order (Eq. M12)
+  }
 }
 
 Eigen::MatrixXd Covariance::reduced_row(std::size_t q) const {
@@ -521,6 +526,11 @@ Eigen::MatrixXd Covariance::reduced_row(std::size_t q) const {
 }
 
 Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
+  if (whole_.size() != 0) {
+    return whole_.block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
+                        static_cast<Eigen::Index>(parameter_blocks_[b].offset), parameter_blocks_[a].dim,
+                        parameter_blocks_[b].dim);
+  }
   auto const& oa = elimination_->reduced_offset[a];
   auto const& ob = elimination_->reduced_offset[b];
   int const da = parameter_blocks_[a].dim, db = parameter_blocks_[b].dim;
@@ -556,6 +566,15 @@ Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
   return out;
 }
 
+double Covariance::quadratic(std::size_t a, Eigen::Ref<Eigen::VectorXd const> const& g_a, std::size_t b,
+                             Eigen::Ref<Eigen::VectorXd const> const& g_b) const {
+  if (whole_.size() == 0) return g_a.dot(block(a, b) * g_b);
+  return g_a.dot(whole_.block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
+                              static_cast<Eigen::Index>(parameter_blocks_[b].offset),
+                              parameter_blocks_[a].dim, parameter_blocks_[b].dim) *
+                 g_b);
+}
+
 Eigen::MatrixXd Covariance::of_parameters(std::size_t first, std::size_t count) const {
   std::size_t b = 0;
   while (b + 1 < parameter_blocks_.size() && parameter_blocks_[b + 1].offset <= first) ++b;
@@ -573,6 +592,25 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
   std::uint32_t const k = block_of_row_[i];
   auto const& ob = blocks_[k];
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
+  if (whole_.size() != 0) {
+    double q = 0.0;
+    for (int t = 0; t < ob.touched; ++t) {
+      auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
+      auto const& pt = parameter_blocks_[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+      for (int u = 0; u < ob.touched; ++u) {
+        auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
+        auto const& pu = parameter_blocks_[ob.parameter_blocks[static_cast<std::size_t>(u)]];
+        for (Eigen::Index a = 0; a < pt.dim; ++a) {
+          double const ja = Jt(r, a);
+          for (Eigen::Index b = 0; b < pu.dim; ++b)
+            q += ja *
+                 whole_(static_cast<Eigen::Index>(pt.offset) + a, static_cast<Eigen::Index>(pu.offset) + b) *
+                 Ju(r, b);
+        }
+      }
+    }
+    return q;
+  }
   int e = -1;
   for (int t = 0; t < ob.touched; ++t) {
     int const idx = elimination_->eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
@@ -611,6 +649,20 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
 }
 
 Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) const {
+  if (whole_.size() == 0) return rows_from_factors(blocks);
+  Eigen::Index rows = 0;
+  for (std::size_t q : blocks) rows += parameter_blocks_[q].dim;
+  Eigen::MatrixXd out(rows, whole_.cols());
+  rows = 0;
+  for (std::size_t q : blocks) {
+    out.middleRows(rows, parameter_blocks_[q].dim) =
+        whole_.middleRows(static_cast<Eigen::Index>(parameter_blocks_[q].offset), parameter_blocks_[q].dim);
+    rows += parameter_blocks_[q].dim;
+  }
+  return out;
+}
+
+Eigen::MatrixXd Covariance::rows_from_factors(std::vector<std::size_t> const& blocks) const {
   std::size_t u = 0;
   for (auto const& pb : parameter_blocks_) u += static_cast<std::size_t>(pb.dim);
   // Row offset of each requested block in the stack.
@@ -659,6 +711,7 @@ Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) cons
 }
 
 Eigen::MatrixXd Covariance::dense() const {
+  if (whole_.size() != 0) return whole_;
   std::size_t u = 0;
   for (auto const& pb : parameter_blocks_) u += static_cast<std::size_t>(pb.dim);
   Eigen::MatrixXd Q(static_cast<Eigen::Index>(u), static_cast<Eigen::Index>(u));

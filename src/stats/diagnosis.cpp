@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include "leverarm/core/error.hpp"
 
@@ -38,8 +37,7 @@ ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjus
   LEVERARM_ASSERT(adj.summary.usable() && adj.covariance && adj.linearization,
                   "an extension test needs a usable adjustment");
   model::Linearization const& lin = *adj.linearization;
-  // g = Σ p_i c_i a_iᵀ, per parameter block (Eq. M49).
-  std::map<std::uint32_t, Eigen::VectorXd> g;
+  // g = Σ p_i c_i a_iᵀ, per parameter block (Eq. M49), in the order the blocks are met.
   double cPc = 0.0, cPv = 0.0;
   for (auto const& [i, c] : extension) {
     auto const ii = static_cast<Eigen::Index>(i);
@@ -53,16 +51,18 @@ ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjus
     auto const r = static_cast<Eigen::Index>(i - block.first_row);
     for (int t = 0; t < block.touched; ++t) {
       std::uint32_t const b = block.parameter_blocks[static_cast<std::size_t>(t)];
-      auto& gb = g[b];
-      if (gb.size() == 0) gb = Eigen::VectorXd::Zero(network.parameter_blocks()[b].dim);
-      gb += p * c * lin.J[o.block][static_cast<std::size_t>(t)].row(r).transpose();
+      auto it = std::find_if(g_.begin(), g_.end(), [b](auto const& entry) { return entry.first == b; });
+      if (it == g_.end()) {
+        g_.emplace_back(b, Eigen::VectorXd::Zero(network.parameter_blocks()[b].dim));
+        it = g_.end() - 1;
+      }
+      it->second += p * c * lin.J[o.block][static_cast<std::size_t>(t)].row(r).transpose();
     }
   }
-  g_.assign(g.begin(), g.end());
   // gᵀQg from the Q blocks between the touched parameter blocks only.
   double gQg = 0.0;
   for (auto const& [a, ga] : g_) {
-    for (auto const& [b, gb] : g_) gQg += ga.dot(adj.covariance->block(a, b) * gb);
+    for (auto const& [b, gb] : g_) gQg += adj.covariance->quadratic(a, ga, b, gb);
   }
   n_ = cPc - gQg;  // cᵀPQvvPc, Eq. M49
   if (cPc > 0.0 && n_ > kNotEstimable * cPc) {

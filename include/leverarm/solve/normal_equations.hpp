@@ -107,8 +107,14 @@ inline constexpr double kPointRankTolerance = 1e-12;
 /// ≈ ε·cond² ≤ 1e-10 relative; a worse one by the QR of all its columns (Eq. M18a).
 inline constexpr double kExplicitSchurCondition = 1e3;
 
+/// Up to this many parameters the whole Qxx is formed once (at most 2 MB): the statistics' many
+/// small queries (a lever-arm survey asks thousands) then read it instead of recombining the
+/// factors each time, which costs more in bookkeeping than in arithmetic at these sizes.
+inline constexpr std::size_t kDenseCovarianceUpTo = 512;
+
 /// The parameters' cofactor matrix Qxx = N⁻¹ at the solution (Eq. M21), held as the reduced
-/// inverse and the point factors; blocks are formed when asked for (Eqs. M21a–M21c).
+/// inverse and the point factors; blocks are formed when asked for (Eqs. M21a–M21c), or read
+/// from the whole Qxx for a small problem (kDenseCovarianceUpTo).
 class Covariance {
  public:
   Covariance(model::Network const& network, std::shared_ptr<Elimination const> elimination,
@@ -119,6 +125,9 @@ class Covariance {
 
   /// Q between two parameter blocks (dim_a × dim_b).
   [[nodiscard]] Eigen::MatrixXd block(std::size_t a, std::size_t b) const;
+  /// g_aᵀ Q(a, b) g_b for vectors over two parameter blocks.
+  [[nodiscard]] double quadratic(std::size_t a, Eigen::Ref<Eigen::VectorXd const> const& g_a, std::size_t b,
+                                 Eigen::Ref<Eigen::VectorXd const> const& g_b) const;
   /// Q of `count` consecutive parameters from `first`, all in one parameter block.
   [[nodiscard]] Eigen::MatrixXd of_parameters(std::size_t first, std::size_t count) const;
   /// a_i Qxx a_iᵀ: the cofactor of the adjusted observation i (Eq. M29).
@@ -134,6 +143,8 @@ class Covariance {
  private:
   // Q(q, :) over the reduced parameters (dim_q × m).
   [[nodiscard]] Eigen::MatrixXd reduced_row(std::size_t q) const;
+  // rows_of from the reduced inverse and the point factors (Eqs. M21b, M21c).
+  [[nodiscard]] Eigen::MatrixXd rows_from_factors(std::vector<std::size_t> const& blocks) const;
   // The network's structure, copied: a Covariance outlives moves of the Network it came from.
   std::vector<model::ParameterBlock> parameter_blocks_;
   std::vector<model::ObservationBlock> blocks_;
@@ -144,6 +155,7 @@ class Covariance {
   std::vector<Eigen::MatrixXd> K_;    // R⁺ R_ps per eliminated point (3 × local_dim)
   std::vector<Eigen::Matrix3d> own_;  // R⁺ R⁺ᵀ per eliminated point
   std::vector<Eigen::MatrixXd> Qps_;  // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
+  Eigen::MatrixXd whole_;             // all of Qxx when formed (kDenseCovarianceUpTo), else empty
 };
 
 }  // namespace leverarm::solve
