@@ -87,6 +87,10 @@ constexpr std::size_t kSensorBatch = 16;
 // than a nanometre: far below any printed digit, far above rounding in Q a_iᵀ.
 constexpr double kUncontrolledShift_m = 1e-9;
 
+// From this many observations the variance components run beside the tests (measured: the seed
+// paper's 57 took 248 µs a solve with a thread, 220 µs without; 7 500 gain ~15 %).
+constexpr std::size_t kParallelComponentsFrom = 1000;
+
 void compute_sensors(Result& result) {
   model::Network const& net = result.network;
   solve::Adjustment const& adj = result.adjustment;
@@ -134,54 +138,84 @@ void compute_sensors(Result& result) {
   // Each batch writes only its own sensors' results, from its own rows of Q: the batches run on
   // the machine's cores, with the same numbers for any number of them.
   auto one_batch = [&](std::vector<std::size_t> const& batch) {
+    auto const n = static_cast<Eigen::Index>(batch.size());
     std::vector<std::size_t> blocks;
     blocks.reserve(batch.size());
     for (std::size_t k : batch) blocks.push_back(*net.points()[result.sensors[k].point].parameter_block);
-    Eigen::MatrixXd const Q_batch = adj.covariance->rows_of(blocks);  // Q(q, :) of each sensor, stacked
-    std::vector<double> largest2(batch.size(), -1.0);                 // squared lengths
-    // Per observation block, Q(q, :) a_iᵀ of its rows at once: Σ_k Q(q, block k) J_kᵀ.
-    Eigen::MatrixXd moved(Q_batch.rows(), model::kMaxBlockRows);
-    for (std::size_t ob = 0; ob < net.blocks().size(); ++ob) {
-      auto const& block = net.blocks()[ob];
-      auto const& J = adj.linearization->J[ob];
-      bool needed = false;
-      for (int r = 0; r < block.rows; ++r) {
-        auto const& t = result.tests[block.first_row + static_cast<std::size_t>(r)];
-        needed = needed || t.control == stats::Control::uncontrolled || t.mdb;
+    // Q(q, :) of each sensor, stacked component by component (all x rows, then y, then z), so
+    // that the squared lengths of a shift are three contiguous vectors' squares.
+    Eigen::MatrixXd Q_batch(3 * n, static_cast<Eigen::Index>(net.parameter_count()));
+    {
+      Eigen::MatrixXd const stacked = adj.covariance->rows_of(blocks);
+      for (Eigen::Index b = 0; b < n; ++b)
+        for (Eigen::Index c = 0; c < 3; ++c) Q_batch.row(c * n + b) = stacked.row(3 * b + c);
+    }
+    std::vector<double> largest2(batch.size(), -1.0);  // squared lengths
+    Eigen::VectorXd length2(n);
+    // Consecutive observation blocks that touch the same parameter blocks (a pointing's distance,
+    // direction and zenith angle) are moved together: Σ_k Q(q, block k) J_kᵀ for all their rows.
+    constexpr int kGroupRows = 8;
+    Eigen::MatrixXd moved(Q_batch.rows(), kGroupRows);
+    std::array<Eigen::Matrix<double, kGroupRows, model::kMaxBlockDim>, model::kMaxTouched> coef;
+    std::array<std::size_t, kGroupRows> row_of{};
+    auto const same_blocks = [&](model::ObservationBlock const& a, model::ObservationBlock const& b) {
+      return a.touched == b.touched && a.parameter_blocks == b.parameter_blocks;
+    };
+    for (std::size_t ob = 0; ob < net.blocks().size();) {
+      auto const& first = net.blocks()[ob];
+      int rows = 0;
+      std::size_t next = ob;
+      for (; next < net.blocks().size() && same_blocks(net.blocks()[next], first) &&
+             rows + net.blocks()[next].rows <= kGroupRows;
+           ++next) {
+        auto const& block = net.blocks()[next];
+        for (int r = 0; r < block.rows; ++r) {
+          std::size_t const i = block.first_row + static_cast<std::size_t>(r);
+          auto const& t = result.tests[i];
+          if (t.control != stats::Control::uncontrolled && !t.mdb) continue;
+          for (int k = 0; k < block.touched; ++k) {
+            auto const& Jk = adj.linearization->J[next][static_cast<std::size_t>(k)];
+            coef[static_cast<std::size_t>(k)].row(rows).head(Jk.cols()) = Jk.row(r);
+          }
+          row_of[static_cast<std::size_t>(rows++)] = i;
+        }
       }
-      if (!needed) continue;
-      auto G = moved.leftCols(block.rows);
+      ob = next;
+      if (rows == 0) continue;
+      auto G = moved.leftCols(rows);
       G.setZero();
-      for (int k = 0; k < block.touched; ++k) {  // column axpys: contiguous, vectorized
-        auto const& pb = net.parameter_blocks()[block.parameter_blocks[static_cast<std::size_t>(k)]];
-        auto const& Jk = J[static_cast<std::size_t>(k)];
+      for (int k = 0; k < first.touched; ++k) {  // column axpys: contiguous, vectorized
+        auto const& pb = net.parameter_blocks()[first.parameter_blocks[static_cast<std::size_t>(k)]];
         std::array<std::ptrdiff_t, model::kMaxBlockDim> cols{};
         for (int c = 0; c < pb.dim; ++c)
           cols[static_cast<std::size_t>(c)] = static_cast<std::ptrdiff_t>(pb.offset) + c;
+        auto const& C = coef[static_cast<std::size_t>(k)];
         solve::add_column_combination({Q_batch.data(), Q_batch.rows(), Q_batch.rows()}, cols.data(), pb.dim,
-                                      Jk.data(), 1, Jk.rows(), block.rows, G.data(), moved.rows());
+                                      C.data(), 1, C.rows(), rows, G.data(), moved.rows());
       }
-      for (int r = 0; r < block.rows; ++r) {
-        std::size_t const i = block.first_row + static_cast<std::size_t>(r);
+      for (int r = 0; r < rows; ++r) {
+        std::size_t const i = row_of[static_cast<std::size_t>(r)];
         auto const& t = result.tests[i];
-        if (t.control != stats::Control::uncontrolled && !t.mdb) continue;
         auto const ii = static_cast<Eigen::Index>(i);
         // The rotation to the IMU frame keeps lengths: the largest shift is found in the marker
         // frame, and only the winner is rotated.
         bool const uncontrolled = t.control == stats::Control::uncontrolled;
         double const scale = adj.weight[ii] * (uncontrolled ? adj.sigma[ii] : *t.mdb);
-        for (std::size_t b = 0; b < batch.size(); ++b) {
-          auto const g = G.col(r).segment<3>(static_cast<Eigen::Index>(3 * b));
-          double const length2 = g.squaredNorm() * scale * scale;
+        auto const g = G.col(r);
+        length2 =
+            (g.head(n).array().square() + g.segment(n, n).array().square() + g.tail(n).array().square()) *
+            (scale * scale);
+        for (Eigen::Index b = 0; b < n; ++b) {
           if (uncontrolled) {
-            if (length2 > kUncontrolledShift_m * kUncontrolledShift_m)
-              result.sensors[batch[b]].uncontrolled_observations.push_back(i);
+            if (length2[b] > kUncontrolledShift_m * kUncontrolledShift_m)
+              result.sensors[batch[static_cast<std::size_t>(b)]].uncontrolled_observations.push_back(i);
             continue;
           }
-          if (length2 > largest2[b]) {
-            SensorResult& s = result.sensors[batch[b]];
-            largest2[b] = length2;
-            s.mdb_effect_imu_m = (result.imu_R_marker * g * scale).cwiseAbs();
+          if (length2[b] > largest2[static_cast<std::size_t>(b)]) {
+            SensorResult& s = result.sensors[batch[static_cast<std::size_t>(b)]];
+            largest2[static_cast<std::size_t>(b)] = length2[b];
+            Eigen::Vector3d const shift(g[b], g[n + b], g[2 * n + b]);
+            s.mdb_effect_imu_m = (result.imu_R_marker * shift * scale).cwiseAbs();
             s.mdb_effect_observation = i;
           }
         }
@@ -645,12 +679,15 @@ Result run(Survey survey_in, bool plan) {
 
   solve::Adjustment const& a = result.adjustment;
   // The variance components (M46) read only the model and the final adjustment, as the tests
-  // and the diagnosis do: they run on a second core meanwhile, and their findings join after.
+  // and the diagnosis do: in a large survey they run on a second core meanwhile, and their
+  // findings join after. A thread's start costs more than it saves below kParallelComponentsFrom.
   std::future<std::vector<stats::VarianceComponent>> components;
   if (a.dof > 0 && !plan) {
-    components = std::async(std::launch::async, [&network = result.network, &a, &solve_opts, &options] {
-      return stats::variance_components(network, a, solve_opts, options.alpha_global);
-    });
+    bool const parallel = result.network.observations().size() >= kParallelComponentsFrom;
+    components = std::async(parallel ? std::launch::async : std::launch::deferred,
+                            [&network = result.network, &a, &solve_opts, &options] {
+                              return stats::variance_components(network, a, solve_opts, options.alpha_global);
+                            });
   }
   if (!plan) {
     result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);

@@ -503,11 +503,17 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
     Qps_[e] = -K_[e] * Q_loc;
     Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();
   }
-  if (network.parameter_count() <= kDenseCovarianceUpTo) {
+  small_ = network.parameter_count() <= kDenseCovarianceUpTo;
+}
+
+Eigen::MatrixXd const* Covariance::whole() const {
+  if (!small_) return nullptr;
+  std::call_once(whole_once_, [this] {
     std::vector<std::size_t> all(parameter_blocks_.size());
     for (std::size_t b = 0; b < all.size(); ++b) all[b] = b;
     whole_ = rows_from_factors(all);  // blocks are laid out in parameter order (Eq. M12)
-  }
+  });
+  return &whole_;
 }
 
 Eigen::MatrixXd Covariance::reduced_row(std::size_t q) const {
@@ -526,10 +532,10 @@ Eigen::MatrixXd Covariance::reduced_row(std::size_t q) const {
 }
 
 Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
-  if (whole_.size() != 0) {
-    return whole_.block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
-                        static_cast<Eigen::Index>(parameter_blocks_[b].offset), parameter_blocks_[a].dim,
-                        parameter_blocks_[b].dim);
+  if (Eigen::MatrixXd const* Q = whole()) {
+    return Q->block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
+                    static_cast<Eigen::Index>(parameter_blocks_[b].offset), parameter_blocks_[a].dim,
+                    parameter_blocks_[b].dim);
   }
   auto const& oa = elimination_->reduced_offset[a];
   auto const& ob = elimination_->reduced_offset[b];
@@ -568,10 +574,11 @@ Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
 
 double Covariance::quadratic(std::size_t a, Eigen::Ref<Eigen::VectorXd const> const& g_a, std::size_t b,
                              Eigen::Ref<Eigen::VectorXd const> const& g_b) const {
-  if (whole_.size() == 0) return g_a.dot(block(a, b) * g_b);
-  return g_a.dot(whole_.block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
-                              static_cast<Eigen::Index>(parameter_blocks_[b].offset),
-                              parameter_blocks_[a].dim, parameter_blocks_[b].dim) *
+  Eigen::MatrixXd const* Q = whole();
+  if (!Q) return g_a.dot(block(a, b) * g_b);
+  return g_a.dot(Q->block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
+                          static_cast<Eigen::Index>(parameter_blocks_[b].offset), parameter_blocks_[a].dim,
+                          parameter_blocks_[b].dim) *
                  g_b);
 }
 
@@ -592,7 +599,7 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
   std::uint32_t const k = block_of_row_[i];
   auto const& ob = blocks_[k];
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
-  if (whole_.size() != 0) {
+  if (Eigen::MatrixXd const* Q = whole()) {
     double q = 0.0;
     for (int t = 0; t < ob.touched; ++t) {
       auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
@@ -604,7 +611,7 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
           double const ja = Jt(r, a);
           for (Eigen::Index b = 0; b < pu.dim; ++b)
             q += ja *
-                 whole_(static_cast<Eigen::Index>(pt.offset) + a, static_cast<Eigen::Index>(pu.offset) + b) *
+                 (*Q)(static_cast<Eigen::Index>(pt.offset) + a, static_cast<Eigen::Index>(pu.offset) + b) *
                  Ju(r, b);
         }
       }
@@ -649,14 +656,15 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
 }
 
 Eigen::MatrixXd Covariance::rows_of(std::vector<std::size_t> const& blocks) const {
-  if (whole_.size() == 0) return rows_from_factors(blocks);
+  Eigen::MatrixXd const* Q = whole();
+  if (!Q) return rows_from_factors(blocks);
   Eigen::Index rows = 0;
   for (std::size_t q : blocks) rows += parameter_blocks_[q].dim;
-  Eigen::MatrixXd out(rows, whole_.cols());
+  Eigen::MatrixXd out(rows, Q->cols());
   rows = 0;
   for (std::size_t q : blocks) {
     out.middleRows(rows, parameter_blocks_[q].dim) =
-        whole_.middleRows(static_cast<Eigen::Index>(parameter_blocks_[q].offset), parameter_blocks_[q].dim);
+        Q->middleRows(static_cast<Eigen::Index>(parameter_blocks_[q].offset), parameter_blocks_[q].dim);
     rows += parameter_blocks_[q].dim;
   }
   return out;
@@ -711,7 +719,7 @@ Eigen::MatrixXd Covariance::rows_from_factors(std::vector<std::size_t> const& bl
 }
 
 Eigen::MatrixXd Covariance::dense() const {
-  if (whole_.size() != 0) return whole_;
+  if (Eigen::MatrixXd const* Q = whole()) return *Q;
   std::size_t u = 0;
   for (auto const& pb : parameter_blocks_) u += static_cast<std::size_t>(pb.dim);
   Eigen::MatrixXd Q(static_cast<Eigen::Index>(u), static_cast<Eigen::Index>(u));

@@ -427,8 +427,15 @@ TEST(Determinism, SameInputSameBytesForAnyThreadCount) {
       first_report = r.out;
       continue;
     }
-    EXPECT_EQ(slurp(json), first_json) << threads;
-    EXPECT_EQ(r.out, first_report) << threads;
+    // Not EXPECT_EQ: gtest's diff of two multi-megabyte strings needs memory quadratic in them.
+    auto const first_difference = [](std::string const& a, std::string const& b) {
+      return std::mismatch(a.begin(), a.end(), b.begin(), b.end()).first - a.begin();
+    };
+    std::string const json_text = slurp(json);
+    EXPECT_TRUE(json_text == first_json) << threads << ": the JSON differs from the first run's at byte "
+                                         << first_difference(json_text, first_json);
+    EXPECT_TRUE(r.out == first_report) << threads << ": the report differs from the first run's at byte "
+                                       << first_difference(r.out, first_report);
   }
 }
 

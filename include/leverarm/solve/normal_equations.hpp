@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -107,10 +108,12 @@ inline constexpr double kPointRankTolerance = 1e-12;
 /// ≈ ε·cond² ≤ 1e-10 relative; a worse one by the QR of all its columns (Eq. M18a).
 inline constexpr double kExplicitSchurCondition = 1e3;
 
-/// Up to this many parameters the whole Qxx is formed once (at most 2 MB): the statistics' many
-/// small queries (a lever-arm survey asks thousands) then read it instead of recombining the
-/// factors each time, which costs more in bookkeeping than in arithmetic at these sizes.
-inline constexpr std::size_t kDenseCovarianceUpTo = 512;
+/// Up to this many parameters the whole Qxx is formed (at most 32 KB) on the first query: the
+/// statistics' many small queries (a lever-arm survey asks thousands) then read it instead of
+/// recombining the factors each time, which costs more in bookkeeping than in arithmetic at
+/// these sizes (the seed paper's whole job: 2.08 M instructions before, 1.40 M after). Every
+/// query of one problem takes the same path, so the numbers do not depend on which came first.
+inline constexpr std::size_t kDenseCovarianceUpTo = 64;
 
 /// The parameters' cofactor matrix Qxx = N⁻¹ at the solution (Eq. M21), held as the reduced
 /// inverse and the point factors; blocks are formed when asked for (Eqs. M21a–M21c), or read
@@ -155,7 +158,11 @@ class Covariance {
   std::vector<Eigen::MatrixXd> K_;    // R⁺ R_ps per eliminated point (3 × local_dim)
   std::vector<Eigen::Matrix3d> own_;  // R⁺ R⁺ᵀ per eliminated point
   std::vector<Eigen::MatrixXd> Qps_;  // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
-  Eigen::MatrixXd whole_;             // all of Qxx when formed (kDenseCovarianceUpTo), else empty
+  // All of Qxx for a small problem (kDenseCovarianceUpTo), formed once on first use; else empty.
+  [[nodiscard]] Eigen::MatrixXd const* whole() const;
+  bool small_ = false;
+  mutable std::once_flag whole_once_;
+  mutable Eigen::MatrixXd whole_;
 };
 
 }  // namespace leverarm::solve
