@@ -1,5 +1,6 @@
 // leverarm: the command line. A dispatch table over the library; no numerics here.
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include <CLI/CLI.hpp>
 #include <csignal>
@@ -17,6 +18,11 @@ int main(int argc, char** argv) {
   // file left), not a death by signal.
   std::signal(SIGPIPE, SIG_IGN);
   std::signal(SIGXFSZ, SIG_IGN);
+  // Matrices of a megabyte and more go straight to the system and back when freed. glibc's
+  // default raises that threshold after the first such free, and then keeps what each thread's
+  // arena freed: at 500 stations 391 MB resident for a 265 MB heap peak, 274 MB with this
+  // (docs/performance.md). The cost, page faults on each new large matrix, was not measurable.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"leverarm: lever arms of aiding sensors in the IMU frame from total-station surveys"};
   app.set_version_flag("--version", std::string("leverarm ") + leverarm::kVersion);
   app.require_subcommand(1);

@@ -18,8 +18,10 @@
 #include <lapacke.h>
 #endif
 
-// OpenBLAS's thread count, when the BLAS is OpenBLAS (a weak symbol: absent with another BLAS).
+// OpenBLAS's thread count and its worker threads, when the BLAS is OpenBLAS (weak symbols:
+// absent with another BLAS).
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+extern "C" void blas_thread_shutdown_() __attribute__((weak));
 
 // OpenBLAS's kernel choice (weak: absent with another BLAS). gotoblas_dynamic_init and _quit are
 // what OpenBLAS's own constructor runs in its run-time dispatching ("DYNAMIC_ARCH") builds.
@@ -62,9 +64,25 @@ namespace {
 #endif
 }
 
-[[maybe_unused]] void single_threaded_blas() {
-  static bool const once = [] {
+#ifdef LEVERARM_HAVE_LAPACKE
+// OpenBLAS starts its worker threads when it loads, and each spins (sched_yield) for a while
+// waiting for work, which never comes since the solver calls the BLAS on one thread (below):
+// at 200 stations they took 9 % of the process's samples and the second core from the
+// program's own threads. Stopped at program start, before main; a threaded call would start
+// them again.
+struct StopBlasWorkers {
+  StopBlasWorkers() {
     if (openblas_set_num_threads) openblas_set_num_threads(1);
+    if (blas_thread_shutdown_) blas_thread_shutdown_();
+  }
+};
+StopBlasWorkers const stop_blas_workers;
+#endif
+
+[[maybe_unused]] void prepare_blas() {
+  // The thread count was set at start (StopBlasWorkers): setting it again after the workers
+  // stopped would start one (OpenBLAS 0.3.21 counts the workers it has from zero then).
+  static bool const once = [] {
     blas_kernels_for_this_processor();
     return true;
   }();
@@ -90,7 +108,7 @@ bool DenseCholesky::factorize(ReducedMatrix S, double min_pivot) {
   bool ok = true;
 #ifdef LEVERARM_HAVE_LAPACKE
   if (m >= kLapackFrom) {
-    single_threaded_blas();
+    prepare_blas();
     // LAPACK's blocked right-looking Cholesky (OpenBLAS kernels for the machine's vector units).
     ok = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', static_cast<lapack_int>(m), L_.data(),
                         static_cast<lapack_int>(m)) == 0;
