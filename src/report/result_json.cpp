@@ -1,11 +1,8 @@
 #include "leverarm/report/result_json.hpp"
 
-#include <fmt/compile.h>
 #include <rapidjson/prettywriter.h>
 #include <rapidjson/stringbuffer.h>
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 #include <optional>
 #include <string_view>
@@ -73,20 +70,11 @@ class Json {
     return *this;
   }
   void number(double v) {
-    if (!std::isfinite(v)) {
+    if (std::isfinite(v)) {
+      writer_.Double(v);
+    } else {
       writer_.Null();
-      return;
     }
-    // The shortest text that reads back to the same double (fmt's Dragonbox: a third of the
-    // instructions of RapidJSON's Grisu2 and its own formatting), always with a point or an
-    // exponent, so that a reader keeps it a floating-point number.
-    std::array<char, 32> buffer;
-    char* end = fmt::format_to(buffer.data(), FMT_COMPILE("{}"), v);
-    if (std::none_of(buffer.data(), end, [](char c) { return c == '.' || c == 'e'; })) {
-      *end++ = '.';
-      *end++ = '0';
-    }
-    writer_.RawValue(buffer.data(), static_cast<std::size_t>(end - buffer.data()), rapidjson::kNumberType);
   }
   void integer(std::int64_t v) { writer_.Int64(v); }
   void boolean(bool v) { writer_.Bool(v); }
