@@ -575,7 +575,32 @@ Eigen::MatrixXd Covariance::block(std::size_t a, std::size_t b) const {
 double Covariance::quadratic(std::size_t a, Eigen::Ref<Eigen::VectorXd const> const& g_a, std::size_t b,
                              Eigen::Ref<Eigen::VectorXd const> const& g_b) const {
   Eigen::MatrixXd const* Q = whole();
-  if (!Q) return g_a.dot(block(a, b) * g_b);
+  if (!Q) {
+    // The cases that need no new matrix (the diagnosis asks this per pair of touched blocks):
+    // two reduced blocks, a point with itself, a point with a reduced block its rows touch.
+    auto const& oa = elimination_->reduced_offset[a];
+    auto const& ob = elimination_->reduced_offset[b];
+    int const da = parameter_blocks_[a].dim, db = parameter_blocks_[b].dim;
+    if (oa && ob) {
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, model::kMaxBlockDim, model::kMaxBlockDim> q(
+          da, db);
+      Qss_.copy_block(static_cast<Eigen::Index>(*oa), static_cast<Eigen::Index>(*ob), da, db, q);
+      return g_a.dot(q * g_b);
+    }
+    if (!oa && a == b)
+      return g_a.dot(Qpp_[static_cast<std::size_t>(elimination_->eliminated_index[a])] * g_b);
+    if (!oa && ob) {
+      auto const e = static_cast<std::size_t>(elimination_->eliminated_index[a]);
+      if (auto const col = elimination_->eliminated[e].column(b))
+        return g_a.dot(Qps_[e].middleCols(*col, db) * g_b);
+    }
+    if (oa && !ob) {
+      auto const e = static_cast<std::size_t>(elimination_->eliminated_index[b]);
+      if (auto const col = elimination_->eliminated[e].column(a))
+        return g_b.dot(Qps_[e].middleCols(*col, da) * g_a);
+    }
+    return g_a.dot(block(a, b) * g_b);
+  }
   return g_a.dot(Q->block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
                           static_cast<Eigen::Index>(parameter_blocks_[b].offset), parameter_blocks_[a].dim,
                           parameter_blocks_[b].dim) *
