@@ -715,13 +715,13 @@ Result run(Survey survey_in, bool plan) {
                 {"change", result.robust.steps.empty() ? 0.0 : result.robust.steps.back().max_factor_change}};
     result.findings.push_back(std::move(f));
   }
+  compute_sensors(result);  // while the variance components may still run: it reads what they read
   if (components.valid()) {
     result.variance_components = components.get();
     realism_findings(result, options.alpha_global);
   }
   std::stable_sort(result.findings.begin(), result.findings.end(),
                    [](Finding const& x, Finding const& y) { return priority(x.kind) < priority(y.kind); });
-  compute_sensors(result);
   return result;
 }
 
