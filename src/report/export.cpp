@@ -159,6 +159,14 @@ std::string xyz(Eigen::Vector3d const& v, char const* sep = " ") {
   return fmt::format("{:.4f}{}{:.4f}{}{:.4f}", v.x(), sep, v.y(), sep, v.z());
 }
 
+// Standard deviations at the same 4 decimals, rounded up: a 0.03 mm sd printed as 0.0000 would
+// tell the INS the lever arm is exact. Within 1e-10 m of a step a value stays at it (rounding
+// noise in the product below must not add a step).
+std::string sd_xyz(Eigen::Vector3d const& sd_m, char const* sep = " ") {
+  constexpr double kSteps = 1e4;  // per metre: the 4 decimals
+  return xyz(((sd_m.array() * kSteps - 1e-6).ceil().max(0.0) / kSteps).matrix(), sep);
+}
+
 // A TF frame or URDF link name: letters, digits and underscores.
 std::string frame_id(std::string const& name) {
   std::string out;
@@ -180,7 +188,7 @@ std::string novatel(Writer& w) {
   std::string out;
   std::vector<Arm> const a = w.antennas(Axes::imu, ReferencePoint::phase_centre, 2);
   for (std::size_t k = 0; k < a.size(); ++k)
-    out += fmt::format("SETINSTRANSLATION ANT{} {} {} IMUBODY\n", k + 1, xyz(a[k].l_m), xyz(a[k].sd_m()));
+    out += fmt::format("SETINSTRANSLATION ANT{} {} {} IMUBODY\n", k + 1, xyz(a[k].l_m), sd_xyz(a[k].sd_m()));
   return out;
 }
 
@@ -269,7 +277,7 @@ std::string vectornav(Writer& w) {
     }
     Eigen::Vector3d const baseline = a[1].l_m - a[0].l_m;
     out += with_checksum(fmt::format("VNWRG,93,{},{}", xyz(baseline, ","),
-                                     xyz(cov.diagonal().cwiseMax(0.0).cwiseSqrt(), ","))) +
+                                     sd_xyz(cov.diagonal().cwiseMax(0.0).cwiseSqrt(), ","))) +
            "\n";
   }
   return out;
@@ -295,7 +303,7 @@ std::string imar(Writer& w) {
   char const* antenna[] = {"0 (PRIMARY_INTERN)", "1 (SECONDARY_INTERN)"};
   for (std::size_t k = 0; k < a.size(); ++k)
     out += fmt::format("PARGNSS_ANTOFFSET antenna {} offset [{}] stdDev [{}]\n", antenna[k],
-                       xyz(a[k].l_m, ", "), xyz(a[k].sd_m(), ", "));
+                       xyz(a[k].l_m, ", "), sd_xyz(a[k].sd_m(), ", "));
   return out;
 }
 

@@ -207,7 +207,11 @@ TEST(Exports, NovatelWritesThePhaseCentresInImuAxesWithTheirSd) {
       Eigen::Vector3d const sd = (s.cov_apriori_imu * v.result.variance_factor()).diagonal().cwiseSqrt();
       for (int k = 0; k < 3; ++k) {
         EXPECT_NEAR(n[static_cast<std::size_t>(k)], (*s.apc_lever_arm_imu_m)[k], kPrinted_m) << l;
-        EXPECT_NEAR(n[static_cast<std::size_t>(k) + 3], sd[k], kPrinted_m) << l;
+        // The sd rounded up to the printed 0.1 mm, never down to an exact-looking 0.0000.
+        double const printed_sd = n[static_cast<std::size_t>(k) + 3];
+        EXPECT_GE(printed_sd, sd[k] - 1e-10) << l;
+        EXPECT_LT(printed_sd - sd[k], 1e-4) << l;
+        EXPECT_GT(printed_sd, 0.0) << l;
       }
       ++count;
     }
