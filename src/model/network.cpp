@@ -371,9 +371,14 @@ std::pair<double, double> Network::polar(Eigen::VectorXd const& x, Observation c
 
 std::array<JacobianBlock, kMaxTouched> Network::polar_jacobian(Eigen::VectorXd const& x,
                                                                std::size_t i) const {
+  return polar_jacobian(x, i, rotations_at(x));
+}
+
+std::array<JacobianBlock, kMaxTouched> Network::polar_jacobian(Eigen::VectorXd const& x, std::size_t i,
+                                                               Rotations const& rotations) const {
   LEVERARM_ASSERT(observations_[i].polar(), "polar_jacobian of a parameter observation");
   std::array<JacobianBlock, kMaxTouched> J;
-  static_cast<void>(polar(x, observations_[i], rotations_at(x), &J));
+  static_cast<void>(polar(x, observations_[i], rotations, &J));
   return J;
 }
 

@@ -168,6 +168,20 @@ std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorX
             std::abs(v[i]) * std::sqrt(w[i]) > kLargeResidual;
   if (!large) return out;
   auto const& pblocks = net.parameter_blocks();
+  // The rotations depend on the tilt alone: at x, and at x ± step in roll and in pitch, formed
+  // once for every row (each row's central differences would otherwise form them 18 times).
+  Eigen::VectorXd plus = x, minus = x;
+  model::Network::Rotations const at_x = net.rotations_at(x);
+  std::array<std::array<model::Network::Rotations, 2>, 2> at_tilt{};  // [roll, pitch][+, −]
+  if (auto const t = net.tilt_parameter()) {
+    for (std::size_t k = 0; k < 2; ++k) {
+      auto const j = static_cast<Eigen::Index>(*t + k);
+      plus[j] += kCurvatureStep;
+      minus[j] -= kCurvatureStep;
+      at_tilt[k] = {net.rotations_at(plus), net.rotations_at(minus)};
+      plus[j] = minus[j] = x[j];
+    }
+  }
   for (std::size_t i = 0; i < net.observations().size(); ++i) {
     auto const ii = static_cast<Eigen::Index>(i);
     model::Observation const& o = net.observations()[i];
@@ -178,9 +192,9 @@ std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorX
       auto const& pb = pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]];
       for (int c = 0; c < pb.dim; ++c) params.push_back(pb.offset + static_cast<std::size_t>(c));
     }
-    auto stacked = [&](Eigen::VectorXd const& at) {
+    auto stacked = [&](Eigen::VectorXd const& at, model::Network::Rotations const& rotations) {
       Eigen::Matrix<double, 9, 1> g = Eigen::Matrix<double, 9, 1>::Zero();
-      auto const J = net.polar_jacobian(at, i);
+      auto const J = net.polar_jacobian(at, i, rotations);
       int row = 0;
       for (int t = 0; t < ob.touched; ++t) {
         g.segment(row, J[static_cast<std::size_t>(t)].cols()) =
@@ -192,10 +206,16 @@ std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorX
     Curvature c;
     c.block = static_cast<std::uint32_t>(o.block);
     for (std::size_t j = 0; j < params.size(); ++j) {
-      Eigen::VectorXd plus = x, minus = x;
-      plus[static_cast<Eigen::Index>(params[j])] += kCurvatureStep;
-      minus[static_cast<Eigen::Index>(params[j])] -= kCurvatureStep;
-      c.H.col(static_cast<Eigen::Index>(j)) = (stacked(plus) - stacked(minus)) / (2.0 * kCurvatureStep);
+      auto const p = static_cast<Eigen::Index>(params[j]);
+      auto const tilt = net.tilt_parameter();
+      bool const is_tilt = tilt && params[j] >= *tilt && params[j] < *tilt + 2;
+      auto const& rot_plus = is_tilt ? at_tilt[params[j] - *tilt][0] : at_x;
+      auto const& rot_minus = is_tilt ? at_tilt[params[j] - *tilt][1] : at_x;
+      plus[p] += kCurvatureStep;
+      minus[p] -= kCurvatureStep;
+      c.H.col(static_cast<Eigen::Index>(j)) =
+          (stacked(plus, rot_plus) - stacked(minus, rot_minus)) / (2.0 * kCurvatureStep);
+      plus[p] = minus[p] = x[p];
     }
     c.H = 0.5 * (c.H + c.H.transpose()).eval();
     c.H *= w[ii] * v[ii];

@@ -165,16 +165,20 @@ class Network {
   [[nodiscard]] Eigen::VectorXd jacobian_times(Linearization const& lin, Eigen::VectorXd const& dx) const;
   /// The dense Jacobian A (n × u) of a linearization: for tests and small problems only.
   [[nodiscard]] Eigen::MatrixXd dense_jacobian(Linearization const& lin) const;
-  /// The Jacobian blocks of polar observation i alone at x (for second derivatives, Eq. M19'').
-  [[nodiscard]] std::array<JacobianBlock, kMaxTouched> polar_jacobian(Eigen::VectorXd const& x,
-                                                                      std::size_t i) const;
-
- private:
-  // level_R_marker and its derivatives by roll and pitch at x (Eqs. M3, M4).
+  /// level_R_marker and its derivatives by roll and pitch at some x (Eqs. M3, M4).
   struct Rotations {
     Eigen::Matrix3d R, dR_droll, dR_dpitch;
   };
+  /// The rotations at x: they depend on x's tilt only.
   [[nodiscard]] Rotations rotations_at(Eigen::VectorXd const& x) const;
+  /// The Jacobian blocks of polar observation i alone at x (for second derivatives, Eq. M19'').
+  [[nodiscard]] std::array<JacobianBlock, kMaxTouched> polar_jacobian(Eigen::VectorXd const& x,
+                                                                      std::size_t i) const;
+  /// The same with x's rotations given (rotations_at(x)): many rows at one tilt share them.
+  [[nodiscard]] std::array<JacobianBlock, kMaxTouched> polar_jacobian(Eigen::VectorXd const& x, std::size_t i,
+                                                                      Rotations const& rotations) const;
+
+ private:
   // Value and σ of polar observation o at x, and its Jacobian blocks when J is given.
   std::pair<double, double> polar(Eigen::VectorXd const& x, Observation const& o, Rotations const& rotations,
                                   std::array<JacobianBlock, kMaxTouched>* J) const;
