@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
   // arena freed: at 500 stations 391 MB resident for a 265 MB heap peak, 274 MB with this
   // (docs/performance.md). The cost, page faults on each new large matrix, was not measurable.
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  // Fixing that threshold also fixes the trim threshold at its 128 kB default: the heap's top was
+  // returned and faulted in again for every few hundred kB matrix (at 50 stations 8 300 page
+  // faults, 4 700 with this, and 5 % of the time). Up to 8 MB of free top is kept instead.
+  mallopt(M_TRIM_THRESHOLD, 8 << 20);
   CLI::App app{"leverarm: lever arms of aiding sensors in the IMU frame from total-station surveys"};
   app.set_version_flag("--version", std::string("leverarm ") + leverarm::kVersion);
   app.require_subcommand(1);

@@ -301,6 +301,22 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     }
   }
 
+  // Well-conditioned points seen from the same reduced blocks (targets seen from the same
+  // stations) are subtracted together, S_loc −= BᵀB over their stacked R_ps rows: one product
+  // instead of one per point (at 50 stations, ten 200 × 200 products per build).
+  constexpr Eigen::Index kBatchRows = 48;
+  struct SchurBatch {
+    std::vector<std::pair<std::size_t, int>> segments;
+    Eigen::MatrixXd B;
+    Eigen::VectorXd y;
+    Eigen::Index rows = 0;
+  } batch;
+  auto flush_batch = [&] {
+    if (batch.rows == 0) return;
+    add_gram(ne, batch.B.topRows(batch.rows), batch.y.head(batch.rows), batch.segments, -1.0);
+    batch.rows = 0;
+  };
+
   // Eliminated points (Eq. M18a).
   for (std::size_t e = 0; e < elimination.eliminated.size(); ++e) {
     auto const& el = elimination.eliminated[e];
@@ -371,7 +387,16 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
                                    : Eigen::MatrixXd(3, 0);
         pf.y = Tp.block<3, 1>(0, 3);
         pf.R_pinv = R_pp.triangularView<Eigen::Upper>().solve(Eigen::Matrix3d::Identity());
-        add_gram(ne, pf.R_ps, pf.y, segments, -1.0);
+        if (el.local_dim == 0) continue;
+        if (batch.rows > 0 && (batch.segments != segments || batch.rows + 3 > kBatchRows)) flush_batch();
+        if (batch.rows == 0) {
+          batch.segments = segments;
+          batch.B.resize(kBatchRows, el.local_dim);
+          batch.y.resize(kBatchRows);
+        }
+        batch.B.middleRows(batch.rows, 3) = pf.R_ps;
+        batch.y.segment<3>(batch.rows) = pf.y;
+        batch.rows += 3;
         continue;
       }
       // Newton (Eq. M19''): N_pp, N_p,loc and S_loc get the second-order terms; the point is
@@ -466,6 +491,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       add_gram(ne, T.block(3, 3, T.rows() - 3, el.local_dim), T.block(3, cols - 1, T.rows() - 3, 1),
                segments);
   }
+  flush_batch();
   flush();
   if (damping > 0.0) ne.S.scale_diagonal(1.0 + damping);
   return ne;
@@ -490,15 +516,27 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
     K_[e] = pf.R_pinv * pf.R_ps;
     own_[e] = pf.R_pinv * pf.R_pinv.transpose();
     // Q_ss over the point's local columns (Eq. M21b): Q_pp = R⁺R⁺ᵀ + K Q_loc Kᵀ.
-    Eigen::MatrixXd Q_loc(el.local_dim, el.local_dim);
+    // Dense Q_ss: local blocks that are adjacent in the reduced layout too (a point seen from a
+    // run of stations) are copied as one rectangle, not as a 4 × 4 block per pair of them.
+    struct Run {
+      Eigen::Index reduced;
+      int local, dim;
+    };
+    std::vector<Run> runs;
     for (std::size_t a = 0; a < el.reduced_blocks.size(); ++a) {
-      for (std::size_t b = 0; b < el.reduced_blocks.size(); ++b) {
-        int const da = parameter_blocks_[el.reduced_blocks[a]].dim;
-        int const db = parameter_blocks_[el.reduced_blocks[b]].dim;
-        Qss_.copy_block(static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[a]]),
-                        static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[b]]), da,
-                        db, Q_loc.block(el.local_offset[a], el.local_offset[b], da, db));
+      auto const reduced = static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[a]]);
+      int const dim = parameter_blocks_[el.reduced_blocks[a]].dim;
+      if (!Qss_.sparse() && !runs.empty() && runs.back().reduced + runs.back().dim == reduced &&
+          runs.back().local + runs.back().dim == el.local_offset[a]) {
+        runs.back().dim += dim;
+      } else {
+        runs.push_back({reduced, el.local_offset[a], dim});
       }
+    }
+    Eigen::MatrixXd Q_loc(el.local_dim, el.local_dim);
+    for (Run const& a : runs) {
+      for (Run const& b : runs)
+        Qss_.copy_block(a.reduced, b.reduced, a.dim, b.dim, Q_loc.block(a.local, b.local, a.dim, b.dim));
     }
     Qps_[e] = -K_[e] * Q_loc;
     Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();

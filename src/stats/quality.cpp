@@ -58,14 +58,21 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups
   // Eq. M45: polar observations by kind, per station when there are several.
   std::vector<std::pair<std::string, std::vector<std::size_t>>> groups;
   bool const per_station = network.stations().size() > 1;
+  // Group of (kind, station) in order of first appearance; a non-polar kind has one group.
+  std::size_t const slots = network.stations().size() + 1;
+  std::vector<std::size_t> group_of(model::kObservationKindCount * slots, std::size_t(-1));
   for (std::size_t i = 0; i < network.observations().size(); ++i) {
     auto const& o = network.observations()[i];
     if (factor[static_cast<Eigen::Index>(i)] <= 0.0) continue;
-    std::string label = model::name(o.kind);
-    if (o.polar() && per_station) label += " @ " + network.stations()[o.station].name;
-    auto it = std::find_if(groups.begin(), groups.end(), [&](auto const& g) { return g.first == label; });
-    if (it == groups.end()) it = groups.insert(groups.end(), {label, {}});
-    it->second.push_back(i);
+    bool const by_station = o.polar() && per_station;
+    std::size_t& g = group_of[static_cast<std::size_t>(o.kind) * slots + (by_station ? o.station + 1 : 0)];
+    if (g == std::size_t(-1)) {
+      g = groups.size();
+      std::string label = model::name(o.kind);
+      if (by_station) label += " @ " + network.stations()[o.station].name;
+      groups.emplace_back(std::move(label), std::vector<std::size_t>{});
+    }
+    groups[g].second.push_back(i);
   }
   return groups;
 }

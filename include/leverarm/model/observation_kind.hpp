@@ -24,6 +24,8 @@ enum class ObservationKind {
   coordinate,  ///< a weighted marker's known coordinate [m] (Eq. M13)
   tilt,        ///< an observed roll or pitch [rad] (Eq. M14)
 };
+/// How many kinds there are (the last enumerator's value + 1), for tables indexed by kind.
+inline constexpr std::size_t kObservationKindCount = static_cast<std::size_t>(ObservationKind::tilt) + 1;
 
 struct Observation;
 
