@@ -2,11 +2,16 @@
 
 #include <rapidjson/prettywriter.h>
 #include <rapidjson/stringbuffer.h>
+#include <rapidjson/writer.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
+#include "leverarm/core/error.hpp"
 #include "leverarm/core/text.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/version.hpp"
@@ -29,11 +34,17 @@ class StringOut {
     Reserve(1);
     PutUnsafe(c);
   }
+  // Called for every few characters: the common case is one comparison, inlined.
   void Reserve(std::size_t count) {
-    if (sink_ && size_ + count > kPiece) hand_over();
-    if (size_ + count > text_.size()) text_.resize(std::max(2 * text_.size(), size_ + count + 4096));
+    if (size_ + count > limit_) [[unlikely]]
+      make_room(count);
   }
   void PutUnsafe(char c) { text_[size_++] = c; }
+  void append(std::string_view s) {
+    Reserve(s.size());
+    std::copy(s.begin(), s.end(), text_.begin() + static_cast<std::ptrdiff_t>(size_));
+    size_ += s.size();
+  }
   void Flush() {}
   std::string take() && {
     if (sink_) {
@@ -50,14 +61,97 @@ class StringOut {
     if (size_ > 0) (*sink_)(std::string_view(text_.data(), size_));
     size_ = 0;
   }
+  [[gnu::noinline]] void make_room(std::size_t count) {
+    if (sink_ && size_ + count > kPiece) hand_over();
+    if (size_ + count > text_.size()) text_.resize(std::max(2 * text_.size(), size_ + count + 4096));
+    // With a sink, a piece is handed over when full (a larger reservation grows it once).
+    limit_ = sink_ ? std::max(kPiece, size_ + count) : text_.size();
+    limit_ = std::min(limit_, text_.size());
+  }
   TextSink const* sink_;
   std::string text_;  // its size is the capacity; size_ chars are written
   std::size_t size_ = 0;
+  std::size_t limit_ = 0;  // Reserve needs make_room beyond this
 };
 // Found by argument-dependent lookup from RapidJSON's writer, before its generic (one Put per
 // character) versions: a number's or key's characters are reserved once, then stored.
 void PutReserve(StringOut& out, std::size_t count) { out.Reserve(count); }
 void PutUnsafe(StringOut& out, char c) { out.PutUnsafe(c); }
+
+// A JSON string as RapidJSON writes it (quoted, escaped): names and labels, whose few distinct
+// values recur in thousands of rows, are formed once.
+std::string quoted(std::string_view s) {
+  rapidjson::StringBuffer buffer;
+  rapidjson::Writer<rapidjson::StringBuffer> writer(buffer);
+  writer.String(s.data(), static_cast<rapidjson::SizeType>(s.size()));
+  return {buffer.GetString(), buffer.GetSize()};
+}
+
+// An object of scalar members (and single-line arrays of integers) formed as text, in the
+// layout PrettyWriter gives it (a member a line, indented two spaces a level), with RapidJSON's
+// own number and string spellings, and placed by Json::end_flat. The writer's bookkeeping of
+// every character cost more than the numbers: the residual rows, thousands of these, are most
+// of a large survey's JSON (docs/performance.md).
+class FlatObject {
+ public:
+  void start(int depth) {
+    text_.assign(1, '{');
+    depth_ = depth;
+    members_ = 0;
+  }
+  // Keys are this file's own literals, plain names that need no escape. One resize and one
+  // pass: this runs for every member of every row.
+  FlatObject& key(std::string_view k) {
+    std::size_t const indent = static_cast<std::size_t>(2 * depth_);
+    std::size_t const at = text_.size();
+    bool const first = members_++ == 0;
+    text_.resize(at + (first ? 1 : 2) + indent + k.size() + 4);
+    char* out = text_.data() + at;
+    if (!first) *out++ = ',';
+    *out++ = '\n';
+    out = std::fill_n(out, indent, ' ');
+    *out++ = '"';
+    out = std::copy(k.begin(), k.end(), out);
+    std::copy_n("\": ", 3, out);
+    return *this;
+  }
+  void number(double v) {
+    if (!std::isfinite(v)) return null();
+    char buffer[32];
+    text_.append(buffer, rapidjson::internal::dtoa(v, buffer));
+  }
+  void integer(std::int64_t v) {
+    char buffer[32];
+    text_.append(buffer, rapidjson::internal::i64toa(v, buffer));
+  }
+  void boolean(bool v) { text_ += v ? "true" : "false"; }
+  void null() { text_ += "null"; }
+  void optional(std::optional<double> const& v) { v ? number(*v) : null(); }
+  // `s` as a JSON string; `quoted` gives it already quoted (see `quoted`).
+  void string(std::string_view s) { text_ += quoted(s); }
+  void quoted_string(std::string_view q) { text_ += q; }
+  void integers(std::vector<std::size_t> const& list, std::int64_t add) {
+    text_ += '[';
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      if (k > 0) text_ += ", ";
+      integer(static_cast<std::int64_t>(list[k]) + add);
+    }
+    text_ += ']';
+  }
+  std::string_view finish() {
+    if (members_ > 0) {
+      text_ += '\n';
+      text_.append(static_cast<std::size_t>(2 * (depth_ - 1)), ' ');
+    }
+    text_ += '}';
+    return text_;
+  }
+
+ private:
+  std::string text_;
+  int depth_ = 0;
+  int members_ = 0;
+};
 
 class Json {
  public:
@@ -91,10 +185,33 @@ class Json {
     for (int r = 0; r < 3; ++r) vec(m.row(r).transpose());
     writer_.EndArray();
   }
-  void begin_object() { writer_.StartObject(); }
-  void end_object() { writer_.EndObject(); }
-  void begin_array() { writer_.StartArray(); }
-  void end_array() { writer_.EndArray(); }
+  void begin_object() {
+    writer_.StartObject();
+    ++depth_;
+  }
+  void end_object() {
+    writer_.EndObject();
+    --depth_;
+  }
+  void begin_array() {
+    writer_.StartArray();
+    ++depth_;
+  }
+  void end_array() {
+    writer_.EndArray();
+    --depth_;
+  }
+  // A flat object at the current place: its members go to the returned builder, and end_flat
+  // writes it. RawValue of nothing writes the separator and indentation before a value and
+  // counts the value; the object's text follows it unchanged.
+  FlatObject& begin_flat() {
+    flat_.start(depth_ + 1);
+    return flat_;
+  }
+  void end_flat() {
+    writer_.RawValue("", 0, rapidjson::kObjectType);
+    out_.append(flat_.finish());
+  }
   std::string text() && {
     out_.Put('\n');
     return std::move(out_).take();
@@ -103,6 +220,8 @@ class Json {
  private:
   StringOut out_;
   rapidjson::PrettyWriter<StringOut> writer_;
+  int depth_ = 0;  // open objects and arrays
+  FlatObject flat_;
 };
 
 void ellipse(Json& j, stats::Ellipse2D const& e, AngleUnit unit) {
@@ -375,19 +494,26 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
   }
 
   // The fields that name an observation; the caller closes the object.
-  auto observation_ref = [&](std::size_t i) {
+  // Names and kinds recur in every row: quoted once.
+  std::vector<std::string> point_names, station_names, kind_names;
+  for (auto const& p : net.points()) point_names.push_back(quoted(p.name));
+  for (auto const& st : net.stations()) station_names.push_back(quoted(st.name));
+  for (std::size_t k = 0; k < model::kObservationKindCount; ++k)
+    kind_names.push_back(quoted(model::name(static_cast<model::ObservationKind>(k))));
+  auto observation_ref = [&](std::size_t i) -> FlatObject& {
     auto const& o = net.observations()[i];
-    j.begin_object();
-    j.key("index").integer(static_cast<std::int64_t>(i + 1));  // as the reports number it
-    j.key("kind").string(model::name(o.kind));
+    FlatObject& f = j.begin_flat();
+    f.key("index").integer(static_cast<std::int64_t>(i + 1));  // as the reports number it
+    f.key("kind").quoted_string(kind_names[static_cast<std::size_t>(o.kind)]);
     // FORMAT.md: rows that are not station observations have a null target and say what they
     // are: a marker coordinate its `point` (and `axis`, in the residual rows), a tilt its `axis`.
-    j.key("target");
-    o.polar() ? j.string(net.points()[o.point].name) : j.null();
-    if (o.kind == model::ObservationKind::coordinate) j.key("point").string(net.points()[o.point].name);
-    j.key("line").integer(o.where.line);
-    j.key("station");
-    o.polar() ? j.string(net.stations()[o.station].name) : j.null();
+    f.key("target");
+    o.polar() ? f.quoted_string(point_names[o.point]) : f.null();
+    if (o.kind == model::ObservationKind::coordinate) f.key("point").quoted_string(point_names[o.point]);
+    f.key("line").integer(o.where.line);
+    f.key("station");
+    o.polar() ? f.quoted_string(station_names[o.station]) : f.null();
+    return f;
   };
 
   j.key("sensors").begin_object();
@@ -413,14 +539,14 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
     j.key("mdb_effect_observation");
     if (s.mdb_effect_observation) {
       observation_ref(*s.mdb_effect_observation);
-      j.end_object();
+      j.end_flat();
     } else {
       j.null();
     }
     j.key("uncontrolled_observations").begin_array();
     for (std::size_t i : s.uncontrolled_observations) {
       observation_ref(i);
-      j.end_object();
+      j.end_flat();
     }
     j.end_array();
     j.key("ellipsoid").begin_object();
@@ -451,52 +577,50 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
     auto const ii = static_cast<Eigen::Index>(i);
     double const to_file = o.angular() ? from_rad(1.0, unit) : 1.0;
     double const sign = o.as_read_sign();
-    observation_ref(i);
+    FlatObject& f = observation_ref(i);
     if (!result.planned) {  // a plan's residuals carry redundancy and MDB only (FORMAT.md)
-      j.key("observed").number(o.as_read * to_file);
-      j.key("residual").number(sign * adj.residual[ii] * to_file);
+      f.key("observed").number(o.as_read * to_file);
+      f.key("residual").number(sign * adj.residual[ii] * to_file);
     }
-    j.key("sigma").number(adj.sigma[ii] * to_file);
-    j.key("redundancy").number(t.redundancy);
+    f.key("sigma").number(adj.sigma[ii] * to_file);
+    f.key("redundancy").number(t.redundancy);
     if (!result.planned) {
-      j.key("w").optional(t.w ? std::optional(sign * *t.w) : std::nullopt);
-      j.key("tau").optional(t.tau ? std::optional(sign * *t.tau) : std::nullopt);
+      f.key("w").optional(t.w ? std::optional(sign * *t.w) : std::nullopt);
+      f.key("tau").optional(t.tau ? std::optional(sign * *t.tau) : std::nullopt);
     }
-    j.key("mdb").optional(t.mdb ? std::optional(*t.mdb * to_file) : std::nullopt);
-    if (!result.planned) j.key("outlier").boolean(t.outlier);
-    j.key("control").string(stats::name(t.control));
-    j.key("removed").boolean(adj.factor[ii] <= 0.0);
-    j.key("weight_factor").number(adj.factor[ii]);
-    j.key("face").integer(o.face_two ? 2 : 1);
+    f.key("mdb").optional(t.mdb ? std::optional(*t.mdb * to_file) : std::nullopt);
+    if (!result.planned) f.key("outlier").boolean(t.outlier);
+    f.key("control").string(stats::name(t.control));
+    f.key("removed").boolean(adj.factor[ii] <= 0.0);
+    f.key("weight_factor").number(adj.factor[ii]);
+    f.key("face").integer(o.face_two ? 2 : 1);
     if (o.kind == model::ObservationKind::coordinate || o.vertical)
-      j.key("axis").string(std::string(1, "xyz"[o.axis]));
-    if (o.vertical) j.key("vertical").boolean(true);
-    if (o.kind == model::ObservationKind::tilt) j.key("axis").string(o.axis == 0 ? "roll" : "pitch");
-    j.end_object();
+      f.key("axis").string(std::string(1, "xyz"[o.axis]));
+    if (o.vertical) f.key("vertical").boolean(true);
+    if (o.kind == model::ObservationKind::tilt) f.key("axis").string(o.axis == 0 ? "roll" : "pitch");
+    j.end_flat();
   }
   j.end_array();
 
   j.key("snooping").begin_array();
   for (SnoopingStep const& step : result.snooping) {
-    observation_ref(step.observation);
-    j.key("w").number(step.w * net.observations()[step.observation].as_read_sign());
-    j.key("critical").number(step.critical);
-    j.end_object();
+    FlatObject& f = observation_ref(step.observation);
+    f.key("w").number(step.w * net.observations()[step.observation].as_read_sign());
+    f.key("critical").number(step.critical);
+    j.end_flat();
   }
   j.end_array();
   j.key("suspects").begin_array();
   for (stats::Suspect const& s : result.suspects) {
     auto const& o = net.observations()[s.observation];
     double const to_file = o.angular() ? from_rad(1.0, unit) : 1.0;
-    observation_ref(s.observation);
-    j.key("w").number(s.w * o.as_read_sign());
-    j.key("estimate").number(s.estimate * o.as_read_sign() * to_file);
-    j.key("estimate_sd").number(s.estimate_sd * to_file);
-    j.key("removed").boolean(s.removed);
-    j.key("confounded_with").begin_array();
-    for (std::size_t c : s.confounded_with) j.integer(static_cast<std::int64_t>(c + 1));
-    j.end_array();
-    j.end_object();
+    FlatObject& f = observation_ref(s.observation);
+    f.key("w").number(s.w * o.as_read_sign());
+    f.key("estimate").number(s.estimate * o.as_read_sign() * to_file);
+    f.key("estimate_sd").number(s.estimate_sd * to_file);
+    f.key("removed").boolean(s.removed);
+    f.key("confounded_with").integers(s.confounded_with, 1);
+    j.end_flat();
   }
   j.end_array();
   if (result.robust.used) {
