@@ -1,10 +1,9 @@
 #include "leverarm/report/text_report.hpp"
 
-#include <fmt/compile.h>
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
-#include <iterator>
 #include <string_view>
 
 #include "leverarm/core/text.hpp"
@@ -27,22 +26,51 @@ AngleDisplay angle_display(AngleUnit unit) {
   return {1.0 / kArcsecond_rad, "\""};
 }
 
-// A residual-table cell: "{:.2f}" of v, or "-", formatted in place (the table has a row per
-// observation, 30 000 at 200 stations: no allocation and no format parsing per cell).
-class Cell {
+// The residual table's row, formed field by field (a row per observation, 30 000 at 200
+// stations): numbers by std::to_chars, the same digits as fmt's "{:.Nf}" (both round the exact
+// binary value), right-aligned by hand since they are ASCII. fmt's padding of a string counts
+// its code points, the larger part of a row's cost: names are padded once each, by fmt.
+class Row {
  public:
-  explicit Cell(std::optional<double> const& v) {
-    if (v) {
-      fmt::format_to(std::back_inserter(text_), FMT_COMPILE("{:.2f}"), *v);
-    } else {
-      text_.push_back('-');
+  void clear() { text_.clear(); }
+  void text(std::string_view s) { text_ += s; }
+  // "{:>width.precisionf}" of v followed by `suffix`, or "-", right-aligned in `width`.
+  void fixed(std::optional<double> v, int precision, std::size_t width, std::string_view suffix = {}) {
+    char digits[400];  // the longest double in fixed notation with 6 decimals is 316 characters
+    std::string_view number = "-";
+    if (v && std::isfinite(*v)) {
+      auto const end =
+          std::to_chars(std::begin(digits), std::end(digits), *v, std::chars_format::fixed, precision);
+      number = {digits, static_cast<std::size_t>(end.ptr - digits)};
+    } else if (v) {
+      number = std::isnan(*v) ? "nan" : *v > 0 ? "inf" : "-inf";  // as fmt spells them
     }
+    std::size_t const length = number.size() + suffix.size();
+    if (length < width) text_.append(width - length, ' ');
+    text_ += number;
+    text_ += suffix;
   }
-  [[nodiscard]] std::string_view view() const { return {text_.data(), text_.size()}; }
+  // "{:>width}" of v.
+  void integer(std::size_t v, std::size_t width) {
+    char digits[24];
+    auto const end = std::to_chars(std::begin(digits), std::end(digits), v);
+    auto const length = static_cast<std::size_t>(end.ptr - digits);
+    if (length < width) text_.append(width - length, ' ');
+    text_.append(digits, length);
+  }
+  [[nodiscard]] std::string_view view() const { return text_; }
 
  private:
-  fmt::basic_memory_buffer<char, 32> text_;
+  std::string text_;
 };
+
+// "{:<width}" of each name, formed once.
+std::vector<std::string> padded(auto const& items, auto const& name_of) {
+  std::vector<std::string> out;
+  out.reserve(items.size());
+  for (auto const& item : items) out.push_back(fmt::format("{:<10}", name_of(item)));
+  return out;
+}
 
 void header(std::string& out, Result const& r) {
   out += fmt::format("leverarm {} — {}\n", kVersion,
@@ -322,6 +350,18 @@ std::string text_report(Result const& r) {
                                  r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds");
   out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9} {:>5} {:>7} {:>7} {:>8}  {}\n", "#",
                      "station", "target", "kind", "observed", "residual", "r", "w", "tau", "MDB", "note");
+  std::vector<std::string> const stations =
+      padded(net.stations(), [](auto const& st) -> std::string_view { return st.name; });
+  std::vector<std::string> const points =
+      padded(net.points(), [](auto const& pt) -> std::string_view { return pt.name; });
+  std::vector<std::string_view> kind_names;
+  for (std::size_t k = 0; k < model::kObservationKindCount; ++k)
+    kind_names.emplace_back(model::name(static_cast<model::ObservationKind>(k)));
+  std::vector<std::string> const kinds = padded(kind_names, [](std::string_view k) { return k; });
+  std::string const no_station = fmt::format("{:<10}", "-"), roll = fmt::format("{:<10}", "roll"),
+                    pitch = fmt::format("{:<10}", "pitch");
+  Row row;
+  std::string note;
   for (std::size_t i = 0; i < net.observations().size(); ++i) {
     auto const& o = net.observations()[i];
     auto const& t = r.tests[i];
@@ -329,18 +369,7 @@ std::string text_report(Result const& r) {
     double const sign = o.as_read_sign();
     bool const angular = o.angular();
     double const scale = angular ? ad.per_rad : kMmPerM;
-    fmt::basic_memory_buffer<char, 32> observed;
-    if (angular) {
-      fmt::format_to(std::back_inserter(observed), FMT_COMPILE("{:.6f}"),
-                     from_rad(o.as_read, r.survey.angle_unit));
-    } else {
-      fmt::format_to(std::back_inserter(observed), FMT_COMPILE("{:.4f}"), o.as_read);
-    }
-    if (o.kind == model::ObservationKind::coordinate || o.vertical) {
-      observed.push_back(' ');
-      observed.push_back("xyz"[o.axis]);
-    }
-    std::string note;
+    note.clear();
     for (std::size_t k = 0; k < r.suspects.size(); ++k) {
       if (r.suspects[k].observation == i) note = fmt::format("SUSPECT {} ", k + 1);
     }
@@ -357,19 +386,35 @@ std::string text_report(Result const& r) {
     if (o.face_two) note += " face II";
     if (o.vertical) note += o.direction_unused ? "; vertical sight, direction not used" : "; vertical sight";
     if (note.starts_with(';')) note.erase(0, 2);
-    Cell const w(t.w && !r.planned ? std::optional(sign * *t.w) : std::nullopt);
-    Cell const tau(t.tau && !r.planned ? std::optional(sign * *t.tau) : std::nullopt);
-    Cell const mdb(t.mdb ? std::optional(*t.mdb * scale) : std::nullopt);
-    std::string_view const station = o.polar() ? std::string_view(net.stations()[o.station].name) : "-";
-    std::string_view const target = o.kind == model::ObservationKind::tilt
-                                        ? (o.axis == 0 ? "roll" : "pitch")
-                                        : std::string_view(net.points()[o.point].name);
-    fmt::format_to(
-        std::back_inserter(out),
-        FMT_COMPILE("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9.2f} {:>5.2f} {:>7} {:>7} {:>8}  {}\n"), i + 1,
-        station, target, model::name(o.kind), std::string_view(observed.data(), observed.size()),
-        r.planned ? 0.0 : sign * adj.residual[ii] * scale, t.redundancy, w.view(), tau.view(), mdb.view(),
-        note);
+    // "  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9.2f} {:>5.2f} {:>7} {:>7} {:>8}  {}\n"
+    row.clear();
+    row.text("  ");
+    row.integer(i + 1, 3);
+    row.text(" ");
+    row.text(o.polar() ? std::string_view(stations[o.station]) : no_station);
+    row.text(" ");
+    row.text(o.kind == model::ObservationKind::tilt ? (o.axis == 0 ? roll : pitch) : points[o.point]);
+    row.text(" ");
+    row.text(kinds[static_cast<std::size_t>(o.kind)]);
+    row.text(" ");
+    char const axis[] = {' ', "xyz"[o.axis], '\0'};
+    bool const with_axis = o.kind == model::ObservationKind::coordinate || o.vertical;
+    row.fixed(angular ? from_rad(o.as_read, r.survey.angle_unit) : o.as_read, angular ? 6 : 4, 14,
+              with_axis ? std::string_view(axis, 2) : std::string_view());
+    row.text(" ");
+    row.fixed(r.planned ? 0.0 : sign * adj.residual[ii] * scale, 2, 9);
+    row.text(" ");
+    row.fixed(t.redundancy, 2, 5);
+    row.text(" ");
+    row.fixed(t.w && !r.planned ? std::optional(sign * *t.w) : std::nullopt, 2, 7);
+    row.text(" ");
+    row.fixed(t.tau && !r.planned ? std::optional(sign * *t.tau) : std::nullopt, 2, 7);
+    row.text(" ");
+    row.fixed(t.mdb ? std::optional(*t.mdb * scale) : std::nullopt, 2, 8);
+    row.text("  ");
+    row.text(note);
+    row.text("\n");
+    out += row.view();
   }
   return out;
 }
