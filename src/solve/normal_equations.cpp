@@ -511,11 +511,17 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
   own_.resize(count);
   Qps_.resize(count);
   for (std::size_t e = 0; e < count; ++e) {
-    auto const& el = elimination_->eliminated[e];
     PointFactor const& pf = normal.points[e];
     K_[e] = pf.R_pinv * pf.R_ps;
     own_[e] = pf.R_pinv * pf.R_pinv.transpose();
-    // Q_ss over the point's local columns (Eq. M21b): Q_pp = R⁺R⁺ᵀ + K Q_loc Kᵀ.
+  }
+  // Q_ss over a point's local columns (Eq. M21b), formed once for a run of points seen from the
+  // same reduced blocks (targets seen from the same stations), and their Q(p, loc) = −K Q_loc in
+  // one product (at 50 stations one 30 × 200 × 200 product instead of ten 3 × 200 × 200).
+  for (std::size_t first = 0; first < count;) {
+    auto const& el = elimination_->eliminated[first];
+    std::size_t last = first + 1;
+    while (last < count && elimination_->eliminated[last].reduced_blocks == el.reduced_blocks) ++last;
     // Dense Q_ss: local blocks that are adjacent in the reduced layout too (a point seen from a
     // run of stations) are copied as one rectangle, not as a 4 × 4 block per pair of them.
     struct Run {
@@ -538,8 +544,17 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
       for (Run const& b : runs)
         Qss_.copy_block(a.reduced, b.reduced, a.dim, b.dim, Q_loc.block(a.local, b.local, a.dim, b.dim));
     }
-    Qps_[e] = -K_[e] * Q_loc;
-    Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();
+    auto const points = static_cast<Eigen::Index>(last - first);
+    Eigen::MatrixXd K(3 * points, el.local_dim);
+    for (Eigen::Index k = 0; k < points; ++k)
+      K.middleRows<3>(3 * k) = K_[first + static_cast<std::size_t>(k)];
+    Eigen::MatrixXd const Qps = -K * Q_loc;
+    for (Eigen::Index k = 0; k < points; ++k) {
+      std::size_t const e = first + static_cast<std::size_t>(k);
+      Qps_[e] = Qps.middleRows<3>(3 * k);
+      Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();  // R⁺R⁺ᵀ + K Q_loc Kᵀ
+    }
+    first = last;
   }
   small_ = network.parameter_count() <= kDenseCovarianceUpTo;
 }
