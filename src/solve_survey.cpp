@@ -9,6 +9,8 @@
 #include <exception>
 #include <future>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "leverarm/core/angle.hpp"
@@ -614,13 +616,27 @@ void realism_findings(Result& result, double alpha) {
 
 }  // namespace
 
-// The whole job; `plan`: the observations are exact values from the planned geometry (Eq. M54),
-// so only the a priori quantities (σ0 = 1) mean anything.
+// A solve in progress: the result in a place of its own (the variance components read its
+// network and adjustment while the caller reads the rest), and the components' estimation.
+struct SolveInProgress::State {
+  explicit State(Result r) : result(std::move(r)) {}
+  Result result;
+  // Destroyed before `result` (members in reverse order): waits for a running estimation.
+  std::future<std::vector<stats::VarianceComponent>> components;
+  bool ran_to_the_end = false;  // the findings are ordered once complete (not after a failure)
+  std::once_flag completed;
+  std::exception_ptr failed;
+};
+
 namespace {
 
-Result run(Survey survey_in, bool plan) {
+// The whole job; `plan`: the observations are exact values from the planned geometry (Eq. M54),
+// so only the a priori quantities (σ0 = 1) mean anything.
+std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
   model::Network network = model::Network::from_survey(survey_in);
-  Result result{std::move(survey_in), std::move(network), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  auto state = std::make_unique<SolveInProgress::State>(
+      Result{std::move(survey_in), std::move(network), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}});
+  Result& result = state->result;
   result.planned = plan;
   Survey const& survey = result.survey;
   Options const& options = survey.options;
@@ -634,7 +650,7 @@ Result run(Survey survey_in, bool plan) {
     result.adjustment.active = static_cast<Eigen::Index>(result.network.observations().size());
     result.adjustment.dof =
         result.adjustment.active - static_cast<Eigen::Index>(result.network.parameter_count());
-    return result;
+    return state;
   }
 
   // Two starts when the file gives approximations: as given, and the closed form alone. The one
@@ -660,7 +676,7 @@ Result run(Survey survey_in, bool plan) {
         result.adjustment.summary.termination != solve::Termination::rank_deficient)
       hints.insert(hints.begin(), *weak);
     result.problems = failure_findings(result.network, result.adjustment.summary, hints);
-    return result;
+    return state;
   }
   solve::Adjustment const least_squares = adj;
   if (adj.summary.usable()) {
@@ -674,20 +690,21 @@ Result run(Survey survey_in, bool plan) {
   result.adjustment = std::move(adj);
   if (!result.adjustment.summary.usable()) {
     result.problems = failure_findings(result.network, result.adjustment.summary, {});
-    return result;
+    return state;
   }
 
   solve::Adjustment const& a = result.adjustment;
   // The variance components (M46) read only the model and the final adjustment, as the tests
   // and the diagnosis do: in a large survey they run on a second core meanwhile, and their
   // findings join after. A thread's start costs more than it saves below kParallelComponentsFrom.
-  std::future<std::vector<stats::VarianceComponent>> components;
+  // They outlive this function (see SolveInProgress): they read the result's own network and
+  // adjustment, which nothing changes from here on, and copies of the options.
   if (a.dof > 0 && !plan) {
     bool const parallel = result.network.observations().size() >= kParallelComponentsFrom;
-    components = std::async(parallel ? std::launch::async : std::launch::deferred,
-                            [&network = result.network, &a, &solve_opts, &options] {
-                              return stats::variance_components(network, a, solve_opts, options.alpha_global);
-                            });
+    state->components = std::async(parallel ? std::launch::async : std::launch::deferred,
+                                   [&network = result.network, &a, solve_opts, alpha = options.alpha_global] {
+                                     return stats::variance_components(network, a, solve_opts, alpha);
+                                   });
   }
   if (!plan) {
     result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);
@@ -716,20 +733,55 @@ Result run(Survey survey_in, bool plan) {
     result.findings.push_back(std::move(f));
   }
   compute_sensors(result);  // while the variance components may still run: it reads what they read
-  if (components.valid()) {
-    result.variance_components = components.get();
-    realism_findings(result, options.alpha_global);
-  }
-  std::stable_sort(result.findings.begin(), result.findings.end(),
-                   [](Finding const& x, Finding const& y) { return priority(x.kind) < priority(y.kind); });
-  return result;
+  state->ran_to_the_end = true;
+  return state;
 }
 
 }  // namespace
 
-Result solve_survey(Survey survey) { return run(std::move(survey), false); }
+SolveInProgress::SolveInProgress(std::unique_ptr<State> state) : state_(std::move(state)) {}
+SolveInProgress::SolveInProgress(SolveInProgress&&) noexcept = default;
+SolveInProgress& SolveInProgress::operator=(SolveInProgress&&) noexcept = default;
+SolveInProgress::~SolveInProgress() = default;
 
-Result plan_survey(Survey survey) {
+Result const& SolveInProgress::result() const { return state_->result; }
+
+Result const& SolveInProgress::complete() {
+  State& s = *state_;
+  std::call_once(s.completed, [&s] {
+    Result& result = s.result;
+    try {
+      if (s.components.valid()) {
+        result.variance_components = s.components.get();
+        realism_findings(result, result.survey.options.alpha_global);
+      }
+    } catch (...) {  // every caller sees it, not only the first
+      s.failed = std::current_exception();
+      return;
+    }
+    if (s.ran_to_the_end) {
+      std::stable_sort(
+          result.findings.begin(), result.findings.end(),
+          [](Finding const& x, Finding const& y) { return priority(x.kind) < priority(y.kind); });
+    }
+  });
+  if (s.failed) std::rethrow_exception(s.failed);
+  return s.result;
+}
+
+Result SolveInProgress::take() && {
+  complete();
+  return std::move(state_->result);
+}
+
+SolveInProgress start_solve(Survey survey) { return SolveInProgress(run(std::move(survey), false)); }
+
+Result solve_survey(Survey survey) { return std::move(start_solve(std::move(survey))).take(); }
+
+namespace {
+
+// Eq. M54: the survey as planned, each pointing's values computed from the planned geometry.
+Survey planned(Survey survey) {
   // Eq. M54: every planned pointing gets the exact distance, direction (orientation 0) and zenith
   // angle from the planned station to the planned point, through the planned tilt.
   std::map<std::string, Eigen::Vector3d> where;
@@ -772,7 +824,13 @@ Result plan_survey(Survey survey) {
     }
   }
   survey.options.estimator = Estimator::lsq;
-  return run(std::move(survey), true);
+  return survey;
 }
+
+}  // namespace
+
+SolveInProgress start_plan(Survey survey) { return SolveInProgress(run(planned(std::move(survey)), true)); }
+
+Result plan_survey(Survey survey) { return std::move(start_plan(std::move(survey))).take(); }
 
 }  // namespace leverarm

@@ -218,11 +218,15 @@ int run_solve(SolveArgs const& args) {
     }
   }
   survey.candidates.reset();
-  Result const result = args.plan ? plan_survey(std::move(survey)) : solve_survey(std::move(survey));
+  SolveInProgress solving = args.plan ? start_plan(std::move(survey)) : start_solve(std::move(survey));
+  Result const& result = solving.result();
+  // The residual rows of both reports are formed while the variance components may still be
+  // estimated; each report completes the result before its parts that need them.
+  auto const await_components = [&solving] { solving.complete(); };
 
   // The text report is formed on a second core while the JSON is written (both only read).
   std::future<std::string> text = std::async(std::launch::async, [&] {
-    std::string out = report::text_report(result);
+    std::string out = report::text_report(result, await_components);
     if (suggestion) out += report::suggestion_report(*suggestion);
     return out;
   });
@@ -230,9 +234,10 @@ int run_solve(SolveArgs const& args) {
   if (json_file) {
     // Written as it is formed: a large survey's JSON is never held whole (docs/performance.md).
     json_file->write([&](report::TextSink const& sink) {
-      report::write_result_json(result, suggestion ? &*suggestion : nullptr, sink);
+      report::write_result_json(result, suggestion ? &*suggestion : nullptr, sink, await_components);
     });
   }
+  solving.complete();
   if (html_file)
     html_file->write(report::html_report(result, {input.name, io::sha256_hex(input.text), report_date()},
                                          suggestion ? &*suggestion : nullptr));

@@ -6,6 +6,7 @@
 /// compute nothing themselves.
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,10 +92,47 @@ struct Result {
 /// the adjustment's summary.
 [[nodiscard]] Result solve_survey(Survey survey);
 
+/// The whole job, handed over as soon as the adjustment, the tests, the diagnosis and the
+/// sensors are done. In a large survey the variance components (Eq. M46, a diagnostic that no
+/// other number depends on) are then still being estimated on a second core; meanwhile a caller
+/// can form what does not need them (`leverarm solve`: the residual rows of its reports).
+/// Until complete() has returned, result() has no variance components, and its findings lack
+/// theirs and are not yet in order.
+class SolveInProgress {
+ public:
+  SolveInProgress(SolveInProgress&&) noexcept;
+  SolveInProgress& operator=(SolveInProgress&&) noexcept;
+  SolveInProgress(SolveInProgress const&) = delete;
+  SolveInProgress& operator=(SolveInProgress const&) = delete;
+  ~SolveInProgress();
+
+  /// The result so far; its address does not change, and complete() fills it in place.
+  [[nodiscard]] Result const& result() const;
+  /// Waits for the variance components and adds their findings. Safe to call from several
+  /// threads and more than once; rethrows what the estimation threw.
+  Result const& complete();
+  /// complete(), then the result itself.
+  [[nodiscard]] Result take() &&;
+
+  struct State;  ///< the solve's own data (solve_survey.cpp)
+
+ private:
+  explicit SolveInProgress(std::unique_ptr<State> state);
+  friend SolveInProgress start_solve(Survey survey);
+  friend SolveInProgress start_plan(Survey survey);
+  std::unique_ptr<State> state_;
+};
+
+/// solve_survey, handed over before the variance components are done (see SolveInProgress).
+[[nodiscard]] SolveInProgress start_solve(Survey survey);
+
 /// Pre-analysis (`leverarm plan`, Eq. M54): the survey as planned, its rows naming only their
 /// target (or holding values, which are replaced), stations at their `approx` positions, markers
 /// and targets at their planned coordinates. Throws InputError for a station without a position
 /// or a target without coordinates.
 [[nodiscard]] Result plan_survey(Survey survey);
+/// plan_survey as a SolveInProgress (a plan has no variance components: complete() only orders
+/// the findings).
+[[nodiscard]] SolveInProgress start_plan(Survey survey);
 
 }  // namespace leverarm

@@ -287,7 +287,7 @@ void findings(Json& j, std::vector<Finding> const& list, model::Network const& n
 
 namespace {
 std::string to_json(Result const& result, SimulationResult const* sim, Suggestion const* suggestion = nullptr,
-                    TextSink const* sink = nullptr);
+                    TextSink const* sink = nullptr, std::function<void()> const* await_components = nullptr);
 
 void quality(Json& j, PlannedQuality const& q) {
   j.begin_object();
@@ -347,14 +347,15 @@ std::string simulation_to_json(SimulationResult const& simulation) {
   return to_json(simulation.truth, &simulation);
 }
 
-void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink) {
-  (void)to_json(result, nullptr, suggestion, &sink);
+void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink,
+                       std::function<void()> const& await_components) {
+  (void)to_json(result, nullptr, suggestion, &sink, await_components ? &await_components : nullptr);
 }
 
 namespace {
 
 std::string to_json(Result const& result, SimulationResult const* sim, Suggestion const* suggestion,
-                    TextSink const* sink) {
+                    TextSink const* sink, std::function<void()> const* await_components) {
   Survey const& survey = result.survey;
   model::Network const& net = result.network;
   solve::Adjustment const& adj = result.adjustment;
@@ -634,6 +635,7 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
     j.end_object();
     j.end_object();
   }
+  if (await_components) (*await_components)();  // what follows needs the components and the findings
   j.key("variance_components").begin_array();
   for (auto const& c : result.variance_components) {
     j.begin_object();

@@ -105,8 +105,10 @@ std::string failure_report(Result const& r) {
   return out;
 }
 
-std::string text_report(Result const& r) {
-  if (!r.usable()) return failure_report(r);
+namespace {
+
+// Everything before the residual table.
+std::string report_head(Result const& r) {
   std::string out;
   header(out, r);
   model::Network const& net = r.network;
@@ -341,7 +343,16 @@ std::string text_report(Result const& r) {
     out += "\n";
   }
 
-  // Residual table.
+  return out;
+}
+
+// The residual table: a row per observation, the bulk of a large survey's report. It needs
+// neither the variance components nor the findings.
+std::string residual_table(Result const& r) {
+  model::Network const& net = r.network;
+  solve::Adjustment const& adj = r.adjustment;
+  AngleDisplay const ad = angle_display(r.survey.angle_unit);
+  std::string out;
   out += r.planned ? fmt::format(
                          "PLANNED OBSERVATIONS (values computed from the plan; r and MDB as planned; "
                          "distances in mm, angles in {})\n",
@@ -418,6 +429,17 @@ std::string text_report(Result const& r) {
   }
   return out;
 }
+
+}  // namespace
+
+std::string text_report(Result const& r, std::function<void()> const& await_components) {
+  if (!r.usable()) return failure_report(r);
+  std::string const table = residual_table(r);
+  if (await_components) await_components();
+  return report_head(r) + table;
+}
+
+std::string text_report(Result const& r) { return text_report(r, {}); }
 
 std::string simulation_report(SimulationResult const& sim) {
   Result const& r = sim.truth;

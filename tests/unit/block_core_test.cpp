@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/model/network.hpp"
@@ -717,6 +718,59 @@ TEST(BlockCore, ColumnKernelSumsScaledColumnsExactly) {
     for (std::size_t k = 0; k < out.size(); ++k)
       ASSERT_EQ(out[k], expected[k]) << "rows " << rows << " at " << k;
   }
+}
+
+// A solve handed over before its variance components (leverarm solve forms its residual rows
+// meanwhile): the partial result already holds every other number of the whole job, and once
+// complete, from two threads at once, it equals solve_survey's to the bit.
+TEST(SolveInProgress, ThePartialResultLacksOnlyTheComponentsAndCompletesToTheWholeJob) {
+  test::NetworkSize size;  // 1 620 observations: the components run on a second core
+  size.stations = 30;
+  size.fixed = 60;
+  size.unknown = 8;
+  size.k = 12;
+  size.m = 6;
+  size.side_m = 60.0;
+  Survey const survey = test::make_synthetic_network(size);
+  Result const whole = solve_survey(survey);
+  ASSERT_TRUE(whole.usable());
+  ASSERT_FALSE(whole.variance_components.empty());
+
+  SolveInProgress solving = start_solve(survey);
+  Result const& partial = solving.result();
+  ASSERT_TRUE(partial.usable());
+  EXPECT_TRUE(partial.variance_components.empty());  // until complete()
+  ASSERT_EQ(partial.tests.size(), whole.tests.size());
+  for (std::size_t i = 0; i < whole.tests.size(); ++i) {
+    EXPECT_EQ(partial.tests[i].redundancy, whole.tests[i].redundancy) << i;
+    EXPECT_EQ(partial.tests[i].w, whole.tests[i].w) << i;
+  }
+  EXPECT_EQ(partial.adjustment.residual, whole.adjustment.residual);
+  ASSERT_EQ(partial.sensors.size(), whole.sensors.size());
+  for (std::size_t k = 0; k < whole.sensors.size(); ++k) {
+    EXPECT_EQ(partial.sensors[k].lever_arm_imu_m, whole.sensors[k].lever_arm_imu_m);
+    EXPECT_EQ(partial.sensors[k].mdb_effect_imu_m, whole.sensors[k].mdb_effect_imu_m);
+  }
+
+  Result const* completed[2] = {nullptr, nullptr};
+  {
+    std::jthread other([&] { completed[1] = &solving.complete(); });
+    completed[0] = &solving.complete();
+  }
+  EXPECT_EQ(completed[0], &partial);  // completed in place
+  EXPECT_EQ(completed[1], &partial);
+  ASSERT_EQ(partial.variance_components.size(), whole.variance_components.size());
+  for (std::size_t g = 0; g < whole.variance_components.size(); ++g) {
+    EXPECT_EQ(partial.variance_components[g].group, whole.variance_components[g].group);
+    EXPECT_EQ(partial.variance_components[g].factor, whole.variance_components[g].factor);
+  }
+  ASSERT_EQ(partial.findings.size(), whole.findings.size());
+  for (std::size_t f = 0; f < whole.findings.size(); ++f) {
+    EXPECT_EQ(partial.findings[f].kind, whole.findings[f].kind) << f;
+    EXPECT_EQ(partial.findings[f].group, whole.findings[f].group) << f;
+  }
+  Result const taken = std::move(solving).take();
+  EXPECT_EQ(taken.variance_components.size(), whole.variance_components.size());
 }
 
 }  // namespace

@@ -28,6 +28,10 @@ using TextSink = std::function<void(std::string_view)>;
 /// survey's JSON (48 MB at 500 stations) is never held whole. With `suggestion`, `leverarm plan
 /// --suggest`'s JSON: the plan JSON of `result` (the file's stations, or the best candidate's
 /// when the file has none) with `suggest` (docs/format.md).
-void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink);
+/// `await_components`, when given, is called before the first part that needs the variance
+/// components or the findings: the residuals of a SolveInProgress are written while its
+/// components are still being estimated, and the call completes it.
+void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink,
+                       std::function<void()> const& await_components = {});
 
 }  // namespace leverarm::report

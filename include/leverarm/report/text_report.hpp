@@ -5,6 +5,7 @@
 /// components and the residual table. Distances in mm, angles in arc-seconds (mgon for gon
 /// projects), coordinates in m. Formats only; computes nothing.
 
+#include <functional>
 #include <string>
 
 #include "leverarm/simulate.hpp"
@@ -14,6 +15,9 @@
 namespace leverarm::report {
 
 [[nodiscard]] std::string text_report(Result const& result);
+/// The same, for a SolveInProgress's result: the residual table is formed first, then
+/// `await_components` is called (it completes the result), then the rest.
+[[nodiscard]] std::string text_report(Result const& result, std::function<void()> const& await_components);
 
 /// The short explanation of a failed run (exit 3): what is undetermined or did not converge.
 [[nodiscard]] std::string failure_report(Result const& result);
