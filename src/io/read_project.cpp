@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +61,34 @@ std::string did_you_mean(std::string const& word, std::vector<std::string> const
 
 namespace {
 
+// What a value is, for an error message ("station T1 observation to M3: zenith angle"): its
+// pieces are kept as views and joined only when there is an error (a row has a dozen values).
+class What {
+ public:
+  What(std::string const& text) : pieces_{text}, count_(1) {}  // NOLINT(google-explicit-constructor)
+  What(char const* text) : pieces_{text}, count_(1) {}         // NOLINT(google-explicit-constructor)
+  /// This followed by `more` (each viewed, not copied: they must outlive the result).
+  [[nodiscard]] What with(std::string_view a, std::string_view b = {}, std::string_view c = {}) const {
+    What out = *this;
+    for (std::string_view piece : {a, b, c}) {
+      if (piece.empty()) continue;
+      LEVERARM_ASSERT(out.count_ < kPieces, "a description of at most kPieces pieces");
+      out.pieces_[out.count_++] = piece;
+    }
+    return out;
+  }
+  [[nodiscard]] std::string str() const {
+    std::string out;
+    for (std::size_t k = 0; k < count_; ++k) out += pieces_[k];
+    return out;
+  }
+
+ private:
+  static constexpr std::size_t kPieces = 8;
+  std::array<std::string_view, kPieces> pieces_{};
+  std::size_t count_ = 0;
+};
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
@@ -78,9 +107,9 @@ class Reader {
     return "nothing";
   }
 
-  void require_map(yaml::Node const& node, std::string const& what) const {
+  void require_map(yaml::Node const& node, What const& what) const {
     if (!node.IsMap())
-      fail(node, fmt::format("{} must be a mapping of keys to values, not {}", what, text_of(node)));
+      fail(node, fmt::format("{} must be a mapping of keys to values, not {}", what.str(), text_of(node)));
   }
 
   void check_keys(yaml::Node const& map, std::vector<std::string> const& allowed,
@@ -99,54 +128,61 @@ class Reader {
     }
   }
 
-  double number(yaml::Node const& node, std::string const& what) const {
-    if (!node.IsScalar()) fail(node, fmt::format("{}: expected a number, got {}", what, text_of(node)));
+  double number(yaml::Node const& node, What const& what) const {
+    if (!node.IsScalar()) fail(node, fmt::format("{}: expected a number, got {}", what.str(), text_of(node)));
     std::string const& s = node.Scalar();
-    char* end = nullptr;
-    errno = 0;
-    double const value = std::strtod(s.c_str(), &end);
-    // strtod reads "inf", "nan" and hexadecimal floats too: a project file's numbers are decimal.
-    bool const decimal = s.find_first_not_of("0123456789+-.eE") == std::string::npos;
-    if (s.empty() || !decimal || end != s.c_str() + s.size())
-      fail(node, fmt::format("{}: expected a number, got '{}'", what, printable(s, 40)));
-    // Underflow (1e-310) gives a tiny or zero value that the key's range then judges.
-    if (!std::isfinite(value) || (errno == ERANGE && std::abs(value) > 1.0))
-      fail(node, fmt::format("{}: {} is too large to be a number here", what, printable(s, 40)));
+    // A project file's numbers are decimal (std::from_chars would read "inf" and "nan" too); a
+    // leading '+' is YAML's and C's, not from_chars'.
+    bool const decimal = !s.empty() && s.find_first_not_of("0123456789+-.eE") == std::string::npos;
+    char const* const first = s.data() + (s.size() > 1 && s[0] == '+' && s[1] != '-' ? 1 : 0);
+    char const* const last = s.data() + s.size();
+    double value = 0.0;
+    auto const [end, error] = decimal ? std::from_chars(first, last, value)
+                                      : std::from_chars_result{first, std::errc::invalid_argument};
+    if (error == std::errc::invalid_argument || end != last)
+      fail(node, fmt::format("{}: expected a number, got '{}'", what.str(), printable(s, 40)));
+    if (error == std::errc::result_out_of_range) {
+      // from_chars leaves the value alone: strtod says whether it was too large or too small.
+      value = std::strtod(s.c_str(), nullptr);
+      // Underflow (1e-310) gives a tiny or zero value that the key's range then judges.
+      if (std::abs(value) > 1.0)
+        fail(node, fmt::format("{}: {} is too large to be a number here", what.str(), printable(s, 40)));
+    }
     return value;
   }
 
   /// A number within `range` (in the key's unit `unit`); the message states the range.
-  double in_range(yaml::Node const& node, std::string const& what, limits::Range const& range,
+  double in_range(yaml::Node const& node, What const& what, limits::Range const& range,
                   std::string const& unit, double scale = 1.0) const {
     double const v = number(node, what);
     if (!range.contains(v * scale)) {
       std::string const bounds = fmt::format("from {:g} to {:g}{}", range.low / scale, range.high / scale,
                                              unit.empty() ? "" : " " + unit);
-      fail(node, fmt::format("{}: {} is outside the accepted range: {}{} (docs/format.md, \"Limits\")", what,
-                             printable(node.Scalar(), 40), range.zero ? "0, or " : "", bounds));
+      fail(node, fmt::format("{}: {} is outside the accepted range: {}{} (docs/format.md, \"Limits\")",
+                             what.str(), printable(node.Scalar(), 40), range.zero ? "0, or " : "", bounds));
     }
     return v;
   }
 
   /// A name: at most limits::kMaxNameLength characters, no control characters.
-  std::string name(yaml::Node const& node, std::string const& what) const {
+  std::string name(yaml::Node const& node, What const& what) const {
     std::string s = string(node, what);
     std::size_t characters = 0;
     for (char c : s) characters += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
     if (characters > limits::kMaxNameLength)
-      fail(node, fmt::format("{} '{}' is {} characters long; names have at most {}", what, printable(s, 40),
-                             characters, limits::kMaxNameLength));
+      fail(node, fmt::format("{} '{}' is {} characters long; names have at most {}", what.str(),
+                             printable(s, 40), characters, limits::kMaxNameLength));
     if (control_character(s, false))
       fail(node,
            fmt::format("{} '{}' holds a control character (a line break or tab?); names are one line of "
                        "printable text",
-                       what, printable(s, 40)));
+                       what.str(), printable(s, 40)));
     return s;
   }
 
-  std::string string(yaml::Node const& node, std::string const& what) const {
+  std::string string(yaml::Node const& node, What const& what) const {
     if (!node.IsScalar() || node.Scalar().empty())
-      fail(node, fmt::format("{}: expected a name, got {}", what, printable(text_of(node), 40)));
+      fail(node, fmt::format("{}: expected a name, got {}", what.str(), printable(text_of(node), 40)));
     return node.Scalar();
   }
 
@@ -271,7 +307,7 @@ void read_targets(Reader const& r, yaml::Node const& node, Survey& survey) {
   }
 }
 
-std::optional<double> optional_number(Reader const& r, yaml::Node const* node, std::string const& what) {
+std::optional<double> optional_number(Reader const& r, yaml::Node const* node, What const& what) {
   if (!node || !*node || node->IsNull()) return std::nullopt;
   return r.number(*node, what);
 }
@@ -279,109 +315,111 @@ std::optional<double> optional_number(Reader const& r, yaml::Node const* node, s
 Pointing read_pointing(Reader const& r, yaml::Node const& row, AngleUnit unit, std::string const& station) {
   Pointing p;
   p.where = r.where(row);
-  std::string const what = "station " + station + " observation";
+  What const what = What("station ").with(station, " observation");
   // Optional nodes: a missing map key is a "zombie" node that yaml-cpp refuses to rebind.
   yaml::Node const *distance = nullptr, *direction = nullptr, *zenith = nullptr, *hdist = nullptr,
                    *dh = nullptr, *prism = nullptr;
   if (row.IsScalar()) {
-    p.target = r.name(row, what + " target");
+    p.target = r.name(row, what.with(" target"));
   } else if (row.IsSequence()) {
     if (row.size() != 4 && row.size() != 1) {
       r.fail(row,
              fmt::format("{}: a row is [target, slant_distance, direction, zenith] (use ~ for a value not "
                          "measured), this one has {} entries",
-                         what, row.size()));
+                         what.str(), row.size()));
     }
-    p.target = r.name(row[0], what + " target");
+    p.target = r.name(row[0], what.with(" target"));
     if (row.size() == 4) distance = &row[1], direction = &row[2], zenith = &row[3];
   } else if (row.IsMap()) {
     r.check_keys(row,
                  {"target", "distance", "direction", "zenith", "hdist", "dh", "sigma_distance_mm",
                   "sigma_direction_arcsec", "sigma_zenith_arcsec", "sigma_hdist_mm", "sigma_dh_mm",
                   "prism_constant_mm"},
-                 what);
-    if (!row["target"]) r.fail(row, what + ": `target` is missing");
-    p.target = r.name(row["target"], what + " target");
+                 what.str());
+    if (!row["target"]) r.fail(row, what.str() + ": `target` is missing");
+    p.target = r.name(row["target"], what.with(" target"));
     distance = &row["distance"], direction = &row["direction"], zenith = &row["zenith"];
     hdist = &row["hdist"], dh = &row["dh"];
     // A row's accuracy or correction belongs to a value of that row.
     auto for_value = [&](char const* key, char const* value_key) -> yaml::Node const& {
       yaml::Node const& n = row[key];
       if (n && (!row[value_key] || row[value_key].IsNull()))
-        r.fail(n, fmt::format("{}: `{}` is given but the row has no `{}`; remove it or add the {}", what, key,
-                              value_key, value_key));
+        r.fail(n, fmt::format("{}: `{}` is given but the row has no `{}`; remove it or add the {}",
+                              what.str(), key, value_key, value_key));
       return n;
     };
     using limits::kRowAngleSigma_arcsec, limits::kRowDistanceSigma_mm;
     if (auto const& n = for_value("sigma_hdist_mm", "hdist"); n)
-      p.sigma_hdist_m = r.in_range(n, what + " sigma_hdist_mm", kRowDistanceSigma_mm, "mm") * kMm;
+      p.sigma_hdist_m = r.in_range(n, what.with(" sigma_hdist_mm"), kRowDistanceSigma_mm, "mm") * kMm;
     if (auto const& n = for_value("sigma_dh_mm", "dh"); n)
-      p.sigma_dh_m = r.in_range(n, what + " sigma_dh_mm", kRowDistanceSigma_mm, "mm") * kMm;
+      p.sigma_dh_m = r.in_range(n, what.with(" sigma_dh_mm"), kRowDistanceSigma_mm, "mm") * kMm;
     if (auto const& n = for_value("sigma_distance_mm", "distance"); n)
-      p.sigma_distance_m = r.in_range(n, what + " sigma_distance_mm", kRowDistanceSigma_mm, "mm") * kMm;
+      p.sigma_distance_m = r.in_range(n, what.with(" sigma_distance_mm"), kRowDistanceSigma_mm, "mm") * kMm;
     if (auto const& n = for_value("sigma_direction_arcsec", "direction"); n)
       p.sigma_direction_rad =
-          r.in_range(n, what + " sigma_direction_arcsec", kRowAngleSigma_arcsec, "arcsec") * kArcsecond_rad;
+          r.in_range(n, what.with(" sigma_direction_arcsec"), kRowAngleSigma_arcsec, "arcsec") *
+          kArcsecond_rad;
     if (auto const& n = for_value("sigma_zenith_arcsec", "zenith"); n)
       p.sigma_zenith_rad =
-          r.in_range(n, what + " sigma_zenith_arcsec", kRowAngleSigma_arcsec, "arcsec") * kArcsecond_rad;
+          r.in_range(n, what.with(" sigma_zenith_arcsec"), kRowAngleSigma_arcsec, "arcsec") * kArcsecond_rad;
     if (auto const& n = for_value("prism_constant_mm", "distance"); n) {
-      p.prism_constant_m = r.in_range(n, what + " prism_constant_mm", limits::kPrismConstant_mm, "mm") * kMm;
+      p.prism_constant_m =
+          r.in_range(n, what.with(" prism_constant_mm"), limits::kPrismConstant_mm, "mm") * kMm;
       prism = &n;
     }
   } else {
-    r.fail(row, what + ": expected [target, slant_distance, direction, zenith]");
+    r.fail(row, what.str() + ": expected [target, slant_distance, direction, zenith]");
   }
-  std::string const at = fmt::format("{} to {}", what, p.target);
+  What const at = what.with(" to ", p.target);
   double const circle = full_circle(unit);
-  if (auto v = optional_number(r, distance, at + ": slant distance")) {
+  if (auto v = optional_number(r, distance, at.with(": slant distance"))) {
     if (!(*v > 0.0))
       r.fail(*distance,
-             fmt::format("{}: slant distance must be positive metres, got {}", at, distance->Scalar()));
+             fmt::format("{}: slant distance must be positive metres, got {}", at.str(), distance->Scalar()));
     if (*v > kMaxDistance_m) {
       r.fail(*distance,
              fmt::format("{}: slant distance {} m is beyond any total station's range (at most {} km); "
                          "are the units metres?",
-                         at, distance->Scalar(), kMaxDistance_m / 1000.0));
+                         at.str(), distance->Scalar(), kMaxDistance_m / 1000.0));
     }
     if (prism && !(*v + p.prism_constant_m > 0.0)) {
       r.fail(*prism,
              fmt::format("{}: prism constant {} mm makes the distance {} m negative; the constant is in "
                          "millimetres and is added to the distance (docs/format.md)",
-                         at, prism->Scalar(), distance->Scalar()));
+                         at.str(), prism->Scalar(), distance->Scalar()));
     }
     p.distance_m = *v;
   }
-  if (auto v = optional_number(r, hdist, at + ": horizontal distance")) {
+  if (auto v = optional_number(r, hdist, at.with(": horizontal distance"))) {
     if (!(*v > 0.0))
-      r.fail(*hdist, fmt::format("{}: hdist (horizontal distance) must be positive metres, got {}", at,
+      r.fail(*hdist, fmt::format("{}: hdist (horizontal distance) must be positive metres, got {}", at.str(),
                                  hdist->Scalar()));
     if (*v > kMaxDistance_m) {
       r.fail(*hdist, fmt::format("{}: hdist {} m is beyond any total station's range (at most {} km); "
                                  "are the units metres?",
-                                 at, hdist->Scalar(), kMaxDistance_m / 1000.0));
+                                 at.str(), hdist->Scalar(), kMaxDistance_m / 1000.0));
     }
     p.hdist_m = *v;
   }
-  if (auto v = optional_number(r, dh, at + ": height difference")) {
+  if (auto v = optional_number(r, dh, at.with(": height difference"))) {
     if (std::abs(*v) > kMaxDistance_m) {
       r.fail(*dh, fmt::format("{}: dh {} m is beyond any total station's range (at most {} km); "
                               "are the units metres?",
-                              at, dh->Scalar(), kMaxDistance_m / 1000.0));
+                              at.str(), dh->Scalar(), kMaxDistance_m / 1000.0));
     }
     p.dh_m = *v;
   }
-  if (auto v = optional_number(r, direction, at + ": direction")) {
+  if (auto v = optional_number(r, direction, at.with(": direction"))) {
     if (*v < 0.0 || *v >= circle) {
-      r.fail(*direction, fmt::format("{}: direction {} is outside [0, {}) {}", at, direction->Scalar(),
+      r.fail(*direction, fmt::format("{}: direction {} is outside [0, {}) {}", at.str(), direction->Scalar(),
                                      circle, name(unit)));
     }
     p.direction_rad = to_rad(*v, unit);
   }
-  if (auto v = optional_number(r, zenith, at + ": zenith angle")) {
+  if (auto v = optional_number(r, zenith, at.with(": zenith angle"))) {
     if (*v < 0.0 || *v >= circle) {
-      r.fail(*zenith, fmt::format("{}: zenith angle {} is outside [0, {}) {}", at, zenith->Scalar(), circle,
-                                  name(unit)));
+      r.fail(*zenith, fmt::format("{}: zenith angle {} is outside [0, {}) {}", at.str(), zenith->Scalar(),
+                                  circle, name(unit)));
     }
     // Exactly straight down stays exactly π: the model tells a vertical sight by it (Eq. M7c).
     p.zenith_rad = *v == circle / 2.0 ? kPi : to_rad(*v, unit);
