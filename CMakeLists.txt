@@ -6,6 +6,11 @@ option(LEVERARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(LEVERARM_BUILD_TESTS "Build the test suite" ON)
 option(LEVERARM_BUILD_BENCH "Build the benchmarks" ON)
 option(LEVERARM_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+# The C and C++ libraries that Debian also ships as static archives (libyaml, yaml-cpp, OpenSSL's
+# libcrypto, LAPACKE and OpenBLAS) are linked from them: the dynamic loader's relocations of
+# those shared objects were most of the process's start, 7.6 of its 8 ms (2.5 ms static;
+# docs/performance.md). A missing archive falls back to the shared library.
+option(LEVERARM_STATIC_DEPS "Link libyaml, yaml-cpp, libcrypto, LAPACKE and OpenBLAS statically" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,10 +23,32 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)            # Boost.Math is header-only
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# leverarm_yaml, leverarm_yaml_cpp: libyaml and yaml-cpp, static when LEVERARM_STATIC_DEPS finds
+# their archives.
+add_library(leverarm_yaml INTERFACE)
+add_library(leverarm_yaml_cpp INTERFACE)
+if(LEVERARM_STATIC_DEPS)
+  find_library(LEVERARM_YAML_ARCHIVE NAMES libyaml.a)
+  find_library(LEVERARM_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
+endif()
+if(LEVERARM_YAML_ARCHIVE)
+  target_link_libraries(leverarm_yaml INTERFACE ${LEVERARM_YAML_ARCHIVE})
+else()
+  target_link_libraries(leverarm_yaml INTERFACE yaml)
+endif()
+if(LEVERARM_YAML_CPP_ARCHIVE)
+  target_link_libraries(leverarm_yaml_cpp INTERFACE ${LEVERARM_YAML_CPP_ARCHIVE})
+  target_include_directories(leverarm_yaml_cpp INTERFACE $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
+else()
+  target_link_libraries(leverarm_yaml_cpp INTERFACE yaml-cpp)
+endif()
 find_package(RapidJSON REQUIRED)            # the result JSON's streaming writer
 find_package(nlohmann_json 3 REQUIRED)       # the tests' independent JSON parser
 find_package(CLI11 REQUIRED)
 find_package(tinyxml2 REQUIRED)             # LandXML and JobXML imports (keeps line numbers)
+if(LEVERARM_STATIC_DEPS)
+  set(OPENSSL_USE_STATIC_LIBS TRUE)
+endif()
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # the HTML report's SHA-256 of its input
 
 add_subdirectory(src)

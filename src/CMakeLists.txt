@@ -48,11 +48,28 @@ endif()
 find_package(LAPACK)
 find_path(LEVERARM_LAPACKE_INCLUDE lapacke.h)
 find_library(LEVERARM_LAPACKE_LIBRARY lapacke)
+if(LEVERARM_STATIC_DEPS)
+  # Debian's OpenBLAS archives, one per threading variant: the pthread one, as the shared default.
+  find_library(LEVERARM_LAPACKE_ARCHIVE NAMES liblapacke.a)
+  find_library(LEVERARM_OPENBLAS_ARCHIVE NAMES libopenblas.a
+               PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-pthread NO_DEFAULT_PATH)
+  find_library(LEVERARM_GFORTRAN_LIBRARY NAMES gfortran libgfortran.so.5)  # OpenBLAS's LAPACK is Fortran
+  find_package(Threads REQUIRED)
+endif()
 if(LAPACK_FOUND AND LEVERARM_LAPACKE_INCLUDE AND LEVERARM_LAPACKE_LIBRARY)
   target_compile_definitions(leverarm_core PRIVATE LEVERARM_HAVE_LAPACKE)
   target_include_directories(leverarm_core PRIVATE ${LEVERARM_LAPACKE_INCLUDE})
-  target_link_libraries(leverarm_core PRIVATE ${LEVERARM_LAPACKE_LIBRARY} LAPACK::LAPACK)
-  message(STATUS "leverarm: reduced normal equations by LAPACK (${LAPACK_LIBRARIES})")
+  if(LEVERARM_LAPACKE_ARCHIVE AND LEVERARM_OPENBLAS_ARCHIVE AND LEVERARM_GFORTRAN_LIBRARY)
+    target_link_libraries(leverarm_core PRIVATE ${LEVERARM_LAPACKE_ARCHIVE} ${LEVERARM_OPENBLAS_ARCHIVE}
+                                                ${LEVERARM_GFORTRAN_LIBRARY} Threads::Threads)
+    # Referenced weakly only (linear_solver.cpp), so that another BLAS links too: an archive
+    # member is pulled in by a strong reference, given here.
+    target_link_options(leverarm_core INTERFACE "LINKER:-u,openblas_get_corename")
+    message(STATUS "leverarm: reduced normal equations by LAPACK (${LEVERARM_OPENBLAS_ARCHIVE}, static)")
+  else()
+    target_link_libraries(leverarm_core PRIVATE ${LEVERARM_LAPACKE_LIBRARY} LAPACK::LAPACK)
+    message(STATUS "leverarm: reduced normal equations by LAPACK (${LAPACK_LIBRARIES})")
+  endif()
 else()
   message(STATUS "leverarm: reduced normal equations by Eigen (no LAPACKE found)")
 endif()
@@ -71,7 +88,7 @@ add_library(leverarm_io
 add_library(leverarm::io ALIAS leverarm_io)
 target_link_libraries(leverarm_io
   PUBLIC leverarm::core
-  PRIVATE yaml yaml-cpp tinyxml2::tinyxml2 OpenSSL::Crypto leverarm_warnings leverarm_sanitizers)
+  PRIVATE leverarm_yaml leverarm_yaml_cpp tinyxml2::tinyxml2 OpenSSL::Crypto leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
 add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xml.cpp report/html_report.cpp

@@ -133,7 +133,9 @@ class Reader {
     std::string const& s = node.Scalar();
     // A project file's numbers are decimal (std::from_chars would read "inf" and "nan" too); a
     // leading '+' is YAML's and C's, not from_chars'.
-    bool const decimal = !s.empty() && s.find_first_not_of("0123456789+-.eE") == std::string::npos;
+    bool const decimal = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+      return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E';
+    });
     char const* const first = s.data() + (s.size() > 1 && s[0] == '+' && s[1] != '-' ? 1 : 0);
     char const* const last = s.data() + s.size();
     double value = 0.0;

@@ -22,6 +22,8 @@
 // absent with another BLAS).
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 extern "C" void blas_thread_shutdown_() __attribute__((weak));
+// OpenBLAS's own start (idempotent): linked statically, its constructor runs after this file's.
+extern "C" void gotoblas_init() __attribute__((weak));
 
 // OpenBLAS's kernel choice (weak: absent with another BLAS). gotoblas_dynamic_init and _quit are
 // what OpenBLAS's own constructor runs in its run-time dispatching ("DYNAMIC_ARCH") builds.
@@ -69,9 +71,11 @@ namespace {
 // waiting for work, which never comes since the solver calls the BLAS on one thread (below):
 // at 200 stations they took 9 % of the process's samples and the second core from the
 // program's own threads. Stopped at program start, before main; a threaded call would start
-// them again.
+// them again. Linked statically, OpenBLAS has not started yet when this runs (constructors run
+// in link order): it is started first, and its own constructor then finds it started.
 struct StopBlasWorkers {
   StopBlasWorkers() {
+    if (gotoblas_init) gotoblas_init();
     if (openblas_set_num_threads) openblas_set_num_threads(1);
     if (blas_thread_shutdown_) blas_thread_shutdown_();
   }
