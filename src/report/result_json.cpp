@@ -96,23 +96,17 @@ class FlatObject {
  public:
   void start(int depth) {
     text_.assign(1, '{');
-    depth_ = depth;
+    if (depth != depth_) {  // what goes before a key: a line break and the indentation
+      depth_ = depth;
+      next_key_ = ",\n" + std::string(static_cast<std::size_t>(2 * depth), ' ') + '"';
+    }
     members_ = 0;
   }
-  // Keys are this file's own literals, plain names that need no escape. One resize and one
-  // pass: this runs for every member of every row.
+  // Keys are this file's own literals, plain names that need no escape.
   FlatObject& key(std::string_view k) {
-    std::size_t const indent = static_cast<std::size_t>(2 * depth_);
-    std::size_t const at = text_.size();
-    bool const first = members_++ == 0;
-    text_.resize(at + (first ? 1 : 2) + indent + k.size() + 4);
-    char* out = text_.data() + at;
-    if (!first) *out++ = ',';
-    *out++ = '\n';
-    out = std::fill_n(out, indent, ' ');
-    *out++ = '"';
-    out = std::copy(k.begin(), k.end(), out);
-    std::copy_n("\": ", 3, out);
+    text_.append(next_key_, members_++ == 0 ? 1 : 0);  // the first has no comma
+    text_ += k;
+    text_ += "\": ";
     return *this;
   }
   void number(double v) {
@@ -127,8 +121,20 @@ class FlatObject {
   void boolean(bool v) { text_ += v ? "true" : "false"; }
   void null() { text_ += "null"; }
   void optional(std::optional<double> const& v) { v ? number(*v) : null(); }
-  // `s` as a JSON string; `quoted` gives it already quoted (see `quoted`).
-  void string(std::string_view s) { text_ += quoted(s); }
+  // `s` as a JSON string. RapidJSON escapes only '"', '\\' and control characters (UTF-8 passes
+  // through): a string without them it writes as it is.
+  void string(std::string_view s) {
+    bool const plain = std::none_of(s.begin(), s.end(), [](char c) {
+      return static_cast<unsigned char>(c) < 0x20 || c == '"' || c == '\\';
+    });
+    if (!plain) {
+      text_ += quoted(s);
+      return;
+    }
+    text_ += '"';
+    text_ += s;
+    text_ += '"';
+  }
   void quoted_string(std::string_view q) { text_ += q; }
   void integers(std::vector<std::size_t> const& list, std::int64_t add) {
     text_ += '[';
@@ -149,7 +155,8 @@ class FlatObject {
 
  private:
   std::string text_;
-  int depth_ = 0;
+  std::string next_key_;
+  int depth_ = -1;
   int members_ = 0;
 };
 
