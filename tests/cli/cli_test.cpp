@@ -175,6 +175,25 @@ TEST(Cli, JsonHasTheSchemaKeys) {
   EXPECT_EQ(j["sensors"]["GNSS"]["cov"].size(), 3u);
 }
 
+// The residual rows are formed as text of their own (result_json.cpp, FlatObject): a name with
+// a quote, a backslash and a non-ASCII letter is escaped as RapidJSON escapes it elsewhere.
+TEST(Cli, JsonRowsEscapeNamesAsTheRestOfTheJson) {
+  std::string text = slurp(std::string(LEVERARM_SOURCE_DIR) + "/examples/aircraft_free_tilt.yaml");
+  std::size_t const at = text.find("  - name: TS1\n");
+  ASSERT_NE(at, std::string::npos);
+  std::string const name = "T\"S\\1\xC3\xA9";          // T"S\1é
+  text.replace(at, 14, "  - name: '" + name + "'\n");  // single-quoted: as written
+  fs::path const input = write("escaped.yaml", text);
+  fs::path const json_path = scratch() / "escaped.json";
+  CliRun const r = run("solve " + input.string() + " --json " + json_path.string() + " -q");
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  std::string const raw = slurp(json_path);
+  EXPECT_NE(raw.find("\"station\": \"T\\\"S\\\\1\xC3\xA9\""), std::string::npos);
+  nlohmann::json const j = nlohmann::json::parse(raw);
+  EXPECT_TRUE(j["stations"].contains(name));
+  EXPECT_EQ(j["residuals"][0]["station"], name);
+}
+
 TEST(Cli, JsonToStandardOutputIsOnlyJson) {
   CliRun const r = run("solve " + kExamples + "corrected.yaml --json -");
   EXPECT_EQ(r.exit_code, 1);
