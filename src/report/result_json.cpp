@@ -98,7 +98,7 @@ class FlatObject {
     text_.assign(1, '{');
     if (depth != depth_) {  // what goes before a key: a line break and the indentation
       depth_ = depth;
-      next_key_ = ",\n" + std::string(static_cast<std::size_t>(2 * depth), ' ') + '"';
+      next_key_ = ",\n" + std::string(2 * static_cast<std::size_t>(depth), ' ') + '"';
     }
     members_ = 0;
   }
@@ -147,7 +147,7 @@ class FlatObject {
   std::string_view finish() {
     if (members_ > 0) {
       text_ += '\n';
-      text_.append(static_cast<std::size_t>(2 * (depth_ - 1)), ' ');
+      text_.append(2 * static_cast<std::size_t>(depth_ - 1), ' ');
     }
     text_ += '}';
     return text_;
