@@ -139,6 +139,23 @@ void triangularize(Eigen::Ref<Eigen::MatrixXd> M) {
   }
 }
 
+// Consecutive segments (reduced offset, dim) that are adjacent in the reduced layout too (a point
+// seen from a run of stations) merged into one: a dense matrix takes them as one block, not as a
+// 4 × 4 block per pair of them.
+std::vector<std::pair<std::size_t, int>> adjacent_runs(
+    std::vector<std::pair<std::size_t, int>> const& segments) {
+  std::vector<std::pair<std::size_t, int>> runs;
+  runs.reserve(segments.size());
+  for (auto const& [o, d] : segments) {
+    if (!runs.empty() && runs.back().first + static_cast<std::size_t>(runs.back().second) == o) {
+      runs.back().second += d;
+    } else {
+      runs.emplace_back(o, d);
+    }
+  }
+  return runs;
+}
+
 // Adds Bᵀ B (B: rows × local columns, mapped to the reduced system by `segments`) and Bᵀ b,
 // both times sign.
 void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
@@ -146,18 +163,7 @@ void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
               std::vector<std::pair<std::size_t, int>> const& segments, double sign = 1.0) {
   Eigen::MatrixXd const G = sign * (B.transpose() * B);
   Eigen::VectorXd const g = sign * (B.transpose() * b);
-  // Dense storage: consecutive segments that are adjacent in the reduced layout too (a point seen
-  // from a run of stations) are added as one block, not as a 4 × 4 block per pair of them.
-  std::vector<std::pair<std::size_t, int>> runs;
-  runs.reserve(segments.size());
-  for (auto const& [o, d] : segments) {
-    if (!ne.S.sparse() && !runs.empty() &&
-        runs.back().first + static_cast<std::size_t>(runs.back().second) == o) {
-      runs.back().second += d;
-    } else {
-      runs.emplace_back(o, d);
-    }
-  }
+  std::vector<std::pair<std::size_t, int>> const runs = ne.S.sparse() ? segments : adjacent_runs(segments);
   int li = 0;
   for (auto const& [oi, di] : runs) {
     int lj = 0;
@@ -522,27 +528,22 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
     auto const& el = elimination_->eliminated[first];
     std::size_t last = first + 1;
     while (last < count && elimination_->eliminated[last].reduced_blocks == el.reduced_blocks) ++last;
-    // Dense Q_ss: local blocks that are adjacent in the reduced layout too (a point seen from a
-    // run of stations) are copied as one rectangle, not as a 4 × 4 block per pair of them.
-    struct Run {
-      Eigen::Index reduced;
-      int local, dim;
-    };
-    std::vector<Run> runs;
-    for (std::size_t a = 0; a < el.reduced_blocks.size(); ++a) {
-      auto const reduced = static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[a]]);
-      int const dim = parameter_blocks_[el.reduced_blocks[a]].dim;
-      if (!Qss_.sparse() && !runs.empty() && runs.back().reduced + runs.back().dim == reduced &&
-          runs.back().local + runs.back().dim == el.local_offset[a]) {
-        runs.back().dim += dim;
-      } else {
-        runs.push_back({reduced, el.local_offset[a], dim});
-      }
-    }
+    // The local columns are the reduced blocks' in order: a run's local offset is the sum of
+    // the runs before it.
+    std::vector<std::pair<std::size_t, int>> segments;
+    for (std::uint32_t b : el.reduced_blocks)
+      segments.emplace_back(*elimination_->reduced_offset[b], parameter_blocks_[b].dim);
+    std::vector<std::pair<std::size_t, int>> const runs = Qss_.sparse() ? segments : adjacent_runs(segments);
     Eigen::MatrixXd Q_loc(el.local_dim, el.local_dim);
-    for (Run const& a : runs) {
-      for (Run const& b : runs)
-        Qss_.copy_block(a.reduced, b.reduced, a.dim, b.dim, Q_loc.block(a.local, b.local, a.dim, b.dim));
+    int la = 0;
+    for (auto const& [ra, da] : runs) {
+      int lb = 0;
+      for (auto const& [rb, db] : runs) {
+        Qss_.copy_block(static_cast<Eigen::Index>(ra), static_cast<Eigen::Index>(rb), da, db,
+                        Q_loc.block(la, lb, da, db));
+        lb += db;
+      }
+      la += da;
     }
     auto const points = static_cast<Eigen::Index>(last - first);
     Eigen::MatrixXd K(3 * points, el.local_dim);
