@@ -5,8 +5,6 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <atomic>
-#include <boost/math/distributions/chi_squared.hpp>
-#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -18,6 +16,7 @@
 #include "leverarm/core/error.hpp"
 #include "leverarm/stats/quality.hpp"
 #include "leverarm/stats/testing.hpp"
+#include "stats/distributions.hpp"
 
 namespace leverarm {
 
@@ -176,7 +175,7 @@ Sigma0Histogram sigma0_histogram(std::vector<double> const& sorted, Eigen::Index
   constexpr int kBins = 40;
   double const lo = std::floor(sorted.front() * 20.0) / 20.0;
   double const hi = std::max(lo + 0.05, std::ceil(sorted.back() * 20.0) / 20.0);
-  boost::math::chi_squared const chi2(static_cast<double>(dof));
+  stats::ChiSquared const chi2(static_cast<double>(dof));
   auto const f = static_cast<double>(dof);
   for (int b = 0; b <= kBins; ++b) h.edges.push_back(lo + (hi - lo) * b / kBins);
   h.counts.assign(kBins, 0);
@@ -338,7 +337,7 @@ SimulationResult simulate(Survey survey, SimulateOptions const& options) {
     blunder.identified = identified / m;
     // Eq. M55': w ~ N(K·δ0, 1) under a blunder of K MDBs; it is found when |w| > k.
     double const shift = *options.blunder_mdb * stats::noncentrality(testing.alpha, testing.power);
-    boost::math::normal const standard;
+    stats::Normal const standard;
     blunder.planned_power = boost::math::cdf(standard, shift - truth.critical) +
                             boost::math::cdf(standard, -shift - truth.critical);
     for (auto const& [kind, counts] : by_kind)

@@ -657,16 +657,24 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
   // with the smaller weighted sum of squares starts the iteration, so that a bad approximation
   // (tens of metres, 90° off) cannot trap it in a far minimum (Eq. M26').
   solve::InitialValues start = solve::initial_values(result.network, true);
-  solve::InitialValues const closed_form = solve::initial_values(result.network, false);
-  auto cost = [&](Eigen::VectorXd const& x) {
-    model::Linearization const lin = result.network.evaluate(x);
-    Eigen::VectorXd const v = result.network.residuals(lin.computed).cwiseQuotient(lin.sigma);
-    return v.squaredNorm();
-  };
-  bool const closed_form_better = closed_form.complete() == start.complete()
-                                      ? cost(closed_form.x) < cost(start.x)
-                                      : closed_form.complete();
-  if (closed_form_better) start = closed_form;
+  bool const approximations_given =
+      std::any_of(
+          result.network.points().begin(), result.network.points().end(),
+          [](model::Point const& p) { return p.role == model::Point::Role::target && p.has_approx; }) ||
+      std::any_of(result.network.stations().begin(), result.network.stations().end(),
+                  [](model::Station const& st) { return st.approx_m.has_value(); });
+  if (approximations_given) {  // else the closed form is the only start
+    solve::InitialValues const closed_form = solve::initial_values(result.network, false);
+    auto cost = [&](Eigen::VectorXd const& x) {
+      model::Linearization const lin = result.network.evaluate(x);
+      Eigen::VectorXd const v = result.network.residuals(lin.computed).cwiseQuotient(lin.sigma);
+      return v.squaredNorm();
+    };
+    bool const closed_form_better = closed_form.complete() == start.complete()
+                                        ? cost(closed_form.x) < cost(start.x)
+                                        : closed_form.complete();
+    if (closed_form_better) start = closed_form;
+  }
   solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
   if (!adj.summary.usable()) {
     result.adjustment = std::move(adj);

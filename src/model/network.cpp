@@ -394,12 +394,37 @@ Eigen::VectorXd Network::residuals(Eigen::VectorXd const& computed) const {
 
 Eigen::VectorXd Network::jacobian_times(Linearization const& lin, Eigen::VectorXd const& dx) const {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(observations_.size()));
+  // Plain sums: Eigen's product of a block this small costs several times its arithmetic.
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    ObservationBlock const& block = blocks_[b];
+    double* const rows = out.data() + block.first_row;
+    for (int t = 0; t < block.touched; ++t) {
+      ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[static_cast<std::size_t>(t)]];
+      JacobianBlock const& J = lin.J[b][static_cast<std::size_t>(t)];
+      double const* const d = dx.data() + pb.offset;
+      for (Eigen::Index c = 0; c < J.cols(); ++c) {
+        for (Eigen::Index r = 0; r < J.rows(); ++r) rows[r] += J(r, c) * d[c];
+      }
+    }
+  }
+  return out;
+}
+
+Eigen::MatrixXd Network::jacobian_times(Linearization const& lin, Eigen::MatrixXd const& X) const {
+  // Row-major, so that each Jacobian entry scales one contiguous row of X's columns.
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor const Xr = X;
+  RowMajor out = RowMajor::Zero(static_cast<Eigen::Index>(observations_.size()), X.cols());
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     ObservationBlock const& block = blocks_[b];
     for (int t = 0; t < block.touched; ++t) {
       ParameterBlock const& pb = parameter_blocks_[block.parameter_blocks[static_cast<std::size_t>(t)]];
-      out.segment(static_cast<Eigen::Index>(block.first_row), block.rows) +=
-          lin.J[b][static_cast<std::size_t>(t)] * dx.segment(static_cast<Eigen::Index>(pb.offset), pb.dim);
+      JacobianBlock const& J = lin.J[b][static_cast<std::size_t>(t)];
+      for (Eigen::Index r = 0; r < J.rows(); ++r) {
+        for (Eigen::Index c = 0; c < J.cols(); ++c)
+          out.row(static_cast<Eigen::Index>(block.first_row) + r) +=
+              J(r, c) * Xr.row(static_cast<Eigen::Index>(pb.offset) + c);
+      }
     }
   }
   return out;

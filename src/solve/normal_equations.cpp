@@ -655,10 +655,43 @@ double Covariance::quadratic(std::size_t a, Eigen::Ref<Eigen::VectorXd const> co
     }
     return g_a.dot(block(a, b) * g_b);
   }
-  return g_a.dot(Q->block(static_cast<Eigen::Index>(parameter_blocks_[a].offset),
-                          static_cast<Eigen::Index>(parameter_blocks_[b].offset), parameter_blocks_[a].dim,
-                          parameter_blocks_[b].dim) *
-                 g_b);
+  // Plain sums: a product of a block with g_b would be a temporary (an allocation) per query.
+  auto const oa = static_cast<Eigen::Index>(parameter_blocks_[a].offset);
+  auto const ob = static_cast<Eigen::Index>(parameter_blocks_[b].offset);
+  double q = 0.0;
+  for (Eigen::Index c = 0; c < g_b.size(); ++c) {
+    double const* const column = Q->col(ob + c).data() + oa;
+    double s = 0.0;
+    for (Eigen::Index r = 0; r < g_a.size(); ++r) s += g_a[r] * column[r];
+    q += s * g_b[c];
+  }
+  return q;
+}
+
+Eigen::VectorXd Covariance::times(std::span<std::pair<std::uint32_t, model::BlockVector> const> g) const {
+  Eigen::MatrixXd const* Q = whole();
+  if (!Q) {
+    // Q g = Σ_b Q(:, b) g_b = Σ_b Q(b, :)ᵀ g_b: the rows of the blocks g touches, stacked.
+    std::vector<std::size_t> blocks;
+    Eigen::Index rows = 0;
+    for (auto const& [b, gb] : g) {
+      blocks.push_back(b);
+      rows += gb.size();
+    }
+    Eigen::VectorXd stacked(rows);
+    rows = 0;
+    for (auto const& [b, gb] : g) {
+      stacked.segment(rows, gb.size()) = gb;
+      rows += gb.size();
+    }
+    return rows_of(blocks).transpose() * stacked;
+  }
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(Q->rows());
+  for (auto const& [b, gb] : g) {
+    auto const offset = static_cast<Eigen::Index>(parameter_blocks_[b].offset);
+    for (Eigen::Index c = 0; c < gb.size(); ++c) out += gb[c] * Q->col(offset + c);
+  }
+  return out;
 }
 
 Eigen::MatrixXd Covariance::of_parameters(std::size_t first, std::size_t count) const {
@@ -679,23 +712,28 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
   auto const& ob = blocks_[k];
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
   if (Eigen::MatrixXd const* Q = whole()) {
-    double q = 0.0;
+    // The row's entries and their parameters, gathered; then Σ_ab a_a Q_ab a_b over the lower
+    // triangle, Q being symmetric.
+    std::array<double, static_cast<std::size_t>(model::kMaxTouched * model::kMaxBlockDim)> a{};
+    std::array<Eigen::Index, a.size()> at{};
+    std::size_t count = 0;
     for (int t = 0; t < ob.touched; ++t) {
-      auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
-      auto const& pt = parameter_blocks_[ob.parameter_blocks[static_cast<std::size_t>(t)]];
-      for (int u = 0; u < ob.touched; ++u) {
-        auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
-        auto const& pu = parameter_blocks_[ob.parameter_blocks[static_cast<std::size_t>(u)]];
-        for (Eigen::Index a = 0; a < pt.dim; ++a) {
-          double const ja = Jt(r, a);
-          for (Eigen::Index b = 0; b < pu.dim; ++b)
-            q += ja *
-                 (*Q)(static_cast<Eigen::Index>(pt.offset) + a, static_cast<Eigen::Index>(pu.offset) + b) *
-                 Ju(r, b);
-        }
+      auto const& J = lin.J[k][static_cast<std::size_t>(t)];
+      auto const offset = static_cast<Eigen::Index>(
+          parameter_blocks_[ob.parameter_blocks[static_cast<std::size_t>(t)]].offset);
+      for (Eigen::Index c = 0; c < J.cols(); ++c) {
+        a[count] = J(r, c);
+        at[count++] = offset + c;
       }
     }
-    return q;
+    double q = 0.0;
+    for (std::size_t c = 0; c < count; ++c) {
+      double const* const column = Q->col(at[c]).data();
+      double s = 0.5 * a[c] * column[at[c]];
+      for (std::size_t d = c + 1; d < count; ++d) s += a[d] * column[at[d]];
+      q += a[c] * s;
+    }
+    return 2.0 * q;
   }
   int e = -1;
   for (int t = 0; t < ob.touched; ++t) {

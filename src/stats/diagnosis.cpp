@@ -39,6 +39,8 @@ ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjus
   model::Linearization const& lin = *adj.linearization;
   // g = Σ p_i c_i a_iᵀ, per parameter block (Eq. M49), in the order the blocks are met.
   double cPc = 0.0, cPv = 0.0;
+  extension_.reserve(extension.size());
+  g_.reserve(model::kMaxTouched);  // a single observation's blocks: one allocation
   for (auto const& [i, c] : extension) {
     auto const ii = static_cast<Eigen::Index>(i);
     double const p = adj.weight[ii];
@@ -53,7 +55,7 @@ ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjus
       std::uint32_t const b = block.parameter_blocks[static_cast<std::size_t>(t)];
       auto it = std::find_if(g_.begin(), g_.end(), [b](auto const& entry) { return entry.first == b; });
       if (it == g_.end()) {
-        g_.emplace_back(b, Eigen::VectorXd::Zero(network.parameter_blocks()[b].dim));
+        g_.emplace_back(b, model::BlockVector::Zero(network.parameter_blocks()[b].dim));
         it = g_.end() - 1;
       }
       it->second += p * c * lin.J[o.block][static_cast<std::size_t>(t)].row(r).transpose();
@@ -75,79 +77,165 @@ ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjus
 
 Eigen::VectorXd const& ExtensionAnalysis::Qg() const {
   if (Qg_.size() != 0 || g_.empty()) return Qg_;
-  // Q·g = Σ_b Q(:, b) g_b = Σ_b Q(b, :)ᵀ g_b: the rows of the blocks g touches, stacked.
-  std::vector<std::size_t> blocks;
-  Eigen::Index rows = 0;
-  for (auto const& [b, gb] : g_) {
-    blocks.push_back(b);
-    rows += gb.size();
-  }
-  Eigen::VectorXd stacked(rows);
-  Eigen::Index at = 0;
-  for (auto const& [b, gb] : g_) {
-    stacked.segment(at, gb.size()) = gb;
-    at += gb.size();
-  }
-  Qg_ = adj_->covariance->rows_of(blocks).transpose() * stacked;
+  Qg_ = adj_->covariance->times(g_);
   return Qg_;
 }
 
-double ExtensionAnalysis::correlation_with(ExtensionAnalysis const& other) const {
-  if (!test_.estimable || !other.test_.estimable) return 0.0;
-  // cᵀPQvvPc' = Σ p_i c_i c'_i − g'ᵀ(Q g)  (Eq. M50)
+double ExtensionAnalysis::shared_cPc(ExtensionAnalysis const& other) const {
   double common = 0.0;
   for (auto const& [i, c] : extension_) {
     for (auto const& [j, d] : other.extension_) {
       if (i == j) common += adj_->weight[static_cast<Eigen::Index>(i)] * c * d;
     }
   }
+  return common;
+}
+
+double ExtensionAnalysis::correlation_with(ExtensionAnalysis const& other) const {
+  if (!test_.estimable || !other.test_.estimable) return 0.0;
+  // cᵀPQvvPc' = Σ p_i c_i c'_i − g'ᵀ(Q g)  (Eq. M50)
   Eigen::VectorXd const& q = Qg();
   double gQg = 0.0;
   for (auto const& [b, gb] : other.g_) {
     auto const& pb = network_->parameter_blocks()[b];
     gQg += gb.dot(q.segment(static_cast<Eigen::Index>(pb.offset), pb.dim));
   }
-  return (common - gQg) / std::sqrt(n_ * other.n_);
+  return (shared_cPc(other) - gQg) / std::sqrt(n_ * other.n_);
 }
 
 double ExtensionAnalysis::correlation_with(std::size_t j) const {
-  double const p = adj_->weight[static_cast<Eigen::Index>(j)];
-  if (!test_.estimable || p <= 0.0) return 0.0;
-  // r_j = 1 − p_j a_j Q a_jᵀ (Eq. M30), unclamped: rounding may take it below 0.
-  return correlation_with(j, 1.0 - p * adj_->covariance->observation(*adj_->linearization, j));
-}
-
-double ExtensionAnalysis::correlation_with(std::size_t j, double redundancy) const {
   auto const jj = static_cast<Eigen::Index>(j);
   double const p = adj_->weight[jj];
   if (!test_.estimable || p <= 0.0) return 0.0;
+  // r_j = 1 − p_j a_j Q a_jᵀ (Eq. M30), unclamped: rounding may take it below 0.
+  double const pr = p * (1.0 - p * adj_->covariance->observation(*adj_->linearization, j));  // p_j r_j
+  if (pr <= 0.0) return 0.0;
   double c = 0.0;
   for (auto const& [i, ci] : extension_) {
     if (i == j) c += ci;
   }
-  double const pr = p * redundancy;  // p_j r_j
-  if (pr <= 0.0) return 0.0;
   double const a_Qg = row_dot(*network_, *adj_->linearization, j, Qg());
   return (p * c - p * a_Qg) / std::sqrt(n_ * pr);  // Eq. M50
 }
 
-Suspect suspect(model::Network const& network, solve::Adjustment const& adj,
-                std::vector<ObservationTest> const& tests, std::size_t i) {
+Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool) {
+  auto const m = static_cast<Eigen::Index>(pool.size());
+  Eigen::MatrixXd R = Eigen::MatrixXd::Identity(m, m);
+  if (m == 0) return R;
+  model::Network const& network = *pool.front().network_;
+  // Q G: the tests' Q·g side by side (u × m); a test that is not estimable keeps a zero column.
+  Eigen::MatrixXd QG = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(network.parameter_count()), m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    if (pool[static_cast<std::size_t>(k)].test_.estimable) QG.col(k) = pool[static_cast<std::size_t>(k)].Qg();
+  }
+  // cᵀPc' for every pair, from the observations that more than one extension names (found by
+  // sorting: single observations share none).
+  struct Entry {
+    std::size_t observation;
+    Eigen::Index k;
+    double c;
+  };
+  std::vector<Entry> entries;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    for (auto const& [i, c] : pool[static_cast<std::size_t>(k)].extension_) entries.push_back({i, k, c});
+  }
+  std::sort(entries.begin(), entries.end(),
+            [](Entry const& a, Entry const& b) { return a.observation < b.observation; });
+  Eigen::MatrixXd shared = Eigen::MatrixXd::Zero(m, m);
+  Eigen::VectorXd const& weight = pool.front().adj_->weight;
+  for (std::size_t first = 0, last = 0; first < entries.size(); first = last) {
+    while (last < entries.size() && entries[last].observation == entries[first].observation) ++last;
+    double const p = weight[static_cast<Eigen::Index>(entries[first].observation)];
+    for (std::size_t a = first; a < last; ++a) {
+      for (std::size_t b = first; b < last; ++b)
+        shared(entries[a].k, entries[b].k) += p * entries[a].c * entries[b].c;
+    }
+  }
+  Eigen::RowVectorXd gQG(m);
+  for (Eigen::Index l = 1; l < m; ++l) {
+    ExtensionAnalysis const& b = pool[static_cast<std::size_t>(l)];
+    if (!b.test_.estimable) continue;
+    // g_lᵀ Q g_k for the k before l, over the blocks g_l touches.
+    gQG.head(l).setZero();
+    for (auto const& [blk, gb] : b.g_) {
+      auto const& pb = network.parameter_blocks()[blk];
+      gQG.head(l).noalias() += gb.transpose() * QG.block(static_cast<Eigen::Index>(pb.offset), 0, pb.dim, l);
+    }
+    for (Eigen::Index k = 0; k < l; ++k) {
+      ExtensionAnalysis const& a = pool[static_cast<std::size_t>(k)];
+      if (!a.test_.estimable) continue;
+      R(k, l) = R(l, k) = (shared(k, l) - gQG[k]) / std::sqrt(a.n_ * b.n_);  // Eq. M50
+    }
+  }
+  return R;
+}
+
+std::vector<Eigen::VectorXd> observation_correlations(std::vector<ExtensionAnalysis const*> const& analyses,
+                                                      Eigen::Ref<Eigen::VectorXd const> const& redundancy) {
+  std::vector<Eigen::VectorXd> out;
+  if (analyses.empty()) return out;
+  model::Network const& network = *analyses.front()->network_;
+  solve::Adjustment const& adj = *analyses.front()->adj_;
+  auto const n = static_cast<Eigen::Index>(network.observations().size());
+  auto const m = static_cast<Eigen::Index>(analyses.size());
+  Eigen::MatrixXd QG = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(network.parameter_count()), m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    if (analyses[static_cast<std::size_t>(k)]->test_.estimable)
+      QG.col(k) = analyses[static_cast<std::size_t>(k)]->Qg();
+  }
+  Eigen::MatrixXd const AQG = network.jacobian_times(*adj.linearization, QG);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    ExtensionAnalysis const& a = *analyses[static_cast<std::size_t>(k)];
+    Eigen::VectorXd rho = Eigen::VectorXd::Zero(n);
+    if (a.test_.estimable) {
+      Eigen::VectorXd pc = Eigen::VectorXd::Zero(n);  // p_j c_j
+      for (auto const& [i, c] : a.extension_)
+        pc[static_cast<Eigen::Index>(i)] += adj.weight[static_cast<Eigen::Index>(i)] * c;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        double const p = adj.weight[j];
+        double const pr = p * redundancy[j];  // p_j r_j
+        if (p <= 0.0 || pr <= 0.0) continue;
+        rho[j] = (pc[j] - p * AQG(j, k)) / std::sqrt(a.n_ * pr);  // Eq. M50
+      }
+    }
+    out.push_back(std::move(rho));
+  }
+  return out;
+}
+
+namespace {
+
+// The suspect observation i, with rho its test's correlations with every w-test.
+Suspect suspect_of(ExtensionAnalysis const& one, Eigen::VectorXd const& rho,
+                   std::vector<ObservationTest> const& tests, std::size_t i) {
   Suspect s;
   s.observation = i;
   s.w = tests[i].w.value_or(0.0);
-  ExtensionAnalysis const one(network, adj, {{i, 1.0}});
   s.estimate = one.test().estimate;
   s.estimate_sd = one.test().sd;
   std::vector<std::pair<double, std::size_t>> close;
   for (std::size_t j = 0; j < tests.size(); ++j) {
     if (j == i || !tests[j].w || tests[j].control == Control::excluded) continue;
-    double const rho = std::abs(one.correlation_with(j, tests[j].redundancy));
-    if (rho >= kConfounded) close.emplace_back(rho, j);
+    double const r = std::abs(rho[static_cast<Eigen::Index>(j)]);
+    if (r >= kConfounded) close.emplace_back(r, j);
   }
   std::sort(close.begin(), close.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
-  for (auto const& [rho, j] : close) s.confounded_with.push_back(j);
+  for (auto const& [r, j] : close) s.confounded_with.push_back(j);
   return s;
+}
+
+Eigen::VectorXd redundancies(std::vector<ObservationTest> const& tests) {
+  Eigen::VectorXd r(static_cast<Eigen::Index>(tests.size()));
+  for (std::size_t j = 0; j < tests.size(); ++j) r[static_cast<Eigen::Index>(j)] = tests[j].redundancy;
+  return r;
+}
+
+}  // namespace
+
+Suspect suspect(model::Network const& network, solve::Adjustment const& adj,
+                std::vector<ObservationTest> const& tests, std::size_t i) {
+  ExtensionAnalysis const one(network, adj, {{i, 1.0}});
+  return suspect_of(one, observation_correlations({&one}, redundancies(tests)).front(), tests, i);
 }
 
 std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, double critical,
@@ -156,21 +244,20 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, 
   std::vector<Chosen> out;
   if (m == 0) return out;
   Eigen::VectorXd z(m);  // the tests' w
-  Eigen::MatrixXd R(m, m);
   for (Eigen::Index k = 0; k < m; ++k) {
     auto const& a = pool[static_cast<std::size_t>(k)];
     z[k] = a.test().estimable ? a.test().w : 0.0;
-    R(k, k) = 1.0;
-    for (Eigen::Index l = 0; l < k; ++l)
-      R(k, l) = R(l, k) = a.correlation_with(pool[static_cast<std::size_t>(l)]);
   }
+  Eigen::MatrixXd const R = correlation_matrix(pool);
   // Below this share of its variance left, a test is a combination of the chosen ones: it cannot
   // say anything of its own.
   constexpr double kLeftOver = 1e-6;
   // Eq. M51' with R_SS = L Lᵀ grown one chosen test at a time: per candidate k, y_k = L⁻¹ r_kS
   // and its variance left 1 − |y_k|²; u = L⁻¹ z_S. Then r_kSᵀ R_SS⁻¹ z_S = y_kᵀ u, and a step
   // costs one new entry per candidate instead of a factorization and a solve each.
-  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(m, std::min(static_cast<Eigen::Index>(limit), m));
+  // Row-major: each candidate's y_k is read whole at every step.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Y =
+      Eigen::MatrixXd::Zero(m, std::min(static_cast<Eigen::Index>(limit), m));
   Eigen::VectorXd left = Eigen::VectorXd::Ones(m), u(Y.cols());
   std::vector<bool> taken(static_cast<std::size_t>(m), false);
   while (out.size() < limit) {
@@ -213,9 +300,14 @@ std::vector<Suspect> rank_suspects(model::Network const& network, solve::Adjustm
   std::vector<ExtensionAnalysis> pool;
   pool.reserve(candidates.size());
   for (std::size_t i : candidates) pool.emplace_back(network, adj, Extension{{i, 1.0}});
+  std::vector<Chosen> const chosen = rank_extensions(pool, critical, limit);
+  std::vector<ExtensionAnalysis const*> analyses;
+  for (Chosen const& c : chosen) analyses.push_back(&pool[c.index]);
+  std::vector<Eigen::VectorXd> const rho = observation_correlations(analyses, redundancies(tests));
   std::vector<Suspect> out;
-  for (Chosen const& c : rank_extensions(pool, critical, limit)) {
-    Suspect s = suspect(network, adj, tests, candidates[c.index]);
+  for (std::size_t k = 0; k < chosen.size(); ++k) {
+    Chosen const& c = chosen[k];
+    Suspect s = suspect_of(pool[c.index], rho[k], tests, candidates[c.index]);
     s.w = -c.test.w;  // the w-test's sense: adjusted minus observed
     s.estimate = c.test.estimate;
     s.estimate_sd = c.test.sd;

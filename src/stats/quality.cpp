@@ -4,12 +4,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <boost/math/distributions/chi_squared.hpp>
-#include <boost/math/distributions/fisher_f.hpp>
 #include <cmath>
 #include <map>
 #include <numeric>
 
+#include "distributions.hpp"
 #include "leverarm/stats/testing.hpp"
 
 namespace leverarm::stats {
@@ -33,11 +32,11 @@ ConfidenceRegion confidence_region(Eigen::Matrix3d const& cov, double level,
   region.posterior = dof.has_value() && *dof > 0;
   if (region.posterior) {
     // Eq. M43: with σ0 estimated, (x − x̂)ᵀ C⁻¹ (x − x̂) / 3 ~ F(3, f).
-    boost::math::fisher_f const F(3.0, static_cast<double>(*dof));
+    stats::FisherF const F(3.0, static_cast<double>(*dof));
     region.scale = std::sqrt(3.0 * boost::math::quantile(F, level));
   } else {
     // Eq. M42: with σ0 known, the quadratic form is χ²(3).
-    region.scale = std::sqrt(boost::math::quantile(boost::math::chi_squared(3.0), level));
+    region.scale = std::sqrt(boost::math::quantile(stats::ChiSquared(3.0), level));
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> const eig(cov);
   for (int j = 0; j < 3; ++j) {
@@ -231,7 +230,7 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
     c.factor_sd = total[g] * std::sqrt(2.0 / c.redundancy);  // Eq. M47
     // Eq. M47': under the a priori σ, σ̂_g² is distributed about as χ²(r_g)/r_g. Its own sd
     // (which grows with the estimate) would call 34 ± 18 "realistic".
-    boost::math::chi_squared const chi2(c.redundancy);
+    stats::ChiSquared const chi2(c.redundancy);
     c.lower = boost::math::quantile(chi2, alpha / 2.0) / c.redundancy;
     c.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0) / c.redundancy;
     c.realistic = c.lower <= *c.factor && *c.factor <= c.upper;

@@ -1,9 +1,8 @@
 #include "leverarm/stats/testing.hpp"
 
-#include <boost/math/distributions/chi_squared.hpp>
-#include <boost/math/distributions/normal.hpp>
-#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
+
+#include "distributions.hpp"
 
 namespace leverarm::stats {
 
@@ -12,7 +11,7 @@ GlobalTest global_test(double vtpv, Eigen::Index dof, double alpha) {
   test.alpha = alpha;
   test.statistic = vtpv;
   if (dof <= 0) return test;
-  boost::math::chi_squared const chi2(static_cast<double>(dof));
+  stats::ChiSquared const chi2(static_cast<double>(dof));
   test.applicable = true;
   test.lower = boost::math::quantile(chi2, alpha / 2.0);
   test.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0);
@@ -25,17 +24,17 @@ std::optional<double> sigma0_posterior(double vtpv, Eigen::Index dof) {
   return std::sqrt(vtpv / static_cast<double>(dof));
 }
 
-double w_critical(double alpha) { return boost::math::quantile(boost::math::normal(), 1.0 - alpha / 2.0); }
+double w_critical(double alpha) { return boost::math::quantile(stats::Normal(), 1.0 - alpha / 2.0); }
 
 double noncentrality(double alpha, double power) {
-  return w_critical(alpha) + boost::math::quantile(boost::math::normal(), power);
+  return w_critical(alpha) + boost::math::quantile(stats::Normal(), power);
 }
 
 std::optional<double> tau_critical(double alpha, Eigen::Index dof) {
   if (dof < 2) return std::nullopt;
   // Pope (1976): τ = sqrt(f)·t / sqrt(f − 1 + t²), t the Student quantile with f − 1 degrees.
   auto const f = static_cast<double>(dof);
-  double const t = boost::math::quantile(boost::math::students_t(f - 1.0), 1.0 - alpha / 2.0);
+  double const t = boost::math::quantile(stats::StudentsT(f - 1.0), 1.0 - alpha / 2.0);
   return std::sqrt(f) * t / std::sqrt(f - 1.0 + t * t);
 }
 

@@ -115,6 +115,54 @@ TEST(BlockCore, SyntheticNetworkEqualsDenseAndRecoversSigma0) {
   }
 }
 
+// Q·g for a g on a few blocks (the diagnosis' Q g, Eq. M50), and A·X for one and several
+// columns, against the dense Q and A: a small problem (Qxx held whole) and a large one (Qxx from
+// the factors, kDenseCovarianceUpTo exceeded).
+TEST(BlockCore, CovarianceTimesAndJacobianTimesEqualDenseProducts) {
+  for (int stations : {3, 30}) {
+    test::NetworkSize size;
+    size.stations = stations;
+    size.fixed = 40;
+    size.unknown = 4;  // each station sees all: every point is determined
+    size.k = 10;
+    size.m = 4;
+    size.side_m = 60.0;
+    model::Network const net = model::Network::from_survey(test::make_synthetic_network(size));
+    solve::Adjustment const adj = solve::adjust(net, solve::initial_values(net).x, {});
+    ASSERT_TRUE(adj.summary.usable()) << adj.summary.message;
+    EXPECT_EQ(net.parameter_count() <= solve::kDenseCovarianceUpTo, stations == 3);
+    Eigen::MatrixXd const Q = adj.covariance->dense();
+    Eigen::MatrixXd const A = net.dense_jacobian(*adj.linearization);
+    auto const u = static_cast<Eigen::Index>(net.parameter_count());
+    // g on the first, a middle and the last block.
+    std::vector<std::pair<std::uint32_t, model::BlockVector>> g;
+    Eigen::VectorXd g_full = Eigen::VectorXd::Zero(u);
+    auto const blocks = static_cast<std::uint32_t>(net.parameter_blocks().size());
+    for (std::uint32_t b : {0U, blocks / 2, blocks - 1}) {
+      auto const& pb = net.parameter_blocks()[b];
+      model::BlockVector gb = model::BlockVector::LinSpaced(pb.dim, 1.0, -0.5 * b);
+      g_full.segment(static_cast<Eigen::Index>(pb.offset), pb.dim) = gb;
+      g.emplace_back(b, gb);
+    }
+    Eigen::VectorXd const want = Q * g_full;
+    EXPECT_LT((adj.covariance->times(g) - want).cwiseAbs().maxCoeff(),
+              kDenseAgreement * want.cwiseAbs().maxCoeff())
+        << stations << " stations";
+    Eigen::MatrixXd X(u, 3);
+    X.col(0) = g_full;
+    X.col(1) = want;
+    X.col(2) = Eigen::VectorXd::LinSpaced(u, -1.0, 1.0);
+    Eigen::MatrixXd const AX = A * X;
+    // The same products summed in another order: rounding only (1e-15 of their scale).
+    constexpr double kSameSums = 1e-12;
+    EXPECT_LT((net.jacobian_times(*adj.linearization, X) - AX).cwiseAbs().maxCoeff(),
+              kSameSums * AX.cwiseAbs().maxCoeff());
+    Eigen::VectorXd const x2 = X.col(2);
+    EXPECT_LT((net.jacobian_times(*adj.linearization, x2) - AX.col(2)).cwiseAbs().maxCoeff(),
+              kSameSums * AX.col(2).cwiseAbs().maxCoeff());
+  }
+}
+
 // The sparse reduced system (Eq. M18d, M21d) against the dense one on the same network: the
 // solution, Qxx, the redundancy numbers and a point's rows of Q (external reliability). Both
 // paths factorize the same matrix, in different orders; 1e-9 is kDenseAgreement's margin.

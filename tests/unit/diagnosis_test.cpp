@@ -80,6 +80,61 @@ TEST(Diagnosis, ExtensionTestsEqualTheDenseComputation) {
   EXPECT_NEAR(a1.correlation_with(std::size_t{12}), dense.correlation(c1, e12), kDenseRel);
 }
 
+// The pool's correlation matrix and every observation's correlations, formed as products for
+// all at once (the ranking and the suspects use these), against the dense computation one pair at
+// a time.
+TEST(Diagnosis, CorrelationsAsProductsEqualTheDenseComputation) {
+  Survey s = seed_paper();
+  s.options.estimator = Estimator::lsq;
+  Result const r = solve_survey(s);
+  ASSERT_TRUE(r.usable());
+  Dense const dense(r);
+  auto const n = static_cast<Eigen::Index>(r.network.observations().size());
+  auto unit = [&](std::size_t i) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    e[static_cast<Eigen::Index>(i)] = 1.0;
+    return e;
+  };
+  // Single observations (one uncontrolled, 55), and an extension that shares rows with them.
+  std::vector<stats::Extension> const extensions{
+      {{0, 1.0}}, {{17, 1.0}}, {{55, 1.0}}, {{3, 1.0}, {17, 2.0}}, {{30, 1.0}}};
+  std::vector<stats::ExtensionAnalysis> pool;
+  std::vector<Eigen::VectorXd> c;
+  for (auto const& e : extensions) {
+    pool.emplace_back(r.network, r.adjustment, e);
+    Eigen::VectorXd ci = Eigen::VectorXd::Zero(n);
+    for (auto const& [i, ce] : e) ci[static_cast<Eigen::Index>(i)] = ce;
+    c.push_back(ci);
+  }
+  ASSERT_FALSE(pool[2].test().estimable);
+  Eigen::MatrixXd const R = stats::correlation_matrix(pool);
+  for (std::size_t k = 0; k < pool.size(); ++k) {
+    for (std::size_t l = 0; l < pool.size(); ++l) {
+      auto const kk = static_cast<Eigen::Index>(k), ll = static_cast<Eigen::Index>(l);
+      double const want = k == l ? 1.0
+                          : pool[k].test().estimable && pool[l].test().estimable
+                              ? dense.correlation(c[k], c[l])
+                              : 0.0;
+      EXPECT_NEAR(R(kk, ll), want, kDenseRel) << k << ", " << l;
+    }
+  }
+  std::vector<stats::ExtensionAnalysis const*> analyses;
+  for (auto const& a : pool) analyses.push_back(&a);
+  Eigen::VectorXd redundancy(n);
+  for (std::size_t j = 0; j < r.tests.size(); ++j)
+    redundancy[static_cast<Eigen::Index>(j)] = r.tests[j].redundancy;
+  std::vector<Eigen::VectorXd> const rho = stats::observation_correlations(analyses, redundancy);
+  ASSERT_EQ(rho.size(), pool.size());
+  for (std::size_t k = 0; k < pool.size(); ++k) {
+    for (std::size_t j = 0; j < r.tests.size(); ++j) {
+      // An uncontrolled observation has no w-test to correlate with (its r_j is rounding).
+      if (r.tests[j].control == stats::Control::uncontrolled) continue;
+      double const want = pool[k].test().estimable ? dense.correlation(c[k], unit(j)) : 0.0;
+      EXPECT_NEAR(rho[k][static_cast<Eigen::Index>(j)], want, kDenseRel) << k << ", observation " << j;
+    }
+  }
+}
+
 // A simulated two-station survey with 1 mm / 1" noise: the truth is known, and so is the error
 // put in.
 test::SyntheticSurvey two_stations(std::uint32_t seed) {

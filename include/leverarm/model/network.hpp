@@ -106,6 +106,8 @@ struct ObservationBlock {
 };
 
 /// ∂f/∂x_b of an observation block's rows for one touched parameter block b: rows × dim(b).
+/// A vector over one parameter block, held in place.
+using BlockVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxBlockDim, 1>;
 using JacobianBlock =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxBlockRows, kMaxBlockDim>;
 
@@ -163,6 +165,8 @@ class Network {
   [[nodiscard]] Eigen::VectorXd residuals(Eigen::VectorXd const& computed) const;
   /// A·dx: the change of f that the linear model predicts for a step dx (A of Eq. M17).
   [[nodiscard]] Eigen::VectorXd jacobian_times(Linearization const& lin, Eigen::VectorXd const& dx) const;
+  /// A·X for several columns at once (X is u × m; the result n × m): one pass over the blocks.
+  [[nodiscard]] Eigen::MatrixXd jacobian_times(Linearization const& lin, Eigen::MatrixXd const& X) const;
   /// The dense Jacobian A (n × u) of a linearization: for tests and small problems only.
   [[nodiscard]] Eigen::MatrixXd dense_jacobian(Linearization const& lin) const;
   /// level_R_marker and its derivatives by roll and pitch at some x (Eqs. M3, M4).

@@ -21,6 +21,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "leverarm/model/network.hpp"
@@ -140,6 +141,9 @@ class Covariance {
   [[nodiscard]] Eigen::MatrixXd rows_of(std::size_t q) const { return rows_of(std::vector{q}); }
   /// The rows of several blocks, stacked in the order given: one pass over the points for all.
   [[nodiscard]] Eigen::MatrixXd rows_of(std::vector<std::size_t> const& blocks) const;
+  /// Q·g for a g that is nonzero on a few parameter blocks only, given as (block, g_block)
+  /// pairs. Over all parameters (u).
+  [[nodiscard]] Eigen::VectorXd times(std::span<std::pair<std::uint32_t, model::BlockVector> const> g) const;
   /// The whole Qxx, dense (u × u): for tests and small problems only.
   [[nodiscard]] Eigen::MatrixXd dense() const;
 

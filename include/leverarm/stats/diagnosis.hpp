@@ -45,19 +45,36 @@ class ExtensionAnalysis {
   [[nodiscard]] double correlation_with(ExtensionAnalysis const& other) const;
   /// Correlation with observation j's w-test; 0 for excluded observations.
   [[nodiscard]] double correlation_with(std::size_t j) const;
-  /// The same, with observation j's redundancy number r_j already known (its test's).
-  [[nodiscard]] double correlation_with(std::size_t j, double redundancy) const;
+  /// Q·g over all parameters (u), formed on first use.
+  [[nodiscard]] Eigen::VectorXd const& Qg() const;
 
  private:
-  [[nodiscard]] Eigen::VectorXd const& Qg() const;
+  friend Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool);
+  friend std::vector<Eigen::VectorXd> observation_correlations(
+      std::vector<ExtensionAnalysis const*> const& analyses,
+      Eigen::Ref<Eigen::VectorXd const> const& redundancy);
+  // cᵀPc': the weighted products over the observations both extensions name.
+  [[nodiscard]] double shared_cPc(ExtensionAnalysis const& other) const;
   model::Network const* network_;
   solve::Adjustment const* adj_;
-  Extension extension_;                                       ///< active rows only
-  std::vector<std::pair<std::uint32_t, Eigen::VectorXd>> g_;  ///< g = Σ p_i c_i a_iᵀ per parameter block
-  mutable Eigen::VectorXd Qg_;                                ///< Q·g over all parameters, on demand
-  double n_ = 0.0;                                            ///< cᵀPQvvPc = cᵀPc − gᵀQg
+  Extension extension_;                                          ///< active rows only
+  std::vector<std::pair<std::uint32_t, model::BlockVector>> g_;  ///< g = Σ p_i c_i a_iᵀ per parameter block
+  mutable Eigen::VectorXd Qg_;                                   ///< Q·g over all parameters, on demand
+  double n_ = 0.0;                                               ///< cᵀPQvvPc = cᵀPc − gᵀQg
   ExtensionTest test_;
 };
+
+/// The correlations of every pair of tests in `pool` (Eq. M50) as a matrix with ones on the
+/// diagonal (0 off it where either is not estimable): gᵀ·(Q G) one row at a time instead of
+/// one pair at a time.
+[[nodiscard]] Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool);
+
+/// Per analysis, the correlations of its test with every observation's w-test (Eq. M50), from the
+/// observations' redundancy numbers r_j: one product A·[Q g …] for all of them. 0 where r_j ≤ 0 or
+/// the observation has no weight. The analyses share one network and adjustment.
+[[nodiscard]] std::vector<Eigen::VectorXd> observation_correlations(
+    std::vector<ExtensionAnalysis const*> const& analyses,
+    Eigen::Ref<Eigen::VectorXd const> const& redundancy);
 
 /// One extension chosen by the greedy ranking (Eq. M51'): its position in the pool and its test
 /// conditional on the ones chosen before it.
