@@ -201,7 +201,16 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
   }
 
   std::vector<std::optional<Pose>> pose(stations.size());
-  auto R = [&] { return level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]); };
+  // level_R_marker at the current roll and pitch, formed again only when they change.
+  Eigen::Vector2d R_at = roll_pitch;
+  Eigen::Matrix3d R_now = level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]);
+  auto R = [&]() -> Eigen::Matrix3d const& {
+    if (R_at != roll_pitch) {
+      R_at = roll_pitch;
+      R_now = level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]);
+    }
+    return R_now;
+  };
 
   // Alternate between placing stations and points until nothing more can be placed (Eq. M26).
   for (bool progress = true; progress;) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <unordered_map>
+#include <utility>
 
 #include "leverarm/solve/column_kernel.hpp"
 
@@ -176,6 +177,27 @@ void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
   }
 }
 
+// One whitened row's p·aᵀa (lower triangle) and −p·v·aᵀ into a group of D parameters, N held
+// column-major with kGroupMax rows. D is fixed per instance, so the loops unroll: at the seed
+// paper's four parameters a row is some thirty instructions where the loops over a run-time D
+// took two hundred.
+constexpr int kGroupMax = model::kMaxTouched * model::kMaxBlockDim;
+template <int D>
+void add_row(double const* a, double w, double wv, double* N, double* b) {
+  for (int c = 0; c < D; ++c) {
+    b[c] -= wv * a[c];
+    double const wc = w * a[c];
+    double* const column = N + static_cast<std::ptrdiff_t>(c) * kGroupMax;
+    for (int r = c; r < D; ++r) column[r] += wc * a[r];
+  }
+}
+template <std::size_t... D>
+constexpr auto add_row_table(std::index_sequence<D...> /*sizes*/) {
+  return std::array<void (*)(double const*, double, double, double*, double*), sizeof...(D)>{
+      &add_row<static_cast<int>(D)>...};
+}
+constexpr auto kAddRow = add_row_table(std::make_index_sequence<kGroupMax + 1>{});
+
 }  // namespace
 
 NormalEquations build_normal_equations(model::Network const& network, Elimination const& elimination,
@@ -205,7 +227,6 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
   // left out), p_i·a_tᵀa_u and p_i·a_tᵀ(−v_i). Consecutive blocks that touch the same reduced
   // blocks (a station's rows to fixed markers, the rows to its points) are summed in a small
   // dense group and added to S once: this runs per observation.
-  constexpr int kGroupMax = model::kMaxTouched * model::kMaxBlockDim;
   struct Group {
     Eigen::Matrix<double, kGroupMax, kGroupMax> N;
     Eigen::Matrix<double, kGroupMax, 1> b;
@@ -271,16 +292,8 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
         int const at = group.at[static_cast<std::size_t>(t)];
         for (Eigen::Index c = 0; c < J.cols(); ++c) a[static_cast<std::size_t>(at + c)] = J(r, c);
       }
-      double const w = weight[i], wv = w * v[i];
-      double* const b = group.b.data();
-      double* const N = group.N.data();
-      for (int c = 0; c < d; ++c) {
-        double const ac = a[static_cast<std::size_t>(c)];
-        b[c] -= wv * ac;
-        double const wc = w * ac;
-        double* const column = N + static_cast<std::ptrdiff_t>(c) * kGroupMax;
-        for (int rr = c; rr < d; ++rr) column[rr] += wc * a[static_cast<std::size_t>(rr)];
-      }
+      kAddRow[static_cast<std::size_t>(d)](a.data(), weight[i], weight[i] * v[i], group.N.data(),
+                                           group.b.data());
     }
   };
   // Observation blocks that touch only reduced parameters: their whitened rows go straight in.
