@@ -494,8 +494,10 @@ void diagnose(Result& result, solve::Adjustment const& least_squares, stats::Tes
   bool const same = !result.robust.used && result.snooping.empty();
   std::vector<stats::ObservationTest> const ls_tests =
       same ? result.tests : stats::test_observations(least_squares, testing);
-  std::vector<Finding> model_errors =
-      stats::model_error_findings(net, least_squares, ls_tests, testing.alpha);
+  // The flagged observations' single extensions, shared by the model-error and the suspects'
+  // rankings where both read the least-squares adjustment.
+  stats::SingleExtensions ls_singles(net, least_squares);
+  std::vector<Finding> model_errors = stats::model_error_findings(ls_singles, ls_tests, testing.alpha);
 
   // What the final tests still flag, most significant first: removing the observation with the
   // largest |w| lowers vᵀPv most (by w²).
@@ -524,8 +526,8 @@ void diagnose(Result& result, solve::Adjustment const& least_squares, stats::Tes
     for (auto const& [size, i] : pool) {
       if (candidates.size() < kSuspectCandidates) candidates.push_back(i);
     }
-    result.suspects = stats::rank_suspects(net, least_squares, ls_tests, candidates,
-                                           stats::w_critical(testing.alpha), kMaxSuspects);
+    result.suspects = stats::rank_suspects(ls_singles, ls_tests, candidates, stats::w_critical(testing.alpha),
+                                           kMaxSuspects);
     // Reliability is the design's at the a priori weights: a down-weighted observation's own
     // weight (1e-10) would give it an MDB of kilometres.
     for (std::size_t i = 0; i < ls_tests.size(); ++i) result.tests[i].mdb = ls_tests[i].mdb;
@@ -545,8 +547,11 @@ void diagnose(Result& result, solve::Adjustment const& least_squares, stats::Tes
     for (auto const& [size, i] : flagged) {
       if (candidates.size() < kSuspectCandidates) candidates.push_back(i);
     }
+    // Without snooping or reweighting the final adjustment is the least-squares one.
+    std::optional<stats::SingleExtensions> final_singles;
+    if (!same) final_singles.emplace(net, result.adjustment);
     for (stats::Suspect& s :
-         stats::rank_suspects(net, result.adjustment, result.tests, candidates,
+         stats::rank_suspects(same ? ls_singles : *final_singles, result.tests, candidates,
                               stats::w_critical(testing.alpha), kMaxSuspects - result.suspects.size()))
       result.suspects.push_back(std::move(s));
   }

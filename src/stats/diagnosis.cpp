@@ -118,15 +118,16 @@ double ExtensionAnalysis::correlation_with(std::size_t j) const {
   return (p * c - p * a_Qg) / std::sqrt(n_ * pr);  // Eq. M50
 }
 
-Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool) {
+Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& pool) {
   auto const m = static_cast<Eigen::Index>(pool.size());
   Eigen::MatrixXd R = Eigen::MatrixXd::Identity(m, m);
   if (m == 0) return R;
-  model::Network const& network = *pool.front().network_;
+  model::Network const& network = *pool.front()->network_;
   // Q G: the tests' Q·g side by side (u × m); a test that is not estimable keeps a zero column.
   Eigen::MatrixXd QG = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(network.parameter_count()), m);
   for (Eigen::Index k = 0; k < m; ++k) {
-    if (pool[static_cast<std::size_t>(k)].test_.estimable) QG.col(k) = pool[static_cast<std::size_t>(k)].Qg();
+    if (pool[static_cast<std::size_t>(k)]->test_.estimable)
+      QG.col(k) = pool[static_cast<std::size_t>(k)]->Qg();
   }
   // cᵀPc' for every pair, from the observations that more than one extension names (found by
   // sorting: single observations share none).
@@ -137,12 +138,12 @@ Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool) {
   };
   std::vector<Entry> entries;
   for (Eigen::Index k = 0; k < m; ++k) {
-    for (auto const& [i, c] : pool[static_cast<std::size_t>(k)].extension_) entries.push_back({i, k, c});
+    for (auto const& [i, c] : pool[static_cast<std::size_t>(k)]->extension_) entries.push_back({i, k, c});
   }
   std::sort(entries.begin(), entries.end(),
             [](Entry const& a, Entry const& b) { return a.observation < b.observation; });
   Eigen::MatrixXd shared = Eigen::MatrixXd::Zero(m, m);
-  Eigen::VectorXd const& weight = pool.front().adj_->weight;
+  Eigen::VectorXd const& weight = pool.front()->adj_->weight;
   for (std::size_t first = 0, last = 0; first < entries.size(); first = last) {
     while (last < entries.size() && entries[last].observation == entries[first].observation) ++last;
     double const p = weight[static_cast<Eigen::Index>(entries[first].observation)];
@@ -153,7 +154,7 @@ Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool) {
   }
   Eigen::RowVectorXd gQG(m);
   for (Eigen::Index l = 1; l < m; ++l) {
-    ExtensionAnalysis const& b = pool[static_cast<std::size_t>(l)];
+    ExtensionAnalysis const& b = *pool[static_cast<std::size_t>(l)];
     if (!b.test_.estimable) continue;
     // g_lᵀ Q g_k for the k before l, over the blocks g_l touches.
     gQG.head(l).setZero();
@@ -162,7 +163,7 @@ Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool) {
       gQG.head(l).noalias() += gb.transpose() * QG.block(static_cast<Eigen::Index>(pb.offset), 0, pb.dim, l);
     }
     for (Eigen::Index k = 0; k < l; ++k) {
-      ExtensionAnalysis const& a = pool[static_cast<std::size_t>(k)];
+      ExtensionAnalysis const& a = *pool[static_cast<std::size_t>(k)];
       if (!a.test_.estimable) continue;
       R(k, l) = R(l, k) = (shared(k, l) - gQG[k]) / std::sqrt(a.n_ * b.n_);  // Eq. M50
     }
@@ -238,14 +239,14 @@ Suspect suspect(model::Network const& network, solve::Adjustment const& adj,
   return suspect_of(one, observation_correlations({&one}, redundancies(tests)).front(), tests, i);
 }
 
-std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, double critical,
+std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis const*> const& pool, double critical,
                                     std::size_t limit) {
   auto const m = static_cast<Eigen::Index>(pool.size());
   std::vector<Chosen> out;
   if (m == 0) return out;
   Eigen::VectorXd z(m);  // the tests' w
   for (Eigen::Index k = 0; k < m; ++k) {
-    auto const& a = pool[static_cast<std::size_t>(k)];
+    auto const& a = *pool[static_cast<std::size_t>(k)];
     z[k] = a.test().estimable ? a.test().w : 0.0;
   }
   Eigen::MatrixXd const R = correlation_matrix(pool);
@@ -265,7 +266,8 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, 
     Eigen::Index best = -1;
     double best_w = 0.0;
     for (Eigen::Index k = 0; k < m; ++k) {
-      if (taken[static_cast<std::size_t>(k)] || !pool[static_cast<std::size_t>(k)].test().estimable) continue;
+      if (taken[static_cast<std::size_t>(k)] || !pool[static_cast<std::size_t>(k)]->test().estimable)
+        continue;
       if (left[k] < kLeftOver) continue;
       // Eq. M51': w(k | S) = (z_k − r_kSᵀ R_SS⁻¹ z_S) / sqrt(1 − r_kSᵀ R_SS⁻¹ r_kS).
       double const w = (z[k] - Y.row(k).head(s).dot(u.head(s))) / std::sqrt(left[k]);
@@ -276,7 +278,7 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, 
     c.index = static_cast<std::size_t>(best);
     c.test.estimable = true;
     c.test.w = best_w;
-    c.test.sd = pool[c.index].test().sd / std::sqrt(left[best]);
+    c.test.sd = pool[c.index]->test().sd / std::sqrt(left[best]);
     c.test.estimate = best_w * c.test.sd;
     out.push_back(c);
     taken[c.index] = true;
@@ -293,21 +295,26 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, 
   return out;
 }
 
-std::vector<Suspect> rank_suspects(model::Network const& network, solve::Adjustment const& adj,
-                                   std::vector<ObservationTest> const& tests,
+ExtensionAnalysis const& SingleExtensions::of(std::size_t i) {
+  auto it = made_.find(i);
+  if (it == made_.end()) it = made_.emplace(i, ExtensionAnalysis(*network_, *adj_, {{i, 1.0}})).first;
+  return it->second;
+}
+
+std::vector<Suspect> rank_suspects(SingleExtensions& singles, std::vector<ObservationTest> const& tests,
                                    std::vector<std::size_t> const& candidates, double critical,
                                    std::size_t limit) {
-  std::vector<ExtensionAnalysis> pool;
+  std::vector<ExtensionAnalysis const*> pool;
   pool.reserve(candidates.size());
-  for (std::size_t i : candidates) pool.emplace_back(network, adj, Extension{{i, 1.0}});
+  for (std::size_t i : candidates) pool.push_back(&singles.of(i));
   std::vector<Chosen> const chosen = rank_extensions(pool, critical, limit);
   std::vector<ExtensionAnalysis const*> analyses;
-  for (Chosen const& c : chosen) analyses.push_back(&pool[c.index]);
+  for (Chosen const& c : chosen) analyses.push_back(pool[c.index]);
   std::vector<Eigen::VectorXd> const rho = observation_correlations(analyses, redundancies(tests));
   std::vector<Suspect> out;
   for (std::size_t k = 0; k < chosen.size(); ++k) {
     Chosen const& c = chosen[k];
-    Suspect s = suspect_of(pool[c.index], rho[k], tests, candidates[c.index]);
+    Suspect s = suspect_of(*pool[c.index], rho[k], tests, candidates[c.index]);
     s.w = -c.test.w;  // the w-test's sense: adjusted minus observed
     s.estimate = c.test.estimate;
     s.estimate_sd = c.test.sd;
@@ -316,8 +323,10 @@ std::vector<Suspect> rank_suspects(model::Network const& network, solve::Adjustm
   return out;
 }
 
-std::vector<Finding> model_error_findings(model::Network const& network, solve::Adjustment const& adj,
+std::vector<Finding> model_error_findings(SingleExtensions& singles,
                                           std::vector<ObservationTest> const& tests, double alpha) {
+  model::Network const& network = singles.network();
+  solve::Adjustment const& adj = singles.adjustment();
   double const critical = w_critical(alpha);
   // The pool: one constant on every distance to a point that passes its own test (Eq. M52), and
   // the flagged single observations it competes with.
@@ -327,14 +336,14 @@ std::vector<Finding> model_error_findings(model::Network const& network, solve::
     if (o.kind == model::ObservationKind::distance && adj.weight[static_cast<Eigen::Index>(i)] > 0.0)
       distances[o.point].emplace_back(i, 1.0);
   }
-  std::vector<ExtensionAnalysis> pool;
+  std::vector<ExtensionAnalysis> constants;          // the pool's distance constants, before the singles
   std::vector<std::optional<std::size_t>> point_of;  // per pool entry: the point, or none (single)
   std::vector<std::size_t> single_of;
   for (std::size_t p = 0; p < distances.size(); ++p) {
     if (distances[p].size() < 2) continue;  // one distance: its own w-test says it all
     ExtensionAnalysis a(network, adj, distances[p]);
     if (!a.test().estimable || std::abs(a.test().w) <= critical) continue;
-    pool.push_back(std::move(a));
+    constants.push_back(std::move(a));
     point_of.emplace_back(p);
     single_of.push_back(0);
   }
@@ -345,8 +354,10 @@ std::vector<Finding> model_error_findings(model::Network const& network, solve::
   }
   std::sort(flagged.begin(), flagged.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
   constexpr std::size_t kSingles = 50;  // the cost grows with the pool's square
+  std::vector<ExtensionAnalysis const*> pool;
+  for (ExtensionAnalysis const& a : constants) pool.push_back(&a);
   for (std::size_t k = 0; k < std::min(kSingles, flagged.size()); ++k) {
-    pool.emplace_back(network, adj, Extension{{flagged[k].second, 1.0}});
+    pool.push_back(&singles.of(flagged[k].second));
     point_of.emplace_back(std::nullopt);
     single_of.push_back(flagged[k].second);
   }

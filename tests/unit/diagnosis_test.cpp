@@ -107,7 +107,9 @@ TEST(Diagnosis, CorrelationsAsProductsEqualTheDenseComputation) {
     c.push_back(ci);
   }
   ASSERT_FALSE(pool[2].test().estimable);
-  Eigen::MatrixXd const R = stats::correlation_matrix(pool);
+  std::vector<stats::ExtensionAnalysis const*> analyses;
+  for (auto const& a : pool) analyses.push_back(&a);
+  Eigen::MatrixXd const R = stats::correlation_matrix(analyses);
   for (std::size_t k = 0; k < pool.size(); ++k) {
     for (std::size_t l = 0; l < pool.size(); ++l) {
       auto const kk = static_cast<Eigen::Index>(k), ll = static_cast<Eigen::Index>(l);
@@ -118,8 +120,6 @@ TEST(Diagnosis, CorrelationsAsProductsEqualTheDenseComputation) {
       EXPECT_NEAR(R(kk, ll), want, kDenseRel) << k << ", " << l;
     }
   }
-  std::vector<stats::ExtensionAnalysis const*> analyses;
-  for (auto const& a : pool) analyses.push_back(&a);
   Eigen::VectorXd redundancy(n);
   for (std::size_t j = 0; j < r.tests.size(); ++j)
     redundancy[static_cast<Eigen::Index>(j)] = r.tests[j].redundancy;

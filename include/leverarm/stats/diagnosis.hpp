@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -49,7 +50,7 @@ class ExtensionAnalysis {
   [[nodiscard]] Eigen::VectorXd const& Qg() const;
 
  private:
-  friend Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool);
+  friend Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& pool);
   friend std::vector<Eigen::VectorXd> observation_correlations(
       std::vector<ExtensionAnalysis const*> const& analyses,
       Eigen::Ref<Eigen::VectorXd const> const& redundancy);
@@ -67,7 +68,7 @@ class ExtensionAnalysis {
 /// The correlations of every pair of tests in `pool` (Eq. M50) as a matrix with ones on the
 /// diagonal (0 off it where either is not estimable): gᵀ·(Q G) one row at a time instead of
 /// one pair at a time.
-[[nodiscard]] Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis> const& pool);
+[[nodiscard]] Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& pool);
 
 /// Per analysis, the correlations of its test with every observation's w-test (Eq. M50), from the
 /// observations' redundancy numbers r_j: one product A·[Q g …] for all of them. 0 where r_j ≤ 0 or
@@ -87,8 +88,8 @@ struct Chosen {
 /// then, each time, the largest |w| conditional on the ones chosen (their parameters estimated
 /// along), until none exceeds `critical`. What one large error smears onto its neighbours drops
 /// out. At most `limit`.
-[[nodiscard]] std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis> const& pool, double critical,
-                                                  std::size_t limit);
+[[nodiscard]] std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis const*> const& pool,
+                                                  double critical, std::size_t limit);
 
 /// A observation most likely to hold a blunder (Eq. M51).
 struct Suspect {
@@ -106,6 +107,24 @@ struct Suspect {
 /// least 90 % of its w (Förstner 1983's separability; Knight, Wang & Rizos 2010 use 0.9 too).
 inline constexpr double kConfounded = 0.9;
 
+/// The single-observation extensions of one adjustment (each observation's w-test as Eq. M49
+/// sees it), each formed on first use and kept with its Q·g: the model-error ranking and the
+/// suspects' ranking of one adjustment ask for the same flagged observations.
+class SingleExtensions {
+ public:
+  SingleExtensions(model::Network const& network, solve::Adjustment const& adj)
+      : network_(&network), adj_(&adj) {}
+  [[nodiscard]] model::Network const& network() const { return *network_; }
+  [[nodiscard]] solve::Adjustment const& adjustment() const { return *adj_; }
+  /// Observation i's extension {(i, 1)}.
+  [[nodiscard]] ExtensionAnalysis const& of(std::size_t i);
+
+ private:
+  model::Network const* network_;
+  solve::Adjustment const* adj_;
+  std::unordered_map<std::size_t, ExtensionAnalysis> made_;  // node-based: references stay valid
+};
+
 /// The suspect observation i of `adj` (which holds it with full weight): its blunder estimate and
 /// the observations confounded with it. Cost: one Q·g, then one short dot product per observation.
 [[nodiscard]] Suspect suspect(model::Network const& network, solve::Adjustment const& adj,
@@ -113,7 +132,7 @@ inline constexpr double kConfounded = 0.9;
 
 /// The suspects among `candidates` (observations of `adj` that fail their w-test) in the order of
 /// rank_extensions, with their conditional w, estimate and sd.
-[[nodiscard]] std::vector<Suspect> rank_suspects(model::Network const& network, solve::Adjustment const& adj,
+[[nodiscard]] std::vector<Suspect> rank_suspects(SingleExtensions& singles,
                                                  std::vector<ObservationTest> const& tests,
                                                  std::vector<std::size_t> const& candidates, double critical,
                                                  std::size_t limit);
@@ -123,8 +142,7 @@ inline constexpr double kConfounded = 0.9;
 /// observation chosen there that fits with the opposite sign (Eq. M52'). Computed on the
 /// least-squares adjustment with all observations, before snooping or reweighting hides the
 /// pattern.
-[[nodiscard]] std::vector<Finding> model_error_findings(model::Network const& network,
-                                                        solve::Adjustment const& adj,
+[[nodiscard]] std::vector<Finding> model_error_findings(SingleExtensions& singles,
                                                         std::vector<ObservationTest> const& tests,
                                                         double alpha);
 
