@@ -309,6 +309,7 @@ std::vector<Suspect> rank_suspects(SingleExtensions& singles, std::vector<Observ
   for (std::size_t i : candidates) pool.push_back(&singles.of(i));
   std::vector<Chosen> const chosen = rank_extensions(pool, critical, limit);
   std::vector<ExtensionAnalysis const*> analyses;
+  analyses.reserve(chosen.size());
   for (Chosen const& c : chosen) analyses.push_back(pool[c.index]);
   std::vector<Eigen::VectorXd> const rho = observation_correlations(analyses, redundancies(tests));
   std::vector<Suspect> out;
@@ -355,6 +356,7 @@ std::vector<Finding> model_error_findings(SingleExtensions& singles,
   std::sort(flagged.begin(), flagged.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
   constexpr std::size_t kSingles = 50;  // the cost grows with the pool's square
   std::vector<ExtensionAnalysis const*> pool;
+  pool.reserve(constants.size() + std::min(kSingles, flagged.size()));
   for (ExtensionAnalysis const& a : constants) pool.push_back(&a);
   for (std::size_t k = 0; k < std::min(kSingles, flagged.size()); ++k) {
     pool.push_back(&singles.of(flagged[k].second));

@@ -108,6 +108,7 @@ TEST(Diagnosis, CorrelationsAsProductsEqualTheDenseComputation) {
   }
   ASSERT_FALSE(pool[2].test().estimable);
   std::vector<stats::ExtensionAnalysis const*> analyses;
+  analyses.reserve(pool.size());
   for (auto const& a : pool) analyses.push_back(&a);
   Eigen::MatrixXd const R = stats::correlation_matrix(analyses);
   for (std::size_t k = 0; k < pool.size(); ++k) {
