@@ -103,7 +103,7 @@ Network Network::from_survey(Survey const& survey) {
     } else {
       o.block = net.add_block(row, 1, {station_block});
     }
-    net.observations_.push_back(o);
+    net.observations_.push_back(std::move(o));
   };
   for (std::size_t s = 0; s < survey.stations.size(); ++s) {
     Setup const& setup = survey.stations[s];
@@ -149,7 +149,7 @@ Network Network::from_survey(Survey const& survey) {
         o.as_read = *row.distance_m;
         o.value = *row.distance_m + row.prism_constant_m;  // Eq. M9
         o.sigma_base = distance_sigma(row.sigma_distance_m, o.value, "distance", "sigma_distance_mm");
-        add_polar(o);
+        add_polar(std::move(o));
       }
       if (row.direction_rad && !vertical) {
         Observation o = base;
@@ -158,7 +158,7 @@ Network Network::from_survey(Survey const& survey) {
         o.value = face_two ? wrap_two_pi(*row.direction_rad - kPi) : *row.direction_rad;
         o.sigma_base = require_positive_sigma(row.sigma_direction_rad, acc.direction_rad, "direction",
                                               "direction_arcsec", row.where);
-        add_polar(o);
+        add_polar(std::move(o));
       }
       if (row.zenith_rad) {
         Observation o = base;
@@ -176,7 +176,7 @@ Network Network::from_survey(Survey const& survey) {
             add_polar(o);
           }
         } else {
-          add_polar(o);
+          add_polar(std::move(o));
         }
       }
       if (row.hdist_m) {
@@ -184,7 +184,7 @@ Network Network::from_survey(Survey const& survey) {
         o.kind = ObservationKind::hdist;
         o.as_read = o.value = *row.hdist_m;
         o.sigma_base = distance_sigma(row.sigma_hdist_m, o.value, "horizontal distance", "sigma_hdist_mm");
-        add_polar(o);
+        add_polar(std::move(o));
       }
       if (row.dh_m) {
         Observation o = base;
@@ -197,7 +197,7 @@ Network Network::from_survey(Survey const& survey) {
           o.sigma_angle_rad = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad,
                                                      "height difference", "zenith_arcsec", row.where);
         }
-        add_polar(o);
+        add_polar(std::move(o));
       }
     }
   }

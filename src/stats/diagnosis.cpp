@@ -124,7 +124,9 @@ Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& 
   if (m == 0) return R;
   model::Network const& network = *pool.front()->network_;
   // Q G: the tests' Q·g side by side (u × m); a test that is not estimable keeps a zero column.
-  Eigen::MatrixXd QG = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(network.parameter_count()), m);
+  // Row-major: a row of g_l's blocks meets every k in one contiguous run.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> QG =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(network.parameter_count()), m);
   for (Eigen::Index k = 0; k < m; ++k) {
     if (pool[static_cast<std::size_t>(k)]->test_.estimable)
       QG.col(k) = pool[static_cast<std::size_t>(k)]->Qg();
@@ -159,8 +161,11 @@ Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& 
     // g_lᵀ Q g_k for the k before l, over the blocks g_l touches.
     gQG.head(l).setZero();
     for (auto const& [blk, gb] : b.g_) {
-      auto const& pb = network.parameter_blocks()[blk];
-      gQG.head(l).noalias() += gb.transpose() * QG.block(static_cast<Eigen::Index>(pb.offset), 0, pb.dim, l);
+      auto const offset = static_cast<Eigen::Index>(network.parameter_blocks()[blk].offset);
+      for (Eigen::Index r = 0; r < gb.size(); ++r) {
+        double const* const row = QG.row(offset + r).data();
+        for (Eigen::Index k = 0; k < l; ++k) gQG[k] += gb[r] * row[k];
+      }
     }
     for (Eigen::Index k = 0; k < l; ++k) {
       ExtensionAnalysis const& a = *pool[static_cast<std::size_t>(k)];
@@ -260,6 +265,7 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis const*> const&
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Y =
       Eigen::MatrixXd::Zero(m, std::min(static_cast<Eigen::Index>(limit), m));
   Eigen::VectorXd left = Eigen::VectorXd::Ones(m), u(Y.cols());
+  Eigen::VectorXd yu = Eigen::VectorXd::Zero(m);  // y_kᵀ u, kept up to date as both grow
   std::vector<bool> taken(static_cast<std::size_t>(m), false);
   while (out.size() < limit) {
     auto const s = static_cast<Eigen::Index>(out.size());
@@ -270,7 +276,7 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis const*> const&
         continue;
       if (left[k] < kLeftOver) continue;
       // Eq. M51': w(k | S) = (z_k − r_kSᵀ R_SS⁻¹ z_S) / sqrt(1 − r_kSᵀ R_SS⁻¹ r_kS).
-      double const w = (z[k] - Y.row(k).head(s).dot(u.head(s))) / std::sqrt(left[k]);
+      double const w = (z[k] - yu[k]) / std::sqrt(left[k]);
       if (std::abs(w) > std::abs(best_w)) best = k, best_w = w;
     }
     if (best < 0 || std::abs(best_w) <= critical) break;
@@ -285,11 +291,16 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis const*> const&
     if (s + 1 >= Y.cols()) continue;  // the last one: nothing more is chosen
     // L's new row [y_bᵀ, d], d = sqrt(left_b); each candidate's new entry of y_k.
     double const d = std::sqrt(left[best]);
-    u[s] = (z[best] - Y.row(best).head(s).dot(u.head(s))) / d;
+    u[s] = (z[best] - yu[best]) / d;
+    double const* const y_best = Y.row(best).data();
     for (Eigen::Index k = 0; k < m; ++k) {
       if (taken[static_cast<std::size_t>(k)]) continue;
-      Y(k, s) = (R(k, best) - Y.row(k).head(s).dot(Y.row(best).head(s))) / d;
-      left[k] -= Y(k, s) * Y(k, s);
+      double* const y_k = Y.row(k).data();
+      double dot = 0.0;  // a plain loop: s is at most `limit`, below Eigen's cost of a dot
+      for (Eigen::Index j = 0; j < s; ++j) dot += y_k[j] * y_best[j];
+      y_k[s] = (R(k, best) - dot) / d;
+      left[k] -= y_k[s] * y_k[s];
+      yu[k] += y_k[s] * u[s];
     }
   }
   return out;
