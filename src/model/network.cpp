@@ -304,6 +304,9 @@ void Network::compute_into(Eigen::VectorXd const& x, bool with_jacobian, Lineari
   }
 
   Rotations const rotations = rotations_at(x);
+  // The rows of one pointing (consecutive, same station and point) share their sight.
+  std::optional<std::pair<std::size_t, std::size_t>> sight_of;
+  Sight shared{};
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     ObservationBlock const& block = blocks_[b];
     Observation const& first = observations_[block.first_row];
@@ -324,7 +327,11 @@ void Network::compute_into(Eigen::VectorXd const& x, bool with_jacobian, Lineari
       }
       continue;
     }
-    auto const [value, sigma] = polar(x, first, rotations, with_jacobian ? &lin.J[b] : nullptr);
+    if (!sight_of || sight_of->first != first.station || sight_of->second != first.point) {
+      sight_of.emplace(first.station, first.point);
+      shared = sight(x, first, rotations);
+    }
+    auto const [value, sigma] = polar(x, first, rotations, shared, with_jacobian ? &lin.J[b] : nullptr);
     lin.computed[i0] = value;
     lin.sigma[i0] = sigma;
   }
@@ -341,12 +348,19 @@ Network::Rotations Network::rotations_at(Eigen::VectorXd const& x) const {
   return r;
 }
 
-std::pair<double, double> Network::polar(Eigen::VectorXd const& x, Observation const& o, Rotations const& rot,
-                                         std::array<JacobianBlock, kMaxTouched>* J) const {
-  // A polar observation (Eqs. M4, M11): d = R·(p − s).
-  PolarKind const& kind = *polar_kind(o.kind);
+Network::Sight Network::sight(Eigen::VectorXd const& x, Observation const& o, Rotations const& rot) const {
+  // Eq. M4: d = R·(p − s).
   Eigen::Vector3d const delta_marker = point_position(x, o.point) - station_position(x, o.station);
-  Eigen::Vector3d const d_level = rot.R * delta_marker;
+  return {delta_marker, rot.R * delta_marker};
+}
+
+std::pair<double, double> Network::polar(Eigen::VectorXd const& x, Observation const& o, Rotations const& rot,
+                                         Sight const& sight,
+                                         std::array<JacobianBlock, kMaxTouched>* J) const {
+  // A polar observation (Eqs. M4, M11).
+  PolarKind const& kind = *polar_kind(o.kind);
+  Eigen::Vector3d const& delta_marker = sight.delta_marker;
+  Eigen::Vector3d const& d_level = sight.d_level;
   Linearized f = kind.evaluate(o, d_level);
   if (kind.uses_orientation) f.value = wrap_two_pi(f.value + orientation(x, o.station));  // Eq. M6
   double const sigma = std::sqrt(kind.variance(o, d_level));
@@ -378,7 +392,7 @@ std::array<JacobianBlock, kMaxTouched> Network::polar_jacobian(Eigen::VectorXd c
                                                                Rotations const& rotations) const {
   LEVERARM_ASSERT(observations_[i].polar(), "polar_jacobian of a parameter observation");
   std::array<JacobianBlock, kMaxTouched> J;
-  static_cast<void>(polar(x, observations_[i], rotations, &J));
+  static_cast<void>(polar(x, observations_[i], rotations, sight(x, observations_[i], rotations), &J));
   return J;
 }
 

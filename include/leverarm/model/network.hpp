@@ -183,9 +183,15 @@ class Network {
                                                                       Rotations const& rotations) const;
 
  private:
-  // Value and σ of polar observation o at x, and its Jacobian blocks when J is given.
+  // One sight from a station to a point at x (Eq. M4): what the rows of one pointing share.
+  struct Sight {
+    Eigen::Vector3d delta_marker;  // p − s in the marker frame
+    Eigen::Vector3d d_level;       // R·(p − s)
+  };
+  [[nodiscard]] Sight sight(Eigen::VectorXd const& x, Observation const& o, Rotations const& rotations) const;
+  // Value and σ of polar observation o along its sight, and its Jacobian blocks when J is given.
   std::pair<double, double> polar(Eigen::VectorXd const& x, Observation const& o, Rotations const& rotations,
-                                  std::array<JacobianBlock, kMaxTouched>* J) const;
+                                  Sight const& sight, std::array<JacobianBlock, kMaxTouched>* J) const;
   std::uint32_t add_block(std::uint32_t first_row, int rows, std::initializer_list<std::size_t> touched);
 
   std::vector<Point> points_;
