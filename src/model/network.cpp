@@ -425,10 +425,10 @@ Eigen::VectorXd Network::jacobian_times(Linearization const& lin, Eigen::VectorX
 }
 
 Eigen::MatrixXd Network::jacobian_times(Linearization const& lin, Eigen::MatrixXd const& X) const {
-  // Row-major, so that each Jacobian entry scales one contiguous row of X's columns.
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  RowMajor const Xr = X;
-  RowMajor out = RowMajor::Zero(static_cast<Eigen::Index>(observations_.size()), X.cols());
+  // X row-major, so that each Jacobian entry scales one contiguous row of its columns; the
+  // result is written in place, one n × m array.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> const Xr = X;
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(observations_.size()), X.cols());
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     ObservationBlock const& block = blocks_[b];
     for (int t = 0; t < block.touched; ++t) {

@@ -176,10 +176,9 @@ Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& 
   return R;
 }
 
-std::vector<Eigen::VectorXd> observation_correlations(std::vector<ExtensionAnalysis const*> const& analyses,
-                                                      Eigen::Ref<Eigen::VectorXd const> const& redundancy) {
-  std::vector<Eigen::VectorXd> out;
-  if (analyses.empty()) return out;
+Eigen::MatrixXd observation_correlations(std::vector<ExtensionAnalysis const*> const& analyses,
+                                         Eigen::Ref<Eigen::VectorXd const> const& redundancy) {
+  if (analyses.empty()) return {};
   model::Network const& network = *analyses.front()->network_;
   solve::Adjustment const& adj = *analyses.front()->adj_;
   auto const n = static_cast<Eigen::Index>(network.observations().size());
@@ -189,30 +188,34 @@ std::vector<Eigen::VectorXd> observation_correlations(std::vector<ExtensionAnaly
     if (analyses[static_cast<std::size_t>(k)]->test_.estimable)
       QG.col(k) = analyses[static_cast<std::size_t>(k)]->Qg();
   }
-  Eigen::MatrixXd const AQG = network.jacobian_times(*adj.linearization, QG);
+  // A·(Q G), turned into the correlations in place: one n × m array at the survey's size.
+  Eigen::MatrixXd rho = network.jacobian_times(*adj.linearization, QG);
   for (Eigen::Index k = 0; k < m; ++k) {
     ExtensionAnalysis const& a = *analyses[static_cast<std::size_t>(k)];
-    Eigen::VectorXd rho = Eigen::VectorXd::Zero(n);
-    if (a.test_.estimable) {
-      Eigen::VectorXd pc = Eigen::VectorXd::Zero(n);  // p_j c_j
-      for (auto const& [i, c] : a.extension_)
-        pc[static_cast<Eigen::Index>(i)] += adj.weight[static_cast<Eigen::Index>(i)] * c;
-      for (Eigen::Index j = 0; j < n; ++j) {
-        double const p = adj.weight[j];
-        double const pr = p * redundancy[j];  // p_j r_j
-        if (p <= 0.0 || pr <= 0.0) continue;
-        rho[j] = (pc[j] - p * AQG(j, k)) / std::sqrt(a.n_ * pr);  // Eq. M50
-      }
+    auto column = rho.col(k);
+    if (!a.test_.estimable) {
+      column.setZero();
+      continue;
     }
-    out.push_back(std::move(rho));
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double const p = adj.weight[j];
+      double const pr = p * redundancy[j];  // p_j r_j
+      column[j] = p > 0.0 && pr > 0.0 ? -p * column[j] / std::sqrt(a.n_ * pr) : 0.0;
+    }
+    for (auto const& [i, c] : a.extension_) {  // + p_j c_j on the extension's own rows
+      auto const j = static_cast<Eigen::Index>(i);
+      double const p = adj.weight[j];
+      double const pr = p * redundancy[j];
+      if (p > 0.0 && pr > 0.0) column[j] += p * c / std::sqrt(a.n_ * pr);  // Eq. M50
+    }
   }
-  return out;
+  return rho;
 }
 
 namespace {
 
 // The suspect observation i, with rho its test's correlations with every w-test.
-Suspect suspect_of(ExtensionAnalysis const& one, Eigen::VectorXd const& rho,
+Suspect suspect_of(ExtensionAnalysis const& one, Eigen::Ref<Eigen::VectorXd const> const& rho,
                    std::vector<ObservationTest> const& tests, std::size_t i) {
   Suspect s;
   s.observation = i;
@@ -241,7 +244,7 @@ Eigen::VectorXd redundancies(std::vector<ObservationTest> const& tests) {
 Suspect suspect(model::Network const& network, solve::Adjustment const& adj,
                 std::vector<ObservationTest> const& tests, std::size_t i) {
   ExtensionAnalysis const one(network, adj, {{i, 1.0}});
-  return suspect_of(one, observation_correlations({&one}, redundancies(tests)).front(), tests, i);
+  return suspect_of(one, observation_correlations({&one}, redundancies(tests)).col(0), tests, i);
 }
 
 std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis const*> const& pool, double critical,
@@ -322,11 +325,11 @@ std::vector<Suspect> rank_suspects(SingleExtensions& singles, std::vector<Observ
   std::vector<ExtensionAnalysis const*> analyses;
   analyses.reserve(chosen.size());
   for (Chosen const& c : chosen) analyses.push_back(pool[c.index]);
-  std::vector<Eigen::VectorXd> const rho = observation_correlations(analyses, redundancies(tests));
+  Eigen::MatrixXd const rho = observation_correlations(analyses, redundancies(tests));
   std::vector<Suspect> out;
   for (std::size_t k = 0; k < chosen.size(); ++k) {
     Chosen const& c = chosen[k];
-    Suspect s = suspect_of(*pool[c.index], rho[k], tests, candidates[c.index]);
+    Suspect s = suspect_of(*pool[c.index], rho.col(static_cast<Eigen::Index>(k)), tests, candidates[c.index]);
     s.w = -c.test.w;  // the w-test's sense: adjusted minus observed
     s.estimate = c.test.estimate;
     s.estimate_sd = c.test.sd;

@@ -124,14 +124,15 @@ TEST(Diagnosis, CorrelationsAsProductsEqualTheDenseComputation) {
   Eigen::VectorXd redundancy(n);
   for (std::size_t j = 0; j < r.tests.size(); ++j)
     redundancy[static_cast<Eigen::Index>(j)] = r.tests[j].redundancy;
-  std::vector<Eigen::VectorXd> const rho = stats::observation_correlations(analyses, redundancy);
-  ASSERT_EQ(rho.size(), pool.size());
+  Eigen::MatrixXd const rho = stats::observation_correlations(analyses, redundancy);
+  ASSERT_EQ(rho.cols(), static_cast<Eigen::Index>(pool.size()));
   for (std::size_t k = 0; k < pool.size(); ++k) {
     for (std::size_t j = 0; j < r.tests.size(); ++j) {
       // An uncontrolled observation has no w-test to correlate with (its r_j is rounding).
       if (r.tests[j].control == stats::Control::uncontrolled) continue;
       double const want = pool[k].test().estimable ? dense.correlation(c[k], unit(j)) : 0.0;
-      EXPECT_NEAR(rho[k][static_cast<Eigen::Index>(j)], want, kDenseRel) << k << ", observation " << j;
+      EXPECT_NEAR(rho(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(k)), want, kDenseRel)
+          << k << ", observation " << j;
     }
   }
 }

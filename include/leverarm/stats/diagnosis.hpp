@@ -51,9 +51,8 @@ class ExtensionAnalysis {
 
  private:
   friend Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& pool);
-  friend std::vector<Eigen::VectorXd> observation_correlations(
-      std::vector<ExtensionAnalysis const*> const& analyses,
-      Eigen::Ref<Eigen::VectorXd const> const& redundancy);
+  friend Eigen::MatrixXd observation_correlations(std::vector<ExtensionAnalysis const*> const& analyses,
+                                                  Eigen::Ref<Eigen::VectorXd const> const& redundancy);
   // cᵀPc': the weighted products over the observations both extensions name.
   [[nodiscard]] double shared_cPc(ExtensionAnalysis const& other) const;
   model::Network const* network_;
@@ -70,12 +69,11 @@ class ExtensionAnalysis {
 /// one pair at a time.
 [[nodiscard]] Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& pool);
 
-/// Per analysis, the correlations of its test with every observation's w-test (Eq. M50), from the
-/// observations' redundancy numbers r_j: one product A·[Q g …] for all of them. 0 where r_j ≤ 0 or
-/// the observation has no weight. The analyses share one network and adjustment.
-[[nodiscard]] std::vector<Eigen::VectorXd> observation_correlations(
-    std::vector<ExtensionAnalysis const*> const& analyses,
-    Eigen::Ref<Eigen::VectorXd const> const& redundancy);
+/// Column k: the correlations of analysis k's test with every observation's w-test (Eq. M50),
+/// from the observations' redundancy numbers r_j (n × m): one product A·[Q g …] for all of them.
+/// 0 where r_j ≤ 0 or the observation has no weight. The analyses share one network and adjustment.
+[[nodiscard]] Eigen::MatrixXd observation_correlations(std::vector<ExtensionAnalysis const*> const& analyses,
+                                                       Eigen::Ref<Eigen::VectorXd const> const& redundancy);
 
 /// One extension chosen by the greedy ranking (Eq. M51'): its position in the pool and its test
 /// conditional on the ones chosen before it.
