@@ -24,6 +24,13 @@ Survey seed_paper() {
   return io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/as_printed.yaml");
 }
 
+// The seed paper by least squares alone: the tests and extensions of one adjustment.
+Result seed_paper_least_squares() {
+  Survey s = seed_paper();
+  s.options.estimator = Estimator::lsq;
+  return solve_survey(s);
+}
+
 // The extension test from A, P and v alone: Qvv = P⁻¹ − A (AᵀPA)⁻¹ Aᵀ (Eq. M49).
 struct Dense {
   Eigen::MatrixXd PQvvP;
@@ -46,9 +53,7 @@ struct Dense {
 };
 
 TEST(Diagnosis, ExtensionTestsEqualTheDenseComputation) {
-  Survey s = seed_paper();
-  s.options.estimator = Estimator::lsq;
-  Result const r = solve_survey(s);
+  Result const r = seed_paper_least_squares();
   ASSERT_TRUE(r.usable());
   Dense const dense(r);
   auto const n = static_cast<Eigen::Index>(r.network.observations().size());
@@ -84,9 +89,7 @@ TEST(Diagnosis, ExtensionTestsEqualTheDenseComputation) {
 // all at once (the ranking and the suspects use these), against the dense computation one pair at
 // a time.
 TEST(Diagnosis, CorrelationsAsProductsEqualTheDenseComputation) {
-  Survey s = seed_paper();
-  s.options.estimator = Estimator::lsq;
-  Result const r = solve_survey(s);
+  Result const r = seed_paper_least_squares();
   ASSERT_TRUE(r.usable());
   Dense const dense(r);
   auto const n = static_cast<Eigen::Index>(r.network.observations().size());
