@@ -691,11 +691,13 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
     result.problems = failure_findings(result.network, result.adjustment.summary, hints);
     return state;
   }
-  solve::Adjustment const least_squares = adj;
-  if (adj.summary.usable()) {
+  // The least-squares adjustment, kept for the diagnosis when snooping or reweighting replaces it.
+  std::optional<solve::Adjustment> replaced_least_squares;
+  if (adj.summary.usable() && options.estimator != Estimator::lsq) {
+    replaced_least_squares = adj;
     if (options.estimator == Estimator::snooping) {
       adj = snoop(result, std::move(adj), solve_opts, testing);
-    } else if (options.estimator != Estimator::lsq) {
+    } else {
       double const k = options.estimator == Estimator::huber ? options.huber_k : options.danish_k;
       adj = stats::robust_adjust(result.network, adj, solve_opts, options.estimator, k, result.robust);
     }
@@ -736,7 +738,7 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
   reliability_findings(result);
   for (Finding& f : stats::remedy_findings(result.network, a, result.tests))
     result.findings.push_back(std::move(f));
-  diagnose(result, least_squares, testing);
+  diagnose(result, replaced_least_squares ? *replaced_least_squares : result.adjustment, testing);
   if (result.robust.used && !result.robust.converged) {
     Finding f;
     f.kind = FindingKind::not_settled;

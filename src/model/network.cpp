@@ -40,6 +40,7 @@ Network Network::from_survey(Survey const& survey) {
   net.frame_ = survey.frame;
   net.tilt_ = survey.tilt;
 
+  net.points_.reserve(survey.markers.size() + survey.targets.size());
   for (Marker const& m : survey.markers) {
     Point p;
     p.name = m.name;
@@ -47,7 +48,7 @@ Network Network::from_survey(Survey const& survey) {
     p.xyz_m = m.xyz_m;
     p.has_approx = true;
     p.where = m.where;
-    net.points_.push_back(p);
+    net.points_.push_back(std::move(p));
   }
   for (Target const& t : survey.targets) {
     Point p;
@@ -56,7 +57,7 @@ Network Network::from_survey(Survey const& survey) {
     p.has_approx = t.approx_m.has_value();
     if (t.approx_m) p.xyz_m = *t.approx_m;
     p.where = t.where;
-    net.points_.push_back(p);
+    net.points_.push_back(std::move(p));
   }
   for (std::size_t p = 0; p < net.points_.size(); ++p) net.point_index_.emplace(net.points_[p].name, p);
 
@@ -77,7 +78,7 @@ Network Network::from_survey(Survey const& survey) {
     st.where = survey.stations[s].where;
     st.parameter = net.parameters_.size();
     st.parameter_block = add_parameter_block(ParameterInfo::Owner::station, s, 4);
-    net.stations_.push_back(st);
+    net.stations_.push_back(std::move(st));
   }
   for (std::size_t p = 0; p < net.points_.size(); ++p) {
     if (net.points_[p].role == Point::Role::fixed_marker) continue;

@@ -1,10 +1,12 @@
 #include "leverarm/solve/normal_equations.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
 #include <unordered_map>
 #include <utility>
 
@@ -80,7 +82,7 @@ Elimination Elimination::of(model::Network const& network, ReducedStorage storag
     dims.push_back(pblocks[b].dim);
   }
   std::vector<std::vector<int>> coupled(dims.size());
-  auto couple = [&](auto const& blocks) {
+  auto couple = [&](std::span<std::uint32_t const> blocks) {
     for (std::uint32_t a : blocks) {
       for (std::uint32_t b : blocks) {
         if (a < b && reduced_index[a] >= 0 && reduced_index[b] >= 0)
@@ -90,7 +92,7 @@ Elimination Elimination::of(model::Network const& network, ReducedStorage storag
   };
   for (std::uint32_t k : e.direct_blocks) {
     auto const& ob = oblocks[k];
-    couple(std::vector<std::uint32_t>(ob.parameter_blocks.begin(), ob.parameter_blocks.begin() + ob.touched));
+    couple(std::span(ob.parameter_blocks.data(), static_cast<std::size_t>(ob.touched)));
   }
   for (Eliminated const& el : e.eliminated) couple(el.reduced_blocks);
   for (auto& c : coupled) {
@@ -177,6 +179,17 @@ void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
   }
 }
 
+// Whether the upper-triangular R has a condition number up to kExplicitSchurCondition, from the
+// eigenvalues of RᵀR in closed form: a Jacobi SVD, per point and build, cost ten times more.
+// Their error, ≈ ε·λ_max, is 1e-10 of λ_min at the bound (cond² = 1e6), and either side of the
+// bound is a valid elimination (Eq. M18a or M18a').
+bool well_conditioned(Eigen::Matrix3d const& R) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(R.transpose() * R, Eigen::EigenvaluesOnly);
+  Eigen::Vector3d const& l = eig.eigenvalues();  // increasing
+  return l[0] > 0.0 && l[2] <= kExplicitSchurCondition * kExplicitSchurCondition * l[0];
+}
+
 // One whitened row's p·aᵀa (lower triangle) and −p·v·aᵀ into a group of D parameters, N held
 // column-major with kGroupMax rows. D is fixed per instance, so the loops unroll: at the seed
 // paper's four parameters a row is some thirty instructions where the loops over a run-time D
@@ -197,6 +210,27 @@ constexpr auto add_row_table(std::index_sequence<D...> /*sizes*/) {
       &add_row<static_cast<int>(D)>...};
 }
 constexpr auto kAddRow = add_row_table(std::make_index_sequence<kGroupMax + 1>{});
+
+// aᵀ Q a for one parameter block of D parameters: a read with a stride (a row of a column-major
+// Jacobian block), Q a column-major block with leading dimension ld. D is fixed per instance, so
+// the loops unroll (Covariance::observation, per observation and variance-component iteration).
+template <int D>
+double quadratic_form(double const* a, Eigen::Index stride, double const* Q, Eigen::Index ld) {
+  double q = 0.0;
+  for (int c = 0; c < D; ++c) {
+    double const* const column = Q + c * ld;
+    double s = 0.0;
+    for (int d = 0; d < D; ++d) s += a[d * stride] * column[d];
+    q += a[c * stride] * s;
+  }
+  return q;
+}
+template <std::size_t... D>
+constexpr auto quadratic_form_table(std::index_sequence<D...> /*sizes*/) {
+  return std::array<double (*)(double const*, Eigen::Index, double const*, Eigen::Index), sizeof...(D)>{
+      &quadratic_form<static_cast<int>(D)>...};
+}
+constexpr auto kQuadratic = quadratic_form_table(std::make_index_sequence<model::kMaxBlockDim + 1>{});
 
 }  // namespace
 
@@ -284,6 +318,12 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     // Plain loops over at most 12 entries (the lower triangle; flush mirrors it): Eigen's
     // dynamic-size segments cost more than the sums.
     int const d = group.size;
+    if (ob.rows == 1 && count == 1) {  // a polar row to a fixed marker: J's one row is contiguous
+      auto const i = static_cast<Eigen::Index>(ob.first_row);
+      kAddRow[static_cast<std::size_t>(d)](lin.J[k][static_cast<std::size_t>(touched[0])].data(), weight[i],
+                                           weight[i] * v[i], group.N.data(), group.b.data());
+      return;
+    }
     for (int r = 0; r < ob.rows; ++r) {
       auto const i = static_cast<Eigen::Index>(ob.first_row) + r;
       std::array<double, kGroupMax> a;  // NOLINT(cppcoreguidelines-pro-type-member-init): filled to d
@@ -369,8 +409,6 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     Eigen::Matrix4d Tp = Eigen::Matrix4d::Zero();
     Tp.topRows(kp) = triangle.topRows(kp).triangularView<Eigen::Upper>();
     Eigen::Matrix3d const R_pp = Tp.topLeftCorner<3, 3>();
-    Eigen::JacobiSVD<Eigen::Matrix3d> const svd_p(R_pp);
-    Eigen::Vector3d const& sv_p = svd_p.singularValues();
     std::vector<std::pair<std::size_t, int>> segments;
     for (std::size_t s = 0; s < el.reduced_blocks.size(); ++s)
       segments.emplace_back(*elimination.reduced_offset[el.reduced_blocks[s]],
@@ -378,7 +416,7 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
 
     bool const point_curved = std::any_of(el.observation_blocks.begin(), el.observation_blocks.end(),
                                           [&](std::uint32_t k) { return curved.count(k) > 0; });
-    if (point_curved || (sv_p[2] > 0.0 && sv_p[0] <= kExplicitSchurCondition * sv_p[2])) {
+    if (point_curved || well_conditioned(R_pp)) {
       // A well-conditioned point (Eq. M18a'): R_ps = R_pp⁻ᵀ A_pᵀA_loc accumulated row by row,
       // S_loc += A_locᵀA_loc − R_psᵀR_ps. Its cancellation is ≈ ε·cond(R_pp)² ≤ 1e-10.
       Eigen::MatrixXd F = Eigen::MatrixXd::Zero(3, el.local_dim);
@@ -725,28 +763,37 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
   auto const& ob = blocks_[k];
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
   if (Eigen::MatrixXd const* Q = whole()) {
-    // The row's entries and their parameters, gathered; then Σ_ab a_a Q_ab a_b over the lower
-    // triangle, Q being symmetric.
-    std::array<double, static_cast<std::size_t>(model::kMaxTouched * model::kMaxBlockDim)> a{};
-    std::array<Eigen::Index, a.size()> at{};
-    std::size_t count = 0;
-    for (int t = 0; t < ob.touched; ++t) {
-      auto const& J = lin.J[k][static_cast<std::size_t>(t)];
-      auto const offset = static_cast<Eigen::Index>(
-          parameter_blocks_[ob.parameter_blocks[static_cast<std::size_t>(t)]].offset);
-      for (Eigen::Index c = 0; c < J.cols(); ++c) {
-        a[count] = J(r, c);
-        at[count++] = offset + c;
-      }
+    // Σ_{t,u} a_t Q(t, u) a_uᵀ with each touched block's parameters contiguous in Q: plain loops
+    // over at most 4 × 4 entries a pair, the row's entries read in place (stride: J's rows).
+    Eigen::Index const ld = Q->rows();
+    if (ob.touched == 1) {  // a polar row to a fixed marker: its station's block alone, unrolled
+      auto const& J = lin.J[k][0];
+      Eigen::Index const o = static_cast<Eigen::Index>(parameter_blocks_[ob.parameter_blocks[0]].offset);
+      return kQuadratic[static_cast<std::size_t>(J.cols())](J.data() + r, J.rows(), Q->data() + o * ld + o,
+                                                            ld);
     }
     double q = 0.0;
-    for (std::size_t c = 0; c < count; ++c) {
-      double const* const column = Q->col(at[c]).data();
-      double s = 0.5 * a[c] * column[at[c]];
-      for (std::size_t d = c + 1; d < count; ++d) s += a[d] * column[at[d]];
-      q += a[c] * s;
+    for (int t = 0; t < ob.touched; ++t) {
+      auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
+      double const* const a_t = Jt.data() + r;
+      Eigen::Index const st = Jt.rows(), dt = Jt.cols();
+      Eigen::Index const ot = static_cast<Eigen::Index>(
+          parameter_blocks_[ob.parameter_blocks[static_cast<std::size_t>(t)]].offset);
+      for (int u = 0; u < ob.touched; ++u) {
+        auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
+        double const* const a_u = Ju.data() + r;
+        Eigen::Index const su = Ju.rows();
+        Eigen::Index const ou = static_cast<Eigen::Index>(
+            parameter_blocks_[ob.parameter_blocks[static_cast<std::size_t>(u)]].offset);
+        for (Eigen::Index c = 0; c < Ju.cols(); ++c) {
+          double const* const column = Q->data() + (ou + c) * ld + ot;
+          double s = 0.0;
+          for (Eigen::Index d = 0; d < dt; ++d) s += a_t[d * st] * column[d];
+          q += s * a_u[c * su];
+        }
+      }
     }
-    return 2.0 * q;
+    return q;
   }
   int e = -1;
   for (int t = 0; t < ob.touched; ++t) {

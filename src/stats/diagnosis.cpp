@@ -32,7 +32,7 @@ constexpr double kNotEstimable = 1e-8;
 }  // namespace
 
 ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjustment const& adj,
-                                     Extension const& extension)
+                                     std::span<std::pair<std::size_t, double> const> extension)
     : network_(&network), adj_(&adj) {
   LEVERARM_ASSERT(adj.summary.usable() && adj.covariance && adj.linearization,
                   "an extension test needs a usable adjustment");
@@ -40,7 +40,6 @@ ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjus
   // g = Σ p_i c_i a_iᵀ, per parameter block (Eq. M49), in the order the blocks are met.
   double cPc = 0.0, cPv = 0.0;
   extension_.reserve(extension.size());
-  g_.reserve(model::kMaxTouched);  // a single observation's blocks: one allocation
   for (auto const& [i, c] : extension) {
     auto const ii = static_cast<Eigen::Index>(i);
     double const p = adj.weight[ii];
@@ -77,7 +76,7 @@ ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjus
 
 Eigen::VectorXd const& ExtensionAnalysis::Qg() const {
   if (Qg_.size() != 0 || g_.empty()) return Qg_;
-  Qg_ = adj_->covariance->times(g_);
+  Qg_ = adj_->covariance->times(std::span(g_.data(), g_.size()));
   return Qg_;
 }
 
@@ -243,7 +242,8 @@ Eigen::VectorXd redundancies(std::vector<ObservationTest> const& tests) {
 
 Suspect suspect(model::Network const& network, solve::Adjustment const& adj,
                 std::vector<ObservationTest> const& tests, std::size_t i) {
-  ExtensionAnalysis const one(network, adj, {{i, 1.0}});
+  std::pair<std::size_t, double> const single{i, 1.0};
+  ExtensionAnalysis const one(network, adj, std::span(&single, 1));
   return suspect_of(one, observation_correlations({&one}, redundancies(tests)).col(0), tests, i);
 }
 
@@ -311,7 +311,10 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis const*> const&
 
 ExtensionAnalysis const& SingleExtensions::of(std::size_t i) {
   auto it = made_.find(i);
-  if (it == made_.end()) it = made_.emplace(i, ExtensionAnalysis(*network_, *adj_, {{i, 1.0}})).first;
+  if (it == made_.end()) {
+    std::pair<std::size_t, double> const single{i, 1.0};
+    it = made_.try_emplace(i, *network_, *adj_, std::span(&single, 1)).first;
+  }
   return it->second;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "distributions.hpp"
 #include "leverarm/stats/testing.hpp"
@@ -195,19 +196,21 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
   constexpr double kVceShareOfSd = 0.01;
   constexpr double kVceTolerance = 1e-4;
   std::vector<double> total(components.size(), 1.0);
-  solve::Adjustment current = adj;
+  // The adjustment being reweighted: the given one, then each reweighting's (not a copy of it).
+  std::optional<solve::Adjustment> latest;
+  solve::Adjustment const* current = &adj;
   for (int iteration = 0; iteration < kMaxVceIterations; ++iteration) {
-    Eigen::VectorXd factor = current.factor;
+    Eigen::VectorXd factor = current->factor;
     double change_over_tolerance = 0.0;
     for (std::size_t g = 0; g < components.size(); ++g) {
       double vtpv = 0.0, r = 0.0;
       for (std::size_t i : components[g].members) {
         auto const ii = static_cast<Eigen::Index>(i);
-        vtpv += current.weight[ii] * current.residual[ii] * current.residual[ii];
+        vtpv += current->weight[ii] * current->residual[ii] * current->residual[ii];
         // r_i = 1 − p_i a_i Qxx a_iᵀ (Eq. M30), as test_observations computes it; only r is needed here.
-        if (current.factor[ii] <= 0.0) continue;
-        double const q = current.covariance->observation(*current.linearization, i);
-        r += std::clamp(1.0 - current.weight[ii] * q, 0.0, 1.0);
+        if (current->factor[ii] <= 0.0) continue;
+        double const q = current->covariance->observation(*current->linearization, i);
+        r += std::clamp(1.0 - current->weight[ii] * q, 0.0, 1.0);
       }
       components[g].redundancy = r;
       // A group with less than one redundant observation cannot estimate its own variance.
@@ -219,9 +222,10 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
       for (std::size_t i : components[g].members) factor[static_cast<Eigen::Index>(i)] /= estimate;
     }
     if (change_over_tolerance < 1.0) break;
-    solve::Adjustment next = solve::reweighted(network, current, factor, options);
+    solve::Adjustment next = solve::reweighted(network, *current, factor, options);
     if (!next.summary.usable()) break;
-    current = std::move(next);
+    latest = std::move(next);
+    current = &*latest;
   }
   for (std::size_t g = 0; g < components.size(); ++g) {
     VarianceComponent& c = components[g];

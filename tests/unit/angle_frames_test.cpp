@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/frames.hpp"
@@ -28,6 +30,27 @@ TEST(Angle, WrapStaysInRange) {
     EXPECT_LE(p, kPi);
     EXPECT_NEAR(std::remainder(p - a, 2 * kPi), 0.0, 1e-15);
   }
+}
+
+// The fast paths of wrap_two_pi (no fmod in [−2π, 4π)) give fmod's results to the last bit, and
+// wrap_pi returns an angle already in (−π, π] unchanged.
+TEST(Angle, WrapEqualsFmodToTheBit) {
+  auto by_fmod = [](double a) {
+    double w = std::fmod(a, 2.0 * kPi);
+    if (w < 0.0) w += 2.0 * kPi;
+    return w >= 2.0 * kPi ? 0.0 : w;
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> wide(-5.0 * kPi, 5.0 * kPi);
+  std::vector<double> angles = {
+      -2.0 * kPi, std::nextafter(-2.0 * kPi, 0.0), -1e-300,   -0.0, 0.0, std::nextafter(2.0 * kPi, 0.0),
+      2.0 * kPi,  std::nextafter(4.0 * kPi, 0.0),  4.0 * kPi, -kPi, kPi};
+  for (int i = 0; i < 10000; ++i) angles.push_back(wide(rng));
+  for (double a : angles) {
+    EXPECT_EQ(wrap_two_pi(a), by_fmod(a)) << a;
+    if (a > -kPi && a <= kPi) EXPECT_EQ(wrap_pi(a), a) << a;
+  }
+  EXPECT_EQ(wrap_pi(-1e-17), -1e-17);  // the round trip through [0, 2π) gave −4.4e-16
 }
 
 TEST(Frames, RpyIsZyxAndOrthonormal) {

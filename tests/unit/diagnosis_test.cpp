@@ -59,7 +59,7 @@ TEST(Diagnosis, ExtensionTestsEqualTheDenseComputation) {
   auto const n = static_cast<Eigen::Index>(r.network.observations().size());
   // One observation: ∇̂ = −v/r, and its w is the w-test with the opposite sign.
   for (std::size_t i : {0u, 17u, 35u, 56u}) {
-    stats::ExtensionAnalysis const one(r.network, r.adjustment, {{i, 1.0}});
+    stats::ExtensionAnalysis const one(r.network, r.adjustment, stats::Extension{{i, 1.0}});
     Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
     c[static_cast<Eigen::Index>(i)] = 1.0;
     if (r.tests[i].control == stats::Control::uncontrolled) {

@@ -7,9 +7,11 @@
 /// adjustment; the words are report/'s.
 
 #include <Eigen/Core>
+#include <boost/container/small_vector.hpp>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -39,7 +41,8 @@ struct ExtensionTest {
 /// Q·g over all parameters, computed on first use.
 class ExtensionAnalysis {
  public:
-  ExtensionAnalysis(model::Network const& network, solve::Adjustment const& adj, Extension const& extension);
+  ExtensionAnalysis(model::Network const& network, solve::Adjustment const& adj,
+                    std::span<std::pair<std::size_t, double> const> extension);
 
   [[nodiscard]] ExtensionTest const& test() const { return test_; }
   /// Correlation of the two tests (Eq. M50); 0 when either is not estimable.
@@ -57,10 +60,12 @@ class ExtensionAnalysis {
   [[nodiscard]] double shared_cPc(ExtensionAnalysis const& other) const;
   model::Network const* network_;
   solve::Adjustment const* adj_;
-  Extension extension_;                                          ///< active rows only
-  std::vector<std::pair<std::uint32_t, model::BlockVector>> g_;  ///< g = Σ p_i c_i a_iᵀ per parameter block
-  mutable Eigen::VectorXd Qg_;                                   ///< Q·g over all parameters, on demand
-  double n_ = 0.0;                                               ///< cᵀPQvvPc = cᵀPc − gᵀQg
+  // Held in place for a single observation (the diagnosis makes one per flagged observation).
+  boost::container::small_vector<std::pair<std::size_t, double>, 1> extension_;  ///< active rows only
+  /// g = Σ p_i c_i a_iᵀ per parameter block
+  boost::container::small_vector<std::pair<std::uint32_t, model::BlockVector>, model::kMaxTouched> g_;
+  mutable Eigen::VectorXd Qg_;  ///< Q·g over all parameters, on demand
+  double n_ = 0.0;              ///< cᵀPQvvPc = cᵀPc − gᵀQg
   ExtensionTest test_;
 };
 

@@ -9,8 +9,11 @@ namespace leverarm::model {
 
 Linearized zenith_angle(Eigen::Vector3d const& d_level) {
   Linearized out;
-  double const h = std::hypot(d_level.x(), d_level.y());
-  double const d2 = d_level.squaredNorm();
+  // √(x² + y²), not std::hypot: no overflow or underflow at a sight's scale, and hypot's care
+  // was a twentieth of a linearization.
+  double const h2 = d_level.x() * d_level.x() + d_level.y() * d_level.y();
+  double const h = std::sqrt(h2);
+  double const d2 = h2 + d_level.z() * d_level.z();
   out.value = std::atan2(h, -d_level.z());  // Eq. M7: z axis points down, zenith is up
   if (h > 0.0) {
     // Eq. M7': ∂z/∂d = [−d_z·d_x/(h·D²), −d_z·d_y/(h·D²), h/D²]
