@@ -37,7 +37,8 @@ struct Polar {
     return std::nullopt;
   }
   [[nodiscard]] std::optional<double> direction() const {
-    return std::abs(direction_sum) > 0.0 ? std::optional(std::arg(direction_sum)) : std::nullopt;
+    // A sum of unit vectors has a direction unless it is exactly zero (|z| > 0 ⇔ z ≠ 0, without hypot).
+    return direction_sum != 0.0 ? std::optional(std::arg(direction_sum)) : std::nullopt;
   }
   /// The azimuth that places the target: its direction, or any for a vertical sight.
   [[nodiscard]] std::optional<double> pointing() const {
@@ -259,8 +260,8 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
           Eigen::Vector3d const d = R() * (*known[p] - *stations[s].approx_m);
           sum += std::polar(1.0, *dir - std::atan2(d.y(), d.x()));
         }
-        if (std::abs(sum) == 0.0 && !fitted) continue;
-        double const omega = std::abs(sum) > 0.0 ? wrap_two_pi(std::arg(sum)) : fitted->orientation_rad;
+        if (sum == 0.0 && !fitted) continue;
+        double const omega = sum != 0.0 ? wrap_two_pi(std::arg(sum)) : fitted->orientation_rad;
         fitted = Pose{*stations[s].approx_m, omega, std::nullopt};
       }
       if (fitted) {

@@ -131,6 +131,12 @@ bool DenseCholesky::factorize(ReducedMatrix S, double min_pivot) {
 }
 
 Eigen::MatrixXd DenseCholesky::solve(Eigen::MatrixXd const& B) const {
+  if (B.cols() == 1) {  // a step: Eigen's vector substitution, not its blocked matrix one
+    Eigen::VectorXd x = B.col(0);
+    L_.triangularView<Eigen::Lower>().solveInPlace(x);
+    L_.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
+    return x;
+  }
   Eigen::MatrixXd X = L_.triangularView<Eigen::Lower>().solve(B);
   L_.triangularView<Eigen::Lower>().transpose().solveInPlace(X);
   return X;

@@ -159,23 +159,46 @@ std::vector<std::pair<std::size_t, int>> adjacent_runs(
   return runs;
 }
 
+// Adds G and g (local columns, mapped to the reduced system by `segments`) to S and the rhs.
+template <typename Gram, typename Vector>
+void add_local(NormalEquations& ne, Gram const& G, Vector const& g,
+               std::vector<std::pair<std::size_t, int>> const& segments) {
+  auto add = [&](auto const& runs) {
+    int li = 0;
+    for (auto const& [oi, di] : runs) {
+      int lj = 0;
+      for (auto const& [oj, dj] : runs) {
+        ne.S.add(static_cast<Eigen::Index>(oi), static_cast<Eigen::Index>(oj), G.block(li, lj, di, dj));
+        lj += dj;
+      }
+      ne.rhs.segment(static_cast<Eigen::Index>(oi), di) += g.segment(li, di);
+      li += di;
+    }
+  };
+  if (ne.S.sparse()) {
+    add(segments);
+  } else {
+    add(adjacent_runs(segments));
+  }
+}
+
+// Local columns up to this many (three stations) have their Gram matrix in place, not on the heap.
+constexpr Eigen::Index kLocalInPlace = 12;
+
 // Adds Bᵀ B (B: rows × local columns, mapped to the reduced system by `segments`) and Bᵀ b,
 // both times sign.
 void add_gram(NormalEquations& ne, Eigen::Ref<Eigen::MatrixXd const> const& B,
               Eigen::Ref<Eigen::VectorXd const> const& b,
               std::vector<std::pair<std::size_t, int>> const& segments, double sign = 1.0) {
-  Eigen::MatrixXd const G = sign * (B.transpose() * B);
-  Eigen::VectorXd const g = sign * (B.transpose() * b);
-  std::vector<std::pair<std::size_t, int>> const runs = ne.S.sparse() ? segments : adjacent_runs(segments);
-  int li = 0;
-  for (auto const& [oi, di] : runs) {
-    int lj = 0;
-    for (auto const& [oj, dj] : runs) {
-      ne.S.add(static_cast<Eigen::Index>(oi), static_cast<Eigen::Index>(oj), G.block(li, lj, di, dj));
-      lj += dj;
-    }
-    ne.rhs.segment(static_cast<Eigen::Index>(oi), di) += g.segment(li, di);
-    li += di;
+  if (B.cols() <= kLocalInPlace) {
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kLocalInPlace, kLocalInPlace>;
+    Small const G = sign * (B.transpose() * B);
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kLocalInPlace, 1> const g = sign * (B.transpose() * b);
+    add_local(ne, G, g, segments);
+  } else {
+    Eigen::MatrixXd const G = sign * (B.transpose() * B);
+    Eigen::VectorXd const g = sign * (B.transpose() * b);
+    add_local(ne, G, g, segments);
   }
 }
 
@@ -197,11 +220,15 @@ bool well_conditioned(Eigen::Matrix3d const& R) {
 constexpr int kGroupMax = model::kMaxTouched * model::kMaxBlockDim;
 template <int D>
 void add_row(double const* a, double w, double wv, double* N, double* b) {
-  for (int c = 0; c < D; ++c) {
-    b[c] -= wv * a[c];
-    double const wc = w * a[c];
-    double* const column = N + static_cast<std::ptrdiff_t>(c) * kGroupMax;
-    for (int r = c; r < D; ++r) column[r] += wc * a[r];
+  if constexpr (D == 0) {
+    return;
+  } else {
+    // The whole square as one fixed-size outer product, which Eigen vectorizes (the lower
+    // triangle alone did not); element (r, c) is a_r·(w·a_c), as the triangle had it.
+    Eigen::Map<Eigen::Matrix<double, D, 1> const> const row(a);
+    Eigen::Map<Eigen::Matrix<double, D, D>, Eigen::Unaligned, Eigen::OuterStride<kGroupMax>>(N).noalias() +=
+        row * (w * row).transpose();
+    Eigen::Map<Eigen::Matrix<double, D, 1>>(b) -= wv * row;
   }
 }
 template <std::size_t... D>
@@ -289,6 +316,15 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
   };
   auto add_reduced_rows = [&](std::uint32_t k, std::optional<std::size_t> skip) {
     auto const& ob = oblocks[k];
+    if (!skip && ob.rows == 1 && ob.touched == 1 && group.filled && group.count == 1 &&
+        group.blocks[0] == ob.parameter_blocks[0]) {
+      // The next polar row to a fixed marker from the group's station (most rows of a survey):
+      // its one Jacobian row, contiguous, goes in as it is.
+      auto const i = static_cast<Eigen::Index>(ob.first_row);
+      kAddRow[static_cast<std::size_t>(group.size)](lin.J[k][0].data(), weight[i], weight[i] * v[i],
+                                                    group.N.data(), group.b.data());
+      return;
+    }
     std::array<std::uint32_t, model::kMaxTouched> blocks{};
     std::array<int, model::kMaxTouched> touched{};  // index into ob's touched blocks
     int count = 0;
@@ -315,8 +351,8 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
       group.b.setZero();
       group.filled = true;
     }
-    // Plain loops over at most 12 entries (the lower triangle; flush mirrors it): Eigen's
-    // dynamic-size segments cost more than the sums.
+    // Each row's entries gathered into at most 12 and added by a routine of that size (flush
+    // mirrors the lower triangle): Eigen's dynamic-size segments cost more than the sums.
     int const d = group.size;
     if (ob.rows == 1 && count == 1) {  // a polar row to a fixed marker: J's one row is contiguous
       auto const i = static_cast<Eigen::Index>(ob.first_row);
@@ -369,11 +405,17 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
     Eigen::MatrixXd B;
     Eigen::VectorXd y;
     Eigen::Index rows = 0;
+    PointFactor const* only = nullptr;  // a batch of one point is not copied into B
   } batch;
   auto flush_batch = [&] {
     if (batch.rows == 0) return;
-    add_gram(ne, batch.B.topRows(batch.rows), batch.y.head(batch.rows), batch.segments, -1.0);
+    if (batch.only) {
+      add_gram(ne, batch.only->R_ps, batch.only->y, batch.segments, -1.0);
+    } else {
+      add_gram(ne, batch.B.topRows(batch.rows), batch.y.head(batch.rows), batch.segments, -1.0);
+    }
     batch.rows = 0;
+    batch.only = nullptr;
   };
 
   // Eliminated points (Eq. M18a).
@@ -447,9 +489,17 @@ NormalEquations build_normal_equations(model::Network const& network, Eliminatio
         if (el.local_dim == 0) continue;
         if (batch.rows > 0 && (batch.segments != segments || batch.rows + 3 > kBatchRows)) flush_batch();
         if (batch.rows == 0) {
-          batch.segments = segments;
+          batch.segments = std::move(segments);
+          batch.only = &pf;
+          batch.rows = 3;
+          continue;
+        }
+        if (batch.only) {  // a second point: the first is copied in
           batch.B.resize(kBatchRows, el.local_dim);
           batch.y.resize(kBatchRows);
+          batch.B.topRows<3>() = batch.only->R_ps;
+          batch.y.head<3>() = batch.only->y;
+          batch.only = nullptr;
         }
         batch.B.middleRows(batch.rows, 3) = pf.R_ps;
         batch.y.segment<3>(batch.rows) = pf.y;

@@ -143,20 +143,30 @@ Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& 
   }
   std::sort(entries.begin(), entries.end(),
             [](Entry const& a, Entry const& b) { return a.observation < b.observation; });
-  Eigen::MatrixXd shared = Eigen::MatrixXd::Zero(m, m);
+  // The pairs' cᵀPc' in R's upper triangle (R(k, l), k < l) until R is formed: zero for single
+  // observations, so no m × m array of them.
   Eigen::VectorXd const& weight = pool.front()->adj_->weight;
+  bool any_shared = false;
   for (std::size_t first = 0, last = 0; first < entries.size(); first = last) {
     while (last < entries.size() && entries[last].observation == entries[first].observation) ++last;
     double const p = weight[static_cast<Eigen::Index>(entries[first].observation)];
     for (std::size_t a = first; a < last; ++a) {
-      for (std::size_t b = first; b < last; ++b)
-        shared(entries[a].k, entries[b].k) += p * entries[a].c * entries[b].c;
+      for (std::size_t b = first; b < last; ++b) {
+        Eigen::Index const k = entries[a].k, l = entries[b].k;
+        if (k >= l) continue;
+        R(k, l) += p * entries[a].c * entries[b].c;
+        any_shared = true;
+      }
     }
   }
+  auto shared = [&](Eigen::Index k, Eigen::Index l) { return any_shared ? R(k, l) : 0.0; };
   Eigen::RowVectorXd gQG(m);
   for (Eigen::Index l = 1; l < m; ++l) {
     ExtensionAnalysis const& b = *pool[static_cast<std::size_t>(l)];
-    if (!b.test_.estimable) continue;
+    if (!b.test_.estimable) {
+      R.col(l).head(l).setZero();  // any cᵀPc' held there
+      continue;
+    }
     // g_lᵀ Q g_k for the k before l, over the blocks g_l touches.
     gQG.head(l).setZero();
     for (auto const& [blk, gb] : b.g_) {
@@ -168,7 +178,10 @@ Eigen::MatrixXd correlation_matrix(std::vector<ExtensionAnalysis const*> const& 
     }
     for (Eigen::Index k = 0; k < l; ++k) {
       ExtensionAnalysis const& a = *pool[static_cast<std::size_t>(k)];
-      if (!a.test_.estimable) continue;
+      if (!a.test_.estimable) {
+        R(k, l) = 0.0;
+        continue;
+      }
       R(k, l) = R(l, k) = (shared(k, l) - gQG[k]) / std::sqrt(a.n_ * b.n_);  // Eq. M50
     }
   }
