@@ -96,6 +96,8 @@ StopBlasWorkers const stop_blas_workers;
 // Below this order Eigen's Cholesky and inverse are as fast as LAPACK's (measured on this
 // machine class: 64: 79 vs 83 µs; 128: 529 vs 292 µs; docs/performance.md), without its threads.
 [[maybe_unused]] constexpr Eigen::Index kLapackFrom = 96;
+// Up to this order (two stations) the inverse is formed by plain loops (take_inverse).
+constexpr Eigen::Index kPlainInverseUpTo = 8;
 }  // namespace
 
 std::unique_ptr<LinearSolver> make_linear_solver(ReducedPattern const& pattern) {
@@ -154,6 +156,30 @@ ReducedInverse DenseCholesky::take_inverse(Eigen::VectorXd const& scale) {
     return ReducedInverse(std::move(inv));
   }
 #endif
+  if (m <= kPlainInverseUpTo) {
+    // (L Lᵀ)⁻¹ = L⁻ᵀ L⁻¹ by plain loops: at the order of a station or two, Eigen's blocked
+    // triangular solve and rank update cost several times their hundred flops.
+    Eigen::MatrixXd Linv = Eigen::MatrixXd::Zero(m, m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      Linv(j, j) = 1.0 / L_(j, j);
+      for (Eigen::Index i = j + 1; i < m; ++i) {
+        double s = 0.0;
+        for (Eigen::Index k = j; k < i; ++k) s += L_(i, k) * Linv(k, j);
+        Linv(i, j) = -s / L_(i, i);
+      }
+    }
+    Eigen::MatrixXd inv(m, m);
+    for (Eigen::Index b = 0; b < m; ++b) {
+      for (Eigen::Index a = b; a < m; ++a) {
+        double s = 0.0;
+        for (Eigen::Index k = a; k < m; ++k) s += Linv(k, a) * Linv(k, b);
+        inv(a, b) = inv(b, a) = s;
+      }
+    }
+    for (Eigen::Index b = 0; b < m; ++b)
+      for (Eigen::Index a = 0; a < m; ++a) inv(a, b) = scale[a] * inv(a, b) * scale[b];
+    return ReducedInverse(std::move(inv));
+  }
   // (L Lᵀ)⁻¹ = L⁻ᵀ L⁻¹: one triangular inverse and one symmetric product (≈ 2m³/3 flops).
   Eigen::MatrixXd Linv = Eigen::MatrixXd::Identity(m, m);
   L_.triangularView<Eigen::Lower>().solveInPlace(Linv);
