@@ -25,6 +25,19 @@ LEVERARM_VECTOR_CLONES
 void add_column_combination(Columns Q, std::ptrdiff_t const* cols, int count, double const* coef,
                             std::ptrdiff_t coef_r, std::ptrdiff_t coef_c, int outputs, double* out,
                             std::ptrdiff_t out_stride) {
+  if (Q.rows == 3) {  // one sensor's x, y, z rows: the vector loop's set-up would exceed its work
+    for (int r = 0; r < outputs; ++r) {
+      double* __restrict o = out + r * out_stride;
+      for (int c = 0; c < count; ++c) {
+        double const a = coef[r * coef_r + c * coef_c];
+        double const* __restrict q = Q.data + cols[c] * Q.stride;
+        o[0] += a * q[0];
+        o[1] += a * q[1];
+        o[2] += a * q[2];
+      }
+    }
+    return;
+  }
   for (int r = 0; r < outputs; ++r) {
     double* __restrict o = out + r * out_stride;
     for (int c = 0; c < count; ++c) {

@@ -664,11 +664,76 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
 Eigen::MatrixXd const* Covariance::whole() const {
   if (!small_) return nullptr;
   std::call_once(whole_once_, [this] {
+    if (!Qss_.sparse()) {
+      whole_ = whole_from_dense();
+      return;
+    }
     std::vector<std::size_t> all(parameter_blocks_.size());
     for (std::size_t b = 0; b < all.size(); ++b) all[b] = b;
     whole_ = rows_from_factors(all);  // blocks are laid out in parameter order (Eq. M12)
   });
   return &whole_;
+}
+
+Eigen::MatrixXd Covariance::whole_from_dense() const {
+  Eigen::Index u = 0;
+  for (auto const& pb : parameter_blocks_) u += pb.dim;
+  auto const m = static_cast<Eigen::Index>(elimination_->reduced_dim);
+  // Each reduced scalar's parameter (the reduced blocks keep the parameters' order).
+  std::vector<Eigen::Index> parameter_of(static_cast<std::size_t>(m));
+  for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
+    if (auto const ro = elimination_->reduced_offset[b]) {
+      for (int c = 0; c < parameter_blocks_[b].dim; ++c)
+        parameter_of[*ro + static_cast<std::size_t>(c)] =
+            static_cast<Eigen::Index>(parameter_blocks_[b].offset) + c;
+    }
+  }
+  Eigen::MatrixXd Q(u, u);
+  for (Eigen::Index j = 0; j < m; ++j)  // Eq. M21a
+    for (Eigen::Index i = 0; i < m; ++i)
+      Q(parameter_of[static_cast<std::size_t>(i)], parameter_of[static_cast<std::size_t>(j)]) = Qss_.at(i, j);
+  // Eq. M21c: Q(p, s) = −K_p Q_ss(loc_p, :) for every reduced s, and Q(s, p) its transpose.
+  std::size_t const count = elimination_->eliminated.size();
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> rows(count);
+  for (std::size_t e = 0; e < count; ++e) {
+    auto const& el = elimination_->eliminated[e];
+    Eigen::Matrix<double, 3, Eigen::Dynamic>& P = rows[e];
+    P = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, m);
+    for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
+      auto const ro = static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]);
+      for (int c = 0; c < parameter_blocks_[el.reduced_blocks[k]].dim; ++c) {
+        auto const K_col = K_[e].col(el.local_offset[k] + c);
+        for (Eigen::Index r = 0; r < m; ++r) P.col(r) -= K_col * Qss_.at(ro + c, r);
+      }
+    }
+    auto const p0 = static_cast<Eigen::Index>(parameter_blocks_[el.parameter_block].offset);
+    for (Eigen::Index r = 0; r < m; ++r) {
+      Eigen::Index const s = parameter_of[static_cast<std::size_t>(r)];
+      Q.block<3, 1>(p0, s) = P.col(r);
+      Q.block<1, 3>(s, p0) = P.col(r).transpose();
+    }
+  }
+  // Eq. M21b, and Q(p, p') = Q(p, loc_p')(−K_p')ᵀ between points.
+  for (std::size_t e = 0; e < count; ++e) {
+    auto const pe =
+        static_cast<Eigen::Index>(parameter_blocks_[elimination_->eliminated[e].parameter_block].offset);
+    for (std::size_t f = 0; f < count; ++f) {
+      auto const& el = elimination_->eliminated[f];
+      auto const pf = static_cast<Eigen::Index>(parameter_blocks_[el.parameter_block].offset);
+      if (e == f) {
+        Q.block<3, 3>(pe, pe) = Qpp_[e];
+        continue;
+      }
+      Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+      for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
+        auto const ro = static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]);
+        for (int c = 0; c < parameter_blocks_[el.reduced_blocks[k]].dim; ++c)
+          q -= rows[e].col(ro + c) * K_[f].col(el.local_offset[k] + c).transpose();
+      }
+      Q.block<3, 3>(pe, pf) = q;
+    }
+  }
+  return Q;
 }
 
 Eigen::MatrixXd Covariance::reduced_row(std::size_t q) const {

@@ -152,6 +152,8 @@ class Covariance {
   [[nodiscard]] Eigen::MatrixXd reduced_row(std::size_t q) const;
   // rows_of from the reduced inverse and the point factors (Eqs. M21b, M21c).
   [[nodiscard]] Eigen::MatrixXd rows_from_factors(std::vector<std::size_t> const& blocks) const;
+  // The whole Qxx from a dense Q_ss, each point's rows formed once (Eqs. M21a–M21c).
+  [[nodiscard]] Eigen::MatrixXd whole_from_dense() const;
   // The network's structure, copied: a Covariance outlives moves of the Network it came from.
   std::vector<model::ParameterBlock> parameter_blocks_;
   std::vector<model::ObservationBlock> blocks_;
