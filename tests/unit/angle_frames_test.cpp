@@ -48,7 +48,9 @@ TEST(Angle, WrapEqualsFmodToTheBit) {
   for (int i = 0; i < 10000; ++i) angles.push_back(wide(rng));
   for (double a : angles) {
     EXPECT_EQ(wrap_two_pi(a), by_fmod(a)) << a;
-    if (a > -kPi && a <= kPi) EXPECT_EQ(wrap_pi(a), a) << a;
+    if (a > -kPi && a <= kPi) {
+      EXPECT_EQ(wrap_pi(a), a) << a;
+    }
   }
   EXPECT_EQ(wrap_pi(-1e-17), -1e-17);  // the round trip through [0, 2π) gave −4.4e-16
 }
