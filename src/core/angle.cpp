@@ -31,9 +31,9 @@ double wrap_two_pi(double angle_rad) {
   if (angle_rad >= 0.0 && angle_rad < kTwoPi) return angle_rad;
   if (angle_rad >= kTwoPi && angle_rad < 2.0 * kTwoPi) return angle_rad - kTwoPi;
   double wrapped = angle_rad > -kTwoPi && angle_rad < 0.0 ? angle_rad : std::fmod(angle_rad, kTwoPi);
-  if (wrapped < 0.0) wrapped += 2.0 * kPi;
-  // fmod of a value just below 0 can round up to exactly 2π.
-  return wrapped >= 2.0 * kPi ? 0.0 : wrapped;
+  if (wrapped < 0.0) wrapped += kTwoPi;
+  // A value just below 0 plus 2π can round up to exactly 2π.
+  return wrapped >= kTwoPi ? 0.0 : wrapped;
 }
 
 double wrap_pi(double angle_rad) {
