@@ -11,7 +11,8 @@ if(LEVERARM_FUZZ)
   # Coverage for libFuzzer in every library; the fuzz targets link -fsanitize=fuzzer themselves.
   target_compile_options(leverarm_sanitizers INTERFACE
     -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-    -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/sanitizer.ignorelist)
+    -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/sanitizer.ignorelist
+    -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/coverage.ignorelist)
   target_link_options(leverarm_sanitizers INTERFACE -fsanitize=address,undefined)
 elseif(LEVERARM_SANITIZE)
   target_compile_options(leverarm_sanitizers INTERFACE
