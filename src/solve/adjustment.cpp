@@ -149,16 +149,18 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
 // (Eq. M19''): Gauss–Newton drops it, which is harmless for residuals of a few σ but makes it
 // converge only linearly (halving the error per iteration) around a blunder of thousands of σ.
 constexpr double kLargeResidual = 30.0;
-// Central-difference step for ∇²f_i from the analytic Jacobian [m or rad]: truncation ~h²·|∇⁴f|,
-// rounding ~ε·|∇f|/h, both below 1e-8 relative on sights of 1–100 m; the term only shapes the
-// step, never the solution.
+// Forward-difference step for ∇²f_i from the analytic Jacobian [m or rad]: truncation
+// ~h·|∇³f|/|∇²f| ~ h/d, 1e-5 relative on a sight d of 1 m, rounding ~ε·|∇f|/h; the term only
+// shapes the step, never the solution (whose gradient JᵀPv is exact), so the central
+// difference's h² was not worth twice the Jacobians.
 constexpr double kCurvatureStep = 1e-5;
 // Gauss–Newton converges quadratically on small residuals (each full step a small fraction of
 // the one before); a step above this fraction of the previous one is linear convergence.
 constexpr double kLinearRate = 0.2;
 
 std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorXd const& x,
-                                       Eigen::VectorXd const& v, Eigen::VectorXd const& w) {
+                                       model::Linearization const& lin, Eigen::VectorXd const& v,
+                                       Eigen::VectorXd const& w) {
   std::vector<Curvature> out;
   // Only when a residual is large; then every row's term, since a partial Hessian can be worse
   // than none (the seed paper as printed: its 20 large rows alone triple the step, all 57 shorten it).
@@ -167,19 +169,20 @@ std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorX
     large = net.observations()[static_cast<std::size_t>(i)].polar() &&
             std::abs(v[i]) * std::sqrt(w[i]) > kLargeResidual;
   if (!large) return out;
+  out.reserve(net.observations().size());
   auto const& pblocks = net.parameter_blocks();
-  // The rotations depend on the tilt alone: at x, and at x ± step in roll and in pitch, formed
-  // once for every row (each row's central differences would otherwise form them 18 times).
-  Eigen::VectorXd plus = x, minus = x;
+  // The rotations depend on the tilt alone: at x, and at x + step in roll and in pitch, formed
+  // once for every row (each row's differences would otherwise form them 9 times).
+  Eigen::VectorXd plus = x;
   model::Network::Rotations const at_x = net.rotations_at(x);
-  std::array<std::array<model::Network::Rotations, 2>, 2> at_tilt{};  // [roll, pitch][+, −]
-  if (auto const t = net.tilt_parameter()) {
+  std::array<model::Network::Rotations, 2> at_tilt{};  // roll, pitch
+  auto const tilt = net.tilt_parameter();
+  if (tilt) {
     for (std::size_t k = 0; k < 2; ++k) {
-      auto const j = static_cast<Eigen::Index>(*t + k);
+      auto const j = static_cast<Eigen::Index>(*tilt + k);
       plus[j] += kCurvatureStep;
-      minus[j] -= kCurvatureStep;
-      at_tilt[k] = {net.rotations_at(plus), net.rotations_at(minus)};
-      plus[j] = minus[j] = x[j];
+      at_tilt[k] = net.rotations_at(plus);
+      plus[j] = x[j];
     }
   }
   for (std::size_t i = 0; i < net.observations().size(); ++i) {
@@ -187,35 +190,34 @@ std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorX
     model::Observation const& o = net.observations()[i];
     if (!o.polar() || w[ii] == 0.0) continue;
     model::ObservationBlock const& ob = net.blocks()[o.block];
-    std::vector<std::size_t> params;
-    for (int t = 0; t < ob.touched; ++t) {
-      auto const& pb = pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]];
-      for (int c = 0; c < pb.dim; ++c) params.push_back(pb.offset + static_cast<std::size_t>(c));
-    }
-    auto stacked = [&](Eigen::VectorXd const& at, model::Network::Rotations const& rotations) {
+    auto const row_in_block = static_cast<Eigen::Index>(i - ob.first_row);
+    // Row i's gradient over its parameters, stacked block after block (at most 9).
+    auto stacked = [&](std::array<model::JacobianBlock, model::kMaxTouched> const& J, Eigen::Index row_of_i) {
       Eigen::Matrix<double, 9, 1> g = Eigen::Matrix<double, 9, 1>::Zero();
-      auto const J = net.polar_jacobian(at, i, rotations);
-      int row = 0;
+      Eigen::Index row = 0;
       for (int t = 0; t < ob.touched; ++t) {
-        g.segment(row, J[static_cast<std::size_t>(t)].cols()) =
-            J[static_cast<std::size_t>(t)].row(0).transpose();
-        row += static_cast<int>(J[static_cast<std::size_t>(t)].cols());
+        auto const& Jt = J[static_cast<std::size_t>(t)];
+        g.segment(row, Jt.cols()) = Jt.row(row_of_i).transpose();
+        row += Jt.cols();
       }
       return g;
     };
+    Eigen::Matrix<double, 9, 1> const at = stacked(lin.J[o.block], row_in_block);
     Curvature c;
     c.block = static_cast<std::uint32_t>(o.block);
-    for (std::size_t j = 0; j < params.size(); ++j) {
-      auto const p = static_cast<Eigen::Index>(params[j]);
-      auto const tilt = net.tilt_parameter();
-      bool const is_tilt = tilt && params[j] >= *tilt && params[j] < *tilt + 2;
-      auto const& rot_plus = is_tilt ? at_tilt[params[j] - *tilt][0] : at_x;
-      auto const& rot_minus = is_tilt ? at_tilt[params[j] - *tilt][1] : at_x;
-      plus[p] += kCurvatureStep;
-      minus[p] -= kCurvatureStep;
-      c.H.col(static_cast<Eigen::Index>(j)) =
-          (stacked(plus, rot_plus) - stacked(minus, rot_minus)) / (2.0 * kCurvatureStep);
-      plus[p] = minus[p] = x[p];
+    Eigen::Index column = 0;
+    for (int t = 0; t < ob.touched; ++t) {
+      auto const& pb = pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+      for (int k = 0; k < pb.dim; ++k, ++column) {
+        std::size_t const param = pb.offset + static_cast<std::size_t>(k);
+        auto const p = static_cast<Eigen::Index>(param);
+        bool const is_tilt = tilt && param >= *tilt && param < *tilt + 2;
+        plus[p] += kCurvatureStep;
+        c.H.col(column) =
+            (stacked(net.polar_jacobian(plus, i, is_tilt ? at_tilt[param - *tilt] : at_x), 0) - at) /
+            kCurvatureStep;
+        plus[p] = x[p];
+      }
     }
     c.H = 0.5 * (c.H + c.H.transpose()).eval();
     c.H *= w[ii] * v[ii];
@@ -352,7 +354,8 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     if (previous_step_m && gauss_newton_size_m > kLinearRate * *previous_step_m) newton_mode = true;
     previous_step_m = gauss_newton_size_m;
     if (std::vector<Curvature> const curvature =
-            newton_mode ? curvature_terms(network, adj.x, state.v, state.w) : std::vector<Curvature>{};
+            newton_mode ? curvature_terms(network, adj.x, state.lin, state.v, state.w)
+                        : std::vector<Curvature>{};
         !curvature.empty() && damping == 0.0) {
       Factored const newton = factorize(network, elim, state.lin, state.v, state.w, 0.0, 0.0, &curvature);
       if (newton.ok()) {
