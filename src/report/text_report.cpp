@@ -42,6 +42,9 @@ class Row {
       auto const end =
           std::to_chars(std::begin(digits), std::end(digits), *v, std::chars_format::fixed, precision);
       number = {digits, static_cast<std::size_t>(end.ptr - digits)};
+      // A value that rounds to zero prints unsigned: "-0.00" would tell a sign it does not have.
+      if (number.starts_with('-') && number.find_first_not_of("0.", 1) == std::string_view::npos)
+        number.remove_prefix(1);
     } else if (v) {
       number = std::isnan(*v) ? "nan" : *v > 0 ? "inf" : "-inf";  // as fmt spells them
     }
