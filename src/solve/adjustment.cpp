@@ -123,7 +123,10 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
       for (std::size_t e = 0; e < elim.eliminated.size(); ++e) {
         auto const& el = elim.eliminated[e];
         PointFactor const& pf = f.normal.points[e];
-        Eigen::Vector3d const moved = -pf.R_pinv * pf.R_ps * elim.local(e, pblocks, dxs);
+        // A point that touches no reduced block (an uncertain marker no station sees) stays.
+        Eigen::Vector3d const moved =
+            el.local_dim > 0 ? Eigen::Vector3d(-pf.R_pinv * pf.R_ps * elim.local(e, pblocks, dxs))
+                             : Eigen::Vector3d::Zero();
         Eigen::Vector3d scaled_moved;
         for (int c = 0; c < 3; ++c)
           scaled_moved[c] = pf.column_norm[c] > 0.0 ? pf.column_norm[c] * moved[c] : moved[c];
