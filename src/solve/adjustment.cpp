@@ -161,18 +161,37 @@ constexpr double kCurvatureStep = 1e-5;
 // the one before); a step above this fraction of the previous one is linear convergence.
 constexpr double kLinearRate = 0.2;
 
-std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorXd const& x,
-                                       model::Linearization const& lin, Eigen::VectorXd const& v,
-                                       Eigen::VectorXd const& w) {
-  std::vector<Curvature> out;
-  // Only when a residual is large; then every row's term, since a partial Hessian can be worse
-  // than none (the seed paper as printed: its 20 large rows alone triple the step, all 57 shorten it).
-  bool large = false;
-  for (Eigen::Index i = 0; i < v.size() && !large; ++i)
-    large = net.observations()[static_cast<std::size_t>(i)].polar() &&
-            std::abs(v[i]) * std::sqrt(w[i]) > kLargeResidual;
-  if (!large) return out;
-  out.reserve(net.observations().size());
+// Newton's terms are wanted when a residual is large; then every row's, since a partial Hessian
+// can be worse than none (the seed paper as printed: its 20 large rows alone triple the step, all
+// 57 shorten it).
+bool large_residual(model::Network const& net, Eigen::VectorXd const& v, Eigen::VectorXd const& w) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (net.observations()[static_cast<std::size_t>(i)].polar() &&
+        std::abs(v[i]) * std::sqrt(w[i]) > kLargeResidual)
+      return true;
+  }
+  return false;
+}
+
+// ∇²f_i of every weighted polar row at x, unscaled (Eq. M19'').
+struct RowHessians {
+  Eigen::VectorXd x;              // where they were formed
+  std::vector<std::size_t> rows;  // observation i of each
+  std::vector<Curvature> unit;
+};
+
+// A row's ∇²f_i changes by about |Δx|/d over a move Δx (5 % for 5 cm on a 1 m sight): within
+// this distance of where they were formed, the iterations scale the same ones by their p_i v_i
+// instead of forming them again. The Newton step is taken only if it lowers vᵀPv, and the
+// solution is where the gradient JᵀPv vanishes, whatever Hessian led there.
+constexpr double kHessianReuse_m = 0.05;
+
+RowHessians row_hessians(model::Network const& net, Eigen::VectorXd const& x, model::Linearization const& lin,
+                         Eigen::VectorXd const& w) {
+  RowHessians out;
+  out.x = x;
+  out.rows.reserve(net.observations().size());
+  out.unit.reserve(net.observations().size());
   auto const& pblocks = net.parameter_blocks();
   // The rotations depend on the tilt alone: at x, and at x + step in roll and in pitch, formed
   // once for every row (each row's differences would otherwise form them 9 times).
@@ -223,8 +242,19 @@ std::vector<Curvature> curvature_terms(model::Network const& net, Eigen::VectorX
       }
     }
     c.H = 0.5 * (c.H + c.H.transpose()).eval();
-    c.H *= w[ii] * v[ii];
-    out.push_back(c);
+    out.rows.push_back(i);
+    out.unit.push_back(c);
+  }
+  return out;
+}
+
+// The second-order terms p_i v_i ∇²f_i (Eq. M19'').
+std::vector<Curvature> curvature_terms(RowHessians const& hessians, Eigen::VectorXd const& v,
+                                       Eigen::VectorXd const& w) {
+  std::vector<Curvature> out = hessians.unit;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    auto const i = static_cast<Eigen::Index>(hessians.rows[k]);
+    out[k].H *= w[i] * v[i];
   }
   return out;
 }
@@ -310,6 +340,7 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   // Newton's terms are used once Gauss–Newton shows linear convergence (Eq. M19''): a full step
   // more than kLinearRate of the one before. Far from the solution the steps shrink faster.
   bool newton_mode = false;
+  std::optional<RowHessians> hessians;  // the last formed, reused near where they were
   std::optional<double> previous_step_m;
   for (int iteration = 1; iteration <= options.max_iterations && !converged; ++iteration) {
     if (!std::isfinite(state.cost)) {
@@ -318,19 +349,6 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       break;
     }
     last.reset();
-    Factored const& f =
-        last.emplace(factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance));
-    if (!f.ok()) {
-      undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
-      finish(
-          Termination::rank_deficient,
-          f.points_determined
-              ? fmt::format(
-                    "the observations do not determine every unknown (smallest scaled pivot {:.1e} < {:.0e})",
-                    f.solver->smallest_pivot(), options.rank_tolerance)
-              : "the observations do not determine every unknown point");
-      break;
-    }
     // Gauss–Newton step (Eq. M18). When it raises the cost, first shorter steps along it (the
     // survey's weak directions are long, curved valleys where the full step overshoots), then
     // Levenberg–Marquardt damping, which also turns the step toward the gradient (Eq. M19').
@@ -350,24 +368,45 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
       return std::isfinite(trial.cost) &&
              (negligible || trial.cost <= state.cost * (1.0 + kCostRoundingSlack));
     };
-    Eigen::VectorXd gauss_newton = step(network, elim, f);
-    double fraction = 1.0;
-    // Around a large residual, first the Newton step with its second-order terms (Eq. M19'').
-    double const gauss_newton_size_m = step_size_m(network, gauss_newton, sight_m);
-    if (previous_step_m && gauss_newton_size_m > kLinearRate * *previous_step_m) newton_mode = true;
-    previous_step_m = gauss_newton_size_m;
-    if (std::vector<Curvature> const curvature =
-            newton_mode ? curvature_terms(network, adj.x, state.lin, state.v, state.w)
-                        : std::vector<Curvature>{};
-        !curvature.empty() && damping == 0.0) {
+    // The full step that convergence is judged on (Eq. M20): Gauss–Newton's, or Newton's when taken.
+    Eigen::VectorXd gauss_newton;
+    // Around a large residual, the Newton step with its second-order terms (Eq. M19''), before
+    // any other once in Newton mode: then the Gauss–Newton system is formed only when it fails.
+    auto try_newton = [&] {
+      if (!newton_mode || damping != 0.0 || !large_residual(network, state.v, state.w)) return false;
+      if (!hessians || step_size_m(network, adj.x - hessians->x, sight_m) > kHessianReuse_m)
+        hessians = row_hessians(network, adj.x, state.lin, state.w);
+      std::vector<Curvature> const curvature = curvature_terms(*hessians, state.v, state.w);
       Factored const newton = factorize(network, elim, state.lin, state.v, state.w, 0.0, 0.0, &curvature);
-      if (newton.ok()) {
-        Eigen::VectorXd const newton_step = step(network, elim, newton);
-        if (try_step(newton_step)) {
-          accepted = true;
-          gauss_newton = newton_step;
-        }
+      if (!newton.ok()) return false;
+      Eigen::VectorXd newton_step = step(network, elim, newton);
+      if (!try_step(newton_step)) return false;
+      gauss_newton = std::move(newton_step);
+      return true;
+    };
+    accepted = try_newton();
+    double fraction = 1.0;
+    if (!accepted) {
+      Factored const& f =
+          last.emplace(factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance));
+      if (!f.ok()) {
+        undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
+        finish(Termination::rank_deficient,
+               f.points_determined
+                   ? fmt::format("the observations do not determine every unknown (smallest scaled pivot "
+                                 "{:.1e} < {:.0e})",
+                                 f.solver->smallest_pivot(), options.rank_tolerance)
+                   : "the observations do not determine every unknown point");
+        break;
       }
+      gauss_newton = step(network, elim, f);
+      // Newton mode begins where Gauss–Newton converges linearly: a full step more than
+      // kLinearRate of the one before (Eq. M19'').
+      double const gauss_newton_size_m = step_size_m(network, gauss_newton, sight_m);
+      bool const was_newton = newton_mode;
+      if (previous_step_m && gauss_newton_size_m > kLinearRate * *previous_step_m) newton_mode = true;
+      previous_step_m = gauss_newton_size_m;
+      if (newton_mode && !was_newton) accepted = try_newton();
     }
     if (damping == 0.0 && !accepted) {
       for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0)
