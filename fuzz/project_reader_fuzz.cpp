@@ -1,6 +1,7 @@
 // libFuzzer target: the project-file reader, and the whole job on what it accepts (issue 8).
 // Any input must end in a refusal (InputError / Error: exit 2) or a result; an InternalError, any
 // other exception, a crash, a sanitizer report, a leak or a hang is a bug.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -15,6 +16,9 @@ namespace {
 // Surveys larger than this are read but not solved: the fuzzer's time goes to the reader's paths,
 // and the solver's scaling is the benchmarks' business.
 constexpr std::size_t kMaxRowsSolved = 60;
+// Likewise the Gauss-Newton iterations a file may ask for (up to 10 000) are held to the default:
+// a survey that does not converge would spend them all, several milliseconds each here.
+constexpr int kMaxIterationsSolved = 50;
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(std::uint8_t const* data, std::size_t size) {
@@ -30,6 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(std::uint8_t const* data, std::size_t size
   std::size_t rows = 0;
   for (auto const& station : survey.stations) rows += station.pointings.size();
   if (rows > kMaxRowsSolved) return 0;
+  survey.options.max_iterations = std::min(survey.options.max_iterations, kMaxIterationsSolved);
   try {
     leverarm::Result const result = leverarm::solve_survey(std::move(survey));
     (void)leverarm::report::text_report(result);
