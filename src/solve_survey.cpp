@@ -709,23 +709,27 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
   }
 
   solve::Adjustment const& a = result.adjustment;
-  // The variance components (M46) read only the model and the final adjustment, as the tests
-  // and the diagnosis do: in a large survey they run on a second core meanwhile, and their
-  // findings join after. A thread's start costs more than it saves below kParallelComponentsFrom.
-  // They outlive this function (see SolveInProgress): they read the result's own network and
-  // adjustment, which nothing changes from here on, and copies of the options.
-  if (a.dof > 0 && !plan) {
-    bool const parallel = result.network.observations().size() >= kParallelComponentsFrom;
-    state->components = std::async(parallel ? std::launch::async : std::launch::deferred,
-                                   [&network = result.network, &a, solve_opts, alpha = options.alpha_global] {
-                                     return stats::variance_components(network, a, solve_opts, alpha);
-                                   });
-  }
   if (!plan) {
     result.sigma0 = stats::sigma0_posterior(a.vtpv, a.dof);
     result.global = stats::global_test(a.vtpv, a.dof, options.alpha_global);
   }
   result.tests = stats::test_observations(a, testing);
+  // The variance components (M46) read only the model and the final adjustment, as the
+  // diagnosis does, and start from the tests' redundancy numbers: in a large survey they run on
+  // a second core meanwhile, and their findings join after. A thread's start costs more than it
+  // saves below kParallelComponentsFrom. They outlive this function (see SolveInProgress): they
+  // read the result's own network and adjustment, which nothing changes from here on, and copies.
+  if (a.dof > 0 && !plan) {
+    bool const parallel = result.network.observations().size() >= kParallelComponentsFrom;
+    std::vector<double> redundancy;
+    redundancy.reserve(result.tests.size());
+    for (auto const& t : result.tests) redundancy.push_back(t.redundancy);
+    state->components = std::async(
+        parallel ? std::launch::async : std::launch::deferred,
+        [&network = result.network, &a, solve_opts, alpha = options.alpha_global, r = std::move(redundancy)] {
+          return stats::variance_components(network, a, solve_opts, alpha, r);
+        });
+  }
   if (result.robust.used && result.robust.normalized.size() == a.residual.size()) {
     // A down-weighted observation's own w is small by construction (its weight is); what marks
     // it as an outlier is its robustly standardized residual |ū|/s beyond the critical value.

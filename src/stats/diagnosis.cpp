@@ -331,21 +331,30 @@ ExtensionAnalysis const& SingleExtensions::of(std::size_t i) {
   return it->second;
 }
 
+std::vector<Chosen> const& SingleExtensions::ranking(std::vector<std::size_t> const& observations,
+                                                     double critical, std::size_t limit) {
+  if (ranked_ && ranked_->observations == observations && ranked_->critical == critical &&
+      ranked_->limit == limit)
+    return ranked_->chosen;
+  std::vector<ExtensionAnalysis const*> pool;
+  pool.reserve(observations.size());
+  for (std::size_t i : observations) pool.push_back(&of(i));
+  ranked_ = Ranking{observations, critical, limit, rank_extensions(pool, critical, limit)};
+  return ranked_->chosen;
+}
+
 std::vector<Suspect> rank_suspects(SingleExtensions& singles, std::vector<ObservationTest> const& tests,
                                    std::vector<std::size_t> const& candidates, double critical,
                                    std::size_t limit) {
-  std::vector<ExtensionAnalysis const*> pool;
-  pool.reserve(candidates.size());
-  for (std::size_t i : candidates) pool.push_back(&singles.of(i));
-  std::vector<Chosen> const chosen = rank_extensions(pool, critical, limit);
+  std::vector<Chosen> const& chosen = singles.ranking(candidates, critical, limit);
   std::vector<ExtensionAnalysis const*> analyses;
   analyses.reserve(chosen.size());
-  for (Chosen const& c : chosen) analyses.push_back(pool[c.index]);
+  for (Chosen const& c : chosen) analyses.push_back(&singles.of(candidates[c.index]));
   Eigen::MatrixXd const rho = observation_correlations(analyses, redundancies(tests));
   std::vector<Suspect> out;
   for (std::size_t k = 0; k < chosen.size(); ++k) {
     Chosen const& c = chosen[k];
-    Suspect s = suspect_of(*pool[c.index], rho.col(static_cast<Eigen::Index>(k)), tests, candidates[c.index]);
+    Suspect s = suspect_of(*analyses[k], rho.col(static_cast<Eigen::Index>(k)), tests, candidates[c.index]);
     s.w = -c.test.w;  // the w-test's sense: adjusted minus observed
     s.estimate = c.test.estimate;
     s.estimate_sd = c.test.sd;
@@ -385,18 +394,26 @@ std::vector<Finding> model_error_findings(SingleExtensions& singles,
   }
   std::sort(flagged.begin(), flagged.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
   constexpr std::size_t kSingles = 50;  // the cost grows with the pool's square
-  std::vector<ExtensionAnalysis const*> pool;
-  pool.reserve(constants.size() + std::min(kSingles, flagged.size()));
-  for (ExtensionAnalysis const& a : constants) pool.push_back(&a);
+  std::vector<std::size_t> singles_pooled;
   for (std::size_t k = 0; k < std::min(kSingles, flagged.size()); ++k) {
-    pool.push_back(&singles.of(flagged[k].second));
+    singles_pooled.push_back(flagged[k].second);
     point_of.emplace_back(std::nullopt);
     single_of.push_back(flagged[k].second);
   }
   std::vector<Finding> out;
-  if (pool.empty()) return out;
+  if (constants.empty() && singles_pooled.empty()) return out;
   constexpr std::size_t kExplanations = 10;
-  for (Chosen const& c : rank_extensions(pool, critical, kExplanations)) {
+  std::vector<Chosen> mixed;
+  if (!constants.empty()) {
+    std::vector<ExtensionAnalysis const*> pool;
+    pool.reserve(constants.size() + singles_pooled.size());
+    for (ExtensionAnalysis const& a : constants) pool.push_back(&a);
+    for (std::size_t i : singles_pooled) pool.push_back(&singles.of(i));
+    mixed = rank_extensions(pool, critical, kExplanations);
+  }
+  // Without a constant the pool is the flagged singles alone, as the suspects' ranking has it.
+  for (Chosen const& c :
+       constants.empty() ? singles.ranking(singles_pooled, critical, kExplanations) : mixed) {
     if (auto const p = point_of[c.index]) {
       double largest_single = 0.0;
       for (auto const& [i, unused] : distances[*p])

@@ -183,7 +183,10 @@ solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment
 
 std::vector<VarianceComponent> variance_components(model::Network const& network,
                                                    solve::Adjustment const& adj,
-                                                   solve::SolveOptions const& options, double alpha) {
+                                                   solve::SolveOptions const& options, double alpha,
+                                                   std::span<double const> redundancy) {
+  LEVERARM_ASSERT(redundancy.empty() || redundancy.size() == static_cast<std::size_t>(adj.residual.size()),
+                  "one redundancy number per observation");
   std::vector<VarianceComponent> components;
   for (auto const& [label, members] : observation_groups(network, adj.factor)) {
     components.push_back({label, members, 0.0, std::nullopt, std::nullopt, 0.0, 0.0, true});
@@ -209,6 +212,10 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
         vtpv += current->weight[ii] * current->residual[ii] * current->residual[ii];
         // r_i = 1 − p_i a_i Qxx a_iᵀ (Eq. M30), as test_observations computes it; only r is needed here.
         if (current->factor[ii] <= 0.0) continue;
+        if (iteration == 0 && !redundancy.empty()) {
+          r += redundancy[i];
+          continue;
+        }
         double const q = current->covariance->observation(*current->linearization, i);
         r += std::clamp(1.0 - current->weight[ii] * q, 0.0, 1.0);
       }

@@ -6,8 +6,8 @@
 /// (Eq. M4), and for directions of the station's orientation ω; a *parameter* kind observes one
 /// parameter block directly (a marker's drawing coordinates, an observed tilt).
 ///
-/// Adding a kind: its file under src/model/kinds/, an enumerator here, an entry in
-/// src/model/kinds/table.cpp, and the reader key that fills it (io/read_project.cpp).
+/// Adding a kind: its file under src/model/kinds/, an enumerator, its model's declaration and an
+/// entry in polar_kind here, and the reader key that fills it (io/read_project.cpp).
 
 #include <Eigen/Core>
 
@@ -42,11 +42,41 @@ struct PolarKind {
   double (*variance)(Observation const& o, Eigen::Vector3d const& d_level);
 };
 
-/// The polar kind's model; nullptr for a parameter kind (coordinate, tilt).
-[[nodiscard]] PolarKind const* polar_kind(ObservationKind kind);
+/// The kinds' models, one per file in src/model/kinds/.
+namespace kinds {
+extern PolarKind const kSlantDistance;
+extern PolarKind const kDirection;
+extern PolarKind const kZenith;
+extern PolarKind const kHorizontalDistance;
+extern PolarKind const kHeightDifference;
+}  // namespace kinds
+
+/// The polar kind's model; nullptr for a parameter kind (coordinate, tilt). Inline: the model
+/// asks it per observation and evaluation.
+[[nodiscard]] inline PolarKind const* polar_kind(ObservationKind kind) {
+  switch (kind) {
+    case ObservationKind::distance:
+      return &kinds::kSlantDistance;
+    case ObservationKind::direction:
+      return &kinds::kDirection;
+    case ObservationKind::zenith:
+      return &kinds::kZenith;
+    case ObservationKind::hdist:
+      return &kinds::kHorizontalDistance;
+    case ObservationKind::dh:
+      return &kinds::kHeightDifference;
+    case ObservationKind::coordinate:
+    case ObservationKind::tilt:
+      return nullptr;
+  }
+  return nullptr;
+}
 /// "distance", "direction", "zenith", "hdist", "dh", "coordinate", "tilt".
 [[nodiscard]] char const* name(ObservationKind kind);
 /// True for kinds measured in radians.
-[[nodiscard]] bool angular(ObservationKind kind);
+[[nodiscard]] inline bool angular(ObservationKind kind) {
+  if (PolarKind const* polar = polar_kind(kind)) return polar->angular;
+  return kind == ObservationKind::tilt;
+}
 
 }  // namespace leverarm::model

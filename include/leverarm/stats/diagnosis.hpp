@@ -121,11 +121,23 @@ class SingleExtensions {
   [[nodiscard]] solve::Adjustment const& adjustment() const { return *adj_; }
   /// Observation i's extension {(i, 1)}.
   [[nodiscard]] ExtensionAnalysis const& of(std::size_t i);
+  /// rank_extensions over the extensions of `observations` (in that order), kept: without a
+  /// distance constant the model-error ranking asks for the suspects' pool, critical value and
+  /// limit, and the pool's correlation matrix is its cost.
+  [[nodiscard]] std::vector<Chosen> const& ranking(std::vector<std::size_t> const& observations,
+                                                   double critical, std::size_t limit);
 
  private:
+  struct Ranking {
+    std::vector<std::size_t> observations;
+    double critical = 0.0;
+    std::size_t limit = 0;
+    std::vector<Chosen> chosen;
+  };
   model::Network const* network_;
   solve::Adjustment const* adj_;
   std::unordered_map<std::size_t, ExtensionAnalysis> made_;  // node-based: references stay valid
+  std::optional<Ranking> ranked_;                            // the last ranking asked for
 };
 
 /// The suspect observation i of `adj` (which holds it with full weight): its blunder estimate and

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -89,9 +90,12 @@ struct VarianceComponent {
 
 /// Förstner's iterative estimator over groups by kind, and by kind per station when there are
 /// several stations (Eq. M45). Diagnostic only: the reported solution keeps the a priori weights.
+/// `redundancy`, when given, holds adj's redundancy numbers r_i as test_observations computed
+/// them (Eq. M30), which the first iteration then need not form again.
 [[nodiscard]] std::vector<VarianceComponent> variance_components(model::Network const& network,
                                                                  solve::Adjustment const& adj,
                                                                  solve::SolveOptions const& options,
-                                                                 double alpha);
+                                                                 double alpha,
+                                                                 std::span<double const> redundancy = {});
 
 }  // namespace leverarm::stats
