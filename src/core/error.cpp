@@ -6,8 +6,13 @@
 
 namespace leverarm {
 
+std::string const& FileName::str() const {
+  static std::string const kNone;
+  return name_ ? *name_ : kNone;
+}
+
 std::string SourceLocation::str() const {
-  std::string name = printable(file, 0);  // a path with control characters or invalid bytes
+  std::string name = printable(file.str(), 0);  // a path with control characters or invalid bytes
   if (line <= 0) return name;
   if (column <= 0) return fmt::format("{}:{}", name, line);
   return fmt::format("{}:{}:{}", name, line, column);

@@ -95,6 +95,7 @@ std::vector<std::string> cells(std::string const& line, char delimiter) {
 
 RawImport import_csv(std::string const& text, std::string const& source_name,
                      std::string const& default_station) {
+  FileName const file(source_name);  // shared by the rows' locations
   if (looks_like_xml(text))
     throw InputError({source_name, 1, 1},
                      "this is an XML file, not CSV: import it with `leverarm import landxml` "
@@ -151,7 +152,7 @@ RawImport import_csv(std::string const& text, std::string const& source_name,
       throw InputError({source_name, line_no, 1},
                        fmt::format("{} cells where the header has {} columns", row.size(), columns.size()));
     Pointing p;
-    p.where = {source_name, line_no, 1};
+    p.where = {file, line_no, 1};
     std::string station = default_station;
     for (std::size_t k = 0; k < row.size(); ++k) {
       if (!columns[k] || row[k].empty()) continue;

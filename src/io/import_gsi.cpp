@@ -165,7 +165,7 @@ class GsiReader {
         note(
             fmt::format("{}:{}: instrument height {:.4f} m not used: the station is free (its position is "
                         "estimated), so the height does not enter",
-                        source_, at_line, instrument_height_m));
+                        source_.str(), at_line, instrument_height_m));
     };
     while (std::getline(in, line)) {
       ++line_no;
@@ -251,7 +251,7 @@ class GsiReader {
           note(
               fmt::format("{}:{}: reflector height {:.4f} m on {} not applied: leverarm measures to the "
                           "prism itself; if the prism is on a pole above the point, survey the prism's point",
-                          source_, line_no, h, printable(point, 40)));
+                          source_.str(), line_no, h, printable(point, 40)));
       }
       if (!p.measured_anything()) continue;
       current->pointings.push_back(p);
@@ -271,7 +271,7 @@ class GsiReader {
         fmt::format("{}: slope distances (WI31) as stored: the instrument applied its prism constant and "
                     "atmospheric ppm; leverarm applied neither again. Directions and zenith angles as "
                     "read, both faces kept",
-                    source_));
+                    source_.str()));
     auto list = [](std::set<double> const& values, char const* unit) {
       std::string s;
       for (double v : values) s += fmt::format("{}{:g} {}", s.empty() ? "" : ", ", v, unit);
@@ -282,25 +282,25 @@ class GsiReader {
           fmt::format("{}: the instrument added prism constants {} (WI51/58; Leica's convention: absolute = "
                       "Leica - 34.4 mm). If a prism other than the one set was used, correct those rows "
                       "with prism_constant_mm",
-                      source_, list(seen_constant_mm_, "mm")));
+                      source_.str(), list(seen_constant_mm_, "mm")));
     if (!seen_ppm_.empty() && (seen_ppm_.size() > 1 || *seen_ppm_.begin() != 0.0))
       note(
           fmt::format("{}: atmospheric corrections {} were applied by the instrument (at 10 m, 10 ppm is "
                       "0.1 mm)",
-                      source_, list(seen_ppm_, "ppm")));
+                      source_.str(), list(seen_ppm_, "ppm")));
     if (seen_ppm_.empty())
       note(
           fmt::format("{}: the file does not record the ppm (no WI51/59): whether the instrument applied an "
                       "atmospheric correction is unknown (at lever-arm ranges at most ~0.1 mm)",
-                      source_));
+                      source_.str()));
     if (derived_ignored_)
       note(
           fmt::format("{}: horizontal distances and height differences (WI32, WI33) beside a slope "
                       "distance were not imported: they are computed from it",
-                      source_));
+                      source_.str()));
   }
 
-  std::string source_;
+  FileName source_;  // one name for every location in the file
   RawImport& out_;
   std::set<double> seen_ppm_, seen_constant_mm_;
   bool derived_ignored_ = false;

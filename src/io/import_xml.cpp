@@ -91,7 +91,7 @@ class XmlReader {
   [[nodiscard]] std::string const& source() const { return source_; }
 
  private:
-  std::string source_;
+  FileName source_;  // one name for every location in the file
   RawImport& out_;
   tinyxml2::XMLDocument doc_;
 };

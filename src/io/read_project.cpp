@@ -206,7 +206,7 @@ class Reader {
   std::string const& source() const { return source_; }
 
  private:
-  std::string source_;
+  FileName source_;  // one name for every location in the file
 };
 
 constexpr double kMm = 1e-3;

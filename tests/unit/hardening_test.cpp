@@ -50,7 +50,7 @@ Refusal refusal(std::string const& from, std::string const& to) {
   try {
     (void)io::parse_project(text, "edge.yaml");
   } catch (InputError const& e) {
-    EXPECT_EQ(e.where().file, "edge.yaml");
+    EXPECT_EQ(e.where().file.str(), "edge.yaml");
     return {e.where().line, e.message()};
   }
   ADD_FAILURE() << "accepted: " << to;

@@ -6,6 +6,7 @@
 ///  - broken internal contracts hit `LEVERARM_ASSERT`, which throws `InternalError`.
 /// The library never prints and never catches everything.
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -17,9 +18,29 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A file's name, shared by every location in the file: each observation, point and finding
+/// keeps one, and a copy of a location copies a pointer, not the name (a heap block per copy,
+/// before). Readers make one per file and hand out copies.
+class FileName {
+ public:
+  FileName() = default;
+  // Implicit both ways: a name is a FileName wherever a location is built or printed.
+  // NOLINTNEXTLINE(google-explicit-constructor,hicpp-explicit-conversions)
+  FileName(std::string name) : name_(std::make_shared<std::string const>(std::move(name))) {}
+  // NOLINTNEXTLINE(google-explicit-constructor,hicpp-explicit-conversions)
+  FileName(char const* name) : FileName(std::string(name)) {}
+  // NOLINTNEXTLINE(google-explicit-constructor,hicpp-explicit-conversions)
+  operator std::string const&() const { return str(); }
+  [[nodiscard]] std::string const& str() const;
+  friend bool operator==(FileName const& a, FileName const& b) { return a.str() == b.str(); }
+
+ private:
+  std::shared_ptr<std::string const> name_;
+};
+
 /// Where something was written in an input file. `line` and `column` are 1-based; 0 = unknown.
 struct SourceLocation {
-  std::string file;
+  FileName file;
   int line = 0;
   int column = 0;
   /// "file:line:column", leaving out what is unknown.
