@@ -370,17 +370,26 @@ std::vector<Finding> model_error_findings(SingleExtensions& singles,
   double const critical = w_critical(alpha);
   // The pool: one constant on every distance to a point that passes its own test (Eq. M52), and
   // the flagged single observations it competes with.
+  auto active_distance = [&](std::size_t i) {
+    return network.observations()[i].kind == model::ObservationKind::distance &&
+           adj.weight[static_cast<Eigen::Index>(i)] > 0.0;
+  };
+  // Counted first: only a point with two distances or more gets its list (a marker seen once,
+  // most of a survey's points, would be an allocation for nothing).
+  std::vector<int> count(network.points().size(), 0);
+  for (std::size_t i = 0; i < network.observations().size(); ++i) {
+    if (active_distance(i)) ++count[network.observations()[i].point];
+  }
   std::vector<Extension> distances(network.points().size());
   for (std::size_t i = 0; i < network.observations().size(); ++i) {
-    auto const& o = network.observations()[i];
-    if (o.kind == model::ObservationKind::distance && adj.weight[static_cast<Eigen::Index>(i)] > 0.0)
-      distances[o.point].emplace_back(i, 1.0);
+    std::size_t const p = network.observations()[i].point;
+    if (active_distance(i) && count[p] >= 2) distances[p].emplace_back(i, 1.0);
   }
   std::vector<ExtensionAnalysis> constants;          // the pool's distance constants, before the singles
   std::vector<std::optional<std::size_t>> point_of;  // per pool entry: the point, or none (single)
   std::vector<std::size_t> single_of;
   for (std::size_t p = 0; p < distances.size(); ++p) {
-    if (distances[p].size() < 2) continue;  // one distance: its own w-test says it all
+    if (count[p] < 2) continue;  // one distance: its own w-test says it all
     ExtensionAnalysis a(network, adj, distances[p]);
     if (!a.test().estimable || std::abs(a.test().w) <= critical) continue;
     constants.push_back(std::move(a));
