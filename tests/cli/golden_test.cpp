@@ -19,9 +19,13 @@ namespace fs = std::filesystem;
 
 // JSON numbers are the shortest text that reads back to the same double; a different compiler
 // or optimization level may move the last bit (1e-16) of a result of long sums. 1e-9 relative
-// (and 1e-12 absolute, for zeros) is far below any printed digit and far above that.
+// is far below any printed digit and far above that. Quantities near zero are formed by
+// cancellation and keep only an absolute precision: the redundancy 1 − p·a Q aᵀ of an
+// uncontrolled observation came out 0 or 3e-12 by the order of a sum, a w of 0.037 moved by
+// 6e-10. 1e-9 absolute is at most 1 nm, 0.0002 arc-seconds (radians; less in the JSON's other
+// angle units) or a billionth of a w or redundancy number: below every printed digit.
 constexpr double kRelative = 1e-9;
-constexpr double kAbsolute = 1e-12;
+constexpr double kAbsolute = 1e-9;
 
 std::string slurp(fs::path const& p) {
   std::ifstream in(p);
