@@ -1,4 +1,4 @@
-add_executable(leverarm_bench solve_bench.cpp)
+add_executable(leverarm_bench solve_bench.cpp floor_bench.cpp)
 target_compile_definitions(leverarm_bench PRIVATE LEVERARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(leverarm_bench PRIVATE leverarm_synthetic leverarm::io benchmark::benchmark leverarm_warnings)
 # make_network S F U k m L [seed] > file.yaml: the synthetic networks of docs/performance.md.
