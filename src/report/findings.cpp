@@ -368,8 +368,13 @@ std::vector<std::string> describe(std::vector<Finding> const& findings, model::N
 }
 
 std::string verdict(stats::VarianceComponent const& c) {
-  if (!c.factor || !c.factor_sd)
-    return fmt::format("not estimable: the group's redundancy is {:.2f} (< 1)", c.redundancy);
+  if (!c.factor || !c.factor_sd) {
+    // As many decimals as it takes to show the value below 1 (0.9996 is not "1.00 (< 1)").
+    int decimals = 2;
+    while (decimals < 6 && std::round(c.redundancy * std::pow(10.0, decimals)) >= std::pow(10.0, decimals))
+      ++decimals;
+    return fmt::format("not estimable: the group's redundancy is {:.{}f} (< 1)", c.redundancy, decimals);
+  }
   double const scale = std::sqrt(*c.factor);
   if (c.realistic)
     return fmt::format("a priori σ realistic (factor {:.2f} on σ², accepted {:.2f} to {:.2f})", *c.factor,

@@ -616,10 +616,12 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
   Qpp_.resize(count);
   K_.resize(count);
   own_.resize(count);
+  Rpinv_.resize(count);
   Qps_.resize(count);
   for (std::size_t e = 0; e < count; ++e) {
     PointFactor const& pf = normal.points[e];
     K_[e] = pf.R_pinv * pf.R_ps;
+    Rpinv_[e] = pf.R_pinv;
     own_[e] = pf.R_pinv * pf.R_pinv.transpose();
   }
   // Q_ss over a point's local columns (Eq. M21b), formed once for a run of points seen from the
@@ -877,6 +879,20 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
   std::uint32_t const k = block_of_row_[i];
   auto const& ob = blocks_[k];
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
+  int e = -1;  // the eliminated point the row touches, if any
+  for (int t = 0; t < ob.touched; ++t) {
+    int const idx = elimination_->eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+    if (idx >= 0) e = idx;
+  }
+  // Eq. M29a: when the sum's terms exceed its value this many times, it has lost too many digits
+  // (a target 20″ from the zenith: its direction's terms are 3e11 times its value, and its
+  // redundancy, zero, came out 2e-5). The point's own form (M21b) then forms the difference first.
+  constexpr double kCancellation = 1e4;
+  auto checked = [&](double q, double magnitude) {
+    return e >= 0 && magnitude > kCancellation * std::abs(q)
+               ? point_row(lin, k, r, static_cast<std::size_t>(e))
+               : q;
+  };
   if (Eigen::MatrixXd const* Q = whole()) {
     // Σ_{t,u} a_t Q(t, u) a_uᵀ with each touched block's parameters contiguous in Q: plain loops
     // over at most 4 × 4 entries a pair, the row's entries read in place (stride: J's rows).
@@ -887,7 +903,7 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
       return kQuadratic[static_cast<std::size_t>(J.cols())](J.data() + r, J.rows(), Q->data() + o * ld + o,
                                                             ld);
     }
-    double q = 0.0;
+    double q = 0.0, magnitude = 0.0;
     for (int t = 0; t < ob.touched; ++t) {
       auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
       double const* const a_t = Jt.data() + r;
@@ -905,31 +921,31 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
           double s = 0.0;
           for (Eigen::Index d = 0; d < dt; ++d) s += a_t[d * st] * column[d];
           q += s * a_u[c * su];
+          magnitude += std::abs(s * a_u[c * su]);
         }
       }
     }
-    return q;
+    return checked(q, magnitude);
   }
-  int e = -1;
-  for (int t = 0; t < ob.touched; ++t) {
-    int const idx = elimination_->eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
-    if (idx >= 0) e = idx;
-  }
-  double q = 0.0;
+  double q = 0.0, magnitude = 0.0;
+  auto add = [&](double term) {
+    q += term;
+    magnitude += std::abs(term);
+  };
   for (int t = 0; t < ob.touched; ++t) {
     std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
     auto const& Jt = lin.J[k][static_cast<std::size_t>(t)];
     auto const ot = elimination_->reduced_offset[bt];
     if (!ot) {  // the eliminated point itself
       auto const ee = static_cast<std::size_t>(e);
-      q += (Jt.row(r) * Qpp_[ee]).dot(Jt.row(r));
+      add((Jt.row(r) * Qpp_[ee]).dot(Jt.row(r)));
       auto const& el = elimination_->eliminated[ee];
       for (int u = 0; u < ob.touched; ++u) {
         std::uint32_t const bu = ob.parameter_blocks[static_cast<std::size_t>(u)];
         if (bu == bt) continue;
         auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
         int const col = *el.column(bu);
-        q += 2.0 * (Jt.row(r) * Qps_[ee].middleCols(col, Ju.cols())).dot(Ju.row(r));
+        add(2.0 * (Jt.row(r) * Qps_[ee].middleCols(col, Ju.cols())).dot(Ju.row(r)));
       }
       continue;
     }
@@ -939,9 +955,42 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
       auto const& Ju = lin.J[k][static_cast<std::size_t>(u)];
       for (Eigen::Index a = 0; a < Jt.cols(); ++a) {
         for (Eigen::Index b = 0; b < Ju.cols(); ++b)
-          q += Jt(r, a) * Qss_.at(static_cast<Eigen::Index>(*ot) + a, static_cast<Eigen::Index>(*ou) + b) *
-               Ju(r, b);
+          add(Jt(r, a) * Qss_.at(static_cast<Eigen::Index>(*ot) + a, static_cast<Eigen::Index>(*ou) + b) *
+              Ju(r, b));
       }
+    }
+  }
+  return checked(q, magnitude);
+}
+
+double Covariance::point_row(model::Linearization const& lin, std::uint32_t k, Eigen::Index r,
+                             std::size_t e) const {
+  // Eq. M21b: a x = a_p R⁺ y + g x_loc, g = a_loc − a_p K, with y and x_loc independent, so
+  // a Q aᵀ = |a_p R⁺|² + g Q_loc gᵀ. g is formed before any product with Q: where the point
+  // absorbs the row (a target seen from one station), g vanishes instead of cancelling in Q's sums.
+  auto const& ob = blocks_[k];
+  auto const& el = elimination_->eliminated[e];
+  Eigen::RowVector3d a_p = Eigen::RowVector3d::Zero();
+  Eigen::RowVectorXd g = Eigen::RowVectorXd::Zero(el.local_dim);
+  for (int t = 0; t < ob.touched; ++t) {
+    std::uint32_t const bt = ob.parameter_blocks[static_cast<std::size_t>(t)];
+    auto const& J = lin.J[k][static_cast<std::size_t>(t)];
+    if (bt == el.parameter_block) {
+      a_p = J.row(r);
+    } else {
+      g.segment(*el.column(bt), J.cols()) += J.row(r);
+    }
+  }
+  g -= a_p * K_[e];
+  double q = (a_p * Rpinv_[e]).squaredNorm();
+  for (std::size_t a = 0; a < el.reduced_blocks.size(); ++a) {
+    int const da = parameter_blocks_[el.reduced_blocks[a]].dim;
+    auto const ra = static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[a]]);
+    for (std::size_t b = 0; b < el.reduced_blocks.size(); ++b) {
+      int const db = parameter_blocks_[el.reduced_blocks[b]].dim;
+      auto const rb = static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[b]]);
+      q += g.segment(el.local_offset[a], da) * Qss_.block(ra, rb, da, db) *
+           g.segment(el.local_offset[b], db).transpose();
     }
   }
   return q;

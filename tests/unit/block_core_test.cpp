@@ -413,6 +413,68 @@ TEST(BlockCore, TargetsExactlyAtTheZenithOrNadirAreSolved) {
   }
 }
 
+// A target seen from one station only, a few arc-seconds from its vertical: its three rows are
+// absorbed by its three coordinates, so each has redundancy 0 exactly (a closed-form fact: A_p
+// is square). The sum of Qxx's blocks cancelled here (its direction's terms are ~1e11 times its
+// value) and left r ≈ 2e-5, "poorly controlled" with an MDB of 800″; the point's own form of
+// a Q aᵀ (Eq. M29a) keeps it at rounding, on both storages of the reduced system.
+TEST(BlockCore, ANearZenithTargetSeenOnceHasNoRedundancy) {
+  for (double offset_arcsec : {1.0, 20.0, 60.0}) {
+    for (double up : {1.0, -1.0}) {
+      SCOPED_TRACE(fmt::format("{}\" {}", offset_arcsec, up > 0 ? "above" : "below"));
+      test::SyntheticOptions opt;
+      opt.seed = 47;
+      opt.stations = 2;
+      opt.sensors = 1;
+      test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+      Survey& s = syn.survey;
+      double const off = 4.0 * std::tan(offset_arcsec * kArcsecond_rad);
+      Eigen::Vector3d const truth = syn.station_truth[0] + Eigen::Vector3d(off * 0.6, off * 0.8, -up * 4.0);
+      std::string const name = s.targets[0].name;
+      s.targets[0].approx_m.reset();
+      for (std::size_t st = 0; st < s.stations.size(); ++st) {
+        auto& rows = s.stations[st].pointings;
+        if (st == 1) std::erase_if(rows, [&](Pointing const& row) { return row.target == name; });
+        for (Pointing& row : rows) {
+          if (row.target != name) continue;
+          Eigen::Vector3d const polar =
+              test::exact_polar(s.frame, 0.0, 0.0, syn.station_truth[st], syn.orientation_truth[st], truth);
+          row.distance_m = polar[0];
+          row.direction_rad = polar[1];
+          row.zenith_rad = polar[2];
+        }
+      }
+      Result const r = solve_survey(s);
+      ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
+      auto const p = *r.network.find_point(name);
+      double total = 0.0;
+      for (std::size_t i = 0; i < r.tests.size(); ++i) {
+        total += r.tests[i].redundancy;
+        model::Observation const& o = r.network.observations()[i];
+        if (!o.polar() || o.point != p) continue;
+        EXPECT_EQ(r.tests[i].control, stats::Control::uncontrolled) << model::name(o.kind);
+        EXPECT_FALSE(r.tests[i].mdb.has_value()) << model::name(o.kind);
+      }
+      // Σ r_i = f (Eq. M30); each r_i is clamped to [0, 1], so rounding shows at ~1e-12.
+      EXPECT_NEAR(total, static_cast<double>(r.adjustment.dof), 1e-9);
+      for (auto storage : {solve::ReducedStorage::dense, solve::ReducedStorage::sparse}) {
+        solve::Adjustment const a = adjust_stored(r.network, storage);
+        ASSERT_TRUE(a.summary.usable()) << a.summary.message;
+        for (std::size_t i = 0; i < r.network.observations().size(); ++i) {
+          model::Observation const& o = r.network.observations()[i];
+          if (!o.polar() || o.point != p) continue;
+          double const redundancy =
+              1.0 - a.weight[static_cast<Eigen::Index>(i)] * a.covariance->observation(*a.linearization, i);
+          // Rounding of the point's own QR and of g = a_loc − a_p K, ε·cond(R_pp) ≈ 1e-10 at 1″:
+          // a hundredth of the bound below which a test is not defined (stats::kUncontrolled).
+          constexpr double kRoundingOfZero = 1e-8;
+          EXPECT_LT(std::abs(redundancy), kRoundingOfZero) << model::name(o.kind);
+        }
+      }
+    }
+  }
+}
+
 // The plumb offsets' Jacobian (Eq. M7c) against central differences, on the plumb line, near it
 // (where the series holds), and far from it (the closed form), above and below.
 TEST(BlockCore, PlumbOffsetJacobianMatchesCentralDifferences) {

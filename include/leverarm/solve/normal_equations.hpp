@@ -154,16 +154,21 @@ class Covariance {
   [[nodiscard]] Eigen::MatrixXd rows_from_factors(std::vector<std::size_t> const& blocks) const;
   // The whole Qxx from a dense Q_ss, each point's rows formed once (Eqs. M21a–M21c).
   [[nodiscard]] Eigen::MatrixXd whole_from_dense() const;
+  // a Q aᵀ of row r of observation block k, which touches eliminated point e, in the point's own
+  // form (Eqs. M21b, M29a): precise where the sum over Q's blocks cancels.
+  [[nodiscard]] double point_row(model::Linearization const& lin, std::uint32_t k, Eigen::Index r,
+                                 std::size_t e) const;
   // The network's structure, copied: a Covariance outlives moves of the Network it came from.
   std::vector<model::ParameterBlock> parameter_blocks_;
   std::vector<model::ObservationBlock> blocks_;
   std::vector<std::uint32_t> block_of_row_;
   std::shared_ptr<Elimination const> elimination_;
   ReducedInverse Qss_;
-  std::vector<Eigen::Matrix3d> Qpp_;  // per eliminated point (Eq. M21b)
-  std::vector<Eigen::MatrixXd> K_;    // R⁺ R_ps per eliminated point (3 × local_dim)
-  std::vector<Eigen::Matrix3d> own_;  // R⁺ R⁺ᵀ per eliminated point
-  std::vector<Eigen::MatrixXd> Qps_;  // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
+  std::vector<Eigen::Matrix3d> Qpp_;    // per eliminated point (Eq. M21b)
+  std::vector<Eigen::MatrixXd> K_;      // R⁺ R_ps per eliminated point (3 × local_dim)
+  std::vector<Eigen::Matrix3d> own_;    // R⁺ R⁺ᵀ per eliminated point
+  std::vector<Eigen::Matrix3d> Rpinv_;  // R⁺ per eliminated point
+  std::vector<Eigen::MatrixXd> Qps_;    // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
   // All of Qxx for a small problem (kDenseCovarianceUpTo), formed once on first use; else empty.
   [[nodiscard]] Eigen::MatrixXd const* whole() const;
   bool small_ = false;
