@@ -879,19 +879,22 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
   std::uint32_t const k = block_of_row_[i];
   auto const& ob = blocks_[k];
   auto const r = static_cast<Eigen::Index>(i - ob.first_row);
-  int e = -1;  // the eliminated point the row touches, if any
-  for (int t = 0; t < ob.touched; ++t) {
-    int const idx = elimination_->eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
-    if (idx >= 0) e = idx;
-  }
+  auto eliminated_point = [&] {  // the eliminated point the row touches, or −1
+    int e = -1;
+    for (int t = 0; t < ob.touched; ++t) {
+      int const idx = elimination_->eliminated_index[ob.parameter_blocks[static_cast<std::size_t>(t)]];
+      if (idx >= 0) e = idx;
+    }
+    return e;
+  };
   // Eq. M29a: when the sum's terms exceed its value this many times, it has lost too many digits
   // (a target 20″ from the zenith: its direction's terms are 3e11 times its value, and its
   // redundancy, zero, came out 2e-5). The point's own form (M21b) then forms the difference first.
   constexpr double kCancellation = 1e4;
   auto checked = [&](double q, double magnitude) {
-    return e >= 0 && magnitude > kCancellation * std::abs(q)
-               ? point_row(lin, k, r, static_cast<std::size_t>(e))
-               : q;
+    if (magnitude <= kCancellation * std::abs(q)) return q;
+    int const e = eliminated_point();
+    return e >= 0 ? point_row(lin, k, r, static_cast<std::size_t>(e)) : q;
   };
   if (Eigen::MatrixXd const* Q = whole()) {
     // Σ_{t,u} a_t Q(t, u) a_uᵀ with each touched block's parameters contiguous in Q: plain loops
@@ -927,6 +930,7 @@ double Covariance::observation(model::Linearization const& lin, std::size_t i) c
     }
     return checked(q, magnitude);
   }
+  int const e = eliminated_point();
   double q = 0.0, magnitude = 0.0;
   auto add = [&](double term) {
     q += term;
