@@ -161,7 +161,10 @@ std::string observation_label(std::size_t i, model::Network const& net) {
 
 std::string observation_quantity(double value, std::size_t i, model::Network const& net, AngleUnit unit) {
   if (net.observations()[i].angular()) return angle_text(value, unit, true);
-  return fmt::format("{:+.1f} mm", value * 1e3);
+  // Tenths of a millimetre, and a finer digit below them: a dh's sd of 0.03 mm is not "0.0 mm".
+  double const mm = value * 1e3;
+  int const decimals = std::abs(mm) >= 0.1 || mm == 0.0 ? 1 : std::abs(mm) >= 0.01 ? 2 : 3;
+  return fmt::format("{:+.{}f} mm", mm, decimals);
 }
 
 std::string describe(Finding const& f, model::Network const& net, AngleUnit unit) {
