@@ -451,13 +451,13 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
     }
     if (converged) {
       finish(Termination::converged,
-             fmt::format("converged in {} iterations, last correction {:.1e} m < {:.1e} m", iteration,
-                         gauss_newton_m, options.convergence_m));
+             fmt::format("converged in {} iteration{}, last correction {:.1e} m < {:.1e} m", iteration,
+                         iteration == 1 ? "" : "s", gauss_newton_m, options.convergence_m));
     } else if (iteration == options.max_iterations) {
       finish(Termination::max_iterations,
-             fmt::format("not converged in {} iterations: the last Gauss-Newton correction {:.2e} m "
+             fmt::format("not converged in {} iteration{}: the last Gauss-Newton correction {:.2e} m "
                          "is not below {:.1e} m",
-                         iteration, gauss_newton_m, options.convergence_m));
+                         iteration, iteration == 1 ? "" : "s", gauss_newton_m, options.convergence_m));
     }
   }
   if (options.max_iterations <= 0)

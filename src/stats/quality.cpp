@@ -167,7 +167,8 @@ solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment
     summary.iterations = iteration;
     if (change < kFactorTolerance) {
       summary.converged = true;
-      summary.message = fmt::format("robust weights settled after {} iterations", iteration);
+      summary.message =
+          fmt::format("robust weights settled after {} iteration{}", iteration, iteration == 1 ? "" : "s");
       return adj;
     }
     solve::Adjustment next = solve::adjust(network, adj.x, options, factor);

@@ -166,7 +166,7 @@ TEST(Adjustment, NonConvergenceIsAnOutcome) {
   syn.survey.options.max_iterations = 1;
   Result const r = solve_survey(syn.survey);
   EXPECT_EQ(r.adjustment.summary.termination, solve::Termination::max_iterations);
-  EXPECT_NE(r.adjustment.summary.message.find("not converged in 1 iterations"), std::string::npos);
+  EXPECT_NE(r.adjustment.summary.message.find("not converged in 1 iteration:"), std::string::npos);
   EXPECT_EQ(r.exit_code(), 3);
 }
 
