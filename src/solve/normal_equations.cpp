@@ -615,14 +615,12 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
   std::size_t const count = elimination_->eliminated.size();
   Qpp_.resize(count);
   K_.resize(count);
-  own_.resize(count);
   Rpinv_.resize(count);
   Qps_.resize(count);
   for (std::size_t e = 0; e < count; ++e) {
     PointFactor const& pf = normal.points[e];
     K_[e] = pf.R_pinv * pf.R_ps;
     Rpinv_[e] = pf.R_pinv;
-    own_[e] = pf.R_pinv * pf.R_pinv.transpose();
   }
   // Q_ss over a point's local columns (Eq. M21b), formed once for a run of points seen from the
   // same reduced blocks (targets seen from the same stations), and their Q(p, loc) = −K Q_loc in
@@ -656,7 +654,7 @@ Covariance::Covariance(model::Network const& network, std::shared_ptr<Eliminatio
     for (Eigen::Index k = 0; k < points; ++k) {
       std::size_t const e = first + static_cast<std::size_t>(k);
       Qps_[e] = Qps.middleRows<3>(3 * k);
-      Qpp_[e] = own_[e] - Qps_[e] * K_[e].transpose();  // R⁺R⁺ᵀ + K Q_loc Kᵀ
+      Qpp_[e] = Rpinv_[e] * Rpinv_[e].transpose() - Qps_[e] * K_[e].transpose();  // R⁺R⁺ᵀ + K Q_loc Kᵀ
     }
     first = last;
   }

@@ -310,33 +310,51 @@ TEST(BlockCore, SparseNullDirectionsNameTheSameDefect) {
   }
 }
 
+// A two-station lever-arm survey whose first target is moved to station 0 + `offset_m` and
+// observed there exactly (its approximation dropped): from both stations, or from station 0 only.
+struct MovedTarget {
+  test::SyntheticOptions options;
+  test::SyntheticSurvey syn;
+  std::string name;
+  Eigen::Vector3d truth;
+};
+MovedTarget target_near_station(std::uint32_t seed, Eigen::Vector3d const& offset_m, bool seen_once) {
+  MovedTarget m;
+  m.options.seed = seed;
+  m.options.stations = 2;
+  m.options.sensors = 1;
+  m.syn = test::make_synthetic_survey(m.options);
+  Survey& s = m.syn.survey;
+  m.truth = m.syn.station_truth[0] + offset_m;
+  m.name = s.targets[0].name;
+  m.syn.truth[m.name] = m.truth;
+  s.targets[0].approx_m.reset();
+  for (std::size_t st = 0; st < s.stations.size(); ++st) {
+    auto& rows = s.stations[st].pointings;
+    if (st == 1 && seen_once) std::erase_if(rows, [&](Pointing const& row) { return row.target == m.name; });
+    for (Pointing& row : rows) {
+      if (row.target != m.name) continue;
+      Eigen::Vector3d const polar =
+          test::exact_polar(s.frame, 0.0, 0.0, m.syn.station_truth[st], m.syn.orientation_truth[st], m.truth);
+      row.distance_m = polar[0];
+      row.direction_rad = polar[1];
+      row.zenith_rad = polar[2];
+    }
+  }
+  return m;
+}
+
 // A target straight above or below a station is determined by its distance and zenith angle
 // even though its direction's gradient is 1/h: the rank test must not call it undetermined.
 TEST(BlockCore, TargetsArcSecondsFromTheZenithAreSolved) {
   for (double offset_arcsec : {1.0, 10.0, 60.0}) {
     for (double up : {1.0, -1.0}) {
-      test::SyntheticOptions opt;
-      opt.seed = 41;
-      opt.stations = 2;
-      opt.sensors = 1;
-      test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
-      Survey& s = syn.survey;
       // Put the sensor 1.5 m above (or below) station 1, offset_arcsec from its vertical.
       double const off = 1.5 * std::tan(offset_arcsec * kArcsecond_rad);
-      Eigen::Vector3d const truth = syn.station_truth[0] + Eigen::Vector3d(off * 0.6, off * 0.8, -up * 1.5);
-      std::string const name = s.targets[0].name;
-      syn.truth[name] = truth;
-      s.targets[0].approx_m.reset();
-      for (std::size_t st = 0; st < s.stations.size(); ++st) {
-        for (Pointing& row : s.stations[st].pointings) {
-          if (row.target != name) continue;
-          Eigen::Vector3d const polar =
-              test::exact_polar(s.frame, 0.0, 0.0, syn.station_truth[st], syn.orientation_truth[st], truth);
-          row.distance_m = polar[0];
-          row.direction_rad = polar[1];
-          row.zenith_rad = polar[2];
-        }
-      }
+      MovedTarget m = target_near_station(41, Eigen::Vector3d(off * 0.6, off * 0.8, -up * 1.5), false);
+      Survey& s = m.syn.survey;
+      std::string const& name = m.name;
+      Eigen::Vector3d const& truth = m.truth;
       s.options.convergence_m = 1e-10;
       Result const r = solve_survey(s);
       ASSERT_TRUE(r.usable()) << offset_arcsec << "\" " << (up > 0 ? "above" : "below") << ": "
@@ -355,29 +373,17 @@ TEST(BlockCore, TargetsExactlyAtTheZenithOrNadirAreSolved) {
   for (double up : {1.0, -1.0}) {
     for (int seen_by : {1, 2}) {
       SCOPED_TRACE(fmt::format("{}, seen from {} station(s)", up > 0 ? "zenith" : "nadir", seen_by));
-      test::SyntheticOptions opt;
-      opt.seed = 43;
-      opt.stations = 2;
-      opt.sensors = 1;
-      test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
-      Survey& s = syn.survey;
       double const height_m = 1.5;
-      Eigen::Vector3d const truth = syn.station_truth[0] + Eigen::Vector3d(0.0, 0.0, -up * height_m);  // FRD
-      std::string const name = s.targets[0].name;
-      syn.truth[name] = truth;
-      s.targets[0].approx_m.reset();
-      for (std::size_t st = 0; st < s.stations.size(); ++st) {
-        auto& rows = s.stations[st].pointings;
-        if (st == 1 && seen_by == 1)
-          std::erase_if(rows, [&](Pointing const& row) { return row.target == name; });
-        for (Pointing& row : rows) {
-          if (row.target != name) continue;
-          Eigen::Vector3d const polar =
-              test::exact_polar(s.frame, 0.0, 0.0, syn.station_truth[st], syn.orientation_truth[st], truth);
-          row.distance_m = polar[0];
-          row.direction_rad = st == 0 ? 1.234 : polar[1];  // straight up, any reading will do
-          row.zenith_rad = st == 0 ? (up > 0 ? 0.0 : kPi) : polar[2];
-        }
+      MovedTarget m =
+          target_near_station(43, Eigen::Vector3d(0.0, 0.0, -up * height_m), seen_by == 1);  // FRD
+      test::SyntheticOptions const& opt = m.options;
+      Survey& s = m.syn.survey;
+      std::string const& name = m.name;
+      Eigen::Vector3d const& truth = m.truth;
+      for (Pointing& row : s.stations[0].pointings) {
+        if (row.target != name) continue;
+        row.direction_rad = 1.234;  // straight up, any reading will do
+        row.zenith_rad = up > 0 ? 0.0 : kPi;
       }
       s.options.convergence_m = 1e-10;
       Result const r = solve_survey(s);
@@ -422,29 +428,10 @@ TEST(BlockCore, ANearZenithTargetSeenOnceHasNoRedundancy) {
   for (double offset_arcsec : {1.0, 20.0, 60.0}) {
     for (double up : {1.0, -1.0}) {
       SCOPED_TRACE(fmt::format("{}\" {}", offset_arcsec, up > 0 ? "above" : "below"));
-      test::SyntheticOptions opt;
-      opt.seed = 47;
-      opt.stations = 2;
-      opt.sensors = 1;
-      test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
-      Survey& s = syn.survey;
       double const off = 4.0 * std::tan(offset_arcsec * kArcsecond_rad);
-      Eigen::Vector3d const truth = syn.station_truth[0] + Eigen::Vector3d(off * 0.6, off * 0.8, -up * 4.0);
-      std::string const name = s.targets[0].name;
-      s.targets[0].approx_m.reset();
-      for (std::size_t st = 0; st < s.stations.size(); ++st) {
-        auto& rows = s.stations[st].pointings;
-        if (st == 1) std::erase_if(rows, [&](Pointing const& row) { return row.target == name; });
-        for (Pointing& row : rows) {
-          if (row.target != name) continue;
-          Eigen::Vector3d const polar =
-              test::exact_polar(s.frame, 0.0, 0.0, syn.station_truth[st], syn.orientation_truth[st], truth);
-          row.distance_m = polar[0];
-          row.direction_rad = polar[1];
-          row.zenith_rad = polar[2];
-        }
-      }
-      Result const r = solve_survey(s);
+      MovedTarget const m = target_near_station(47, Eigen::Vector3d(off * 0.6, off * 0.8, -up * 4.0), true);
+      std::string const& name = m.name;
+      Result const r = solve_survey(m.syn.survey);
       ASSERT_TRUE(r.usable()) << r.adjustment.summary.message;
       auto const p = *r.network.find_point(name);
       double total = 0.0;

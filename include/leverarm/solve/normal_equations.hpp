@@ -166,7 +166,6 @@ class Covariance {
   ReducedInverse Qss_;
   std::vector<Eigen::Matrix3d> Qpp_;    // per eliminated point (Eq. M21b)
   std::vector<Eigen::MatrixXd> K_;      // R⁺ R_ps per eliminated point (3 × local_dim)
-  std::vector<Eigen::Matrix3d> own_;    // R⁺ R⁺ᵀ per eliminated point
   std::vector<Eigen::Matrix3d> Rpinv_;  // R⁺ per eliminated point
   std::vector<Eigen::MatrixXd> Qps_;    // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
   // All of Qxx for a small problem (kDenseCovarianceUpTo), formed once on first use; else empty.
