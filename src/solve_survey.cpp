@@ -637,8 +637,6 @@ struct SolveInProgress::State {
 
 namespace {
 
-// The whole job; `plan`: the observations are exact values from the planned geometry (Eq. M54),
-// so only the a priori quantities (σ0 = 1) mean anything.
 // Declared targets that no row observes and no sensor sits on: left out of the adjustment, each
 // with a finding, instead of leaving the whole survey undetermined (exit 3).
 std::vector<Finding> leave_out_unobserved_targets(Survey& survey) {
@@ -662,6 +660,8 @@ std::vector<Finding> leave_out_unobserved_targets(Survey& survey) {
   return left_out;
 }
 
+// The whole job; `plan`: the observations are exact values from the planned geometry (Eq. M54),
+// so only the a priori quantities (σ0 = 1) mean anything.
 std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
   std::vector<Finding> left_out = leave_out_unobserved_targets(survey_in);
   model::Network network = model::Network::from_survey(survey_in);

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "leverarm/core/limits.hpp"
+
 namespace leverarm::model {
 
 namespace {
@@ -22,6 +24,33 @@ double require_positive_sigma(std::optional<double> override_sigma, std::optiona
   return sigma;
 }
 
+// Counts the observations before anything is allocated for them (Eq. M19b's spirit: a count is
+// free, the model of 10⁶ rows is not), and refuses a survey beyond limits::kMaxObservations at
+// the row or marker where the count passes it.
+void refuse_beyond_observation_limit(Survey const& survey) {
+  std::size_t count = survey.tilt.mode == Tilt::Mode::observed ? 2 : 0;
+  auto refuse_past = [&](SourceLocation const& where) {
+    if (count <= limits::kMaxObservations) return;
+    throw InputError(where, fmt::format("the survey has more than {} observations by here (each distance, "
+                                        "direction, zenith angle and uncertain marker coordinate is one): "
+                                        "leverarm adjusts up to {} in a few seconds and a few hundred MB; "
+                                        "split the survey into parts",
+                                        limits::kMaxObservations, limits::kMaxObservations));
+  };
+  for (Marker const& m : survey.markers) {
+    if (m.fixed()) continue;
+    count += 3;
+    refuse_past(m.where);
+  }
+  for (Setup const& st : survey.stations) {
+    for (Pointing const& row : st.pointings) {
+      count += static_cast<std::size_t>(row.distance_m.has_value()) + row.direction_rad.has_value() +
+               row.zenith_rad.has_value() + row.hdist_m.has_value() + row.dh_m.has_value();
+      refuse_past(row.where);
+    }
+  }
+}
+
 }  // namespace
 
 std::uint32_t Network::add_block(std::uint32_t first_row, int rows,
@@ -36,6 +65,7 @@ std::uint32_t Network::add_block(std::uint32_t first_row, int rows,
 }
 
 Network Network::from_survey(Survey const& survey) {
+  refuse_beyond_observation_limit(survey);
   Network net;
   net.frame_ = survey.frame;
   net.tilt_ = survey.tilt;

@@ -539,16 +539,4 @@ Adjustment reweighted(model::Network const& network, Adjustment const& adjustmen
   return adj;
 }
 
-double reduced_bytes(ReducedPattern const& pattern) {
-  // At the peak, five reduced-size arrays are alive: during a variance-component reweighting
-  // (M46) the adjustment's covariance, the one being formed, and the matrix, its scaled factor and
-  // the new inverse of the step (measured: 1.50 GB for a dense order of 6 002, 5.2 m² doubles).
-  constexpr double kCopies = 5.0;
-  auto const m = static_cast<double>(pattern.dim);
-  if (!pattern.sparse) return kCopies * m * m * sizeof(double);
-  // Sparse: S's pattern and values, L, and Z on L's pattern (a value and an index each).
-  return kCopies * (12.0 * static_cast<double>(pattern.zero.nonZeros()) +
-                    24.0 * static_cast<double>(pattern.factor_nonzeros));
-}
-
 }  // namespace leverarm::solve

@@ -8,6 +8,8 @@
 #include <complex>
 #include <optional>
 
+#include "leverarm/core/error.hpp"
+
 namespace leverarm::solve {
 
 namespace {
@@ -46,6 +48,58 @@ struct Polar {
     return vertical ? std::optional(0.0) : std::nullopt;
   }
   [[nodiscard]] bool full() const { return distance() && zenith() && pointing(); }
+};
+
+// Every station's pointings, by point in increasing order, and each point's stations in
+// increasing order: memory in the observations, not in stations × points (10 000 stations each
+// with its own target would be 10⁸ pairs).
+class PolarTable {
+ public:
+  explicit PolarTable(model::Network const& net)
+      : by_station_(net.stations().size()), stations_of_(net.points().size()) {
+    auto const& obs = net.observations();
+    std::vector<std::size_t> rows;
+    for (std::size_t i = 0; i < obs.size(); ++i)
+      if (obs[i].polar()) rows.push_back(i);  // marker coordinates and tilt: not pointings
+    // Grouped by (station, point), each group's rows in file order: the sums are formed as a
+    // dense table would form them.
+    std::stable_sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) {
+      return std::pair(obs[a].station, obs[a].point) < std::pair(obs[b].station, obs[b].point);
+    });
+    for (std::size_t i : rows) {
+      model::Observation const& o = obs[i];
+      auto& entries = by_station_[o.station];
+      if (entries.empty() || entries.back().first != o.point) {
+        entries.emplace_back(o.point, Polar{});
+        stations_of_[o.point].push_back(o.station);
+      }
+      Polar& pp = entries.back().second;
+      if (o.kind == ObservationKind::distance) pp.distance_sum += o.value, ++pp.distances;
+      if (o.kind == ObservationKind::zenith && !o.vertical) pp.zenith_sum += o.value, ++pp.zeniths;
+      if (o.vertical && o.axis == 0) pp.zenith_sum += o.as_read, ++pp.zeniths, pp.vertical = true;
+      if (o.kind == ObservationKind::direction) pp.direction_sum += std::polar(1.0, o.value);
+      if (o.kind == ObservationKind::hdist) pp.hdist_sum += o.value, ++pp.hdists;
+      if (o.kind == ObservationKind::dh) pp.dh_sum += o.value, ++pp.dhs;
+    }
+    for (auto& st : stations_of_) std::sort(st.begin(), st.end());
+  }
+  /// (point, its pointing) for every point station s sighted, by point.
+  [[nodiscard]] std::vector<std::pair<std::size_t, Polar>> const& of_station(std::size_t s) const {
+    return by_station_[s];
+  }
+  /// The stations that sighted point p, in increasing order.
+  [[nodiscard]] std::vector<std::size_t> const& stations_of(std::size_t p) const { return stations_of_[p]; }
+  [[nodiscard]] Polar const& at(std::size_t s, std::size_t p) const {
+    auto const& entries = by_station_[s];
+    auto const it = std::lower_bound(entries.begin(), entries.end(), p,
+                                     [](auto const& entry, std::size_t q) { return entry.first < q; });
+    LEVERARM_ASSERT(it != entries.end() && it->first == p, "a station's pointing to a point it sighted");
+    return it->second;
+  }
+
+ private:
+  std::vector<std::vector<std::pair<std::size_t, Polar>>> by_station_;
+  std::vector<std::vector<std::size_t>> stations_of_;
 };
 
 // The level-frame vector (Eq. M23) of a pointing at azimuth `azimuth_rad`.
@@ -189,17 +243,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
   if (tilt.mode == Tilt::Mode::observed) roll_pitch = {tilt.roll_rad, tilt.pitch_rad};
   bool tilt_known = tilt.mode != Tilt::Mode::free;
 
-  std::vector<std::vector<Polar>> polar(stations.size(), std::vector<Polar>(points.size()));
-  for (model::Observation const& o : net.observations()) {
-    if (!o.polar()) continue;  // marker coordinates and tilt: not pointings
-    Polar& pp = polar[o.station][o.point];
-    if (o.kind == ObservationKind::distance) pp.distance_sum += o.value, ++pp.distances;
-    if (o.kind == ObservationKind::zenith && !o.vertical) pp.zenith_sum += o.value, ++pp.zeniths;
-    if (o.vertical && o.axis == 0) pp.zenith_sum += o.as_read, ++pp.zeniths, pp.vertical = true;
-    if (o.kind == ObservationKind::direction) pp.direction_sum += std::polar(1.0, o.value);
-    if (o.kind == ObservationKind::hdist) pp.hdist_sum += o.value, ++pp.hdists;
-    if (o.kind == ObservationKind::dh) pp.dh_sum += o.value, ++pp.dhs;
-  }
+  PolarTable const polar(net);
 
   std::vector<std::optional<Pose>> pose(stations.size());
   // level_R_marker at the current roll and pitch, formed again only when they change.
@@ -219,8 +263,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     for (std::size_t s = 0; s < stations.size(); ++s) {
       if (pose[s]) continue;
       std::vector<Eigen::Vector3d> instrument, marker;
-      for (std::size_t p = 0; p < points.size(); ++p) {
-        Polar const& pp = polar[s][p];
+      for (auto const& [p, pp] : polar.of_station(s)) {
         if (!known[p] || !pp.full()) continue;
         instrument.push_back(level_vector(*pp.distance(), *pp.pointing(), *pp.zenith()));
         marker.push_back(*known[p]);
@@ -240,11 +283,11 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
           std::vector<double> directions;
           std::vector<std::optional<double>> zeniths;
           std::vector<Eigen::Vector3d> points_level;
-          for (std::size_t p = 0; p < points.size(); ++p) {
-            auto const dir = polar[s][p].direction();
+          for (auto const& [p, pp] : polar.of_station(s)) {
+            auto const dir = pp.direction();
             if (!known[p] || !dir) continue;
             directions.push_back(*dir);
-            zeniths.push_back(polar[s][p].zenith());
+            zeniths.push_back(pp.zenith());
             points_level.push_back(R() * *known[p]);
           }
           fitted = fit_resection(directions, zeniths, points_level);
@@ -254,8 +297,8 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
       if (stations[s].approx_m && use_given) {
         // Given position; orientation from every direction to a known point (circular mean).
         std::complex<double> sum{0.0, 0.0};
-        for (std::size_t p = 0; p < points.size(); ++p) {
-          auto const dir = polar[s][p].direction();
+        for (auto const& [p, pp] : polar.of_station(s)) {
+          auto const dir = pp.direction();
           if (!known[p] || !dir) continue;
           Eigen::Vector3d const d = R() * (*known[p] - *stations[s].approx_m);
           sum += std::polar(1.0, *dir - std::atan2(d.y(), d.x()));
@@ -278,8 +321,8 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
       Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
       Eigen::Vector3d b = Eigen::Vector3d::Zero();
       int rays = 0;
-      for (std::size_t s = 0; s < stations.size(); ++s) {
-        Polar const& pp = polar[s][p];
+      for (std::size_t s : polar.stations_of(p)) {
+        Polar const& pp = polar.at(s, p);
         if (!pose[s] || !pp.pointing() || !pp.zenith()) continue;
         double const az = *pp.pointing() - pose[s]->orientation_rad;
         Eigen::Vector3d const ray = R().transpose() * level_vector(1.0, az, *pp.zenith());
@@ -323,8 +366,8 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     if (pose[s]) continue;
     out.problems.push_back({FindingKind::not_placed, Finding::Subject::station, s, {}, {}, {}, {}, {}});
     Pose guess{stations[s].approx_m.value_or(centroid + Eigen::Vector3d(10.0, 0.0, 0.0)), 0.0, std::nullopt};
-    for (std::size_t p = 0; p < points.size() && !stations[s].approx_m; ++p) {
-      Polar const& pp = polar[s][p];
+    for (auto const& [p, pp] : polar.of_station(s)) {
+      if (stations[s].approx_m) break;
       if (known[p] && pp.full()) {
         guess.position_m =
             *known[p] - R().transpose() * level_vector(*pp.distance(), *pp.pointing(), *pp.zenith());
@@ -337,14 +380,14 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     if (known[p] || !points[p].parameter) continue;
     out.problems.push_back({FindingKind::not_placed, Finding::Subject::point, p, {}, {}, {}, {}, {}});
     known[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
-    for (std::size_t s = 0; s < stations.size(); ++s) {
-      auto const dir = polar[s][p].pointing();
+    for (std::size_t s : polar.stations_of(p)) {
+      Polar const& pp = polar.at(s, p);
+      auto const dir = pp.pointing();
       if (!dir) continue;
       double const az = *dir - pose[s]->orientation_rad;
-      double const zen = polar[s][p].zenith().value_or(kPi / 2);
+      double const zen = pp.zenith().value_or(kPi / 2);
       double const range = std::max((centroid - pose[s]->position_m).norm(), 1.0);
-      known[p] = pose[s]->position_m +
-                 R().transpose() * level_vector(polar[s][p].distance().value_or(range), az, zen);
+      known[p] = pose[s]->position_m + R().transpose() * level_vector(pp.distance().value_or(range), az, zen);
       break;
     }
   }

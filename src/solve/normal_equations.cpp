@@ -74,30 +74,47 @@ Elimination Elimination::of(model::Network const& network, ReducedStorage storag
     }
   }
   // The reduced blocks' graph: two are coupled when one observation block or one eliminated
-  // point touches both.
+  // point touches both. Each block's neighbours are collected from the cliques it lies in, so
+  // that memory grows with the distinct couplings, and counting stops as soon as the reduced
+  // system is bound to exceed kMaxReducedBytes: the pattern and its ordering then cost nothing
+  // (5 000 stations sharing one target are 12.5 million couplings).
   std::vector<int> reduced_index(pblocks.size(), -1), dims;
   for (std::size_t b = 0; b < pblocks.size(); ++b) {
     if (!e.reduced_offset[b]) continue;
     reduced_index[b] = static_cast<int>(dims.size());
     dims.push_back(pblocks[b].dim);
   }
-  std::vector<std::vector<int>> coupled(dims.size());
-  auto couple = [&](std::span<std::uint32_t const> blocks) {
-    for (std::uint32_t a : blocks) {
-      for (std::uint32_t b : blocks) {
-        if (a < b && reduced_index[a] >= 0 && reduced_index[b] >= 0)
-          coupled[static_cast<std::size_t>(reduced_index[a])].push_back(reduced_index[b]);
-      }
-    }
-  };
+  std::vector<std::span<std::uint32_t const>> cliques;
   for (std::uint32_t k : e.direct_blocks) {
     auto const& ob = oblocks[k];
-    couple(std::span(ob.parameter_blocks.data(), static_cast<std::size_t>(ob.touched)));
+    cliques.emplace_back(ob.parameter_blocks.data(), static_cast<std::size_t>(ob.touched));
   }
-  for (Eliminated const& el : e.eliminated) couple(el.reduced_blocks);
-  for (auto& c : coupled) {
-    std::sort(c.begin(), c.end());
-    c.erase(std::unique(c.begin(), c.end()), c.end());
+  for (Eliminated const& el : e.eliminated) cliques.emplace_back(el.reduced_blocks);
+  std::vector<std::vector<std::uint32_t>> cliques_of(dims.size());
+  for (std::uint32_t c = 0; c < cliques.size(); ++c) {
+    for (std::uint32_t pb : cliques[c])
+      if (reduced_index[pb] >= 0) cliques_of[static_cast<std::size_t>(reduced_index[pb])].push_back(c);
+  }
+  std::vector<std::vector<int>> coupled(dims.size());
+  std::vector<int> seen(dims.size(), -1);
+  double lower_nonzeros = 0.0;
+  for (std::size_t a = 0; a < dims.size(); ++a) {
+    seen[a] = static_cast<int>(a);
+    lower_nonzeros += static_cast<double>(dims[a]) * dims[a];
+    for (std::uint32_t c : cliques_of[a]) {
+      for (std::uint32_t pb : cliques[c]) {
+        int const b = reduced_index[pb];
+        if (b <= static_cast<int>(a) || seen[static_cast<std::size_t>(b)] == static_cast<int>(a)) continue;
+        seen[static_cast<std::size_t>(b)] = static_cast<int>(a);
+        coupled[a].push_back(b);
+        lower_nonzeros += static_cast<double>(dims[a]) * dims[static_cast<std::size_t>(b)];
+      }
+    }
+    if (reduced_bytes_at_least(static_cast<Eigen::Index>(e.reduced_dim), lower_nonzeros) > kMaxReducedBytes) {
+      e.pattern = std::make_shared<ReducedPattern const>(ReducedPattern::of(dims, {}, ReducedStorage::dense));
+      return e;
+    }
+    cliques_of[a] = {};
   }
   e.pattern = std::make_shared<ReducedPattern const>(ReducedPattern::of(dims, coupled, storage));
   return e;
@@ -837,20 +854,43 @@ double Covariance::quadratic(std::size_t a, Eigen::Ref<Eigen::VectorXd const> co
 Eigen::VectorXd Covariance::times(std::span<std::pair<std::uint32_t, model::BlockVector> const> g) const {
   Eigen::MatrixXd const* Q = whole();
   if (!Q) {
-    // Q g = Σ_b Q(:, b) g_b = Σ_b Q(b, :)ᵀ g_b: the rows of the blocks g touches, stacked.
-    std::vector<std::size_t> blocks;
-    Eigen::Index rows = 0;
+    // From the factors, one pass over Q_ss (Eq. M21e; block inverse of N with the points first):
+    //   h = g_s − Σ_p E_loc(p) K_pᵀ g_p,  (Q g)_s = Q_ss h,  (Q g)_p = R⁺R⁺ᵀ g_p − K_p (Q_ss h)_loc(p).
+    auto const m = static_cast<Eigen::Index>(elimination_->reduced_dim);
+    Eigen::VectorXd h = Eigen::VectorXd::Zero(m);
+    std::vector<Eigen::Vector3d> g_point(elimination_->eliminated.size(), Eigen::Vector3d::Zero());
     for (auto const& [b, gb] : g) {
-      blocks.push_back(b);
-      rows += gb.size();
+      if (auto const ro = elimination_->reduced_offset[b]) {
+        h.segment(static_cast<Eigen::Index>(*ro), gb.size()) += gb;
+        continue;
+      }
+      auto const e = static_cast<std::size_t>(elimination_->eliminated_index[b]);
+      g_point[e] += gb.head<3>();
+      Eigen::VectorXd const Kg = K_[e].transpose() * gb.head<3>();
+      auto const& el = elimination_->eliminated[e];
+      for (std::size_t k = 0; k < el.reduced_blocks.size(); ++k) {
+        int const dim = parameter_blocks_[el.reduced_blocks[k]].dim;
+        h.segment(static_cast<Eigen::Index>(*elimination_->reduced_offset[el.reduced_blocks[k]]), dim) -=
+            Kg.segment(el.local_offset[k], dim);
+      }
     }
-    Eigen::VectorXd stacked(rows);
-    rows = 0;
-    for (auto const& [b, gb] : g) {
-      stacked.segment(rows, gb.size()) = gb;
-      rows += gb.size();
+    Eigen::VectorXd const z =
+        m > 0 ? Eigen::VectorXd(Qss_.combination({{0, m}}, h.transpose()).transpose()) : Eigen::VectorXd();
+    Eigen::Index u = 0;
+    for (auto const& pb : parameter_blocks_) u += pb.dim;
+    Eigen::VectorXd out(u);
+    for (std::size_t b = 0; b < parameter_blocks_.size(); ++b) {
+      auto const off = static_cast<Eigen::Index>(parameter_blocks_[b].offset);
+      int const dim = parameter_blocks_[b].dim;
+      if (auto const ro = elimination_->reduced_offset[b]) {
+        out.segment(off, dim) = z.segment(static_cast<Eigen::Index>(*ro), dim);
+        continue;
+      }
+      auto const e = static_cast<std::size_t>(elimination_->eliminated_index[b]);
+      out.segment<3>(off) = Rpinv_[e] * (Rpinv_[e].transpose() * g_point[e]) -
+                            K_[e] * elimination_->local(e, parameter_blocks_, z);
     }
-    return rows_of(blocks).transpose() * stacked;
+    return out;
   }
   Eigen::VectorXd out = Eigen::VectorXd::Zero(Q->rows());
   for (auto const& [b, gb] : g) {
@@ -861,8 +901,12 @@ Eigen::VectorXd Covariance::times(std::span<std::pair<std::uint32_t, model::Bloc
 }
 
 Eigen::MatrixXd Covariance::of_parameters(std::size_t first, std::size_t count) const {
-  std::size_t b = 0;
-  while (b + 1 < parameter_blocks_.size() && parameter_blocks_[b + 1].offset <= first) ++b;
+  // The last block that starts at or before `first` (blocks are laid out in offset order).
+  auto const it =
+      std::upper_bound(parameter_blocks_.begin(), parameter_blocks_.end(), first,
+                       [](std::size_t f, model::ParameterBlock const& pb) { return f < pb.offset; });
+  LEVERARM_ASSERT(it != parameter_blocks_.begin(), "a parameter within a block");
+  auto const b = static_cast<std::size_t>(it - parameter_blocks_.begin() - 1);
   auto const& pb = parameter_blocks_[b];
   LEVERARM_ASSERT(first + count <= pb.offset + static_cast<std::size_t>(pb.dim),
                   "parameters span two blocks");

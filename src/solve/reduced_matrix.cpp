@@ -227,4 +227,29 @@ Eigen::MatrixXd ReducedMatrix::to_dense() const {
   return out;
 }
 
+namespace {
+// At the peak, five reduced-size arrays are alive: during a variance-component reweighting (M46)
+// the adjustment's covariance, the one being formed, and the matrix, its scaled factor and the
+// new inverse of the step (measured: 1.50 GB for a dense order of 6 002, 5.2 m² doubles).
+constexpr double kCopies = 5.0;
+// Sparse storage, per scalar: S's pattern and values (an index and a value, 12 bytes), and L and
+// Z on L's pattern (24 bytes).
+constexpr double kSparseBytesOfS = 12.0;
+constexpr double kSparseBytesOfL = 24.0;
+}  // namespace
+
+double reduced_bytes(ReducedPattern const& pattern) {
+  auto const m = static_cast<double>(pattern.dim);
+  if (!pattern.sparse) return kCopies * m * m * sizeof(double);
+  return kCopies * (kSparseBytesOfS * static_cast<double>(pattern.zero.nonZeros()) +
+                    kSparseBytesOfL * static_cast<double>(pattern.factor_nonzeros));
+}
+
+double reduced_bytes_at_least(Eigen::Index dim, double lower_nonzeros) {
+  auto const m = static_cast<double>(dim);
+  // L holds at least S's lower triangle.
+  return std::min(kCopies * m * m * sizeof(double),
+                  kCopies * (kSparseBytesOfS + kSparseBytesOfL) * lower_nonzeros);
+}
+
 }  // namespace leverarm::solve

@@ -28,6 +28,10 @@ double row_dot(model::Network const& net, model::Linearization const& lin, std::
 // point seen from one station only is its range): the residuals carry no trace of it. Rounding
 // of gᵀQg is ~1e-12 relative; a real, weak test keeps a percent.
 constexpr double kNotEstimable = 1e-8;
+// Up to this many touched parameter blocks gᵀQg is summed over their pairs (k² small blocks of Q,
+// which the covariance mostly holds); beyond it Q g is formed once. A station's or a target's
+// extension touches a handful; one over a whole observation type touches every station.
+constexpr std::size_t kPairwiseBlocks = 16;
 
 }  // namespace
 
@@ -60,10 +64,20 @@ ExtensionAnalysis::ExtensionAnalysis(model::Network const& network, solve::Adjus
       it->second += p * c * lin.J[o.block][static_cast<std::size_t>(t)].row(r).transpose();
     }
   }
-  // gᵀQg from the Q blocks between the touched parameter blocks only.
+  // gᵀQg from the Q blocks between the touched parameter blocks when they are few; otherwise
+  // from Q g (Eq. M21e), one pass over the factor, since pairs that share no observation each cost one
+  // (an extension over every station's rows: k² passes).
   double gQg = 0.0;
-  for (auto const& [a, ga] : g_) {
-    for (auto const& [b, gb] : g_) gQg += adj.covariance->quadratic(a, ga, b, gb);
+  if (g_.size() <= kPairwiseBlocks) {
+    for (auto const& [a, ga] : g_) {
+      for (auto const& [b, gb] : g_) gQg += adj.covariance->quadratic(a, ga, b, gb);
+    }
+  } else {
+    Eigen::VectorXd const& q = Qg();
+    for (auto const& [b, gb] : g_) {
+      auto const& pb = network.parameter_blocks()[b];
+      gQg += gb.dot(q.segment(static_cast<Eigen::Index>(pb.offset), pb.dim));
+    }
   }
   n_ = cPc - gQg;  // cᵀPQvvPc, Eq. M49
   if (cPc > 0.0 && n_ > kNotEstimable * cPc) {

@@ -41,11 +41,6 @@ enum class Termination {
   too_large,       ///< the reduced system would need more memory than kMaxReducedBytes
 };
 
-/// The most memory the reduced system may take at its peak (reduced_bytes). 1 GiB, so that a
-/// whole run stays under issue 8's bound of 1 GB with the observations' own storage.
-inline constexpr double kMaxReducedBytes = 1024.0 * 1024.0 * 1024.0;
-/// The predicted peak memory of the reduced system of `pattern`, in bytes.
-[[nodiscard]] double reduced_bytes(ReducedPattern const& pattern);
 [[nodiscard]] char const* name(Termination termination);
 
 struct IterationRecord {

@@ -48,6 +48,16 @@ struct ReducedPattern {
                                          ReducedStorage storage);
 };
 
+/// The most memory the reduced system may take at its peak (reduced_bytes). 1 GiB, so that a
+/// whole run stays under issue 8's bound of 1 GB with the observations' own storage.
+inline constexpr double kMaxReducedBytes = 1024.0 * 1024.0 * 1024.0;
+/// The predicted peak memory of the reduced system of `pattern`, in bytes.
+[[nodiscard]] double reduced_bytes(ReducedPattern const& pattern);
+/// A lower bound of reduced_bytes for a reduced system of order `dim` whose lower triangle holds
+/// at least `lower_nonzeros` scalars, either storage: what Elimination::of checks while it counts
+/// the couplings, before it forms the pattern.
+[[nodiscard]] double reduced_bytes_at_least(Eigen::Index dim, double lower_nonzeros);
+
 class ReducedMatrix {
  public:
   /// The largest parameter block (a station: position and orientation).
