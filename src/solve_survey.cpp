@@ -883,6 +883,8 @@ Survey planned(Survey survey) {
 
 }  // namespace
 
+Survey planned_survey(Survey survey) { return planned(std::move(survey)); }
+
 SolveInProgress start_plan(Survey survey) { return SolveInProgress(run(planned(std::move(survey)), true)); }
 
 Result plan_survey(Survey survey) { return std::move(start_plan(std::move(survey))).take(); }

@@ -135,6 +135,9 @@ class SolveInProgress {
 /// and targets at their planned coordinates. Throws InputError for a station without a position
 /// or a target without coordinates.
 [[nodiscard]] Result plan_survey(Survey survey);
+/// Eq. M54 alone: the survey with every pointing's values computed from the planned geometry
+/// (what plan_survey adjusts). Throws as plan_survey does.
+[[nodiscard]] Survey planned_survey(Survey survey);
 /// plan_survey as a SolveInProgress (a plan has no variance components: complete() only orders
 /// the findings).
 [[nodiscard]] SolveInProgress start_plan(Survey survey);

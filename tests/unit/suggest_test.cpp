@@ -99,6 +99,40 @@ TEST(Suggest, SecondStationAndSecondFaceHelpTheBest) {
                           [](Gain const& g) { return g.change == "second face"; }));
 }
 
+// "One more marker" ranks the hidden markers by a rank-3 update of the best set-up's plan (Eq.
+// M56a): here each is planned whole instead, and the best of those must be the one suggested,
+// with the same worst sd.
+TEST(Suggest, OneMoreMarkerIsTheBestOfEachHiddenMarkerPlannedWhole) {
+  Survey const survey = car();
+  Suggestion const sug = suggest_stations(survey);
+  ASSERT_TRUE(sug.best_survey.has_value());
+  auto const gain = std::find_if(sug.gains.begin(), sug.gains.end(),
+                                 [](Gain const& g) { return g.change == "one more marker"; });
+  ASSERT_NE(gain, sug.gains.end());
+  leverarm::Setup const& best = sug.best_survey->stations.front();
+  double smallest = 0.0;
+  std::string argmin;
+  int hidden = 0;
+  for (Marker const& m : survey.markers) {
+    if (std::any_of(best.pointings.begin(), best.pointings.end(),
+                    [&](Pointing const& p) { return p.target == m.name; }))
+      continue;
+    ++hidden;
+    Survey s = *sug.best_survey;
+    Pointing p;
+    p.target = m.name;
+    s.stations.front().pointings.push_back(p);
+    Result const plan = plan_survey(s);
+    ASSERT_TRUE(plan.usable()) << m.name;
+    double const sd = worst_sd(plan);
+    if (argmin.empty() || sd < smallest) smallest = sd, argmin = m.name;
+  }
+  ASSERT_GT(hidden, 1);
+  EXPECT_EQ(gain->what, argmin);
+  // The same figure by two computations (an update, a whole plan): equal to rounding.
+  EXPECT_NEAR(gain->after.worst_sd_m, smallest, 1e-12);
+}
+
 TEST(Suggest, ExplicitListsAndErrorsNameTheLine) {
   std::string const base =
       "format: leverarm/1\nangle_unit: deg\ninstrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: "
