@@ -368,7 +368,10 @@ std::string suggestion_section(Survey const& survey, Suggestion const& sug) {
                   "those that cannot be a set-up of their own; markers ■, targets ●.</figcaption></figure>\n";
   h += "<table><tr><th>rank</th><th class=\"l\">candidate</th><th>x / y / z [m]</th><th>markers / targets "
        "seen</th><th>worst sd [mm]</th><th>worst blunder effect [mm]</th><th>uncontrolled</th></tr>\n";
-  for (std::size_t r = 0; r < std::min<std::size_t>(sug.ranking.size(), 15); ++r) {
+  // The best ones only: a grid has up to 2 500; the text report and the JSON list them all.
+  constexpr std::size_t kShownCandidates = 15;
+  std::size_t const shown = std::min(sug.ranking.size(), kShownCandidates);
+  for (std::size_t r = 0; r < shown; ++r) {
     CandidateResult const& c = sug.candidates[sug.ranking[r]];
     h += fmt::format(
         "<tr><td>{}</td><td class=\"l\">{}</td><td>{:.2f} / {:.2f} / {:.2f}</td><td>{} / {}</td>{}</tr>\n",
@@ -376,6 +379,17 @@ std::string suggestion_section(Survey const& survey, Suggestion const& sug) {
         c.targets_seen.size(), quality_cells(c.quality));
   }
   h += "</table>\n";
+  std::size_t const unusable = sug.candidates.size() - sug.ranking.size();
+  std::string note;
+  if (shown < sug.ranking.size())
+    note = fmt::format("The best {} of {} ranked candidates; the text report and the JSON list all.", shown,
+                       sug.ranking.size());
+  if (unusable > 0)
+    note += fmt::format(
+        "{}{} of {} candidates cannot be a set-up of their own (too few markers seen; grey "
+        "above).",
+        note.empty() ? "" : " ", unusable, sug.candidates.size());
+  if (!note.empty()) h += "<p>" + note + "</p>\n";
   if (sug.file_stations)
     h += "<table><tr><th class=\"l\">the file's own stations</th><th>worst sd [mm]</th><th>worst blunder "
          "effect [mm]</th><th>uncontrolled</th></tr><tr><td class=\"l\">as planned</td>" +

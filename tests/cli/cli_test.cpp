@@ -130,6 +130,8 @@ TEST(Cli, PlanSuggestRanksTheCandidatesEverywhere) {
   std::string const html = slurp(page);
   EXPECT_NE(html.find("Where to set up (candidates)"), std::string::npos);
   EXPECT_NE(html.find(j["suggest"]["ranking"][0].get<std::string>() + " (1)"), std::string::npos);
+  // The table shows the best 15 of the 16 and says so (issue 26, item 19).
+  EXPECT_NE(html.find("The best 15 of 16 ranked candidates"), std::string::npos);
   // Without stations the plan shown is the best candidate's.
   fs::path const alone = scratch() / "alone.yaml";
   std::string text = slurp(std::string(LEVERARM_SOURCE_DIR) + "/examples/plan/car_suggest.yaml");
