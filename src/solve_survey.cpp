@@ -34,7 +34,9 @@ bool Result::any_outlier() const {
 int Result::exit_code() const {
   if (!usable()) return 3;
   bool const global_failed = global.applicable && !global.passed;
-  return global_failed || any_outlier() ? 1 : 0;
+  // Rows set aside are removals the user asked for only under snooping.
+  bool const removed_unasked = !set_aside.empty() && survey.options.estimator != Estimator::snooping;
+  return global_failed || any_outlier() || removed_unasked ? 1 : 0;
 }
 
 namespace {
@@ -81,6 +83,44 @@ solve::Adjustment snoop(Result& result, solve::Adjustment adj, solve::SolveOptio
     result.suspects.push_back(std::move(removed));
     adj = std::move(next);
   }
+}
+
+// Eq. M26a: when the adjustment from the start fails, a gross error may have pulled it off (a
+// distance and a direction swapped: not converged in 50 iterations, no row named). The start is
+// formed again with the pointings that disagree grossly with the rest set aside, and the rows
+// of those left out of an adjustment from it; each is then tested against that adjustment as an
+// observation it did not use, w = v / sqrt(σ² + a Q aᵀ), and those that agree join again. The
+// rest stay out, in result.set_aside. A survey whose adjustment converges is not screened: its
+// blunders are the tests' and the estimator's.
+solve::Adjustment screened_adjustment(Result& result, solve::Adjustment failed, bool use_given,
+                                      solve::SolveOptions const& options,
+                                      stats::TestingOptions const& testing) {
+  model::Network const& net = result.network;
+  solve::InitialValues const start = solve::initial_values(net, use_given, true);
+  if (start.set_aside.empty()) return failed;
+  Eigen::VectorXd factor = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(net.observations().size()));
+  for (std::size_t i : start.set_aside) factor[static_cast<Eigen::Index>(i)] = 0.0;
+  solve::Adjustment adj = solve::adjust(net, start.x, options, factor);
+  if (!adj.summary.usable()) return failed;
+  double const critical = stats::w_critical(testing.alpha);
+  auto tested = [&](solve::Adjustment const& a, std::size_t i) {
+    auto const ii = static_cast<Eigen::Index>(i);
+    double const sd = std::sqrt(a.sigma[ii] * a.sigma[ii] + a.covariance->observation(*a.linearization, i));
+    return SetAsideRow{i, a.residual[ii] / sd, -a.residual[ii], sd, critical};
+  };
+  bool back = false;
+  for (std::size_t i : start.set_aside) {
+    if (std::abs(tested(adj, i).w) > critical) continue;
+    factor[static_cast<Eigen::Index>(i)] = 1.0;
+    back = true;
+  }
+  if (back) {
+    solve::Adjustment again = solve::adjust(net, adj.x, options, factor);
+    if (again.summary.usable()) adj = std::move(again);
+  }
+  for (std::size_t i : start.set_aside)
+    if (adj.factor[static_cast<Eigen::Index>(i)] == 0.0) result.set_aside.push_back(tested(adj, i));
+  return adj;
 }
 
 // Sensors whose external reliability (Eq. M39) is computed in one pass over the observations:
@@ -666,7 +706,7 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
   std::vector<Finding> left_out = leave_out_unobserved_targets(survey_in);
   model::Network network = model::Network::from_survey(survey_in);
   auto state = std::make_unique<SolveInProgress::State>(
-      Result{std::move(survey_in), std::move(network), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}});
+      Result{std::move(survey_in), std::move(network), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}});
   Result& result = state->result;
   result.planned = plan;
   result.findings = std::move(left_out);
@@ -689,6 +729,7 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
   // with the smaller weighted sum of squares starts the iteration, so that a bad approximation
   // (tens of metres, 90° off) cannot trap it in a far minimum (Eq. M26').
   solve::InitialValues start = solve::initial_values(result.network, true);
+  bool closed_form_started = false;  // the start ignores the file's approximations
   bool const approximations_given =
       std::any_of(
           result.network.points().begin(), result.network.points().end(),
@@ -706,8 +747,12 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
                                         ? cost(closed_form.x) < cost(start.x)
                                         : closed_form.complete();
     if (closed_form_better) start = closed_form;
+    closed_form_started = closed_form_better;
   }
   solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
+  if (!adj.summary.usable() && adj.summary.termination != solve::Termination::rank_deficient &&
+      adj.summary.termination != solve::Termination::too_large)
+    adj = screened_adjustment(result, std::move(adj), !closed_form_started, solve_opts, testing);
   if (!adj.summary.usable()) {
     result.adjustment = std::move(adj);
     std::vector<Finding> hints = start.problems;

@@ -294,8 +294,11 @@ int run_solve(SolveArgs const& args) {
   } else if (args.quiet && result.exit_code() == kExitTestFailed) {
     // The report is left out, not the verdict: exit 1 alone would not say what failed.
     std::cerr
-        << "leverarm: done, but the global test or an outlier test failed (exit 1); run without -q for the "
-           "report\n";
+        << (result.set_aside.empty()
+                ? "leverarm: done, but the global test or an outlier test failed (exit 1); run without -q "
+                  "for the report\n"
+                : "leverarm: done, but observations were set aside as gross errors, or a test failed (exit "
+                  "1); run without -q for the report\n");
   }
   return result.exit_code();
 }

@@ -55,6 +55,16 @@ struct SnoopingStep {
   double critical = 0.0;
 };
 
+/// A row the screening set aside before the adjustment (Eq. M26a) and that the adjustment did not
+/// take back: tested as an observation the solution did not use.
+struct SetAsideRow {
+  std::size_t observation = 0;
+  double w = 0.0;            ///< v / sqrt(σ² + a Q aᵀ), in the sense of Result::tests (adjusted − observed)
+  double estimate = 0.0;     ///< observed minus what the adjustment gives [m or rad]
+  double estimate_sd = 0.0;  ///< sqrt(σ² + a Q aᵀ), σ0 = 1
+  double critical = 0.0;     ///< the single test's critical value it exceeds
+};
+
 struct Result {
   Survey survey;
   model::Network network;
@@ -66,6 +76,8 @@ struct Result {
   stats::GlobalTest global;
   std::vector<stats::ObservationTest> tests;
   std::vector<SnoopingStep> snooping;
+  /// Gross errors set aside before the adjustment (Eq. M26a), in row order; left out of it.
+  std::vector<SetAsideRow> set_aside;
   /// The observations most likely to hold a blunder, most likely first (Eq. M51): what snooping
   /// removed, in its order, then what the final tests still flag, by |w|.
   std::vector<stats::Suspect> suspects;
@@ -87,7 +99,8 @@ struct Result {
   /// An observation of the final solution fails its test (what snooping removed does not count).
   [[nodiscard]] bool any_outlier() const;
   /// FORMAT.md's exit code: 0 done and the final solution passes its tests (also after snooping
-  /// removed observations), 1 done but a test still fails, 3 no usable solution.
+  /// removed observations, or set aside gross errors under `estimator: snooping`), 1 done but a
+  /// test still fails or rows were set aside under another estimator, 3 no usable solution.
   [[nodiscard]] int exit_code() const;
 };
 

@@ -459,6 +459,10 @@ std::string page(Result const& r, HtmlContext const& context, SimulationResult c
   if (!r.snooping.empty())
     headline += fmt::format(" Data snooping removed {} observation{}.", r.snooping.size(),
                             r.snooping.size() == 1 ? "" : "s");
+  if (!r.set_aside.empty())
+    headline +=
+        fmt::format(" {} observation{} set aside before the adjustment as gross error{}.", r.set_aside.size(),
+                    r.set_aside.size() == 1 ? " was" : "s were", r.set_aside.size() == 1 ? "" : "s");
   h += fmt::format("<div class=\"verdict {}\">{}</div>\n", code == 0 ? "ok" : "fail", esc(headline));
   h += "<p>";
   if (r.sigma0) {
@@ -504,6 +508,18 @@ std::string page(Result const& r, HtmlContext const& context, SimulationResult c
     h += "<ul class=\"findings\">";
     for (auto const& w : describe(r.findings, net, unit)) h += "<li>" + esc(w) + "</li>";
     h += "</ul>\n";
+  }
+  if (!r.set_aside.empty()) {
+    h += "<table><tr><th class=\"l\">set aside before the adjustment (gross error)</th><th>w</th><th>off "
+         "by</th></tr>\n";
+    for (SetAsideRow const& row : r.set_aside) {
+      double const sign = net.observations()[row.observation].as_read_sign();
+      h += fmt::format("<tr><td class=\"l\">{}</td><td>{:.1f}</td><td>{} ± {}</td></tr>\n",
+                       esc(observation_label(row.observation, net)), sign * row.w,
+                       esc(observation_quantity(sign * row.estimate, row.observation, net, unit)),
+                       esc(observation_quantity(row.estimate_sd, row.observation, net, unit).substr(1)));
+    }
+    h += "</table>\n";
   }
   if (!r.suspects.empty()) {
     h += "<table><tr><th>rank</th><th class=\"l\">observation</th><th>w</th><th>off by</th><th "

@@ -619,6 +619,18 @@ std::string to_json(Result const& result, SimulationResult const* sim, Suggestio
     j.end_flat();
   }
   j.end_array();
+  j.key("set_aside").begin_array();
+  for (SetAsideRow const& row : result.set_aside) {
+    auto const& o = net.observations()[row.observation];
+    double const to_file = o.angular() ? from_rad(1.0, unit) : 1.0;
+    FlatObject& f = observation_ref(row.observation);
+    f.key("w").number(row.w * o.as_read_sign());
+    f.key("estimate").number(row.estimate * o.as_read_sign() * to_file);
+    f.key("estimate_sd").number(row.estimate_sd * to_file);
+    f.key("critical").number(row.critical);
+    j.end_flat();
+  }
+  j.end_array();
   j.key("suspects").begin_array();
   for (stats::Suspect const& s : result.suspects) {
     auto const& o = net.observations()[s.observation];

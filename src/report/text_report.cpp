@@ -298,6 +298,24 @@ std::string report_head(Result const& r) {
     }
     out += "\n";
   }
+  if (!r.set_aside.empty()) {
+    out += fmt::format(
+        "SET ASIDE BEFORE THE ADJUSTMENT (gross errors: far from where the station's other pointings put "
+        "their "
+        "point; left out, and tested against the solution{})\n",
+        r.survey.options.estimator == Estimator::snooping ? ""
+                                                          : ": under this estimator they fail the survey");
+    for (SetAsideRow const& row : r.set_aside) {
+      auto const sign = net.observations()[row.observation].as_read_sign();
+      out += fmt::format(
+          "  {}: w = {:.1f} (|w| > {:.2f}), off by {} ± {}; check the field notes (swapped "
+          "values, a wrong point number)\n",
+          observation_label(row.observation, net), sign * row.w, row.critical,
+          observation_quantity(sign * row.estimate, row.observation, net, r.survey.angle_unit),
+          observation_quantity(row.estimate_sd, row.observation, net, r.survey.angle_unit).substr(1));
+    }
+    out += "\n";
+  }
   if (r.robust.used) {
     out += fmt::format(
         "ROBUST ESTIMATION (k = {:.2f}): {}; sigma0 and the global test above use the final "

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <complex>
 #include <optional>
+#include <set>
 
 #include "leverarm/core/error.hpp"
 
@@ -24,7 +25,8 @@ struct Polar {
   double distance_sum = 0.0, zenith_sum = 0.0, hdist_sum = 0.0, dh_sum = 0.0;
   int distances = 0, zeniths = 0, hdists = 0, dhs = 0;
   std::complex<double> direction_sum{0.0, 0.0};
-  bool vertical = false;  // a vertical sight (Eq. M7c): it points the same way at every azimuth
+  bool vertical = false;          // a vertical sight (Eq. M7c): it points the same way at every azimuth
+  std::vector<std::size_t> rows;  // the observations it averages
   [[nodiscard]] std::optional<double> distance() const {
     if (distances) return distance_sum / distances;
     if (hdists && dhs) return std::hypot(hdist_sum / hdists, dh_sum / dhs);
@@ -74,6 +76,7 @@ class PolarTable {
         stations_of_[o.point].push_back(o.station);
       }
       Polar& pp = entries.back().second;
+      pp.rows.push_back(i);
       if (o.kind == ObservationKind::distance) pp.distance_sum += o.value, ++pp.distances;
       if (o.kind == ObservationKind::zenith && !o.vertical) pp.zenith_sum += o.value, ++pp.zeniths;
       if (o.vertical && o.axis == 0) pp.zenith_sum += o.as_read, ++pp.zeniths, pp.vertical = true;
@@ -112,6 +115,17 @@ Eigen::Vector3d level_vector(double distance_m, double azimuth_rad, double zenit
 // (collinear markers for the 3D fit, parallel rays for an intersection): 1e-6 of the spread is
 // a micrometre in a metre.
 constexpr double kDegenerate = 1e-6;
+
+// Eq. M26a: a pointing whose point, placed from its station's fit, lands farther than both of
+// these from where the point is known is a gross error (a distance and a direction swapped, a
+// wrong point number): set aside, and the station fitted again without it. 0.1 m is a hundred
+// times a total station's noise at lever-arm ranges, and above what a yaw-only fit leaves of an
+// IMU tilted a few degrees across a casing; twenty times the median keeps a coarse survey's
+// spread from reading as gross.
+constexpr double kGross_m = 0.1;
+constexpr double kGrossPerMedian = 20.0;
+// A fit is screened only with this many pointings: one set aside leaves a fit with redundancy.
+constexpr std::size_t kScreenFrom = 4;
 
 struct Pose {
   Eigen::Vector3d position_m;
@@ -227,7 +241,7 @@ std::optional<Pose> fit_resection(std::vector<double> const& directions,
 
 }  // namespace
 
-InitialValues initial_values(model::Network const& net, bool use_given) {
+InitialValues initial_values(model::Network const& net, bool use_given, bool screen) {
   Tilt const& tilt = net.tilt_setting();
   auto const& points = net.points();
   auto const& stations = net.stations();
@@ -246,6 +260,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
   PolarTable const polar(net);
 
   std::vector<std::optional<Pose>> pose(stations.size());
+  std::set<std::pair<std::size_t, std::size_t>> aside;  // (station, point) pointings set aside (M26a)
   // level_R_marker at the current roll and pitch, formed again only when they change.
   Eigen::Vector2d R_at = roll_pitch;
   Eigen::Matrix3d R_now = level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]);
@@ -262,36 +277,88 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     progress = false;
     for (std::size_t s = 0; s < stations.size(); ++s) {
       if (pose[s]) continue;
-      std::vector<Eigen::Vector3d> instrument, marker;
+      // The station's pointings to known points, fitted (Eqs. M24, M25) and screened (M26a).
+      struct Sighting {
+        std::size_t point;
+        Eigen::Vector3d instrument, marker;
+      };
+      std::vector<Sighting> sights;
       for (auto const& [p, pp] : polar.of_station(s)) {
         if (!known[p] || !pp.full()) continue;
-        instrument.push_back(level_vector(*pp.distance(), *pp.pointing(), *pp.zenith()));
-        marker.push_back(*known[p]);
+        sights.push_back({p, level_vector(*pp.distance(), *pp.pointing(), *pp.zenith()), *known[p]});
+      }
+      // A pose in the marker frame, with the level_R_marker it implies.
+      auto fit = [&](std::vector<Sighting> const& use) -> std::optional<std::pair<Pose, Eigen::Matrix3d>> {
+        std::vector<Eigen::Vector3d> instrument, marker, level;
+        for (Sighting const& g : use) {
+          instrument.push_back(g.instrument);
+          marker.push_back(g.marker);
+          level.push_back(R() * g.marker);
+        }
+        if (!tilt_known) {
+          if (auto const rigid = fit_rigid(instrument, marker, net.frame()))
+            return std::pair(*rigid,
+                             level_R_marker(net.frame(), (*rigid->tilt_rad)[0], (*rigid->tilt_rad)[1]));
+        }
+        auto yaw = fit_yaw(instrument, level);
+        if (!yaw) return std::nullopt;
+        yaw->position_m = R().transpose() * yaw->position_m;
+        return std::pair(*yaw, R());
+      };
+      // How far each sighting lands from its known point under a fit.
+      auto offsets = [](std::pair<Pose, Eigen::Matrix3d> const& f, std::vector<Sighting> const& use) {
+        auto const& [pose_f, R_f] = f;
+        std::vector<double> off;
+        off.reserve(use.size());
+        for (Sighting const& g : use)
+          off.push_back((pose_f.position_m +
+                         R_f.transpose() * (rotation_z(-pose_f.orientation_rad) * g.instrument) - g.marker)
+                            .norm());
+        return off;
+      };
+      auto median_of = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+        return v[v.size() / 2];
+      };
+      auto pose_fit = fit(sights);
+      // The worst sighting of the fit is taken out and the station fitted again without it; it is
+      // gross when it lands far from its point under that fit, beside the others' spread. (Under
+      // the fit that used it, a gross one drags every other along: a 137 m distance error moved
+      // the median of twelve markers by 12 m.)
+      while (screen && pose_fit && sights.size() >= kScreenFrom) {
+        std::vector<double> const off = offsets(*pose_fit, sights);
+        auto const worst = static_cast<std::size_t>(std::max_element(off.begin(), off.end()) - off.begin());
+        std::vector<Sighting> rest = sights;
+        rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(worst));
+        auto refit = fit(rest);
+        if (!refit) break;
+        double const out_by = offsets(*refit, {sights[worst]}).front();
+        if (out_by <= std::max(kGross_m, kGrossPerMedian * median_of(offsets(*refit, rest)))) break;
+        aside.emplace(s, sights[worst].point);
+        for (std::size_t row : polar.at(s, sights[worst].point).rows) out.set_aside.push_back(row);
+        sights = std::move(rest);
+        pose_fit = std::move(refit);
       }
       std::optional<Pose> fitted;
-      if (!tilt_known) fitted = fit_rigid(instrument, marker, net.frame());
-      if (fitted) {
-        roll_pitch = *fitted->tilt_rad;
-        tilt_known = true;
-      } else {
-        std::vector<Eigen::Vector3d> level;
-        level.reserve(marker.size());
-        for (auto const& m : marker) level.push_back(R() * m);
-        fitted = fit_yaw(instrument, level);
-        if (!fitted) {
-          // Too few distances: resect from directions (and zenith angles) to known points.
-          std::vector<double> directions;
-          std::vector<std::optional<double>> zeniths;
-          std::vector<Eigen::Vector3d> points_level;
-          for (auto const& [p, pp] : polar.of_station(s)) {
-            auto const dir = pp.direction();
-            if (!known[p] || !dir) continue;
-            directions.push_back(*dir);
-            zeniths.push_back(pp.zenith());
-            points_level.push_back(R() * *known[p]);
-          }
-          fitted = fit_resection(directions, zeniths, points_level);
+      if (pose_fit) {
+        fitted = pose_fit->first;
+        if (fitted->tilt_rad && !tilt_known) {
+          roll_pitch = *fitted->tilt_rad;
+          tilt_known = true;
         }
+      } else {
+        // Too few distances: resect from directions (and zenith angles) to known points.
+        std::vector<double> directions;
+        std::vector<std::optional<double>> zeniths;
+        std::vector<Eigen::Vector3d> points_level;
+        for (auto const& [p, pp] : polar.of_station(s)) {
+          auto const dir = pp.direction();
+          if (!known[p] || !dir) continue;
+          directions.push_back(*dir);
+          zeniths.push_back(pp.zenith());
+          points_level.push_back(R() * *known[p]);
+        }
+        fitted = fit_resection(directions, zeniths, points_level);
         if (fitted) fitted->position_m = R().transpose() * fitted->position_m;
       }
       if (stations[s].approx_m && use_given) {
@@ -315,28 +382,55 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     for (std::size_t p = 0; p < points.size(); ++p) {
       if (known[p]) continue;
       // Polar points from every placed station that measured all three values.
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      int count = 0;
+      std::vector<std::pair<std::size_t, Eigen::Vector3d>> placed;
       // Rays from placed stations with a direction and a zenith angle, for an intersection.
       Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
       Eigen::Vector3d b = Eigen::Vector3d::Zero();
       int rays = 0;
       for (std::size_t s : polar.stations_of(p)) {
         Polar const& pp = polar.at(s, p);
-        if (!pose[s] || !pp.pointing() || !pp.zenith()) continue;
+        if (!pose[s] || !pp.pointing() || !pp.zenith() || aside.count({s, p}) > 0) continue;
         double const az = *pp.pointing() - pose[s]->orientation_rad;
         Eigen::Vector3d const ray = R().transpose() * level_vector(1.0, az, *pp.zenith());
-        if (pp.distance()) {
-          sum += pose[s]->position_m + *pp.distance() * ray;
-          ++count;
-        }
+        if (pp.distance()) placed.emplace_back(s, pose[s]->position_m + *pp.distance() * ray);
         Eigen::Matrix3d const across = Eigen::Matrix3d::Identity() - ray * ray.transpose();
         A += across;
         b += across * pose[s]->position_m;
         ++rays;
       }
-      if (count > 0) {
-        known[p] = sum / count;
+      // Eq. M26a for a point placed from three stations or more: a placement far from their
+      // median, beside the others' spread, is a gross pointing.
+      if (screen && placed.size() >= 3) {
+        auto median = [](std::vector<double> v) {
+          std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+          return v[v.size() / 2];
+        };
+        Eigen::Vector3d middle;
+        for (int c = 0; c < 3; ++c) {
+          std::vector<double> values;
+          values.reserve(placed.size());
+          for (auto const& [s, xyz] : placed) values.push_back(xyz[c]);
+          middle[c] = median(values);
+        }
+        std::vector<double> off;
+        off.reserve(placed.size());
+        for (auto const& [s, xyz] : placed) off.push_back((xyz - middle).norm());
+        double const limit = std::max(kGross_m, kGrossPerMedian * median(off));
+        std::vector<std::pair<std::size_t, Eigen::Vector3d>> kept;
+        for (std::size_t k = 0; k < placed.size(); ++k) {
+          if (off[k] <= limit) {
+            kept.push_back(placed[k]);
+            continue;
+          }
+          aside.emplace(placed[k].first, p);
+          for (std::size_t row : polar.at(placed[k].first, p).rows) out.set_aside.push_back(row);
+        }
+        placed = std::move(kept);
+      }
+      if (!placed.empty()) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (auto const& [s, xyz] : placed) sum += xyz;
+        known[p] = sum / static_cast<double>(placed.size());
       } else if (rays >= 2) {
         Eigen::JacobiSVD<Eigen::Matrix3d> const svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
         if (svd.singularValues()[2] < kDegenerate * svd.singularValues()[0]) continue;
@@ -401,6 +495,7 @@ InitialValues initial_values(model::Network const& net, bool use_given) {
     out.x.segment<3>(static_cast<Eigen::Index>(*points[p].parameter)) = *known[p];
   }
   if (auto const t = net.tilt_parameter()) out.x.segment<2>(static_cast<Eigen::Index>(*t)) = roll_pitch;
+  std::sort(out.set_aside.begin(), out.set_aside.end());
   return out;
 }
 

@@ -23,11 +23,17 @@ struct InitialValues {
   Eigen::VectorXd x;
   /// What could not be placed in closed form (hints for a failed adjustment).
   std::vector<Finding> problems;
+  /// The observations of pointings set aside as gross errors (Eq. M26a): they disagree with their
+  /// station's fit to the other known points by far more than any noise. In increasing order.
+  std::vector<std::size_t> set_aside;
   [[nodiscard]] bool complete() const { return problems.empty(); }
 };
 
 /// With `use_given` false, approximations in the file are ignored wherever the closed form can
 /// place a station or point (Eq. M26'); `solve_survey` starts from whichever start fits better.
-[[nodiscard]] InitialValues initial_values(model::Network const& network, bool use_given = true);
+/// With `screen`, pointings that disagree grossly with the rest are set aside (Eq. M26a) and the
+/// start is formed without them.
+[[nodiscard]] InitialValues initial_values(model::Network const& network, bool use_given = true,
+                                           bool screen = false);
 
 }  // namespace leverarm::solve
