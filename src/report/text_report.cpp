@@ -99,7 +99,8 @@ std::string failure_report(Result const& r) {
   std::string out;
   header(out, r);
   out += "NO USABLE SOLUTION: " + r.adjustment.summary.message + "\n";
-  for (auto const& p : describe(r.problems, r.network, r.survey.angle_unit)) out += "  - " + p + "\n";
+  for (auto const& p : describe(r.problems, r.network, r.survey.angle_unit))
+    if (p != r.adjustment.summary.message) out += "  - " + p + "\n";  // the headline says it already
   if (!r.adjustment.summary.undetermined_sets.empty()) {
     out += "  parameters that can change together without changing any observation:\n";
     for (auto const& line : undetermined_lines(r.adjustment.summary.undetermined_sets, r.network))

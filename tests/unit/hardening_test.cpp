@@ -9,6 +9,7 @@
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/model/network.hpp"
 #include "leverarm/report/findings.hpp"
+#include "leverarm/report/text_report.hpp"
 #include "leverarm/solve/normal_equations.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "support/synthetic_network.hpp"
@@ -263,6 +264,18 @@ TEST(Hardening, ASwappedDistanceAndDirectionIsSetAsideAndTheRestAdjusted) {
     EXPECT_LT((r.sensors[k].lever_arm_imu_m - reference.sensors[k].lever_arm_imu_m).norm(), kSameSolution_m)
         << r.sensors[k].name;
   EXPECT_EQ(r.adjustment.dof, reference.adjustment.dof);
+}
+
+// A failed adjustment's reason is printed once: the headline, not again as a problem below it.
+TEST(Hardening, ANotConvergedMessageIsPrintedOnce) {
+  std::string text = kBase;
+  text.replace(text.find("options: {alpha: 0.001, power: 0.8}"), 35, "options: {max_iterations: 1}");
+  Result const r = solve_survey(io::parse_project(text, "once.yaml"));
+  ASSERT_EQ(r.exit_code(), 3);
+  std::string const report = report::failure_report(r);
+  std::string const message = r.adjustment.summary.message;
+  ASSERT_NE(report.find(message), std::string::npos) << report;
+  EXPECT_EQ(report.find(message, report.find(message) + 1), std::string::npos) << report;
 }
 
 // 5 000 stations sharing one target (issue 26, item 4): the target's elimination couples every
