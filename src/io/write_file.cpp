@@ -191,8 +191,12 @@ bool OutputFile::same_file_as(OutputFile const& other) const {
   bool const a_exists = ::stat(resolved_.c_str(), &a) == 0,
              b_exists = ::stat(other.resolved_.c_str(), &b) == 0;
   if (a_exists && b_exists) return identity_of(a) == identity_of(b) && !S_ISCHR(a.st_mode);
-  std::error_code ea, eb;
-  return fs::weakly_canonical(resolved_, ea) == fs::weakly_canonical(other.resolved_, eb) && !ea && !eb;
+  // Absolute first: weakly_canonical leaves a relative path that does not exist relative, so that
+  // "out.json" and "./out.json" (or "sub/../out.json") compared unequal.
+  std::error_code ea, eb, ca, cb;
+  fs::path const pa = fs::weakly_canonical(fs::absolute(resolved_, ca), ea);
+  fs::path const pb = fs::weakly_canonical(fs::absolute(other.resolved_, cb), eb);
+  return !ea && !eb && !ca && !cb && pa.lexically_normal() == pb.lexically_normal();
 }
 
 StagedOutput::StagedOutput(StagedOutput&& other) noexcept

@@ -540,6 +540,14 @@ TEST(Files, TwoOutputsAreCommittedTogetherOrNotAtAll) {
   CliRun r = run("solve " + van + " --json " + out.string() + " --report " + out.string() + " -q");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("are one file: each output needs its own"), std::string::npos) << r.err;
+  // Not there yet, and named two ways: still one file.
+  for (std::string const& other :
+       std::vector<std::string>{"./y.out", "sub/../y.out", (dir / "y.out").string()}) {
+    fs::create_directories(dir / "sub");
+    r = run_with("cd " + dir.string() + " &&", "solve " + van + " --json y.out --report " + other + " -q");
+    EXPECT_EQ(r.exit_code, 2) << other << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "y.out")) << other;
+  }
   std::ofstream(out) << "kept";
   fs::create_symlink(out, dir / "link.out");
   r = run("simulate " + van + " --trials 2 --seed 1 --json " + out.string() + " --report " +
