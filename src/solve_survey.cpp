@@ -85,15 +85,15 @@ solve::Adjustment snoop(Result& result, solve::Adjustment adj, solve::SolveOptio
   }
 }
 
-// Eq. M26a: when the adjustment from the start fails, a gross error may have pulled it off (a
-// distance and a direction swapped: not converged in 50 iterations, no row named). The start is
+// Eq. M26a: when the adjustment from the start fails (or before snooping), a gross error may have
+// pulled it off (a distance and a direction swapped: not converged in 50 iterations). The start is
 // formed again with the pointings that disagree grossly with the rest set aside, and the rows
 // of those left out of an adjustment from it; each is then tested against that adjustment as an
 // observation it did not use, w = v / sqrt(σ² + a Q aᵀ), and those that agree join again. The
-// rest stay out, in result.set_aside. A survey whose adjustment converges is not screened: its
-// blunders are the tests' and the estimator's.
+// rest stay out, in result.set_aside. Under the other estimators a survey whose adjustment
+// converges is not screened: its blunders are the tests' and the estimator's.
 solve::Adjustment screened_adjustment(Result& result, solve::Adjustment failed, bool use_given,
-                                      solve::SolveOptions const& options,
+                                      bool only_gross, solve::SolveOptions const& options,
                                       stats::TestingOptions const& testing) {
   model::Network const& net = result.network;
   solve::InitialValues const start = solve::initial_values(net, use_given, true);
@@ -108,9 +108,20 @@ solve::Adjustment screened_adjustment(Result& result, solve::Adjustment failed, 
     double const sd = std::sqrt(a.sigma[ii] * a.sigma[ii] + a.covariance->observation(*a.linearization, i));
     return SetAsideRow{i, a.residual[ii] / sd, -a.residual[ii], sd, critical};
   };
+  // How far a row is off, in metres at its point (an angle times the sight): gross beyond 0.1 m.
+  auto off_m = [&](solve::Adjustment const& a, std::size_t i) {
+    auto const& o = net.observations()[i];
+    double const off = std::abs(a.residual[static_cast<Eigen::Index>(i)]);
+    if (!o.angular()) return off;
+    auto const j = static_cast<Eigen::Index>(net.stations()[o.station].parameter);
+    return off * (net.point_position(a.x, o.point) - a.x.segment<3>(j)).norm();
+  };
+  constexpr double kGross_m = 0.1;  // as the screening's own (initial_values.cpp, M26a)
   bool back = false;
   for (std::size_t i : start.set_aside) {
-    if (std::abs(tested(adj, i).w) > critical) continue;
+    // Before snooping only the gross stay out: snooping judges the rest with the others.
+    bool const keep_out = only_gross ? off_m(adj, i) > kGross_m : std::abs(tested(adj, i).w) > critical;
+    if (keep_out) continue;
     factor[static_cast<Eigen::Index>(i)] = 1.0;
     back = true;
   }
@@ -750,9 +761,14 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey_in, bool plan) {
     closed_form_started = closed_form_better;
   }
   solve::Adjustment adj = solve::adjust(result.network, start.x, solve_opts);
-  if (!adj.summary.usable() && adj.summary.termination != solve::Termination::rank_deficient &&
-      adj.summary.termination != solve::Termination::too_large)
-    adj = screened_adjustment(result, std::move(adj), !closed_form_started, solve_opts, testing);
+  // Screened when it failed; and always before snooping, which asks for removals: a gross row
+  // that the adjustment absorbed (a target seen from two stations) made snooping take out the
+  // good rows around it and keep the gross one.
+  bool const failed = !adj.summary.usable() &&
+                      adj.summary.termination != solve::Termination::rank_deficient &&
+                      adj.summary.termination != solve::Termination::too_large;
+  if (failed || (adj.summary.usable() && options.estimator == Estimator::snooping))
+    adj = screened_adjustment(result, std::move(adj), !closed_form_started, !failed, solve_opts, testing);
   if (!adj.summary.usable()) {
     result.adjustment = std::move(adj);
     std::vector<Finding> hints = start.problems;

@@ -386,7 +386,8 @@ std::string suggestion_section(Survey const& survey, Suggestion const& sug) {
                        sug.ranking.size());
   if (unusable > 0)
     note += fmt::format(
-        "{}{} of {} candidates cannot be a set-up of their own (too few markers seen; grey "
+        "{}{} of {} candidates cannot be a set-up of their own (a target they do not see, or too few "
+        "markers; grey "
         "above).",
         note.empty() ? "" : " ", unusable, sug.candidates.size());
   if (!note.empty()) h += "<p>" + note + "</p>\n";

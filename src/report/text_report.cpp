@@ -549,8 +549,10 @@ std::string suggestion_report(Suggestion const& sug) {
   }
   if (count > 8) unusable += fmt::format(" and {} more", count - 8);
   if (count > 0)
-    out += fmt::format("  {} of {} candidates cannot be a set-up of their own (too few markers seen): {}\n",
-                       count, sug.candidates.size(), unusable);
+    out += fmt::format(
+        "  {} of {} candidates cannot be a set-up of their own (the plan leaves something undetermined: a "
+        "target it does not see, or too few markers): {}\n",
+        count, sug.candidates.size(), unusable);
   if (sug.file_stations) out += "  the file's own stations: " + quality_text(*sug.file_stations) + "\n";
   if (sug.ranking.empty()) {
     out += "  no candidate can be a set-up of its own: give positions that see at least two markers\n";

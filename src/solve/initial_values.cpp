@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <optional>
@@ -397,6 +398,47 @@ InitialValues initial_values(model::Network const& net, bool use_given, bool scr
         A += across;
         b += across * pose[s]->position_m;
         ++rays;
+      }
+      // Eq. M26a for a point placed from two stations: each placement is a hypothesis, scored by
+      // how many of the point's values from every placed station agree with it (within kGross_m
+      // along or across the sight); the pointings that disagree with a strictly better-scored
+      // placement are gross. A swapped distance and direction leaves its own zenith angle, and
+      // the other station's three values, agreeing with the true placement.
+      if (screen && placed.size() == 2) {
+        auto agreeing = [&](Eigen::Vector3d const& c, std::size_t s, Polar const& pp) {
+          Eigen::Vector3d const level = R() * (c - pose[s]->position_m);
+          double const range = level.norm();
+          std::vector<bool> agree;
+          if (auto const d = pp.distance()) agree.push_back(std::abs(*d - range) <= kGross_m);
+          if (auto const dir = pp.direction()) {
+            double const az = std::atan2(level.y(), level.x());
+            double const off = std::abs(std::remainder(*dir - pose[s]->orientation_rad - az, 2.0 * kPi));
+            agree.push_back(off * std::hypot(level.x(), level.y()) <= kGross_m);
+          }
+          if (auto const z = pp.zenith(); z && !pp.vertical)
+            agree.push_back(std::abs(*z - std::atan2(std::hypot(level.x(), level.y()), -level.z())) * range <=
+                            kGross_m);
+          return agree;
+        };
+        std::array<int, 2> score{0, 0};
+        for (std::size_t c = 0; c < 2; ++c)
+          for (std::size_t s : polar.stations_of(p))
+            if (pose[s] && aside.count({s, p}) == 0)
+              for (bool a : agreeing(placed[c].second, s, polar.at(s, p))) score[c] += a ? 1 : 0;
+        if (score[0] != score[1]) {
+          std::size_t const best = score[0] > score[1] ? 0 : 1;
+          std::vector<std::pair<std::size_t, Eigen::Vector3d>> kept;
+          for (std::size_t s : polar.stations_of(p)) {
+            if (!pose[s] || aside.count({s, p}) > 0) continue;
+            std::vector<bool> const agree = agreeing(placed[best].second, s, polar.at(s, p));
+            if (std::all_of(agree.begin(), agree.end(), [](bool a) { return a; })) continue;
+            aside.emplace(s, p);
+            for (std::size_t row : polar.at(s, p).rows) out.set_aside.push_back(row);
+          }
+          for (auto const& pl : placed)
+            if (aside.count({pl.first, p}) == 0) kept.push_back(pl);
+          placed = std::move(kept);
+        }
       }
       // Eq. M26a for a point placed from three stations or more: a placement far from their
       // median, beside the others' spread, is a gross pointing.

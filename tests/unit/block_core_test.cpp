@@ -682,6 +682,16 @@ TEST(BlockCore, DirectionBlunderInAnyVanRowIsFoundNotFatal) {
           }
           ASSERT_TRUE(blunder.has_value());
           std::string const where = fmt::format("{} gon in {} row {}", blunder_gon, s.stations[st].name, k);
+          // Under snooping a blunder far beyond any noise (0.1 m at its point: 10 gon, and 1 gon
+          // at 7 m) may be set aside before it (Eq. M26a); it is then out of the solution.
+          bool const set_aside =
+              std::any_of(r.set_aside.begin(), r.set_aside.end(),
+                          [&](SetAsideRow const& row) { return row.observation == *blunder; });
+          if (set_aside) {
+            EXPECT_EQ(e, Estimator::snooping) << where;
+            EXPECT_EQ(r.adjustment.factor[static_cast<Eigen::Index>(*blunder)], 0.0) << where;
+            continue;
+          }
           // Exit 1 while a test fails; 0 once snooping has removed what failed (FORMAT.md).
           EXPECT_EQ(r.exit_code(), e == Estimator::lsq ? 1 : (r.any_outlier() || !r.global.passed ? 1 : 0))
               << where;

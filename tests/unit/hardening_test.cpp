@@ -2,6 +2,7 @@
 // the accepted range or the fix; names and text are checked; nothing crashes or says exit 4.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "leverarm/core/limits.hpp"
@@ -264,6 +265,25 @@ TEST(Hardening, ASwappedDistanceAndDirectionIsSetAsideAndTheRestAdjusted) {
     EXPECT_LT((r.sensors[k].lever_arm_imu_m - reference.sensors[k].lever_arm_imu_m).norm(), kSameSolution_m)
         << r.sensors[k].name;
   EXPECT_EQ(r.adjustment.dof, reference.adjustment.dof);
+}
+
+// A swapped row to a target seen from two stations (a new-user trial): snooping took out the good
+// rows around it and kept the gross one, GNSS2 100 m off with exit 0. The screening before
+// snooping scores the two placements (Eq. M26a) and sets the swapped values aside.
+TEST(Hardening, ASwappedRowToATargetSeenFromTwoStationsIsSetAsideBeforeSnooping) {
+  Result const r = solve_survey(io::read_project(
+      std::string(LEVERARM_SOURCE_DIR) +
+      "/tests/regress/2026-12-22-swapped-row-to-a-target-seen-from-two-stations.exit1.yaml"));
+  ASSERT_TRUE(r.usable());
+  ASSERT_EQ(r.set_aside.size(), 2U);
+  for (SetAsideRow const& row : r.set_aside)
+    EXPECT_EQ(r.network.points()[r.network.observations()[row.observation].point].name, "ANT2");
+  // The truth the file was simulated from (1 mm, 1″ noise): within 1 mm.
+  Eigen::Vector3d const truth(0.6241792356187514, 0.5249484616253439, -2.3165194569568333);
+  auto const gnss2 =
+      std::find_if(r.sensors.begin(), r.sensors.end(), [](auto const& s) { return s.name == "GNSS2"; });
+  ASSERT_NE(gnss2, r.sensors.end());
+  EXPECT_LT((gnss2->lever_arm_imu_m - truth).norm(), 1e-3);
 }
 
 // A failed adjustment's reason is printed once: the headline, not again as a problem below it.

@@ -143,14 +143,16 @@ Result solve_with(std::string const& file, Estimator estimator) {
   return solve_survey(s);
 }
 
-TEST(SeedPaper, DataSnoopingRemovesTheTranscriptionErrorFirst) {
+TEST(SeedPaper, TheTranscriptionErrorIsSetAsideBeforeDataSnooping) {
   Result const r = solve_with("as_printed.yaml", Estimator::snooping);
   ASSERT_TRUE(r.usable());
-  ASSERT_FALSE(r.snooping.empty());
-  auto const& o = r.network.observations()[r.snooping.front().observation];
+  // 0.9° at 10 m is gross (Eq. M26a): the screening before snooping sets it aside, alone (L-11's
+  // distance and direction go back to snooping's judgement).
+  ASSERT_EQ(r.set_aside.size(), 1U);
+  auto const& o = r.network.observations()[r.set_aside.front().observation];
   EXPECT_EQ(r.network.points()[o.point].name, "L-11");
   EXPECT_EQ(o.kind, model::ObservationKind::zenith);
-  EXPECT_GT(std::abs(r.snooping.front().w), 1000.0);
+  EXPECT_GT(std::abs(r.set_aside.front().w), 1000.0);
   // Removing just that observation lands within 0.6 mm of the corrected file's solution.
   Survey without = io::read_project(kExamples + "as_printed.yaml");
   for (Pointing& p : without.stations[0].pointings) {
