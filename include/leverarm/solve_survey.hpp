@@ -59,7 +59,7 @@ struct SnoopingStep {
 /// take back: tested as an observation the solution did not use.
 struct SetAsideRow {
   std::size_t observation = 0;
-  double w = 0.0;            ///< v / sqrt(σ² + a Q aᵀ), in the sense of Result::tests (adjusted − observed)
+  double w = 0.0;  ///< v / sqrt(σ² + a Q aᵀ), in the sense of Result::tests (adjusted − observed)
   double estimate = 0.0;     ///< observed minus what the adjustment gives [m or rad]
   double estimate_sd = 0.0;  ///< sqrt(σ² + a Q aᵀ), σ0 = 1
   double critical = 0.0;     ///< the single test's critical value it exceeds
