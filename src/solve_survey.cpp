@@ -116,11 +116,11 @@ solve::Adjustment screened_adjustment(Result& result, solve::Adjustment failed, 
     auto const j = static_cast<Eigen::Index>(net.stations()[o.station].parameter);
     return off * (net.point_position(a.x, o.point) - a.x.segment<3>(j)).norm();
   };
-  constexpr double kGross_m = 0.1;  // as the screening's own (initial_values.cpp, M26a)
   bool back = false;
   for (std::size_t i : start.set_aside) {
     // Before snooping only the gross stay out: snooping judges the rest with the others.
-    bool const keep_out = only_gross ? off_m(adj, i) > kGross_m : std::abs(tested(adj, i).w) > critical;
+    bool const keep_out =
+        only_gross ? off_m(adj, i) > solve::kGrossOffset_m : std::abs(tested(adj, i).w) > critical;
     if (keep_out) continue;
     factor[static_cast<Eigen::Index>(i)] = 1.0;
     back = true;

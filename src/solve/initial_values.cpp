@@ -123,8 +123,14 @@ constexpr double kDegenerate = 1e-6;
 // times a total station's noise at lever-arm ranges, and above what a yaw-only fit leaves of an
 // IMU tilted a few degrees across a casing; twenty times the median keeps a coarse survey's
 // spread from reading as gross.
-constexpr double kGross_m = 0.1;
+constexpr double kGross_m = kGrossOffset_m;
 constexpr double kGrossPerMedian = 20.0;
+
+// The upper median of a few values (the screening's robust centre and spread).
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
 // A fit is screened only with this many pointings: one set aside leaves a fit with redundancy.
 constexpr std::size_t kScreenFrom = 4;
 
@@ -317,10 +323,6 @@ InitialValues initial_values(model::Network const& net, bool use_given, bool scr
                             .norm());
         return off;
       };
-      auto median_of = [](std::vector<double> v) {
-        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-        return v[v.size() / 2];
-      };
       auto pose_fit = fit(sights);
       // The worst sighting of the fit is taken out and the station fitted again without it; it is
       // gross when it lands far from its point under that fit, beside the others' spread. (Under
@@ -334,7 +336,7 @@ InitialValues initial_values(model::Network const& net, bool use_given, bool scr
         auto refit = fit(rest);
         if (!refit) break;
         double const out_by = offsets(*refit, {sights[worst]}).front();
-        if (out_by <= std::max(kGross_m, kGrossPerMedian * median_of(offsets(*refit, rest)))) break;
+        if (out_by <= std::max(kGross_m, kGrossPerMedian * median(offsets(*refit, rest)))) break;
         aside.emplace(s, sights[worst].point);
         for (std::size_t row : polar.at(s, sights[worst].point).rows) out.set_aside.push_back(row);
         sights = std::move(rest);
@@ -443,10 +445,6 @@ InitialValues initial_values(model::Network const& net, bool use_given, bool scr
       // Eq. M26a for a point placed from three stations or more: a placement far from their
       // median, beside the others' spread, is a gross pointing.
       if (screen && placed.size() >= 3) {
-        auto median = [](std::vector<double> v) {
-          std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-          return v[v.size() / 2];
-        };
         Eigen::Vector3d middle;
         for (int c = 0; c < 3; ++c) {
           std::vector<double> values;

@@ -17,6 +17,10 @@
 
 namespace leverarm::solve {
 
+/// A pointing more than this far off at its point is a gross error (Eq. M26a): 0.1 m, a hundred
+/// times a total station's noise at lever-arm ranges.
+inline constexpr double kGrossOffset_m = 0.1;
+
 struct InitialValues {
   /// Always complete: what the closed form cannot place gets a placeholder (Eq. M26''), so that the
   /// adjustment's rank test decides what is undetermined.
