@@ -4,7 +4,7 @@ project(leverarm VERSION 0.1.0 DESCRIPTION "Lever arms from total-station survey
 option(LEVERARM_WERROR "Treat warnings as errors" OFF)
 option(LEVERARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LEVERARM_BUILD_TESTS "Build the test suite" ON)
-option(LEVERARM_BUILD_BENCH "Build the benchmarks" ON)
+option(LEVERARM_BUILD_BENCH "Build the benchmarks (Google Benchmark; the bench preset)" OFF)
 option(LEVERARM_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
 # The C and C++ libraries that Debian also ships as static archives (libyaml, yaml-cpp, OpenSSL's
 # libcrypto, LAPACKE and OpenBLAS) are linked from them: the dynamic loader's relocations of
@@ -17,6 +17,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+include(GNUInstallDirs)  # the install layout, which the targets' INSTALL_INTERFACE uses
 include(cmake/warnings.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -53,6 +54,7 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # the HTML report's SHA-256 of
 
 add_subdirectory(src)
 add_subdirectory(apps/leverarm)
+include(cmake/install.cmake)
 
 if(LEVERARM_BUILD_TESTS OR LEVERARM_BUILD_BENCH)
   add_subdirectory(tests/support)

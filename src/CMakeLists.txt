@@ -26,17 +26,27 @@ add_library(leverarm_core
   stats/quality.cpp
   stats/remedies.cpp
   stats/testing.cpp
+  estimate/robust.cpp
+  estimate/screening.cpp
+  estimate/snooping.cpp
+  lever/external_reliability.cpp
+  lever/lever_arms.cpp
+  pipeline/diagnose.cpp
+  pipeline/findings.cpp
+  pipeline/plan.cpp
   simulate.cpp
   suggest.cpp
   solve_survey.cpp)
 add_library(leverarm::core ALIAS leverarm_core)
 target_include_directories(leverarm_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(leverarm_core PUBLIC cxx_std_20)
 target_link_libraries(leverarm_core
-  PUBLIC Eigen3::Eigen Boost::headers fmt::fmt
-  PRIVATE leverarm_warnings leverarm_sanitizers)
+  PUBLIC Eigen3::Eigen Boost::headers
+  PRIVATE fmt::fmt leverarm_warnings leverarm_sanitizers)
 # The column kernel is compiled for several instruction sets (target_clones); without contraction
 # into fused multiply-adds each of them rounds alike.
 set_source_files_properties(solve/column_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
@@ -44,6 +54,7 @@ set_source_files_properties(solve/column_kernel.cpp PROPERTIES COMPILE_OPTIONS -
 # for the machine's vector units, several times faster than Eigen's generic build (docs/performance.md).
 if(NOT DEFINED BLA_VENDOR)
   set(BLA_VENDOR OpenBLAS)
+  set(BLA_VENDOR OpenBLAS PARENT_SCOPE)
 endif()
 find_package(LAPACK)
 find_path(LEVERARM_LAPACKE_INCLUDE lapacke.h)
@@ -68,6 +79,7 @@ if(LAPACK_FOUND AND LEVERARM_LAPACKE_INCLUDE AND LEVERARM_LAPACKE_LIBRARY)
     message(STATUS "leverarm: reduced normal equations by LAPACK (${LEVERARM_OPENBLAS_ARCHIVE}, static)")
   else()
     target_link_libraries(leverarm_core PRIVATE ${LEVERARM_LAPACKE_LIBRARY} LAPACK::LAPACK)
+    set(LEVERARM_LAPACK_TARGET ON PARENT_SCOPE)  # the package's consumers find LAPACK too
     message(STATUS "leverarm: reduced normal equations by LAPACK (${LAPACK_LIBRARIES})")
   endif()
 else()
@@ -88,7 +100,7 @@ add_library(leverarm_io
 add_library(leverarm::io ALIAS leverarm_io)
 target_link_libraries(leverarm_io
   PUBLIC leverarm::core
-  PRIVATE leverarm_yaml leverarm_yaml_cpp tinyxml2::tinyxml2 OpenSSL::Crypto leverarm_warnings leverarm_sanitizers)
+  PRIVATE fmt::fmt leverarm_yaml leverarm_yaml_cpp tinyxml2::tinyxml2 OpenSSL::Crypto leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
 add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xml.cpp report/html_report.cpp
@@ -96,4 +108,13 @@ add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xm
 add_library(leverarm::report ALIAS leverarm_report)
 target_link_libraries(leverarm_report
   PUBLIC leverarm::core
-  PRIVATE leverarm_warnings leverarm_sanitizers)
+  PRIVATE fmt::fmt leverarm_warnings leverarm_sanitizers)
+
+# leverarm::leverarm: the whole library, as a consumer links it (find_package(leverarm)).
+add_library(leverarm_library INTERFACE)
+add_library(leverarm::leverarm ALIAS leverarm_library)
+set_target_properties(leverarm_library PROPERTIES EXPORT_NAME leverarm)
+target_link_libraries(leverarm_library INTERFACE leverarm::core leverarm::io leverarm::report)
+set_target_properties(leverarm_core PROPERTIES EXPORT_NAME core)
+set_target_properties(leverarm_io PROPERTIES EXPORT_NAME io)
+set_target_properties(leverarm_report PROPERTIES EXPORT_NAME report)

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 add_library(leverarm_test_support support/independent_solver.cpp)
 target_include_directories(leverarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(leverarm_test_support PUBLIC leverarm_synthetic leverarm::io leverarm::report nlohmann_json::nlohmann_json tinyxml2::tinyxml2 GTest::gtest
+target_link_libraries(leverarm_test_support PUBLIC leverarm_synthetic leverarm::io leverarm::report fmt::fmt nlohmann_json::nlohmann_json tinyxml2::tinyxml2 GTest::gtest
                       PRIVATE leverarm_warnings leverarm_sanitizers)
 
 # leverarm_test(name source...): one gtest executable, its tests registered with CTest.
@@ -58,3 +58,12 @@ add_test(NAME Html.SuggestPageRendersInChromium
                  suggest ${PROJECT_SOURCE_DIR}/examples/plan/car_suggest.yaml)
 set_tests_properties(Html.VanReportRendersInChromium Html.MonteCarloPageRendersInChromium
                      Html.SuggestPageRendersInChromium PROPERTIES TIMEOUT 180)
+
+# The installed package: a separate CMake project builds against `cmake --install`'s prefix alone
+# and solves the seed paper through it. Not under the sanitizers, whose flags a consumer lacks.
+if(NOT LEVERARM_SANITIZE AND NOT LEVERARM_FUZZ)
+  add_test(NAME install.consumer_builds_against_the_installed_package
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+  set_tests_properties(install.consumer_builds_against_the_installed_package PROPERTIES TIMEOUT 300)
+endif()

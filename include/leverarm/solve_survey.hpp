@@ -1,9 +1,10 @@
 #pragma once
 /// @file
 /// The whole job on one survey: model, approximate values, adjustment, outlier handling (data
-/// snooping or robust M-estimation), tests and the sensors' lever arms in the IMU frame with
-/// their covariance and external reliability. Reports and exports format a `Result`; they
-/// compute nothing themselves.
+/// snooping or robust M-estimation), tests, diagnosis and the sensors' lever arms in the IMU frame
+/// with their covariance and external reliability, gathered in one `Result` that the reports
+/// render. The steps live in their own rooms (estimate/, lever/, src/pipeline/); this is the job
+/// that runs them (docs/architecture.md).
 
 #include <Eigen/Core>
 #include <memory>
@@ -13,6 +14,10 @@
 
 #include "leverarm/core/findings.hpp"
 #include "leverarm/core/survey.hpp"
+#include "leverarm/estimate/robust.hpp"
+#include "leverarm/estimate/screening.hpp"
+#include "leverarm/estimate/snooping.hpp"
+#include "leverarm/lever/lever_arm.hpp"
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve/adjustment.hpp"
 #include "leverarm/stats/diagnosis.hpp"
@@ -21,49 +26,9 @@
 
 namespace leverarm {
 
-/// A sensor's lever arm: l_imu = imu_R_marker · (p_marker − o_marker) + offset_imu (Eq. M37).
-struct SensorResult {
-  std::string name;
-  SensorType type = SensorType::other;
-  std::size_t point = 0;  ///< index into Network::points
-  /// IMU origin to the sensor's reference point: the surveyed point plus `offset` (Eq. M37); for
-  /// a gnss sensor with an antenna, its antenna reference point (ARP).
-  Eigen::Vector3d lever_arm_imu_m = Eigen::Vector3d::Zero();
-  /// IMU origin to the surveyed point itself (the prism), without the offset.
-  Eigen::Vector3d prism_lever_arm_imu_m = Eigen::Vector3d::Zero();
-  /// IMU origin to the antenna's phase centre, ARP + imu_R_vehicle · PCO (Eqs. M37a, M58), when
-  /// an antenna is given.
-  std::optional<Eigen::Vector3d> apc_lever_arm_imu_m;
-  Eigen::Matrix3d cov_apriori_imu = Eigen::Matrix3d::Zero();  ///< σ0 = 1 [m²] (Eq. M38)
-  /// External reliability (Eq. M39): the largest shift of the lever arm that a just-undetectable
-  /// blunder (one MDB) in any single controlled observation causes, and that observation.
-  Eigen::Vector3d mdb_effect_imu_m = Eigen::Vector3d::Zero();
-  std::optional<std::size_t> mdb_effect_observation;
-  /// Observations with r_i < kUncontrolled whose blunder would move this lever arm unseen.
-  std::vector<std::size_t> uncontrolled_observations;
-  stats::ConfidenceRegion region;  ///< a posteriori (or a priori at zero redundancy)
-  /// The surveyed point's 1σ ellipses in the marker frame (x–y and x–z), scaled as `region`:
-  /// the plan and side views of the HTML report.
-  stats::Ellipse2D plan_marker;
-  stats::Ellipse2D side_marker;
-};
-
-/// One step of iterative data snooping: observation `observation` had the largest |w| and went.
-struct SnoopingStep {
-  std::size_t observation = 0;
-  double w = 0.0;
-  double critical = 0.0;
-};
-
-/// A row the screening set aside before the adjustment (Eq. M26a) and that the adjustment did not
-/// take back: tested as an observation the solution did not use.
-struct SetAsideRow {
-  std::size_t observation = 0;
-  double w = 0.0;  ///< v / sqrt(σ² + a Q aᵀ), in the sense of Result::tests (adjusted − observed)
-  double estimate = 0.0;     ///< observed minus what the adjustment gives [m or rad]
-  double estimate_sd = 0.0;  ///< sqrt(σ² + a Q aᵀ), σ0 = 1
-  double critical = 0.0;     ///< the single test's critical value it exceeds
-};
+using estimate::SetAsideRow;
+using estimate::SnoopingStep;
+using lever::SensorResult;
 
 struct Result {
   Survey survey;
@@ -81,7 +46,7 @@ struct Result {
   /// The observations most likely to hold a blunder, most likely first (Eq. M51): what snooping
   /// removed, in its order, then what the final tests still flag, by |w|.
   std::vector<stats::Suspect> suspects;
-  stats::RobustSummary robust;  ///< filled for huber and danish
+  estimate::RobustSummary robust;  ///< filled for huber and danish
   std::vector<stats::VarianceComponent> variance_components;
   std::vector<SensorResult> sensors;
   std::vector<Finding> findings;  ///< what the tests cannot see, model errors, snooping's stops
@@ -98,9 +63,10 @@ struct Result {
   [[nodiscard]] double variance_factor() const { return sigma0 ? *sigma0 * *sigma0 : 1.0; }
   /// An observation of the final solution fails its test (what snooping removed does not count).
   [[nodiscard]] bool any_outlier() const;
-  /// FORMAT.md's exit code: 0 done and the final solution passes its tests (also after snooping
-  /// removed observations, or set aside gross errors under `estimator: snooping`), 1 done but a
-  /// test still fails or rows were set aside under another estimator, 3 no usable solution.
+  /// FORMAT.md's exit code (core/exit_code.hpp): kExitOk when done and the final solution passes
+  /// its tests (also after snooping removed observations, or set aside gross errors under
+  /// `estimator: snooping`), kExitTestFailed when a test still fails or rows were set aside under
+  /// another estimator, kExitNoSolution without a usable solution.
   [[nodiscard]] int exit_code() const;
 };
 

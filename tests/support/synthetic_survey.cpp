@@ -8,11 +8,29 @@
 
 namespace leverarm::test {
 
+namespace {
+
+// level_R_marker = F · Ry(θ) · Rx(φ) (docs/method.md Eq. M3), written out element by element
+// here rather than taken from core/frames.hpp, whose rotation the surveys made from it check.
+Eigen::Matrix3d truth_level_R_marker(MarkerFrame frame, double roll_rad, double pitch_rad) {
+  double const cr = std::cos(roll_rad), sr = std::sin(roll_rad);
+  double const cp = std::cos(pitch_rad), sp = std::sin(pitch_rad);
+  Eigen::Matrix3d Rx, Ry;
+  Rx << 1.0, 0.0, 0.0, 0.0, cr, -sr, 0.0, sr, cr;
+  Ry << cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp;
+  // F turns level forward-left-up into the computation frame (x forward, y right, z down).
+  double const flip = frame == MarkerFrame::FRD ? 1.0 : -1.0;
+  Eigen::Matrix3d const F = Eigen::Vector3d(1.0, flip, flip).asDiagonal();
+  return F * Ry * Rx;
+}
+
+}  // namespace
+
 Eigen::Vector3d exact_polar(MarkerFrame frame, double roll_rad, double pitch_rad,
                             Eigen::Vector3d const& station, double orientation_rad,
                             Eigen::Vector3d const& point) {
-  // Written out independently of model/: spherical coordinates of the level vector.
-  Eigen::Vector3d const d = level_R_marker(frame, roll_rad, pitch_rad) * (point - station);
+  // Written out independently of model/ and core/frames: spherical coordinates of the level vector.
+  Eigen::Vector3d const d = truth_level_R_marker(frame, roll_rad, pitch_rad) * (point - station);
   double const distance = d.norm();
   double const direction = wrap_two_pi(std::atan2(d.y(), d.x()) + orientation_rad);
   double const zenith = std::acos(-d.z() / distance);

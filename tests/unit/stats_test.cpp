@@ -131,10 +131,10 @@ TEST(ObservationTests, ExcludedObservationKeepsItsW) {
 }
 
 TEST(Robust, FactorsAreTheDocumentedFunctions) {
-  EXPECT_EQ(stats::robust_factor(Estimator::huber, 1.0, 1.5), 1.0);
-  EXPECT_DOUBLE_EQ(stats::robust_factor(Estimator::huber, -3.0, 1.5), 0.5);
-  EXPECT_EQ(stats::robust_factor(Estimator::danish, 2.0, 2.0), 1.0);
-  EXPECT_DOUBLE_EQ(stats::robust_factor(Estimator::danish, 4.0, 2.0), std::exp(-3.0));
+  EXPECT_EQ(estimate::robust_factor(estimate::Loss::huber, 1.0, 1.5), 1.0);
+  EXPECT_DOUBLE_EQ(estimate::robust_factor(estimate::Loss::huber, -3.0, 1.5), 0.5);
+  EXPECT_EQ(estimate::robust_factor(estimate::Loss::danish, 2.0, 2.0), 1.0);
+  EXPECT_DOUBLE_EQ(estimate::robust_factor(estimate::Loss::danish, 4.0, 2.0), std::exp(-3.0));
 }
 
 }  // namespace

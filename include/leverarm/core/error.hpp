@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The three tiers of failure (docs/method.md, "Outcomes"):
+/// The three tiers of failure (FORMAT.md's exit codes, core/exit_code.hpp):
 ///  - bad input throws `InputError` (or `Error`) naming the file, line and column and the fix;
 ///  - numerical outcomes (no convergence, undetermined geometry) are data in `solve::Summary`;
 ///  - broken internal contracts hit `LEVERARM_ASSERT`, which throws `InternalError`.

@@ -1,9 +1,8 @@
 #pragma once
 /// @file
-/// What the adjustment found about the survey and the model, as data (issue 7, "results as
-/// data"): a kind, what it concerns (a station, a point, the tilt, observations by index) and its
-/// numbers. The library never words them; report/findings.hpp does, for the text report, the JSON
-/// and the HTML page alike.
+/// What the adjustment found about the survey and the model, as data: a kind, what it concerns (a
+/// station, a point, the tilt, observations by index) and its numbers. The library never words
+/// them; report/findings.hpp does, for the text report, the JSON and the HTML page alike.
 
 #include <optional>
 #include <string>

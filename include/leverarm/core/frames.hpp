@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Frames and rotations (docs/method.md §2, Eqs. M1–M4). Names follow `a_R_b`: v_a = a_R_b · v_b.
+/// Frames and rotations (docs/method.md Eqs. M1–M4). Names follow `a_R_b`: v_a = a_R_b · v_b.
 ///  - `marker`: the project file's frame of the reference coordinates, FRD or FLU;
 ///  - `level`:  x, y horizontal, z down along the plumb line; x is the horizontal projection of the
 ///              marker x axis. All observation equations are written in it;

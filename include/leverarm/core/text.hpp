@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Text that came from a user's file, made safe to show: UTF-8 checked, control characters
-/// escaped, long names cut (issue 8: a name can never fake a report line or flood a terminal).
+/// escaped, long names cut, so that a name can never fake a report line or flood a terminal.
 
 #include <cstddef>
 #include <optional>

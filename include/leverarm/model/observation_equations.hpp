@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Observation equations of a levelled total station (docs/method.md §2, Eqs. M5–M7b) as
+/// Observation equations of a levelled total station (docs/method.md Eqs. M5–M7b) as
 /// functions of the level-frame vector d = level_R_marker · (p_marker − s_marker) from the
 /// instrument's centre to the target (Eq. M4). Each returns the value and its gradient J_value_d
 /// (row, 1/m or rad/m); the chain rule to points, stations and tilt is in network.cpp (Eq. M11).

@@ -1,9 +1,8 @@
 #pragma once
 /// @file
-/// Quality beyond the single-observation tests (docs/method.md §8–§10): confidence regions of a
-/// 3D point (Eqs. M42–M44), robust M-estimation by iteratively reweighted least squares (Huber,
-/// Danish; Eqs. M40–M41) and variance component estimation per observation group (Förstner's
-/// iterative estimator; Eqs. M45–M47).
+/// Quality beyond the single-observation tests: confidence regions of a 3D point (Eqs. M42–M44)
+/// and variance component estimation per observation group (Förstner's iterative estimator;
+/// Eqs. M45–M47). Robust estimation is estimate/robust.hpp's.
 
 #include <Eigen/Core>
 #include <optional>
@@ -45,34 +44,6 @@ struct ConfidenceRegion {
 /// coordinates and tilt as their own. Observations with factor 0 are left out.
 [[nodiscard]] std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups(
     model::Network const& network, Eigen::VectorXd const& factor);
-
-/// Robust weight factor of a standardized residual ū = v / (σ·sqrt(r)) (Eqs. M40, M41).
-[[nodiscard]] double robust_factor(Estimator estimator, double standardized, double k);
-
-struct RobustStep {
-  int iteration = 0;
-  double max_factor_change = 0.0;
-};
-struct RobustSummary {
-  bool used = false;
-  Estimator estimator = Estimator::lsq;
-  double k = 0.0;
-  /// Robust σ0 per observation group (1.4826 · median |ū|) at the last iteration (Eq. M40'').
-  std::vector<std::pair<std::string, double>> scales;
-  /// ū_i / s_g at the last iteration: what each weight factor was computed from.
-  Eigen::VectorXd normalized;
-  int iterations = 0;
-  bool converged = false;
-  std::vector<RobustStep> steps;
-  std::string message;
-};
-
-/// IRLS from `start` (a converged least-squares adjustment): re-adjusts with robust weight factors
-/// until the factors change by less than 1e-6 (Eq. M40'). `factor0` are the fixed factors (0 for
-/// excluded observations). Returns the final adjustment.
-[[nodiscard]] solve::Adjustment robust_adjust(model::Network const& network, solve::Adjustment const& start,
-                                              solve::SolveOptions const& options, Estimator estimator,
-                                              double k, RobustSummary& summary);
 
 /// One observation group's variance factor.
 struct VarianceComponent {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Statistical testing of an adjustment (docs/method.md §7, Eqs. M27–M36): the global test of the
+/// Statistical testing of an adjustment (docs/method.md Eqs. M27–M36): the global test of the
 /// variance factor, redundancy numbers, Baarda's w-test, Pope's τ-test and internal reliability
 /// (minimal detectable bias). Pure functions of a `solve::Adjustment`; quantiles from Boost.Math.
 
@@ -51,11 +51,13 @@ enum class Control { controlled, poorly_controlled, uncontrolled, excluded };
 
 /// The tests of one observation (Eqs. M29–M34).
 struct ObservationTest {
-  double redundancy = 0.0;    ///< r_i = 1 − p_i·a_i Qxx a_iᵀ, in [0, 1]
-  double qvv = 0.0;           ///< cofactor of the residual, σ_i² r_i [m² or rad²]
+  /// r_i = 1 − p_i·a_i Qxx a_iᵀ, in [0, 1], with the weight p_i = f_i / σ_i² (f_i the weight
+  /// factor: 1, or a robust estimator's; Eq. M30)
+  double redundancy = 0.0;
+  double qvv = 0.0;           ///< cofactor of the residual, r_i / p_i [m² or rad²]
   std::optional<double> w;    ///< Baarda: v_i / sqrt(qvv_i) (σ0 = 1 a priori)
   std::optional<double> tau;  ///< Pope: v_i / (σ̂0 sqrt(qvv_i))
-  std::optional<double> mdb;  ///< ∇_i = δ0 σ_i / sqrt(r_i) [m or rad]
+  std::optional<double> mdb;  ///< ∇_i = δ0 / sqrt(p_i r_i) [m or rad]; δ0 σ_i / sqrt(r_i) at f_i = 1
   bool outlier = false;       ///< |w| > w_critical
   Control control = Control::controlled;
 };
