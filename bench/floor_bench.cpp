@@ -3,7 +3,7 @@
 // reweightings, the tests' and the diagnosis' cofactors), written for its 7 unknowns in
 // fixed-size arithmetic with no general machinery, no allocation, no findings and no result.
 // It is not a second solver (it checks nothing and nothing uses it): it measures how far below
-// the job's cost the arithmetic lies (docs/performance.md, "ninth session").
+// the job's cost the arithmetic lies (docs/performance.md, "The seed paper's arithmetic floor").
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Cholesky>

@@ -36,7 +36,8 @@ void BM_SeedPaperSolveInProcess(benchmark::State& state) {
 }
 BENCHMARK(BM_SeedPaperSolveInProcess)->Unit(benchmark::kMicrosecond);
 
-// The synthetic networks of issue 7, (S, F, U, k, m, L): the adjustment alone and the whole job.
+// The synthetic networks 0, 1 and 2 of docs/performance.md, (S, F, U, k, m, L): the adjustment
+// alone and the whole job.
 test::NetworkSize network_size(std::int64_t which) {
   switch (which) {
     case 0:
@@ -163,7 +164,7 @@ void BM_Linearize(benchmark::State& state) {
 }
 BENCHMARK(BM_Linearize)->Unit(benchmark::kMicrosecond);
 
-// Monte Carlo trials of the seed paper's geometry on one thread (issue 11: 20 000 per second);
+// Monte Carlo trials of the seed paper's geometry on one thread (the target: 20 000 a second);
 // the truth's plan is made once per run, as `simulate` does. Reported as trials per second.
 void BM_SimulateSeedPaper(benchmark::State& state) {
   Survey const survey =
