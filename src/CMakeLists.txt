@@ -92,7 +92,18 @@ target_link_libraries(leverarm_io
 
 # leverarm::report: human-readable reports.
 add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xml.cpp report/html_report.cpp
-  report/result_json.cpp report/text_report.cpp)
+  report/result_json.cpp report/text_report.cpp
+  report/export/applanix.cpp
+  report/export/imar.cpp
+  report/export/microstrain.cpp
+  report/export/novatel.cpp
+  report/export/own_formats.cpp
+  report/export/ros.cpp
+  report/export/sbg.cpp
+  report/export/septentrio.cpp
+  report/export/ublox.cpp
+  report/export/vectornav.cpp
+  report/export/writer.cpp)
 add_library(leverarm::report ALIAS leverarm_report)
 target_link_libraries(leverarm_report
   PUBLIC leverarm::core

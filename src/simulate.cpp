@@ -1,3 +1,8 @@
+/// @file
+/// Monte Carlo (simulate.hpp, docs/method.md Eq. M55): the true geometry and what its trials
+/// share, the trials on a pool of threads, each with its own random stream, and their summary in
+/// trial order.
+
 #include "leverarm/simulate.hpp"
 
 #include <fmt/format.h>
@@ -111,19 +116,9 @@ class Trials {
 
   Trial run(int index) {
     TrialRandom rng{splitmix64(options_.seed ^ splitmix64(static_cast<std::uint64_t>(index)))};
-    std::normal_distribution<double> normal;
-    auto const n = truth_.values.size();
-    for (Eigen::Index i = 0; i < n; ++i)
-      network_.set_value(static_cast<std::size_t>(i), truth_.values[i] + truth_.sigma[i] * normal(rng));
     Trial t;
-    if (options_.blunder_mdb && !truth_.blunder_candidates.empty()) {
-      std::uniform_int_distribution<std::size_t> pick(0, truth_.blunder_candidates.size() - 1);
-      std::size_t const k = pick(rng);
-      double const sign = std::bernoulli_distribution(0.5)(rng) ? 1.0 : -1.0;
-      std::size_t const i = truth_.blunder_candidates[k];
-      network_.set_value(i, network_.observations()[i].value + sign * *options_.blunder_mdb * truth_.mdb[k]);
-      t.blundered = i;
-    }
+    draw_observations(rng);
+    if (options_.blunder_mdb && !truth_.blunder_candidates.empty()) t.blundered = draw_blunder(rng);
     // From the truth: the minimum is the one a solve reaches from its closed-form start, in fewer steps.
     solve::Adjustment const adj =
         solve::adjust(network_, truth_.x, truth_.solve_options, {}, truth_.structure);
@@ -131,6 +126,33 @@ class Trials {
     t.usable = true;
     std::optional<double> const s0 = stats::sigma0_posterior(adj.vtpv, adj.dof);
     t.sigma0 = s0.value_or(1.0);
+    score_sensors(adj, t);
+    if (t.blundered) test_blunder(adj, t);
+    return t;
+  }
+
+ private:
+  // Every observation: its true value plus normal noise of its σ, in row order.
+  void draw_observations(TrialRandom& rng) {
+    std::normal_distribution<double> normal;
+    auto const n = truth_.values.size();
+    for (Eigen::Index i = 0; i < n; ++i)
+      network_.set_value(static_cast<std::size_t>(i), truth_.values[i] + truth_.sigma[i] * normal(rng));
+  }
+
+  // One blunder (Eq. M55'): a controlled observation drawn at random, then a random sign; returns
+  // the observation.
+  std::size_t draw_blunder(TrialRandom& rng) {
+    std::uniform_int_distribution<std::size_t> pick(0, truth_.blunder_candidates.size() - 1);
+    std::size_t const k = pick(rng);
+    double const sign = std::bernoulli_distribution(0.5)(rng) ? 1.0 : -1.0;
+    std::size_t const i = truth_.blunder_candidates[k];
+    network_.set_value(i, network_.observations()[i].value + sign * *options_.blunder_mdb * truth_.mdb[k]);
+    return i;
+  }
+
+  // Per sensor: its point's error and whether the reported ellipsoid holds the truth.
+  void score_sensors(solve::Adjustment const& adj, Trial& t) const {
     for (std::size_t k = 0; k < truth_.sensor_block.size(); ++k) {
       if (!truth_.sensor_block[k]) {  // a fixed marker: known exactly
         t.error_imu_m.emplace_back(Eigen::Vector3d::Zero());
@@ -146,23 +168,22 @@ class Trials {
       t.error_imu_m.emplace_back(truth_.imu_R_marker * e_marker);
       t.covered.push_back(q <= truth_.scale2);
     }
-    if (t.blundered) {
-      // The w-tests as `solve` computes them (Eq. M31), at this trial's solution.
-      std::vector<stats::ObservationTest> const tests = stats::test_observations(adj, truth_.testing);
-      std::size_t const i = *t.blundered;
-      double largest = 0.0;
-      for (auto const& test : tests) {
-        if (test.w && test.control != stats::Control::excluded)
-          largest = std::max(largest, std::abs(*test.w));
-      }
-      double const wi = tests[i].w ? std::abs(*tests[i].w) : 0.0;
-      t.detected = wi > truth_.critical;
-      t.identified = t.detected && wi >= largest;
-    }
-    return t;
   }
 
- private:
+  // The w-tests as `solve` computes them (Eq. M31), at this trial's solution: did they find the
+  // blundered observation, and was its |w| the largest?
+  void test_blunder(solve::Adjustment const& adj, Trial& t) const {
+    std::vector<stats::ObservationTest> const tests = stats::test_observations(adj, truth_.testing);
+    std::size_t const i = *t.blundered;
+    double largest = 0.0;
+    for (auto const& test : tests) {
+      if (test.w && test.control != stats::Control::excluded) largest = std::max(largest, std::abs(*test.w));
+    }
+    double const wi = tests[i].w ? std::abs(*tests[i].w) : 0.0;
+    t.detected = wi > truth_.critical;
+    t.identified = t.detected && wi >= largest;
+  }
+
   model::Network network_;
   Truth const& truth_;
   SimulateOptions const& options_;
@@ -191,38 +212,46 @@ Sigma0Histogram sigma0_histogram(std::vector<double> const& sorted, Eigen::Index
   return h;
 }
 
-}  // namespace
-
-SimulationResult simulate(Survey survey, SimulateOptions const& options) {
+// Refuses options out of range.
+void check_options(SimulateOptions const& options) {
   if (options.trials < 1)
     throw Error(fmt::format("simulate: --trials {} is not a positive count", options.trials));
   if (options.blunder_mdb && !(*options.blunder_mdb > 0.0 && std::isfinite(*options.blunder_mdb)))
     throw Error(fmt::format("simulate: --blunder {} is not a positive number of MDBs", *options.blunder_mdb));
+}
+
+// The survey of the true geometry: the file's plan, or, when it holds observations, the plan of
+// its adjusted geometry.
+Survey true_geometry(Survey const& survey) {
   bool planned = false;
   for (Setup const& st : survey.stations) {
     for (Pointing const& p : st.pointings) planned = planned || !p.measured_anything();
   }
-  survey.options.estimator = Estimator::lsq;  // the reported ellipsoids are least squares'
-  Survey truth_survey = survey;
-  if (!planned) {
-    Result const solved = solve_survey(survey);
-    if (!solved.usable())
-      throw Error(survey.source +
-                  ": simulate: the survey has no usable solution to simulate around (solve it first)");
-    truth_survey = plan_of_adjusted(survey, solved);
-  }
-  SimulationResult out;
-  out.truth = plan_survey(truth_survey);
-  if (!out.truth.usable())
+  if (planned) return survey;
+  Result const solved = solve_survey(survey);
+  if (!solved.usable())
     throw Error(survey.source +
-                ": simulate: the planned geometry leaves something undetermined (see `leverarm plan`)");
-  model::Network const& net = out.truth.network;
-  solve::Adjustment const& exact = out.truth.adjustment;
-  std::size_t const sensors = out.truth.sensors.size();
-  out.trials = options.trials;
-  out.seed = options.seed;
-  out.level = survey.options.confidence;
+                ": simulate: the survey has no usable solution to simulate around (solve it first)");
+  return plan_of_adjusted(survey, solved);
+}
 
+// The controlled observations a blunder may fall on, with their MDBs (Eq. M55').
+void add_blunder_candidates(Result const& plan, std::string const& source, Truth& truth) {
+  for (std::size_t i = 0; i < plan.tests.size(); ++i) {
+    auto const& t = plan.tests[i];
+    if (t.mdb && t.control != stats::Control::excluded) {
+      truth.blunder_candidates.push_back(i);
+      truth.mdb.push_back(*t.mdb);
+    }
+  }
+  if (truth.blunder_candidates.empty())
+    throw Error(source + ": simulate: --blunder needs a controlled observation, and the plan has none");
+}
+
+// What every trial shares, from the plan of the true geometry.
+Truth truth_of(Result const& plan, Survey const& survey, SimulateOptions const& options) {
+  model::Network const& net = plan.network;
+  solve::Adjustment const& exact = plan.adjustment;
   Truth truth;
   truth.x = exact.x;
   truth.sigma = exact.sigma;
@@ -233,129 +262,161 @@ SimulationResult simulate(Survey survey, SimulateOptions const& options) {
   truth.solve_options.max_iterations = survey.options.max_iterations;
   truth.solve_options.convergence_m = survey.options.convergence_m;
   truth.solve_options.covariance_at_last_iterate = true;  // a coverage count cannot see 1e-7 of Q
-  truth.imu_R_marker = out.truth.imu_R_marker;
-  for (SensorResult const& s : out.truth.sensors) {
+  truth.imu_R_marker = plan.imu_R_marker;
+  for (SensorResult const& s : plan.sensors) {
     truth.sensor_point.push_back(s.point);
     truth.sensor_block.push_back(net.points()[s.point].parameter_block);
   }
-  double const scale = stats::confidence_region(Eigen::Matrix3d::Identity(), out.level,
+  double const scale = stats::confidence_region(Eigen::Matrix3d::Identity(), survey.options.confidence,
                                                 exact.dof > 0 ? std::optional(exact.dof) : std::nullopt)
                            .scale;
   truth.scale2 = scale * scale;
-  stats::TestingOptions const testing{survey.options.alpha_global, survey.options.alpha,
-                                      survey.options.power};
-  truth.testing = testing;
-  truth.critical = stats::w_critical(testing.alpha);
-  if (options.blunder_mdb) {
-    for (std::size_t i = 0; i < out.truth.tests.size(); ++i) {
-      auto const& t = out.truth.tests[i];
-      if (t.mdb && t.control != stats::Control::excluded) {
-        truth.blunder_candidates.push_back(i);
-        truth.mdb.push_back(*t.mdb);
-      }
-    }
-    if (truth.blunder_candidates.empty())
-      throw Error(survey.source +
-                  ": simulate: --blunder needs a controlled observation, and the plan has none");
-  }
+  truth.testing = {survey.options.alpha_global, survey.options.alpha, survey.options.power};
+  truth.critical = stats::w_critical(truth.testing.alpha);
+  if (options.blunder_mdb) add_blunder_candidates(plan, survey.source, truth);
+  return truth;
+}
 
+// Every trial, on `options.threads` workers (0: all cores), each with its own copy of the model;
+// trial i's noise depends on the seed and i only.
+std::vector<Trial> run_trials(model::Network const& net, Truth const& truth, SimulateOptions const& options) {
   std::vector<Trial> trials(static_cast<std::size_t>(options.trials));
   int const threads = std::max(
       1, options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()));
-  {
-    std::atomic<int> done{0};
-    std::vector<std::thread> pool;
-    int const workers = std::min(threads, options.trials);
-    int const every = std::max(1, options.trials / 200);  // progress at every half percent
-    pool.reserve(static_cast<std::size_t>(workers));
-    for (int w = 0; w < workers; ++w) {
-      pool.emplace_back([&, w] {
-        // An exception must not leave a worker thread (std::terminate): a trial that throws
-        // counts as not usable, which `usable` reports.
-        try {
-          Trials engine(net, truth, options);
-          for (int i = w; i < options.trials; i += workers) {
-            try {
-              trials[static_cast<std::size_t>(i)] = engine.run(i);
-            } catch (std::exception const&) {
-              trials[static_cast<std::size_t>(i)] = Trial{};
-            }
-            int const d = ++done;
-            if (w == 0 && options.progress && (d % every == 0 || d == options.trials)) options.progress(d);
+  std::atomic<int> done{0};
+  std::vector<std::thread> pool;
+  int const workers = std::min(threads, options.trials);
+  int const every = std::max(1, options.trials / 200);  // progress at every half percent
+  pool.reserve(static_cast<std::size_t>(workers));
+  for (int w = 0; w < workers; ++w) {
+    pool.emplace_back([&, w] {
+      // An exception must not leave a worker thread (std::terminate): a trial that throws
+      // counts as not usable, which `usable` reports.
+      try {
+        Trials engine(net, truth, options);
+        for (int i = w; i < options.trials; i += workers) {
+          try {
+            trials[static_cast<std::size_t>(i)] = engine.run(i);
+          } catch (std::exception const&) {
+            trials[static_cast<std::size_t>(i)] = Trial{};
           }
-        } catch (std::exception const&) {
+          int const d = ++done;
+          if (w == 0 && options.progress && (d % every == 0 || d == options.trials)) options.progress(d);
         }
-      });
-    }
-    for (auto& th : pool) th.join();
-    if (options.progress) options.progress(options.trials);
+      } catch (std::exception const&) {
+      }
+    });
   }
+  for (auto& th : pool) th.join();
+  if (options.progress) options.progress(options.trials);
+  return trials;
+}
 
-  // Aggregated in trial order: the same numbers for any thread count.
-  std::vector<double> s0;
-  out.sensors.resize(sensors);
-  std::vector<Eigen::Vector3d> sum(sensors, Eigen::Vector3d::Zero()), sum2(sensors, Eigen::Vector3d::Zero());
-  std::vector<int> covered(sensors, 0);
-  BlunderSimulation blunder;
-  std::map<std::string, std::pair<int, int>> by_kind;
-  int detected = 0, identified = 0;
+// The usable trials' sums, in trial order: the same numbers for any thread count.
+struct Tally {
+  int usable = 0;
+  std::vector<double> s0;  // σ̂0 per usable trial
+  std::vector<Eigen::Vector3d> sum, sum2;
+  std::vector<int> covered;
+  int blundered = 0, detected = 0, identified = 0;
+  std::map<std::string, std::pair<int, int>> by_kind;  // kind → trials, detections
+};
+
+Tally tally(std::vector<Trial> const& trials, model::Network const& net, std::size_t sensors) {
+  Tally s;
+  s.sum.assign(sensors, Eigen::Vector3d::Zero());
+  s.sum2.assign(sensors, Eigen::Vector3d::Zero());
+  s.covered.assign(sensors, 0);
   for (Trial const& t : trials) {
     if (!t.usable) continue;
-    ++out.usable;
-    s0.push_back(t.sigma0);
+    ++s.usable;
+    s.s0.push_back(t.sigma0);
     for (std::size_t k = 0; k < sensors; ++k) {
       Eigen::Vector3d const& e = t.error_imu_m[k];
-      sum[k] += e;
-      sum2[k] += e.cwiseProduct(e);
-      covered[k] += t.covered[k] ? 1 : 0;
+      s.sum[k] += e;
+      s.sum2[k] += e.cwiseProduct(e);
+      s.covered[k] += t.covered[k] ? 1 : 0;
     }
     if (t.blundered) {
-      ++blunder.trials;
-      detected += t.detected ? 1 : 0;
-      identified += t.identified ? 1 : 0;
-      auto& [count, found] = by_kind[model::name(net.observations()[*t.blundered].kind)];
+      ++s.blundered;
+      s.detected += t.detected ? 1 : 0;
+      s.identified += t.identified ? 1 : 0;
+      auto& [count, found] = s.by_kind[model::name(net.observations()[*t.blundered].kind)];
       ++count;
       found += t.detected ? 1 : 0;
     }
   }
-  double const n = std::max(1, out.usable);
-  for (std::size_t k = 0; k < sensors; ++k) {
-    SensorSimulation& s = out.sensors[k];
-    s.name = out.truth.sensors[k].name;
-    s.truth_imu_m = out.truth.sensors[k].lever_arm_imu_m;
-    s.coverage = covered[k] / n;
-    s.bias_imu_m = sum[k] / n;
+  return s;
+}
+
+// Per sensor: coverage, bias and empirical sd over the usable trials, beside the truth's.
+std::vector<SensorSimulation> sensor_summaries(Tally const& tally, Result const& plan) {
+  std::vector<SensorSimulation> out(plan.sensors.size());
+  double const n = std::max(1, tally.usable);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    SensorSimulation& s = out[k];
+    s.name = plan.sensors[k].name;
+    s.truth_imu_m = plan.sensors[k].lever_arm_imu_m;
+    s.coverage = tally.covered[k] / n;
+    s.bias_imu_m = tally.sum[k] / n;
     Eigen::Vector3d const var =
-        (sum2[k] / n - s.bias_imu_m.cwiseProduct(s.bias_imu_m)) * (n / std::max(1.0, n - 1.0));
+        (tally.sum2[k] / n - s.bias_imu_m.cwiseProduct(s.bias_imu_m)) * (n / std::max(1.0, n - 1.0));
     s.sd_empirical_imu_m = var.cwiseMax(0.0).cwiseSqrt();
-    s.sd_predicted_imu_m = out.truth.sensors[k].cov_apriori_imu.diagonal().cwiseSqrt();
+    s.sd_predicted_imu_m = plan.sensors[k].cov_apriori_imu.diagonal().cwiseSqrt();
   }
-  if (options.blunder_mdb) {
-    blunder.size_mdb = *options.blunder_mdb;
-    double const m = std::max(1, blunder.trials);
-    blunder.detected = detected / m;
-    blunder.identified = identified / m;
-    // Eq. M55': w ~ N(K·δ0, 1) under a blunder of K MDBs; it is found when |w| > k.
-    double const shift = *options.blunder_mdb * stats::noncentrality(testing.alpha, testing.power);
-    stats::Normal const standard;
-    blunder.planned_power = boost::math::cdf(standard, shift - truth.critical) +
-                            boost::math::cdf(standard, -shift - truth.critical);
-    for (auto const& [kind, counts] : by_kind)
-      blunder.by_kind.emplace_back(kind, counts.first, counts.second);
-    out.blunder = blunder;
-  }
-  std::sort(s0.begin(), s0.end());
-  auto quantile = [&](double q) {
-    if (s0.empty()) return 0.0;
-    double const at = q * static_cast<double>(s0.size() - 1);
-    auto const lo = static_cast<std::size_t>(std::floor(at));
-    std::size_t const hi = std::min(lo + 1, s0.size() - 1);
-    return s0[lo] + (at - static_cast<double>(lo)) * (s0[hi] - s0[lo]);
-  };
-  out.sigma0_q05 = quantile(0.05);
-  out.sigma0_q50 = quantile(0.50);
-  out.sigma0_q95 = quantile(0.95);
-  out.sigma0_histogram = sigma0_histogram(s0, exact.dof);
+  return out;
+}
+
+// How often a blunder of `size_mdb` MDBs was found, beside the power the plan predicts.
+BlunderSimulation blunder_summary(Tally const& tally, Truth const& truth, double size_mdb) {
+  BlunderSimulation blunder;
+  blunder.trials = tally.blundered;
+  blunder.size_mdb = size_mdb;
+  double const m = std::max(1, blunder.trials);
+  blunder.detected = tally.detected / m;
+  blunder.identified = tally.identified / m;
+  // Eq. M55': w ~ N(K·δ0, 1) under a blunder of K MDBs; it is found when |w| > k.
+  double const shift = size_mdb * stats::noncentrality(truth.testing.alpha, truth.testing.power);
+  stats::Normal const standard;
+  blunder.planned_power = boost::math::cdf(standard, shift - truth.critical) +
+                          boost::math::cdf(standard, -shift - truth.critical);
+  for (auto const& [kind, counts] : tally.by_kind)
+    blunder.by_kind.emplace_back(kind, counts.first, counts.second);
+  return blunder;
+}
+
+// The q-quantile of sorted values, linear between neighbours; 0 when there are none.
+double quantile(std::vector<double> const& sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  double const at = q * static_cast<double>(sorted.size() - 1);
+  auto const lo = static_cast<std::size_t>(std::floor(at));
+  std::size_t const hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (at - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+}  // namespace
+
+SimulationResult simulate(Survey survey, SimulateOptions const& options) {
+  check_options(options);
+  survey.options.estimator = Estimator::lsq;  // the reported ellipsoids are least squares'
+  SimulationResult out;
+  out.truth = plan_survey(true_geometry(survey));
+  if (!out.truth.usable())
+    throw Error(survey.source +
+                ": simulate: the planned geometry leaves something undetermined (see `leverarm plan`)");
+  out.trials = options.trials;
+  out.seed = options.seed;
+  out.level = survey.options.confidence;
+  Truth const truth = truth_of(out.truth, survey, options);
+  Tally t = tally(run_trials(out.truth.network, truth, options), out.truth.network, out.truth.sensors.size());
+  out.usable = t.usable;
+  out.sensors = sensor_summaries(t, out.truth);
+  if (options.blunder_mdb) out.blunder = blunder_summary(t, truth, *options.blunder_mdb);
+  std::sort(t.s0.begin(), t.s0.end());
+  out.sigma0_q05 = quantile(t.s0, 0.05);
+  out.sigma0_q50 = quantile(t.s0, 0.50);
+  out.sigma0_q95 = quantile(t.s0, 0.95);
+  out.sigma0_histogram = sigma0_histogram(t.s0, out.truth.adjustment.dof);
   return out;
 }
 

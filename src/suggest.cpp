@@ -1,3 +1,8 @@
+/// @file
+/// Station suggestions (suggest.hpp, docs/method.md Eq. M56): the points each candidate sees, its
+/// plan, the ranking, and the gains of a second station, a second face and one more marker, the
+/// last through the rank-k update of Eq. M56a.
+
 #include "leverarm/suggest.hpp"
 
 #include <fmt/format.h>
@@ -50,13 +55,101 @@ PlannedQuality planned(Survey survey, std::vector<Setup> stations) {
   return quality_of(plan_survey(std::move(survey)));
 }
 
+// The rows of each hidden marker: its pointing's observation blocks in `net`.
+std::vector<std::vector<std::uint32_t>> rows_of_hidden(model::Network const& net,
+                                                       std::vector<std::string> const& hidden) {
+  std::vector<std::vector<std::uint32_t>> rows_of(hidden.size());
+  std::map<std::size_t, std::size_t> hidden_index;
+  for (std::size_t h = 0; h < hidden.size(); ++h) hidden_index[*net.find_point(hidden[h])] = h;
+  for (std::uint32_t k = 0; k < net.blocks().size(); ++k) {
+    auto const& o = net.observations()[net.blocks()[k].first_row];
+    if (!o.polar()) continue;
+    if (auto const it = hidden_index.find(o.point); it != hidden_index.end())
+      rows_of[it->second].push_back(k);
+  }
+  return rows_of;
+}
+
+// One marker's rows stacked (Eq. M56a): the parameter blocks T they touch, each block's first
+// column, their Jacobian A over those columns and their variances P⁻¹.
+struct StackedRows {
+  std::vector<std::uint32_t> touched;
+  std::vector<int> column;
+  Eigen::MatrixXd A;
+  Eigen::VectorXd variance;
+};
+
+StackedRows stack_rows(model::Network const& net, model::Linearization const& lin,
+                       std::vector<std::uint32_t> const& blocks_of_rows) {
+  auto const& blocks = net.parameter_blocks();
+  StackedRows s;
+  int rows = 0;
+  for (std::uint32_t k : blocks_of_rows) {
+    auto const& ob = net.blocks()[k];
+    rows += ob.rows;
+    for (int t = 0; t < ob.touched; ++t) {
+      std::uint32_t const b = ob.parameter_blocks[static_cast<std::size_t>(t)];
+      if (std::find(s.touched.begin(), s.touched.end(), b) == s.touched.end()) s.touched.push_back(b);
+    }
+  }
+  s.column.resize(s.touched.size());
+  int cols = 0;
+  for (std::size_t t = 0; t < s.touched.size(); ++t) {
+    s.column[t] = cols;
+    cols += blocks[s.touched[t]].dim;
+  }
+  s.A = Eigen::MatrixXd::Zero(rows, cols);
+  s.variance.resize(rows);
+  int r = 0;
+  for (std::uint32_t k : blocks_of_rows) {
+    auto const& ob = net.blocks()[k];
+    for (int t = 0; t < ob.touched; ++t) {
+      auto const at =
+          std::find(s.touched.begin(), s.touched.end(), ob.parameter_blocks[static_cast<std::size_t>(t)]);
+      s.A.block(r, s.column[static_cast<std::size_t>(at - s.touched.begin())], ob.rows, blocks[*at].dim) =
+          lin.J[k][static_cast<std::size_t>(t)];
+    }
+    s.variance.segment(r, ob.rows) = lin.sigma.segment(ob.first_row, ob.rows).array().square();
+    r += ob.rows;
+  }
+  return s;
+}
+
+// The worst a priori lever-arm sd of `base`'s sensors once the stacked rows join it (Eq. M56a).
+double worst_sd_after(Result const& base, std::vector<model::ParameterBlock> const& blocks,
+                      StackedRows const& s) {
+  solve::Covariance const& Q = *base.adjustment.covariance;
+  auto const cols = s.A.cols();
+  Eigen::MatrixXd C(cols, cols);
+  for (std::size_t a = 0; a < s.touched.size(); ++a)
+    for (std::size_t b = 0; b < s.touched.size(); ++b)
+      C.block(s.column[a], s.column[b], blocks[s.touched[a]].dim, blocks[s.touched[b]].dim) =
+          Q.block(s.touched[a], s.touched[b]);
+  Eigen::MatrixXd M = s.A * C * s.A.transpose();
+  M.diagonal() += s.variance;
+  Eigen::LDLT<Eigen::MatrixXd> const M_inv(M);
+  double worst = 0.0;
+  for (SensorResult const& sensor : base.sensors) {
+    auto const q = base.network.points()[sensor.point].parameter_block;
+    if (!q) continue;
+    Eigen::MatrixXd Qq(3, cols);
+    for (std::size_t t = 0; t < s.touched.size(); ++t)
+      Qq.middleCols(s.column[t], blocks[s.touched[t]].dim) = Q.block(*q, s.touched[t]);
+    Eigen::MatrixXd const B = Qq * s.A.transpose();
+    Eigen::Matrix3d const Q_after = Q.block(*q, *q) - B * M_inv.solve(B.transpose());
+    Eigen::Matrix3d const cov = base.imu_R_marker * Q_after * base.imu_R_marker.transpose();
+    worst = std::max(worst, std::sqrt(std::max(cov.diagonal().maxCoeff(), 0.0)));
+  }
+  return worst;
+}
+
 // Eq. M56a: the worst a priori lever-arm sd once each hidden marker's planned rows join the best
 // set-up, as a rank-k update of that set-up's plan `base`. With the rows' Jacobian A over the
 // parameter blocks T they touch and their weights P,
 //   Q' = Q − Q Aᵀ (P⁻¹ + A Q Aᵀ)⁻¹ A Q,
-// and a sensor's point q needs only Q(q, T): one pass over the markers, not one plan each
-// (2 000 hidden markers took 2.1 s as plans). Empty when the rows' model does not share the
-// plan's parameters (the caller then plans each marker).
+// and a sensor's point q needs only Q(q, T): one pass over the markers, not one plan each.
+// Empty when the rows' model does not share the plan's parameters (the caller then plans each
+// marker).
 std::vector<double> worst_sd_with_each(Result const& base, std::vector<std::string> const& hidden) {
   Survey with = base.survey;
   with.candidates.reset();
@@ -71,72 +164,124 @@ std::vector<double> worst_sd_with_each(Result const& base, std::vector<std::stri
                  [](auto const& a, auto const& b) { return a.offset == b.offset && a.dim == b.dim; });
   if (!same) return {};
   model::Linearization const lin = net.linearize(base.adjustment.x);
-  solve::Covariance const& Q = *base.adjustment.covariance;
-  // The rows of each hidden marker (its pointing's observation blocks).
-  std::vector<std::vector<std::uint32_t>> rows_of(hidden.size());
-  std::map<std::size_t, std::size_t> hidden_index;
-  for (std::size_t h = 0; h < hidden.size(); ++h) hidden_index[*net.find_point(hidden[h])] = h;
-  for (std::uint32_t k = 0; k < net.blocks().size(); ++k) {
-    auto const& o = net.observations()[net.blocks()[k].first_row];
-    if (!o.polar()) continue;
-    if (auto const it = hidden_index.find(o.point); it != hidden_index.end())
-      rows_of[it->second].push_back(k);
-  }
+  std::vector<std::vector<std::uint32_t>> const rows_of = rows_of_hidden(net, hidden);
   std::vector<double> worst(hidden.size(), 0.0);
-  for (std::size_t h = 0; h < hidden.size(); ++h) {
-    // T and the stacked A, P⁻¹.
-    std::vector<std::uint32_t> touched;
-    int rows = 0;
-    for (std::uint32_t k : rows_of[h]) {
-      auto const& ob = net.blocks()[k];
-      rows += ob.rows;
-      for (int t = 0; t < ob.touched; ++t) {
-        std::uint32_t const b = ob.parameter_blocks[static_cast<std::size_t>(t)];
-        if (std::find(touched.begin(), touched.end(), b) == touched.end()) touched.push_back(b);
-      }
-    }
-    std::vector<int> column(touched.size());
-    int cols = 0;
-    for (std::size_t t = 0; t < touched.size(); ++t) {
-      column[t] = cols;
-      cols += blocks[touched[t]].dim;
-    }
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, cols);
-    Eigen::VectorXd variance(rows);
-    int r = 0;
-    for (std::uint32_t k : rows_of[h]) {
-      auto const& ob = net.blocks()[k];
-      for (int t = 0; t < ob.touched; ++t) {
-        auto const at =
-            std::find(touched.begin(), touched.end(), ob.parameter_blocks[static_cast<std::size_t>(t)]);
-        A.block(r, column[static_cast<std::size_t>(at - touched.begin())], ob.rows, blocks[*at].dim) =
-            lin.J[k][static_cast<std::size_t>(t)];
-      }
-      variance.segment(r, ob.rows) = lin.sigma.segment(ob.first_row, ob.rows).array().square();
-      r += ob.rows;
-    }
-    Eigen::MatrixXd C(cols, cols);
-    for (std::size_t a = 0; a < touched.size(); ++a)
-      for (std::size_t b = 0; b < touched.size(); ++b)
-        C.block(column[a], column[b], blocks[touched[a]].dim, blocks[touched[b]].dim) =
-            Q.block(touched[a], touched[b]);
-    Eigen::MatrixXd M = A * C * A.transpose();
-    M.diagonal() += variance;
-    Eigen::LDLT<Eigen::MatrixXd> const M_inv(M);
-    for (SensorResult const& s : base.sensors) {
-      auto const q = base.network.points()[s.point].parameter_block;
-      if (!q) continue;
-      Eigen::MatrixXd Qq(3, cols);
-      for (std::size_t t = 0; t < touched.size(); ++t)
-        Qq.middleCols(column[t], blocks[touched[t]].dim) = Q.block(*q, touched[t]);
-      Eigen::MatrixXd const B = Qq * A.transpose();
-      Eigen::Matrix3d const Q_after = Q.block(*q, *q) - B * M_inv.solve(B.transpose());
-      Eigen::Matrix3d const cov = base.imu_R_marker * Q_after * base.imu_R_marker.transpose();
-      worst[h] = std::max(worst[h], std::sqrt(std::max(cov.diagonal().maxCoeff(), 0.0)));
-    }
-  }
+  for (std::size_t h = 0; h < hidden.size(); ++h)
+    worst[h] = worst_sd_after(base, blocks, stack_rows(net, lin, rows_of[h]));
   return worst;
 }
+
+// Refuses a survey that cannot be suggested for: no candidates, no instrument accuracy, or a
+// target without planned coordinates.
+void check_can_suggest(Survey const& survey) {
+  if (!survey.candidates)
+    throw Error(survey.source +
+                ": plan --suggest: the file has no `candidates` (a ring, a grid or "
+                "positions under `at`; docs/format.md)");
+  if (survey.instrument.empty())
+    throw InputError(survey.candidates->where,
+                     "candidates: planning a set-up needs the instrument's accuracy (`instrument`)");
+  for (Target const& t : survey.targets) {
+    if (!t.approx_m)
+      throw InputError(t.where, fmt::format("plan --suggest: target {} has no planned coordinates "
+                                            "(`{}: [x, y, z]` under targets)",
+                                            t.name, t.name));
+  }
+}
+
+// Each candidate alone, in the file's order: what it sees and its plan's quality. Returns the
+// candidates' set-ups, in the same order.
+std::vector<Setup> plan_candidates(Survey const& survey, Suggestion& out) {
+  std::unordered_set<std::string_view> marker_names;
+  for (Marker const& m : survey.markers) marker_names.insert(m.name);
+  std::vector<Setup> setups;
+  for (Candidate const& c : survey.candidates->positions) {
+    CandidateResult r;
+    r.name = c.name;
+    r.xyz_m = c.xyz_m;
+    for (std::string const& p : visible_points(survey, c)) {
+      (marker_names.count(p) > 0 ? r.markers_seen : r.targets_seen).push_back(p);
+    }
+    setups.push_back(candidate_setup(survey, c));
+    r.quality = planned(survey, {setups.back()});
+    out.candidates.push_back(std::move(r));
+  }
+  return setups;
+}
+
+// The usable candidates, best first (ties keep the file's order).
+std::vector<std::size_t> ranking(std::vector<CandidateResult> const& candidates) {
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (candidates[k].quality.usable) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return better(candidates[a].quality, candidates[b].quality);
+  });
+  return order;
+}
+
+// A second station: the other candidate that, beside the best, helps most.
+std::optional<Gain> second_station(Survey const& survey, std::vector<Setup> const& setups, std::size_t best) {
+  std::optional<Gain> second;
+  for (std::size_t k = 0; k < setups.size(); ++k) {
+    if (k == best) continue;
+    PlannedQuality const q = planned(survey, {setups[best], setups[k]});
+    if (!second || better(q, second->after)) second = Gain{"second station", setups[k].name, q};
+  }
+  return second;
+}
+
+// The hidden markers to plan whole beside the best set-up `b`: all of them when the update of
+// Eq. M56a does not apply, else the few within rounding of the smallest worst sd, for the
+// tie-breaking figures (the worst mdb_effect, the uncontrolled).
+std::vector<std::string> markers_to_plan(Survey const& survey, Setup const& b,
+                                         std::vector<std::string> const& hidden) {
+  std::vector<double> worst;
+  if (!hidden.empty()) {
+    Survey alone = survey;
+    alone.stations = {b};
+    alone.candidates.reset();
+    Result const base = plan_survey(std::move(alone));
+    if (base.usable()) worst = worst_sd_with_each(base, hidden);
+  }
+  if (worst.size() != hidden.size()) return hidden;
+  std::vector<std::string> tied;
+  if (hidden.empty()) return tied;
+  std::vector<std::size_t> order(hidden.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return worst[x] < worst[y]; });
+  // A tie: within the update's rounding of the smallest (it agrees with a whole plan to ~1e-12).
+  constexpr double kTie = 1e-9;
+  // At most this many tied markers are planned whole; ties beyond them keep the file's order.
+  constexpr std::size_t kMaxPlannedTies = 8;
+  for (std::size_t i = 0; i < order.size() && i < kMaxPlannedTies; ++i) {
+    if (worst[order[i]] > worst[order.front()] * (1.0 + kTie)) break;
+    tied.push_back(hidden[order[i]]);
+  }
+  return tied;
+}
+
+// One more marker: the one the best set-up `b` does not see that helps most, if it could be made
+// visible. Ranked by the worst sd after it (Eq. M56a, exact).
+std::optional<Gain> one_more_marker(Survey const& survey, Setup const& b,
+                                    std::vector<std::string> const& markers_seen) {
+  std::unordered_set<std::string_view> const seen(markers_seen.begin(), markers_seen.end());
+  std::vector<std::string> hidden;
+  for (Marker const& m : survey.markers) {
+    if (seen.count(m.name) == 0) hidden.push_back(m.name);
+  }
+  std::optional<Gain> marker;
+  for (std::string const& name : markers_to_plan(survey, b, hidden)) {
+    Setup with = b;
+    with.pointings.push_back(planning_row(name, false, b.where));
+    PlannedQuality const q = planned(survey, {with});
+    if (!marker || better(q, marker->after)) marker = Gain{"one more marker", name, q};
+  }
+  return marker;
+}
+
 }  // namespace
 
 PlannedQuality quality_of(Result const& plan) {
@@ -205,46 +350,15 @@ Setup candidate_setup(Survey const& survey, Candidate const& c, bool face_two) {
 }
 
 Suggestion suggest_stations(Survey const& survey) {
-  if (!survey.candidates)
-    throw Error(survey.source +
-                ": plan --suggest: the file has no `candidates` (a ring, a grid or "
-                "positions under `at`; docs/format.md)");
-  Candidates const& candidates = *survey.candidates;
-  if (survey.instrument.empty())
-    throw InputError(candidates.where,
-                     "candidates: planning a set-up needs the instrument's accuracy (`instrument`)");
-  for (Target const& t : survey.targets) {
-    if (!t.approx_m)
-      throw InputError(t.where, fmt::format("plan --suggest: target {} has no planned coordinates "
-                                            "(`{}: [x, y, z]` under targets)",
-                                            t.name, t.name));
-  }
+  check_can_suggest(survey);
   Suggestion out;
   if (!survey.stations.empty()) {
     Survey own = survey;
     own.candidates.reset();
     out.file_stations = quality_of(plan_survey(std::move(own)));
   }
-  std::unordered_set<std::string_view> marker_names;
-  for (Marker const& m : survey.markers) marker_names.insert(m.name);
-  std::vector<Setup> setups;
-  for (Candidate const& c : candidates.positions) {
-    CandidateResult r;
-    r.name = c.name;
-    r.xyz_m = c.xyz_m;
-    for (std::string const& p : visible_points(survey, c)) {
-      (marker_names.count(p) > 0 ? r.markers_seen : r.targets_seen).push_back(p);
-    }
-    setups.push_back(candidate_setup(survey, c));
-    r.quality = planned(survey, {setups.back()});
-    out.candidates.push_back(std::move(r));
-  }
-  for (std::size_t k = 0; k < out.candidates.size(); ++k) {
-    if (out.candidates[k].quality.usable) out.ranking.push_back(k);
-  }
-  std::stable_sort(out.ranking.begin(), out.ranking.end(), [&](std::size_t a, std::size_t b) {
-    return better(out.candidates[a].quality, out.candidates[b].quality);
-  });
+  std::vector<Setup> const setups = plan_candidates(survey, out);
+  out.ranking = ranking(out.candidates);
   if (out.ranking.empty()) return out;
 
   std::size_t const best = out.ranking.front();
@@ -252,58 +366,11 @@ Suggestion suggest_stations(Survey const& survey) {
   out.best_survey = survey;
   out.best_survey->stations = {b};
   out.best_survey->candidates.reset();
-  // A second station: each other candidate beside the best.
-  std::optional<Gain> second;
-  for (std::size_t k = 0; k < setups.size(); ++k) {
-    if (k == best) continue;
-    PlannedQuality const q = planned(survey, {b, setups[k]});
-    if (!second || better(q, second->after)) second = Gain{"second station", setups[k].name, q};
-  }
-  if (second) out.gains.push_back(*second);
-  // A second face at the best.
-  out.gains.push_back(
-      {"second face", "", planned(survey, {candidate_setup(survey, candidates.positions[best], true)})});
-  // One more marker: the one the best does not see that helps most, if it could be made visible.
-  // Ranked by the worst sd after it (Eq. M56a, exact); the few within rounding of the smallest
-  // are planned whole, for the tie-breaking figures (the worst mdb_effect, the uncontrolled).
-  std::unordered_set<std::string_view> const seen(out.candidates[best].markers_seen.begin(),
-                                                  out.candidates[best].markers_seen.end());
-  std::vector<std::string> hidden;
-  for (Marker const& m : survey.markers) {
-    if (seen.count(m.name) == 0) hidden.push_back(m.name);
-  }
-  std::optional<Gain> marker;
-  auto plan_with = [&](std::string const& name) {
-    Setup with = b;
-    with.pointings.push_back(planning_row(name, false, b.where));
-    PlannedQuality const q = planned(survey, {with});
-    if (!marker || better(q, marker->after)) marker = Gain{"one more marker", name, q};
-  };
-  std::vector<double> worst;
-  if (!hidden.empty()) {
-    Survey alone = survey;
-    alone.stations = {b};
-    alone.candidates.reset();
-    Result const base = plan_survey(std::move(alone));
-    if (base.usable()) worst = worst_sd_with_each(base, hidden);
-  }
-  if (worst.size() != hidden.size()) {
-    for (std::string const& name : hidden) plan_with(name);
-  } else if (!hidden.empty()) {
-    std::vector<std::size_t> order(hidden.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t x, std::size_t y) { return worst[x] < worst[y]; });
-    // A tie: within the update's rounding of the smallest (it agrees with a whole plan to ~1e-12).
-    constexpr double kTie = 1e-9;
-    // At most this many tied markers are planned whole; ties beyond them keep the file's order.
-    constexpr std::size_t kMaxPlannedTies = 8;
-    for (std::size_t i = 0; i < order.size() && i < kMaxPlannedTies; ++i) {
-      if (worst[order[i]] > worst[order.front()] * (1.0 + kTie)) break;
-      plan_with(hidden[order[i]]);
-    }
-  }
-  if (marker) out.gains.push_back(*marker);
+  if (std::optional<Gain> const second = second_station(survey, setups, best)) out.gains.push_back(*second);
+  out.gains.push_back({"second face", "",
+                       planned(survey, {candidate_setup(survey, survey.candidates->positions[best], true)})});
+  if (std::optional<Gain> const marker = one_more_marker(survey, b, out.candidates[best].markers_seen))
+    out.gains.push_back(*marker);
   return out;
 }
 

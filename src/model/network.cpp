@@ -1,3 +1,7 @@
+/// @file
+/// Network (network.hpp): the model built from a survey, pointing by pointing (Eqs. M8–M14), and
+/// its evaluation, f(x), σ and the Jacobian blocks, block by block (Eqs. M4–M11).
+
 #include "leverarm/model/network.hpp"
 
 #include <fmt/format.h>
@@ -51,6 +55,71 @@ void refuse_beyond_observation_limit(Survey const& survey) {
   }
 }
 
+// σ of a distance-like value: the row's own, or a + b·1e-6·D of the instrument (Eq. M10).
+double distance_sigma(std::optional<double> row_sigma, double value, Accuracy const& acc, char const* what,
+                      char const* key, SourceLocation const& where) {
+  double const a = row_sigma ? *row_sigma : acc.distance_m.value_or(0.0);
+  double const b = row_sigma ? 0.0 : acc.distance_ppm.value_or(0.0) * 1e-6 * value;
+  double const sigma = std::hypot(a, b);
+  if (!(sigma > 0.0)) {
+    throw InputError(where, fmt::format("a {} is measured here but no standard deviation is given for it: "
+                                        "give `distance_mm` in the top-level or the station's `instrument`, "
+                                        "or a per-row `{}`",
+                                        what, key));
+  }
+  return sigma;
+}
+
+// The observations of one pointing row, one per kind it measured (Eqs. M8–M10); `base` holds
+// what they share (station, point, face, centring, source line).
+
+Observation distance_observation(Observation o, Pointing const& row, Accuracy const& acc) {
+  o.kind = ObservationKind::distance;
+  o.as_read = *row.distance_m;
+  o.value = *row.distance_m + row.prism_constant_m;  // Eq. M9
+  o.sigma_base =
+      distance_sigma(row.sigma_distance_m, o.value, acc, "distance", "sigma_distance_mm", row.where);
+  return o;
+}
+
+Observation direction_observation(Observation o, Pointing const& row, Accuracy const& acc) {
+  o.kind = ObservationKind::direction;
+  o.as_read = *row.direction_rad;
+  o.value = o.face_two ? wrap_two_pi(*row.direction_rad - kPi) : *row.direction_rad;
+  o.sigma_base = require_positive_sigma(row.sigma_direction_rad, acc.direction_rad, "direction",
+                                        "direction_arcsec", row.where);
+  return o;
+}
+
+Observation zenith_observation(Observation o, Pointing const& row, Accuracy const& acc) {
+  o.kind = ObservationKind::zenith;
+  o.as_read = *row.zenith_rad;
+  o.value = o.face_two ? 2.0 * kPi - *row.zenith_rad : *row.zenith_rad;
+  o.sigma_base = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "zenith angle", "zenith_arcsec",
+                                        row.where);
+  return o;
+}
+
+Observation hdist_observation(Observation o, Pointing const& row, Accuracy const& acc) {
+  o.kind = ObservationKind::hdist;
+  o.as_read = o.value = *row.hdist_m;
+  o.sigma_base =
+      distance_sigma(row.sigma_hdist_m, o.value, acc, "horizontal distance", "sigma_hdist_mm", row.where);
+  return o;
+}
+
+Observation dh_observation(Observation o, Pointing const& row, Accuracy const& acc) {
+  o.kind = ObservationKind::dh;
+  o.as_read = o.value = *row.dh_m;
+  if (row.sigma_dh_m) {
+    o.sigma_base = *row.sigma_dh_m;
+  } else {
+    o.sigma_angle_rad = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "height difference",
+                                               "zenith_arcsec", row.where);
+  }
+  return o;
+}
+
 }  // namespace
 
 std::uint32_t Network::add_block(std::uint32_t first_row, int rows,
@@ -69,8 +138,20 @@ Network Network::from_survey(Survey const& survey) {
   Network net;
   net.frame_ = survey.frame;
   net.tilt_ = survey.tilt;
+  net.add_points(survey);
+  net.lay_out_parameters(survey);
+  for (std::size_t s = 0; s < survey.stations.size(); ++s) {
+    Setup const& setup = survey.stations[s];
+    Accuracy const acc = setup.accuracy.or_else(survey.instrument);
+    for (Pointing const& row : setup.pointings) net.add_pointing(s, row, acc);
+  }
+  net.add_marker_coordinates(survey);
+  net.add_observed_tilt(survey);
+  return net;
+}
 
-  net.points_.reserve(survey.markers.size() + survey.targets.size());
+void Network::add_points(Survey const& survey) {
+  points_.reserve(survey.markers.size() + survey.targets.size());
   for (Marker const& m : survey.markers) {
     Point p;
     p.name = m.name;
@@ -78,7 +159,7 @@ Network Network::from_survey(Survey const& survey) {
     p.xyz_m = m.xyz_m;
     p.has_approx = true;
     p.where = m.where;
-    net.points_.push_back(std::move(p));
+    points_.push_back(std::move(p));
   }
   for (Target const& t : survey.targets) {
     Point p;
@@ -87,155 +168,103 @@ Network Network::from_survey(Survey const& survey) {
     p.has_approx = t.approx_m.has_value();
     if (t.approx_m) p.xyz_m = *t.approx_m;
     p.where = t.where;
-    net.points_.push_back(std::move(p));
+    points_.push_back(std::move(p));
   }
-  for (std::size_t p = 0; p < net.points_.size(); ++p) net.point_index_.emplace(net.points_[p].name, p);
+  for (std::size_t p = 0; p < points_.size(); ++p) point_index_.emplace(points_[p].name, p);
+}
 
-  // Parameter layout (Eq. M12).
-  auto add_parameter_block = [&](ParameterInfo::Owner owner, std::size_t index, int dim) {
-    std::size_t const offset = net.parameters_.size();
-    for (int c = 0; c < dim; ++c) {
-      net.parameters_.push_back({owner, index, c});
-      net.block_of_parameter_.push_back(net.parameter_blocks_.size());
-    }
-    net.parameter_blocks_.push_back({owner, index, offset, dim});
-    return net.parameter_blocks_.size() - 1;
-  };
+void Network::lay_out_parameters(Survey const& survey) {
   for (std::size_t s = 0; s < survey.stations.size(); ++s) {
     Station st;
     st.name = survey.stations[s].name;
     st.approx_m = survey.stations[s].approx_m;
     st.where = survey.stations[s].where;
-    st.parameter = net.parameters_.size();
+    st.parameter = parameters_.size();
     st.parameter_block = add_parameter_block(ParameterInfo::Owner::station, s, 4);
-    net.stations_.push_back(std::move(st));
+    stations_.push_back(std::move(st));
   }
-  for (std::size_t p = 0; p < net.points_.size(); ++p) {
-    if (net.points_[p].role == Point::Role::fixed_marker) continue;
-    net.points_[p].parameter = net.parameters_.size();
-    net.points_[p].parameter_block = add_parameter_block(ParameterInfo::Owner::point, p, 3);
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    if (points_[p].role == Point::Role::fixed_marker) continue;
+    points_[p].parameter = parameters_.size();
+    points_[p].parameter_block = add_parameter_block(ParameterInfo::Owner::point, p, 3);
   }
   if (survey.tilt.mode != Tilt::Mode::level) {
-    net.tilt_parameter_ = net.parameters_.size();
-    net.tilt_block_ = add_parameter_block(ParameterInfo::Owner::tilt, 0, 2);
+    tilt_parameter_ = parameters_.size();
+    tilt_block_ = add_parameter_block(ParameterInfo::Owner::tilt, 0, 2);
   }
+}
 
-  // Observations (Eqs. M8–M10), one block of one row per polar observation.
-  auto add_polar = [&](Observation o) {
-    auto const row = static_cast<std::uint32_t>(net.observations_.size());
-    std::size_t const station_block = net.stations_[o.station].parameter_block;
-    auto const& point_block = net.points_[o.point].parameter_block;
-    if (point_block && net.tilt_block_) {
-      o.block = net.add_block(row, 1, {station_block, *point_block, *net.tilt_block_});
-    } else if (point_block) {
-      o.block = net.add_block(row, 1, {station_block, *point_block});
-    } else if (net.tilt_block_) {
-      o.block = net.add_block(row, 1, {station_block, *net.tilt_block_});
+std::size_t Network::add_parameter_block(ParameterInfo::Owner owner, std::size_t index, int dim) {
+  std::size_t const offset = parameters_.size();
+  for (int c = 0; c < dim; ++c) {
+    parameters_.push_back({owner, index, c});
+    block_of_parameter_.push_back(parameter_blocks_.size());
+  }
+  parameter_blocks_.push_back({owner, index, offset, dim});
+  return parameter_blocks_.size() - 1;
+}
+
+void Network::add_pointing(std::size_t station, Pointing const& row, Accuracy const& acc) {
+  auto const p = find_point(row.target);
+  if (!p) throw InputError(row.where, fmt::format("unknown point '{}'", row.target));
+  if (!row.measured_anything()) {
+    throw InputError(row.where, fmt::format("the row for '{}' measures nothing: give a distance, direction "
+                                            "or zenith angle (rows with a name only are for `leverarm plan`)",
+                                            row.target));
+  }
+  // A vertical sight (Eq. M7c): its direction reading has no meaning, its zenith angle puts the
+  // target on the plumb line in both horizontal components.
+  bool const vertical = row.zenith_rad && (*row.zenith_rad == 0.0 || *row.zenith_rad == kPi);
+  Observation base;
+  base.station = station;
+  base.point = *p;
+  // Face two (Eq. M8): a zenith angle beyond the half circle.
+  base.face_two = row.zenith_rad && *row.zenith_rad > kPi;
+  base.centering_m = acc.centering_m.value_or(0.0);
+  base.where = row.where;
+  if (row.distance_m) add_polar(distance_observation(base, row, acc));
+  if (row.direction_rad && !vertical) add_polar(direction_observation(base, row, acc));
+  if (row.zenith_rad) {
+    Observation o = zenith_observation(base, row, acc);
+    if (vertical) {
+      o.vertical = true;
+      o.value = 0.0;
+      for (int axis = 0; axis < 2; ++axis) {
+        o.axis = axis;
+        o.direction_unused = axis == 0 && row.direction_rad.has_value();
+        add_polar(o);
+      }
     } else {
-      o.block = net.add_block(row, 1, {station_block});
-    }
-    net.observations_.push_back(std::move(o));
-  };
-  for (std::size_t s = 0; s < survey.stations.size(); ++s) {
-    Setup const& setup = survey.stations[s];
-    Accuracy const acc = setup.accuracy.or_else(survey.instrument);
-    for (Pointing const& row : setup.pointings) {
-      auto const p = net.find_point(row.target);
-      if (!p) throw InputError(row.where, fmt::format("unknown point '{}'", row.target));
-      if (!row.measured_anything()) {
-        throw InputError(row.where,
-                         fmt::format("the row for '{}' measures nothing: give a distance, direction "
-                                     "or zenith angle (rows with a name only are for `leverarm plan`)",
-                                     row.target));
-      }
-      // Face two (Eq. M8): a zenith angle beyond the half circle.
-      bool const face_two = row.zenith_rad && *row.zenith_rad > kPi;
-      // A vertical sight (Eq. M7c): its direction reading has no meaning, its zenith angle
-      // puts the target on the plumb line in both horizontal components.
-      bool const vertical = row.zenith_rad && (*row.zenith_rad == 0.0 || *row.zenith_rad == kPi);
-      Observation base;
-      base.station = s;
-      base.point = *p;
-      base.face_two = face_two;
-      base.centering_m = acc.centering_m.value_or(0.0);
-      base.where = row.where;
-      // σ of a distance-like value: the row's own, or a + b·1e-6·D of the instrument (Eq. M10).
-      auto distance_sigma = [&](std::optional<double> row_sigma, double value, char const* what,
-                                char const* key) {
-        double const a = row_sigma ? *row_sigma : acc.distance_m.value_or(0.0);
-        double const b = row_sigma ? 0.0 : acc.distance_ppm.value_or(0.0) * 1e-6 * value;
-        double const sigma = std::hypot(a, b);
-        if (!(sigma > 0.0)) {
-          throw InputError(row.where,
-                           fmt::format("a {} is measured here but no standard deviation is given for it: "
-                                       "give `distance_mm` in the top-level or the station's `instrument`, "
-                                       "or a per-row `{}`",
-                                       what, key));
-        }
-        return sigma;
-      };
-      if (row.distance_m) {
-        Observation o = base;
-        o.kind = ObservationKind::distance;
-        o.as_read = *row.distance_m;
-        o.value = *row.distance_m + row.prism_constant_m;  // Eq. M9
-        o.sigma_base = distance_sigma(row.sigma_distance_m, o.value, "distance", "sigma_distance_mm");
-        add_polar(std::move(o));
-      }
-      if (row.direction_rad && !vertical) {
-        Observation o = base;
-        o.kind = ObservationKind::direction;
-        o.as_read = *row.direction_rad;
-        o.value = face_two ? wrap_two_pi(*row.direction_rad - kPi) : *row.direction_rad;
-        o.sigma_base = require_positive_sigma(row.sigma_direction_rad, acc.direction_rad, "direction",
-                                              "direction_arcsec", row.where);
-        add_polar(std::move(o));
-      }
-      if (row.zenith_rad) {
-        Observation o = base;
-        o.kind = ObservationKind::zenith;
-        o.as_read = *row.zenith_rad;
-        o.value = face_two ? 2.0 * kPi - *row.zenith_rad : *row.zenith_rad;
-        o.sigma_base = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad, "zenith angle",
-                                              "zenith_arcsec", row.where);
-        if (vertical) {
-          o.vertical = true;
-          o.value = 0.0;
-          for (int axis = 0; axis < 2; ++axis) {
-            o.axis = axis;
-            o.direction_unused = axis == 0 && row.direction_rad.has_value();
-            add_polar(o);
-          }
-        } else {
-          add_polar(std::move(o));
-        }
-      }
-      if (row.hdist_m) {
-        Observation o = base;
-        o.kind = ObservationKind::hdist;
-        o.as_read = o.value = *row.hdist_m;
-        o.sigma_base = distance_sigma(row.sigma_hdist_m, o.value, "horizontal distance", "sigma_hdist_mm");
-        add_polar(std::move(o));
-      }
-      if (row.dh_m) {
-        Observation o = base;
-        o.kind = ObservationKind::dh;
-        o.as_read = o.value = *row.dh_m;
-        if (row.sigma_dh_m) {
-          o.sigma_base = *row.sigma_dh_m;
-        } else {
-          o.sigma_angle_rad = require_positive_sigma(row.sigma_zenith_rad, acc.zenith_rad,
-                                                     "height difference", "zenith_arcsec", row.where);
-        }
-        add_polar(std::move(o));
-      }
+      add_polar(std::move(o));
     }
   }
-  // Weighted markers: their drawing coordinates are observations of their parameters (Eq. M13).
+  if (row.hdist_m) add_polar(hdist_observation(base, row, acc));
+  if (row.dh_m) add_polar(dh_observation(base, row, acc));
+}
+
+// One block of one row per polar observation (Eq. M11), touching its station, its point unless a
+// fixed marker, and the tilt when it is a parameter.
+void Network::add_polar(Observation o) {
+  auto const row = static_cast<std::uint32_t>(observations_.size());
+  std::size_t const station_block = stations_[o.station].parameter_block;
+  auto const& point_block = points_[o.point].parameter_block;
+  if (point_block && tilt_block_) {
+    o.block = add_block(row, 1, {station_block, *point_block, *tilt_block_});
+  } else if (point_block) {
+    o.block = add_block(row, 1, {station_block, *point_block});
+  } else if (tilt_block_) {
+    o.block = add_block(row, 1, {station_block, *tilt_block_});
+  } else {
+    o.block = add_block(row, 1, {station_block});
+  }
+  observations_.push_back(std::move(o));
+}
+
+void Network::add_marker_coordinates(Survey const& survey) {
   for (std::size_t m = 0; m < survey.markers.size(); ++m) {
     if (survey.markers[m].fixed()) continue;
-    auto const first = static_cast<std::uint32_t>(net.observations_.size());
-    std::uint32_t const block = net.add_block(first, 3, {*net.points_[m].parameter_block});
+    auto const first = static_cast<std::uint32_t>(observations_.size());
+    std::uint32_t const block = add_block(first, 3, {*points_[m].parameter_block});
     for (int axis = 0; axis < 3; ++axis) {
       Observation o;
       o.kind = ObservationKind::coordinate;
@@ -245,25 +274,25 @@ Network Network::from_survey(Survey const& survey) {
       o.sigma_base = survey.markers[m].sigma_m[axis];
       o.block = block;
       o.where = survey.markers[m].where;
-      net.observations_.push_back(o);
+      observations_.push_back(o);
     }
   }
-  // Observed tilt: roll and pitch are observations of the tilt parameters (Eq. M14).
-  if (survey.tilt.mode == Tilt::Mode::observed) {
-    auto const first = static_cast<std::uint32_t>(net.observations_.size());
-    std::uint32_t const block = net.add_block(first, 2, {*net.tilt_block_});
-    for (int axis = 0; axis < 2; ++axis) {
-      Observation o;
-      o.kind = ObservationKind::tilt;
-      o.axis = axis;
-      o.value = o.as_read = axis == 0 ? survey.tilt.roll_rad : survey.tilt.pitch_rad;
-      o.sigma_base = survey.tilt.sigma_rad;
-      o.block = block;
-      o.where = survey.tilt.where;
-      net.observations_.push_back(o);
-    }
+}
+
+void Network::add_observed_tilt(Survey const& survey) {
+  if (survey.tilt.mode != Tilt::Mode::observed) return;
+  auto const first = static_cast<std::uint32_t>(observations_.size());
+  std::uint32_t const block = add_block(first, 2, {*tilt_block_});
+  for (int axis = 0; axis < 2; ++axis) {
+    Observation o;
+    o.kind = ObservationKind::tilt;
+    o.axis = axis;
+    o.value = o.as_read = axis == 0 ? survey.tilt.roll_rad : survey.tilt.pitch_rad;
+    o.sigma_base = survey.tilt.sigma_rad;
+    o.block = block;
+    o.where = survey.tilt.where;
+    observations_.push_back(o);
   }
-  return net;
 }
 
 std::optional<std::size_t> Network::find_point(std::string const& point_name) const {

@@ -90,7 +90,7 @@ struct ParameterBlock {
   int dim = 0;             ///< 4 station, 3 point, 2 tilt
 };
 
-/// Most rows of one observation block (a marker's three coordinates; later a GNSS baseline).
+/// Most rows of one observation block (a marker's three coordinates).
 inline constexpr int kMaxBlockRows = 3;
 /// Most parameter blocks one observation block touches (station, point, tilt).
 inline constexpr int kMaxTouched = 3;
@@ -193,6 +193,17 @@ class Network {
   std::pair<double, double> polar(Eigen::VectorXd const& x, Observation const& o, Rotations const& rotations,
                                   Sight const& sight, std::array<JacobianBlock, kMaxTouched>* J) const;
   std::uint32_t add_block(std::uint32_t first_row, int rows, std::initializer_list<std::size_t> touched);
+  // The steps of from_survey, in its order: the points (markers, then targets), the parameter
+  // layout (Eq. M12), each pointing row's observations (Eqs. M8–M11), the weighted markers'
+  // coordinates (Eq. M13) and the observed tilt (Eq. M14). add_pointing throws InputError for an
+  // unknown point, a row that measures nothing, or a measured value without a σ.
+  void add_points(Survey const& survey);
+  void lay_out_parameters(Survey const& survey);
+  std::size_t add_parameter_block(ParameterInfo::Owner owner, std::size_t index, int dim);
+  void add_pointing(std::size_t station, Pointing const& row, Accuracy const& acc);
+  void add_polar(Observation o);
+  void add_marker_coordinates(Survey const& survey);
+  void add_observed_tilt(Survey const& survey);
 
   std::vector<Point> points_;
   std::vector<Station> stations_;
