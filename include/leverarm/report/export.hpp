@@ -7,6 +7,7 @@
 /// (docs/method.md M57) in the vendor's axis order (Septentrio, SBG, Applanix, MicroStrain,
 /// u-blox's installation frame), with the vendor's mounting rotation from vehicle_R_imu
 /// (M59-M61) where it has one.
+/// Each target's writer is one file of src/report/export/ (writer.hpp there holds what they share).
 
 #include <optional>
 #include <string>
