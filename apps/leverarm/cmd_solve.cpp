@@ -144,6 +144,39 @@ void check_output_name(char const* option, std::optional<std::string> const& nam
                     option, printable(*name, 40)));
 }
 
+void check_output_names(std::optional<std::string> const& json, std::optional<std::string> const& report) {
+  check_output_name("--json", json);
+  check_output_name("--report", report);
+}
+
+// The --json and --report files of a command, checked before any work: a refused output costs
+// nothing, and no output can replace an input, the project or a file it names (docs/format.md,
+// "Files").
+struct Outputs {
+  std::optional<io::OutputFile> json;
+  std::optional<io::OutputFile> html;
+  // Whether one of them is standard output (the text report then goes to standard error).
+  [[nodiscard]] bool standard_output() const {
+    return (json && json->standard_output()) || (html && html->standard_output());
+  }
+};
+
+Outputs open_outputs(std::optional<std::string> const& json, std::optional<std::string> const& report,
+                     std::vector<io::FileIdentity> const& inputs) {
+  check_output_names(json, report);
+  Outputs outputs;
+  if (json) outputs.json = io::OutputFile::check(*json, inputs);
+  if (report) {
+    if (*report == "-" && outputs.json && outputs.json->standard_output())
+      throw Error("--report - and --json -: only one of them can go to standard output");
+    outputs.html = io::OutputFile::check(*report, inputs, "report.html");
+    if (outputs.json && outputs.json->same_file_as(*outputs.html))
+      throw Error(fmt::format("--json {} and --report {} are one file: each output needs its own",
+                              printable(*json, 40), printable(*report, 40)));
+  }
+  return outputs;
+}
+
 // Every file this command reads: the project, and the ANTEX files it names.
 std::vector<io::FileIdentity> input_files(io::InputText const& input, Survey const& survey) {
   std::vector<io::FileIdentity> inputs;
@@ -166,22 +199,10 @@ int run_simulate(SimulateArgs const& args) {
   if (args.seed.empty() || error != std::errc() || end != args.seed.data() + args.seed.size())
     throw Error(fmt::format("--seed {}: a seed is a whole number from 0 to 18446744073709551615",
                             printable(args.seed, 40)));
-  check_output_name("--json", args.json);
-  check_output_name("--report", args.report);
+  check_output_names(args.json, args.report);
   io::InputText const input = io::read_input(args.input);
   Survey survey = io::parse_project(input.text, input.name);
-  std::vector<io::FileIdentity> const inputs = input_files(input, survey);
-  std::optional<io::OutputFile> json_file;
-  if (args.json) json_file = io::OutputFile::check(*args.json, inputs);
-  std::optional<io::OutputFile> html_file;
-  if (args.report) {
-    if (*args.report == "-" && json_file && json_file->standard_output())
-      throw Error("--report - and --json -: only one of them can go to standard output");
-    html_file = io::OutputFile::check(*args.report, inputs, "report.html");
-    if (json_file && json_file->same_file_as(*html_file))
-      throw Error(fmt::format("--json {} and --report {} are one file: each output needs its own",
-                              printable(*args.json, 40), printable(*args.report, 40)));
-  }
+  Outputs const outputs = open_outputs(args.json, args.report, input_files(input, survey));
   SimulationResult sim;
   {
     ProgressBar bar(args.trials, !args.quiet);
@@ -195,111 +216,118 @@ int run_simulate(SimulateArgs const& args) {
   }
   // Both outputs or neither: each is staged, then both are put in place.
   io::StagedOutput json_staged, html_staged;
-  if (json_file) json_staged = json_file->stage(report::simulation_to_json(sim));
-  if (html_file)
-    html_staged =
-        html_file->stage(report::html_report(sim, {input.name, io::sha256_hex(input.text), report_date()}));
+  if (outputs.json) json_staged = outputs.json->stage(report::simulation_to_json(sim));
+  if (outputs.html)
+    html_staged = outputs.html->stage(
+        report::html_report(sim, {input.name, io::sha256_hex(input.text), report_date()}));
   json_staged.commit();
   html_staged.commit();
   if (!args.quiet) {
-    std::ostream& out =
-        (json_file && json_file->standard_output()) || (html_file && html_file->standard_output())
-            ? std::cerr
-            : std::cout;
+    std::ostream& out = outputs.standard_output() ? std::cerr : std::cout;
     out << report::simulation_report(sim) << std::flush;
   }
   return kExitOk;
 }
 
-int run_solve(SolveArgs const& args) {
-  // Inputs are read and outputs checked before any work: a refused output costs nothing, and
-  // no output can replace an input, the project or a file it names (docs/format.md, "Files").
-  io::InputText const input = io::read_input(args.input);
-  Survey survey = io::parse_project(input.text, input.name);
-  std::vector<io::FileIdentity> const inputs = input_files(input, survey);
-  std::optional<io::OutputFile> json_file;
-  check_output_name("--json", args.json);
-  check_output_name("--report", args.report);
-  if (args.json) json_file = io::OutputFile::check(*args.json, inputs);
-  std::optional<io::OutputFile> html_file;
-  if (args.report) {
-    if (*args.report == "-" && json_file && json_file->standard_output())
-      throw Error("--report - and --json -: only one of them can go to standard output");
-    html_file = io::OutputFile::check(*args.report, inputs, "report.html");
-    if (json_file && json_file->same_file_as(*html_file))
-      throw Error(fmt::format("--json {} and --report {} are one file: each output needs its own",
-                              printable(*args.json, 40), printable(*args.report, 40)));
-  }
-  if (args.estimator) {
-    survey.options.estimator = *parse_estimator(*args.estimator);  // CLI11 checked the name
-  }
-  std::optional<Suggestion> suggestion;
-  if (args.suggest) {
-    suggestion = suggest_stations(survey);
-    if (survey.stations.empty()) {
-      if (!suggestion->best_survey) {
-        // Nothing to plan: the ranking says why.
-        if (!args.quiet) std::cout << report::suggestion_report(*suggestion) << std::flush;
-        std::cerr << "leverarm: no candidate can be a set-up of its own (exit 3)\n";
-        return 3;
-      }
-      survey = *suggestion->best_survey;  // the plan printed is the best candidate's
-    }
-  }
-  survey.candidates.reset();
-  SolveInProgress solving = args.plan ? start_plan(std::move(survey)) : start_solve(std::move(survey));
-  Result const& result = solving.result();
-  // The residual rows of both reports are formed while the variance components may still be
-  // estimated; each report completes the result before its parts that need them.
-  auto const await_components = [&solving] { solving.complete(); };
+namespace {
 
-  // The text report is formed on a second core while the JSON is written (both only read).
+// `plan --suggest`: the candidates ranked. A file without stations is planned at its best
+// candidate; false when no candidate can be a set-up (the ranking, printed, says why).
+bool suggest(SolveArgs const& args, Survey& survey, std::optional<Suggestion>& suggestion) {
+  suggestion = suggest_stations(survey);
+  if (!survey.stations.empty()) return true;
+  if (!suggestion->best_survey) {
+    if (!args.quiet) std::cout << report::suggestion_report(*suggestion) << std::flush;
+    std::cerr << fmt::format("leverarm: no candidate can be a set-up of its own (exit {})\n",
+                             kExitNoSolution);
+    return false;
+  }
+  survey = *suggestion->best_survey;  // the plan printed is the best candidate's
+  return true;
+}
+
+// Writes the JSON and HTML outputs and returns the text report. The result is modelled as soon
+// as the solve hands it over; the residual sections of the text and the JSON, most of a large
+// survey's output, are formed while the variance components may still be estimated on a second
+// core, then the rest once `solving` is complete. The text report is formed on its own thread
+// while the JSON is written (both only read the result).
+std::string write_reports(SolveInProgress& solving, Outputs const& outputs, io::InputText const& input,
+                          Suggestion const* suggestion) {
+  report::ReportModel const model = report::build_report_model(solving.result());
   std::future<std::string> text = std::async(std::launch::async, [&] {
-    std::string out = report::text_report(result, await_components);
+    std::string const residuals = report::text_residuals(model);
+    solving.complete();
+    std::string out = report::text_report(model, residuals);
     if (suggestion) out += report::suggestion_report(*suggestion);
     return out;
   });
-  bool const json_to_stdout = json_file && json_file->standard_output();
   // Both outputs or neither: each is staged (a regular file in its temporary file), then both
   // are put in place; a failure in either leaves the other unchanged.
   io::StagedOutput json_staged, html_staged;
-  if (json_file) {
+  if (outputs.json) {
     // Written as it is formed: a large survey's JSON is never held whole (docs/performance.md).
-    json_staged = json_file->stage([&](report::TextSink const& sink) {
-      report::write_result_json(result, suggestion ? &*suggestion : nullptr, sink, await_components);
+    json_staged = outputs.json->stage([&](report::TextSink const& sink) {
+      report::ResultJsonWriter json(model, suggestion, sink);
+      json.write_solution();
+      solving.complete();
+      json.write_diagnostics();
     });
   }
   solving.complete();
-  if (html_file)
-    html_staged =
-        html_file->stage(report::html_report(result, {input.name, io::sha256_hex(input.text), report_date()},
-                                             suggestion ? &*suggestion : nullptr));
+  if (outputs.html)
+    html_staged = outputs.html->stage(
+        report::html_report(model, {input.name, io::sha256_hex(input.text), report_date()}, suggestion));
   json_staged.commit();
   html_staged.commit();
-  std::string const report = text.get();
-  if (!args.quiet) {
-    std::ostream& out = json_to_stdout ? std::cerr : std::cout;
-    out << report << std::flush;
-    if (!out)
-      throw Error(json_to_stdout ? "standard error: writing the report failed"
-                                 : "standard output: writing the report failed (disk full, or closed?)");
-  }
+  return text.get();
+}
+
+void print_report(std::string const& report, bool to_standard_error) {
+  std::ostream& out = to_standard_error ? std::cerr : std::cout;
+  out << report << std::flush;
+  if (!out)
+    throw Error(to_standard_error ? "standard error: writing the report failed"
+                                  : "standard output: writing the report failed (disk full, or closed?)");
+}
+
+// What the exit code means, on standard error, where the report does not say it.
+void explain_exit(Result const& result, bool quiet) {
   if (!result.usable()) {
-    if (args.quiet) {
+    if (quiet) {
       for (std::string const& problem : report::describe(result.problems, result.network))
         std::cerr << "  - " << problem << "\n";
     }
-    std::cerr << "leverarm: no usable solution (exit 3)" << (args.quiet ? "" : "; see the report above")
-              << "\n";
-  } else if (args.quiet && result.exit_code() == kExitTestFailed) {
+    std::cerr << fmt::format("leverarm: no usable solution (exit {})", kExitNoSolution)
+              << (quiet ? "" : "; see the report above") << "\n";
+  } else if (quiet && result.exit_code() == kExitTestFailed) {
     // The report is left out, not the verdict: exit 1 alone would not say what failed.
-    std::cerr
-        << (result.set_aside.empty()
-                ? "leverarm: done, but the global test or an outlier test failed (exit 1); run without -q "
-                  "for the report\n"
-                : "leverarm: done, but observations were set aside as gross errors, or a test failed (exit "
-                  "1); run without -q for the report\n");
+    std::cerr << (result.set_aside.empty()
+                      ? fmt::format(
+                            "leverarm: done, but the global test or an outlier test failed (exit {}); "
+                            "run without -q for the report\n",
+                            kExitTestFailed)
+                      : fmt::format("leverarm: done, but observations were set aside as gross errors, or a "
+                                    "test failed (exit {}); run without -q for the report\n",
+                                    kExitTestFailed));
   }
+}
+
+}  // namespace
+
+int run_solve(SolveArgs const& args) {
+  // Inputs are read and outputs checked before any work.
+  io::InputText const input = io::read_input(args.input);
+  Survey survey = io::parse_project(input.text, input.name);
+  Outputs const outputs = open_outputs(args.json, args.report, input_files(input, survey));
+  if (args.estimator) survey.options.estimator = *parse_estimator(*args.estimator);  // CLI11 checked it
+  std::optional<Suggestion> suggestion;
+  if (args.suggest && !suggest(args, survey, suggestion)) return kExitNoSolution;
+  survey.candidates.reset();
+  SolveInProgress solving = args.plan ? start_plan(std::move(survey)) : start_solve(std::move(survey));
+  std::string const report = write_reports(solving, outputs, input, suggestion ? &*suggestion : nullptr);
+  Result const& result = solving.result();
+  if (!args.quiet) print_report(report, outputs.json && outputs.json->standard_output());
+  explain_exit(result, args.quiet);
   return result.exit_code();
 }
 

@@ -95,44 +95,26 @@ std::string observation_list(std::vector<std::size_t> const& observations, model
                              bool with_target) {
   std::string list;
   for (std::size_t i : observations) {
-    auto const& o = net.observations()[i];
-    list += fmt::format("{}#{} {}", list.empty() ? "" : ", ", i + 1, model::name(o.kind));
-    if (o.polar()) {
-      list += with_target
-                  ? fmt::format(" {} -> {}", net.stations()[o.station].name, net.points()[o.point].name)
-                  : fmt::format(" from {}", net.stations()[o.station].name);
-    }
+    if (!list.empty()) list += ", ";
+    list += observation_label(i, net).listed(with_target);
   }
   return list;
 }
 
-std::string angle_text(double value_rad, AngleUnit unit, bool sign) {
-  double const v = from_rad(value_rad, unit);
-  switch (unit) {
-    case AngleUnit::gon:
-      return sign ? fmt::format("{:+.5f} gon", v) : fmt::format("{:.5f} gon", v);
-    case AngleUnit::deg:
-      return sign ? fmt::format("{:+.5f} deg", v) : fmt::format("{:.5f} deg", v);
-    case AngleUnit::rad:
-      break;
-  }
-  return sign ? fmt::format("{:+.6f} rad", v) : fmt::format("{:.6f} rad", v);
-}
-
 std::string blunder(Finding const& f, model::Network const& net, AngleUnit unit) {
   std::size_t const i = f.observations.front();
+  ObservationLabel const label = observation_label(i, net);
   double const rank = f.value("rank").value_or(1.0);
   double const sign = net.observations()[i].as_read_sign();  // in the sense of the value as read
-  std::string out =
-      fmt::format("{}: {}: w = {:.2f}; it is off by about {} ± {} (observed minus what the others say)",
-                  rank == 1.0 ? "prime suspect" : fmt::format("suspect {}", rank), observation_label(i, net),
-                  sign * f.value("w").value_or(0.0),
-                  observation_quantity(sign * f.value("estimate").value_or(0.0), i, net, unit),
-                  observation_quantity(f.value("estimate_sd").value_or(0.0), i, net, unit).substr(1));
+  std::string out = fmt::format(
+      "{}: {}: w = {:.2f}; it is off by about {} ± {} (observed minus what the others say)",
+      rank == 1.0 ? "prime suspect" : fmt::format("suspect {}", rank), label.text(),
+      sign * f.value("w").value_or(0.0), label.quantity(sign * f.value("estimate").value_or(0.0), unit),
+      label.quantity(f.value("estimate_sd").value_or(0.0), unit).substr(1));
   if (f.observations.size() > 1) {
     std::string others;
     for (std::size_t k = 1; k < f.observations.size(); ++k)
-      others += (others.empty() ? "" : ", ") + observation_label(f.observations[k], net);
+      others += (others.empty() ? "" : ", ") + observation_label(f.observations[k], net).text();
     out += fmt::format("; the tests cannot tell it from {} (correlation of the tests above {})", others,
                        stats::kConfounded);
   }
@@ -143,29 +125,6 @@ std::string blunder(Finding const& f, model::Network const& net, AngleUnit unit)
 }
 
 }  // namespace
-
-std::string observation_label(std::size_t i, model::Network const& net) {
-  auto const& o = net.observations()[i];
-  std::string what;
-  if (o.polar()) {
-    what = fmt::format("{} {} -> {}{}", model::name(o.kind), net.stations()[o.station].name,
-                       net.points()[o.point].name,
-                       o.vertical ? (o.axis == 0 ? " (vertical, x)" : " (vertical, y)") : "");
-  } else if (o.kind == model::ObservationKind::tilt) {
-    what = o.axis == 0 ? "tilt roll" : "tilt pitch";
-  } else {
-    what = fmt::format("{} {} {}", model::name(o.kind), net.points()[o.point].name, "xyz"[o.axis]);
-  }
-  return fmt::format("#{} {} (line {})", i + 1, what, o.where.line);
-}
-
-std::string observation_quantity(double value, std::size_t i, model::Network const& net, AngleUnit unit) {
-  if (net.observations()[i].angular()) return angle_text(value, unit, true);
-  // Tenths of a millimetre, and a finer digit below them: a dh's sd of 0.03 mm is not "0.0 mm".
-  double const mm = value * 1e3;
-  int const decimals = std::abs(mm) >= 0.1 || mm == 0.0 ? 1 : std::abs(mm) >= 0.01 ? 2 : 3;
-  return fmt::format("{:+.{}f} mm", mm, decimals);
-}
 
 std::string describe(Finding const& f, model::Network const& net, AngleUnit unit) {
   switch (f.kind) {

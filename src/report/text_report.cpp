@@ -111,20 +111,14 @@ std::string failure_report(Result const& r) {
 
 namespace {
 
-// Everything before the residual table.
-std::string report_head(Result const& r) {
-  std::string out;
-  header(out, r);
-  model::Network const& net = r.network;
+void summary(std::string& out, ReportModel const& m) {
+  Result const& r = m.result;
   solve::Adjustment const& adj = r.adjustment;
-  AngleDisplay const ad = angle_display(r.survey.angle_unit);
-  double const vf = r.variance_factor();
-
-  // Summary.
   out += "SUMMARY\n";
-  auto const removed = static_cast<Eigen::Index>(net.observations().size()) - adj.active;
+  auto const removed = static_cast<Eigen::Index>(m.network().observations().size()) - adj.active;
   out += fmt::format("  observations {}{}, unknowns {}, redundancy {}\n", adj.active,
-                     removed ? fmt::format(" ({} removed)", removed) : "", net.parameter_count(), adj.dof);
+                     removed ? fmt::format(" ({} removed)", removed) : "", m.network().parameter_count(),
+                     adj.dof);
   out += fmt::format("  {}\n", adj.summary.message);
   if (r.planned) {
     out +=
@@ -139,335 +133,366 @@ std::string report_head(Result const& r) {
   } else {
     out += "  sigma0 a posteriori: not applicable (zero redundancy); global test: not applicable\n";
   }
-  {
-    Options const& o = r.survey.options;
-    auto const tau = stats::tau_critical(o.alpha, adj.dof);
-    out += fmt::format(
-        "  single-observation tests at alpha0 {}: |w| > {:.2f} (sigma0 known){}; MDB at power {} "
-        "(delta0 {:.2f})\n",
-        o.alpha, stats::w_critical(o.alpha),
-        tau ? fmt::format(", |tau| > {:.2f} (sigma0 estimated)", *tau) : std::string(), o.power,
-        stats::noncentrality(o.alpha, o.power));
-  }
+  CriticalValues const& c = m.critical;
+  out += fmt::format(
+      "  single-observation tests at alpha0 {}: |w| > {:.2f} (sigma0 known){}; MDB at power {} "
+      "(delta0 {:.2f})\n",
+      c.alpha, c.w, c.tau ? fmt::format(", |tau| > {:.2f} (sigma0 estimated)", *c.tau) : std::string(),
+      c.power, c.delta0);
   out += "\n";
+}
 
-  // Lever arms.
-  Eigen::Vector3d const rpy =
-      r.survey.imu.rpy_rad.unaryExpr([&](double a) { return from_rad(a, r.survey.angle_unit); });
+std::string vec(Eigen::Vector3d const& v) {
+  return fmt::format("[{:.4f}, {:.4f}, {:.4f}]", v.x(), v.y(), v.z());
+}
+
+// The lever arms' table, with their a posteriori (or a priori) sd.
+void lever_arm_table(std::string& out, ReportModel const& m) {
+  Eigen::Vector3d const& origin = m.imu.origin_m;
   out += fmt::format(
       "LEVER ARMS in the IMU frame (origin [{:.4f}, {:.4f}, {:.4f}] m in the marker frame, axes rpy "
       "[{:g}, {:g}, {:g}] {} from the marker frame's)\n",
-      r.survey.imu.origin_m.x(), r.survey.imu.origin_m.y(), r.survey.imu.origin_m.z(), rpy.x(), rpy.y(),
-      rpy.z(), name(r.survey.angle_unit));
-  out += fmt::format("  {:<12} {:>10} {:>10} {:>10}   {:>6} {:>6} {:>6}  {}\n", "sensor", "x [m]", "y [m]",
-                     "z [m]", "sx[mm]", "sy[mm]", "sz[mm]", r.sigma0 ? "(a posteriori)" : "(a priori)");
-  for (SensorResult const& s : r.sensors) {
-    Eigen::Vector3d const sd = s.cov_apriori_imu.diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
-    out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}\n", s.name,
-                       s.lever_arm_imu_m.x(), s.lever_arm_imu_m.y(), s.lever_arm_imu_m.z(), sd.x(), sd.y(),
+      origin.x(), origin.y(), origin.z(), m.imu.rpy.x(), m.imu.rpy.y(), m.imu.rpy.z(), name(m.unit()));
+  out +=
+      fmt::format("  {:<12} {:>10} {:>10} {:>10}   {:>6} {:>6} {:>6}  {}\n", "sensor", "x [m]", "y [m]",
+                  "z [m]", "sx[mm]", "sy[mm]", "sz[mm]", m.result.sigma0 ? "(a posteriori)" : "(a priori)");
+  for (SensorReport const& s : m.sensors) {
+    SensorResult const& l = *s.lever_arm;
+    Eigen::Vector3d const sd = s.sd_m * kMmPerM;
+    out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}\n", l.name,
+                       l.lever_arm_imu_m.x(), l.lever_arm_imu_m.y(), l.lever_arm_imu_m.z(), sd.x(), sd.y(),
                        sd.z());
   }
-  // Prism, reference point (ARP) and phase centre side by side, where they differ.
-  for (std::size_t k = 0; k < r.sensors.size(); ++k) {
-    SensorResult const& s = r.sensors[k];
+}
+
+// Prism, reference point (ARP) and phase centre side by side, where they differ.
+void reference_points(std::string& out, ReportModel const& m) {
+  for (SensorReport const& sensor : m.sensors) {
+    SensorResult const& s = *sensor.lever_arm;
     bool const offset = (s.lever_arm_imu_m - s.prism_lever_arm_imu_m).norm() > 0.0;
     if (!offset && !s.apc_lever_arm_imu_m) continue;
-    auto vec = [](Eigen::Vector3d const& v) {
-      return fmt::format("[{:.4f}, {:.4f}, {:.4f}]", v.x(), v.y(), v.z());
-    };
     bool const antenna = s.apc_lever_arm_imu_m.has_value();
     out += fmt::format("  {}: prism {}, {} {}", s.name, vec(s.prism_lever_arm_imu_m),
                        antenna ? "ARP" : "reference point", vec(s.lever_arm_imu_m));
-    if (antenna) {
-      Antenna const* a = nullptr;
-      for (Sensor const& sensor : r.survey.sensors)
-        if (sensor.name == s.name && sensor.antenna) a = &*sensor.antenna;
-      out += fmt::format(", APC {} m", vec(*s.apc_lever_arm_imu_m));
-      if (a != nullptr) {
-        out += fmt::format(" (PCO n/e/u {:.2f} / {:.2f} / {:.2f} mm", a->pco_neu_m.x() * kMmPerM,
-                           a->pco_neu_m.y() * kMmPerM, a->pco_neu_m.z() * kMmPerM);
-        if (!a->type.empty()) out += ", " + printable(a->type, 40);
-        if (!a->atx.empty()) out += fmt::format(" {} from {}", a->frequency, printable(a->atx, 60));
-        out += ")";
-      }
-      out += "\n";
-    } else {
+    if (!antenna) {
       out += " m\n";
+      continue;
     }
+    out += fmt::format(", APC {} m", vec(*s.apc_lever_arm_imu_m));
+    if (Antenna const* a = sensor.antenna) {
+      out += fmt::format(" (PCO n/e/u {:.2f} / {:.2f} / {:.2f} mm", a->pco_neu_m.x() * kMmPerM,
+                         a->pco_neu_m.y() * kMmPerM, a->pco_neu_m.z() * kMmPerM);
+      if (!a->type.empty()) out += ", " + printable(a->type, 40);
+      if (!a->atx.empty()) out += fmt::format(" {} from {}", a->frequency, printable(a->atx, 60));
+      out += ")";
+    }
+    out += "\n";
   }
-  for (SensorResult const& s : r.sensors) {
-    out += fmt::format("  {}: {:.0f} % confidence ellipsoid ({}), semi-axes {:.2f} / {:.2f} / {:.2f} mm\n",
-                       s.name, s.region.level * 100.0, s.region.posterior ? "F(3, f)" : "chi-square(3)",
-                       s.region.semi_axes_m[0] * kMmPerM, s.region.semi_axes_m[1] * kMmPerM,
-                       s.region.semi_axes_m[2] * kMmPerM);
-    out += fmt::format(
-        "  {}: 1-sigma ellipses: plan {:.2f} x {:.2f} mm at {:.1f} {}, side {:.2f} x {:.2f} mm at {:.1f} "
-        "{}\n",
-        s.name, s.region.plan.semi_major_m * kMmPerM, s.region.plan.semi_minor_m * kMmPerM,
-        from_rad(s.region.plan.angle_rad, r.survey.angle_unit), name(r.survey.angle_unit),
-        s.region.side.semi_major_m * kMmPerM, s.region.side.semi_minor_m * kMmPerM,
-        from_rad(s.region.side.angle_rad, r.survey.angle_unit), name(r.survey.angle_unit));
-    {
-      // The full covariance, as standard deviations and correlations (the JSON has it in m²).
-      Eigen::Matrix3d const C = s.cov_apriori_imu * vf;
-      auto rho = [&](int a, int b) {
-        return C(a, a) > 0.0 && C(b, b) > 0.0 ? C(a, b) / std::sqrt(C(a, a) * C(b, b)) : 0.0;
-      };
-      out += fmt::format("  {}: correlations xy {:+.3f}, xz {:+.3f}, yz {:+.3f}\n", s.name, rho(0, 1),
-                         rho(0, 2), rho(1, 2));
-    }
-    if (s.mdb_effect_observation) {
-      auto const& o = net.observations()[*s.mdb_effect_observation];
-      // A tilt row has no station and no point: "#74 tilt pitch", not "#74 tilt  -> F1".
-      std::string const what =
-          o.polar() ? fmt::format("{} {} -> {}", model::name(o.kind), net.stations()[o.station].name,
-                                  net.points()[o.point].name)
-          : o.kind == model::ObservationKind::tilt
-              ? std::string(o.axis == 0 ? "tilt roll" : "tilt pitch")
-              : fmt::format("{} {} {}", model::name(o.kind), net.points()[o.point].name, "xyz"[o.axis]);
-      out += fmt::format(
-          "  {}: a just-undetectable blunder in a controlled observation moves it by up to "
-          "[{:.2f}, {:.2f}, {:.2f}] mm (worst: #{} {})\n",
-          s.name, s.mdb_effect_imu_m.x() * kMmPerM, s.mdb_effect_imu_m.y() * kMmPerM,
-          s.mdb_effect_imu_m.z() * kMmPerM, *s.mdb_effect_observation + 1, what);
-    }
-    if (!s.uncontrolled_observations.empty()) {
-      out += fmt::format(
-          "  {}: {} uncontrolled observation{} move{} it by any blunder, unseen (see WARNINGS)\n", s.name,
-          s.uncontrolled_observations.size(), s.uncontrolled_observations.size() == 1 ? "" : "s",
-          s.uncontrolled_observations.size() == 1 ? "s" : "");
-    }
-  }
-  out += "\n";
+}
 
-  // Points and stations.
+// A sensor's confidence region, ellipses, correlations and reliability.
+void sensor_quality(std::string& out, ReportModel const& m, SensorReport const& sensor) {
+  SensorResult const& s = *sensor.lever_arm;
+  AngleUnit const unit = m.unit();
+  out += fmt::format("  {}: {:.0f} % confidence ellipsoid ({}), semi-axes {:.2f} / {:.2f} / {:.2f} mm\n",
+                     s.name, s.region.level * 100.0, s.region.posterior ? "F(3, f)" : "chi-square(3)",
+                     s.region.semi_axes_m[0] * kMmPerM, s.region.semi_axes_m[1] * kMmPerM,
+                     s.region.semi_axes_m[2] * kMmPerM);
+  out += fmt::format(
+      "  {}: 1-sigma ellipses: plan {:.2f} x {:.2f} mm at {:.1f} {}, side {:.2f} x {:.2f} mm at {:.1f} "
+      "{}\n",
+      s.name, s.region.plan.semi_major_m * kMmPerM, s.region.plan.semi_minor_m * kMmPerM,
+      from_rad(s.region.plan.angle_rad, unit), name(unit), s.region.side.semi_major_m * kMmPerM,
+      s.region.side.semi_minor_m * kMmPerM, from_rad(s.region.side.angle_rad, unit), name(unit));
+  // The full covariance, as standard deviations and correlations (the JSON has it in m²).
+  out += fmt::format("  {}: correlations xy {:+.3f}, xz {:+.3f}, yz {:+.3f}\n", s.name,
+                     sensor.correlations[0], sensor.correlations[1], sensor.correlations[2]);
+  if (s.mdb_effect_observation) {
+    out += fmt::format(
+        "  {}: a just-undetectable blunder in a controlled observation moves it by up to "
+        "[{:.2f}, {:.2f}, {:.2f}] mm (worst: {})\n",
+        s.name, s.mdb_effect_imu_m.x() * kMmPerM, s.mdb_effect_imu_m.y() * kMmPerM,
+        s.mdb_effect_imu_m.z() * kMmPerM, m.label(*s.mdb_effect_observation).brief());
+  }
+  if (!s.uncontrolled_observations.empty()) {
+    out += fmt::format(
+        "  {}: {} uncontrolled observation{} move{} it by any blunder, unseen (see WARNINGS)\n", s.name,
+        s.uncontrolled_observations.size(), s.uncontrolled_observations.size() == 1 ? "" : "s",
+        s.uncontrolled_observations.size() == 1 ? "s" : "");
+  }
+}
+
+void lever_arms(std::string& out, ReportModel const& m) {
+  lever_arm_table(out, m);
+  reference_points(out, m);
+  for (SensorReport const& s : m.sensors) sensor_quality(out, m, s);
+  out += "\n";
+}
+
+void points(std::string& out, ReportModel const& m) {
   out += "ADJUSTED POINTS (marker frame)\n";
   out += fmt::format("  {:<12} {:>10} {:>10} {:>10}   {:>6} {:>6} {:>6}\n", "point", "x [m]", "y [m]",
                      "z [m]", "sx[mm]", "sy[mm]", "sz[mm]");
-  for (std::size_t p = 0; p < net.points().size(); ++p) {
-    auto const& point = net.points()[p];
-    if (!point.parameter) continue;
-    auto const j = static_cast<Eigen::Index>(*point.parameter);
-    Eigen::Vector3d const xyz = net.point_position(adj.x, p);
-    Eigen::Vector3d const sd =
-        adj.Q(static_cast<std::size_t>(j), 3).diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
-    out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}\n", point.name,
-                       xyz.x(), xyz.y(), xyz.z(), sd.x(), sd.y(), sd.z());
+  for (std::size_t p = 0; p < m.points.size(); ++p) {
+    PointReport const& point = m.points[p];
+    if (!point.adjusted) continue;
+    Eigen::Vector3d const sd = point.sd_m * kMmPerM;
+    out += fmt::format("  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}\n",
+                       m.network().points()[p].name, point.xyz_m.x(), point.xyz_m.y(), point.xyz_m.z(),
+                       sd.x(), sd.y(), sd.z());
   }
+}
+
+void stations(std::string& out, ReportModel const& m) {
+  AngleDisplay const ad = angle_display(m.unit());
   out += "STATIONS (marker frame)\n";
-  for (std::size_t s = 0; s < net.stations().size(); ++s) {
-    auto const j = static_cast<Eigen::Index>(net.stations()[s].parameter);
-    Eigen::Vector3d const xyz = net.station_position(adj.x, s);
-    Eigen::Vector3d const sd =
-        adj.Q(static_cast<std::size_t>(j), 3).diagonal().cwiseSqrt() * std::sqrt(vf) * kMmPerM;
+  for (std::size_t s = 0; s < m.stations.size(); ++s) {
+    StationReport const& st = m.stations[s];
+    Eigen::Vector3d const sd = st.sd_m * kMmPerM;
     out += fmt::format(
         "  {:<12} {:>10.4f} {:>10.4f} {:>10.4f}   {:>6.2f} {:>6.2f} {:>6.2f}   orientation {:.6f} {} "
         "± {:.1f}{}\n",
-        net.stations()[s].name, xyz.x(), xyz.y(), xyz.z(), sd.x(), sd.y(), sd.z(),
-        orientation_printed(net.orientation(adj.x, s), r.survey.angle_unit), name(r.survey.angle_unit),
-        std::sqrt(adj.Q(static_cast<std::size_t>(j), 4)(3, 3) * vf) * ad.per_rad, ad.unit);
+        m.network().stations()[s].name, st.xyz_m.x(), st.xyz_m.y(), st.xyz_m.z(), sd.x(), sd.y(), sd.z(),
+        orientation_printed(st.orientation_rad, m.unit()), name(m.unit()), st.orientation_sd_rad * ad.per_rad,
+        ad.unit);
   }
-  if (auto const t = net.tilt_parameter()) {
-    auto const j = static_cast<Eigen::Index>(*t);
-    Eigen::Vector2d rp = net.tilt(adj.x);
-    rp[1] *= pitch_sign(r.survey.frame, r.survey.tilt.convention);       // as the file gives it
-    int const decimals = r.survey.angle_unit == AngleUnit::rad ? 7 : 5;  // ~0.02" either way
-    out += fmt::format(
-        "TILT of the marker frame ({}, convention {}: {}): roll {:.{}f} ± {:.{}f}, pitch {:.{}f} ± {:.{}f} "
-        "{}\n",
-        r.survey.tilt.mode == Tilt::Mode::free ? "free" : "observed", name(r.survey.tilt.convention),
-        r.survey.frame == MarkerFrame::FLU && r.survey.tilt.convention == Tilt::Convention::frame
-            ? "positive roll lowers the right side, positive pitch the nose"
-            : "positive roll lowers the right side, positive pitch raises the nose",
-        from_rad(rp[0], r.survey.angle_unit), decimals,
-        from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(0, 0) * vf), r.survey.angle_unit), decimals,
-        from_rad(rp[1], r.survey.angle_unit), decimals,
-        from_rad(std::sqrt(adj.Q(static_cast<std::size_t>(j), 2)(1, 1) * vf), r.survey.angle_unit), decimals,
-        name(r.survey.angle_unit));
-  }
-  out += "\n";
-
-  // Outlier handling.
-  if (!r.snooping.empty()) {
-    out += "DATA SNOOPING (removed, largest |w| first)\n";
-    for (SnoopingStep const& step : r.snooping) {
-      auto const& o = net.observations()[step.observation];
-      out += fmt::format("  step: removed #{} {} {} -> {} (line {}): |w| = {:.2f} > {:.2f}\n",
-                         step.observation + 1, model::name(o.kind),
-                         o.polar() ? net.stations()[o.station].name : "", net.points()[o.point].name,
-                         o.where.line, std::abs(step.w), step.critical);
-    }
-    out += "\n";
-  }
-  if (!r.set_aside.empty()) {
-    out += fmt::format(
-        "SET ASIDE BEFORE THE ADJUSTMENT (gross errors: far from where the station's other pointings put "
-        "their "
-        "point; left out, and tested against the solution{})\n",
-        r.survey.options.estimator == Estimator::snooping ? ""
-                                                          : ": under this estimator they fail the survey");
-    for (SetAsideRow const& row : r.set_aside) {
-      auto const sign = net.observations()[row.observation].as_read_sign();
-      out += fmt::format(
-          "  {}: w = {:.1f} (|w| > {:.2f}), off by {} ± {}; check the field notes (swapped "
-          "values, a wrong point number)\n",
-          observation_label(row.observation, net), sign * row.w, row.critical,
-          observation_quantity(sign * row.estimate, row.observation, net, r.survey.angle_unit),
-          observation_quantity(row.estimate_sd, row.observation, net, r.survey.angle_unit).substr(1));
-    }
-    out += "\n";
-  }
-  if (r.robust.used) {
-    out += fmt::format(
-        "ROBUST ESTIMATION (k = {:.2f}): {}; sigma0 and the global test above use the final "
-        "weights and are indicative only\n",
-        r.robust.k, r.robust.message);
-    out += "  robust scale s per group (1.4826 median |u|):";
-    for (auto const& [group, s] : r.robust.scales) out += fmt::format(" {} {:.2f};", group, s);
-    out += "\n";
-    for (std::size_t i = 0; i < net.observations().size(); ++i) {
-      double const f = adj.factor[static_cast<Eigen::Index>(i)];
-      if (f > 0.999) continue;
-      auto const& o = net.observations()[i];
-      double const u =
-          r.robust.normalized.size() ? std::abs(r.robust.normalized[static_cast<Eigen::Index>(i)]) : 0.0;
-      out += fmt::format("  down-weighted #{} {} {} -> {} (line {}): |u|/s = {:.2f} > k, weight x {:.3g}\n",
-                         i + 1, model::name(o.kind), o.polar() ? net.stations()[o.station].name : "",
-                         net.points()[o.point].name, o.where.line, u, f);
-    }
-    out += "\n";
-  }
-  if (!r.suspects.empty()) {
-    out +=
-        fmt::format("SUSPECTS (most likely blunder first; tests correlated above {} cannot be told apart)\n",
-                    stats::kConfounded);
-    for (std::size_t k = 0; k < r.suspects.size(); ++k) {
-      stats::Suspect const& s = r.suspects[k];
-      auto const sign = net.observations()[s.observation].as_read_sign();
-      out += fmt::format(
-          "  {:>2}. {}: w = {:.2f}, off by {} ± {}{}\n", k + 1, observation_label(s.observation, net),
-          sign * s.w, observation_quantity(sign * s.estimate, s.observation, net, r.survey.angle_unit),
-          observation_quantity(s.estimate_sd, s.observation, net, r.survey.angle_unit).substr(1),
-          s.removed ? " (removed by snooping)" : "");
-      if (!s.confounded_with.empty()) {
-        std::string list;
-        for (std::size_t j : s.confounded_with)
-          list += (list.empty() ? "" : ", ") + observation_label(j, net);
-        out += fmt::format("      cannot be told from {}\n", list);
-      }
-    }
-    out += "\n";
-  }
-  if (!r.findings.empty()) {
-    out += "WARNINGS (most important first)\n";
-    for (auto const& w : describe(r.findings, r.network, r.survey.angle_unit)) out += "  - " + w + "\n";
-    out += "\n";
-  }
-  if (!r.variance_components.empty()) {
-    out += "VARIANCE COMPONENTS (Foerstner; diagnostic, the solution keeps the a priori weights)\n";
-    for (auto const& c : r.variance_components) {
-      out += fmt::format("  {:<24} r = {:>6.2f}  {}\n", c.group, c.redundancy, verdict(c));
-    }
-    out += "\n";
-  }
-
-  return out;
 }
 
-// The residual table: a row per observation, the bulk of a large survey's report. It needs
-// neither the variance components nor the findings.
-std::string residual_table(Result const& r) {
-  model::Network const& net = r.network;
-  solve::Adjustment const& adj = r.adjustment;
-  AngleDisplay const ad = angle_display(r.survey.angle_unit);
-  std::string out;
+void tilt(std::string& out, ReportModel const& m) {
+  if (!m.tilt) return;
+  Survey const& survey = m.survey();
+  AngleUnit const unit = m.unit();
+  int const decimals = unit == AngleUnit::rad ? 7 : 5;  // ~0.02" either way
+  out += fmt::format(
+      "TILT of the marker frame ({}, convention {}: {}): roll {:.{}f} ± {:.{}f}, pitch {:.{}f} ± {:.{}f} "
+      "{}\n",
+      survey.tilt.mode == Tilt::Mode::free ? "free" : "observed", name(survey.tilt.convention),
+      survey.frame == MarkerFrame::FLU && survey.tilt.convention == Tilt::Convention::frame
+          ? "positive roll lowers the right side, positive pitch the nose"
+          : "positive roll lowers the right side, positive pitch raises the nose",
+      from_rad(m.tilt->roll_rad, unit), decimals, from_rad(m.tilt->roll_sd_rad, unit), decimals,
+      from_rad(m.tilt->pitch_rad, unit), decimals, from_rad(m.tilt->pitch_sd_rad, unit), decimals,
+      name(unit));
+}
+
+void snooping(std::string& out, ReportModel const& m) {
+  if (m.result.snooping.empty()) return;
+  out += "DATA SNOOPING (removed, largest |w| first)\n";
+  for (SnoopingStep const& step : m.result.snooping) {
+    out += fmt::format("  step: removed {}: |w| = {:.2f} > {:.2f}\n", m.label(step.observation).route(),
+                       std::abs(step.w), step.critical);
+  }
+  out += "\n";
+}
+
+void set_aside(std::string& out, ReportModel const& m) {
+  Result const& r = m.result;
+  if (r.set_aside.empty()) return;
+  out += fmt::format(
+      "SET ASIDE BEFORE THE ADJUSTMENT (gross errors: far from where the station's other pointings put "
+      "their "
+      "point; left out, and tested against the solution{})\n",
+      r.survey.options.estimator == Estimator::snooping ? "" : ": under this estimator they fail the survey");
+  for (SetAsideRow const& row : r.set_aside) {
+    auto const sign = m.network().observations()[row.observation].as_read_sign();
+    ObservationLabel const label = m.label(row.observation);
+    out += fmt::format(
+        "  {}: w = {:.1f} (|w| > {:.2f}), off by {} ± {}; check the field notes (swapped "
+        "values, a wrong point number)\n",
+        label.text(), sign * row.w, row.critical, label.quantity(sign * row.estimate, m.unit()),
+        label.quantity(row.estimate_sd, m.unit()).substr(1));
+  }
+  out += "\n";
+}
+
+void robust(std::string& out, ReportModel const& m) {
+  Result const& r = m.result;
+  if (!r.robust.used) return;
+  out += fmt::format(
+      "ROBUST ESTIMATION (k = {:.2f}): {}; sigma0 and the global test above use the final "
+      "weights and are indicative only\n",
+      r.robust.k, r.robust.message);
+  out += "  robust scale s per group (1.4826 median |u|):";
+  for (auto const& [group, s] : r.robust.scales) out += fmt::format(" {} {:.2f};", group, s);
+  out += "\n";
+  for (std::size_t i = 0; i < m.network().observations().size(); ++i) {
+    double const f = r.adjustment.factor[static_cast<Eigen::Index>(i)];
+    if (f > 0.999) continue;
+    double const u =
+        r.robust.normalized.size() ? std::abs(r.robust.normalized[static_cast<Eigen::Index>(i)]) : 0.0;
+    out += fmt::format("  down-weighted {}: |u|/s = {:.2f} > k, weight x {:.3g}\n", m.label(i).route(), u, f);
+  }
+  out += "\n";
+}
+
+void suspects(std::string& out, ReportModel const& m) {
+  Result const& r = m.result;
+  if (r.suspects.empty()) return;
+  out += fmt::format("SUSPECTS (most likely blunder first; tests correlated above {} cannot be told apart)\n",
+                     stats::kConfounded);
+  for (std::size_t k = 0; k < r.suspects.size(); ++k) {
+    stats::Suspect const& s = r.suspects[k];
+    auto const sign = m.network().observations()[s.observation].as_read_sign();
+    ObservationLabel const label = m.label(s.observation);
+    out += fmt::format("  {:>2}. {}: w = {:.2f}, off by {} ± {}{}\n", k + 1, label.text(), sign * s.w,
+                       label.quantity(sign * s.estimate, m.unit()),
+                       label.quantity(s.estimate_sd, m.unit()).substr(1),
+                       s.removed ? " (removed by snooping)" : "");
+    if (!s.confounded_with.empty()) {
+      std::string list;
+      for (std::size_t j : s.confounded_with) list += (list.empty() ? "" : ", ") + m.label(j).text();
+      out += fmt::format("      cannot be told from {}\n", list);
+    }
+  }
+  out += "\n";
+}
+
+void warnings(std::string& out, ReportModel const& m) {
+  if (m.result.findings.empty()) return;
+  out += "WARNINGS (most important first)\n";
+  for (auto const& w : describe(m.result.findings, m.network(), m.unit())) out += "  - " + w + "\n";
+  out += "\n";
+}
+
+void variance_components(std::string& out, ReportModel const& m) {
+  if (m.result.variance_components.empty()) return;
+  out += "VARIANCE COMPONENTS (Foerstner; diagnostic, the solution keeps the a priori weights)\n";
+  for (auto const& c : m.result.variance_components)
+    out += fmt::format("  {:<24} r = {:>6.2f}  {}\n", c.group, c.redundancy, verdict(c));
+  out += "\n";
+}
+
+// The residual table's two header lines.
+void residual_header(std::string& out, Result const& r) {
+  char const* const angles = r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds";
   out += r.planned ? fmt::format(
                          "PLANNED OBSERVATIONS (values computed from the plan; r and MDB as planned; "
                          "distances in mm, angles in {})\n",
-                         r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds")
-                   : fmt::format("RESIDUALS (adjusted - observed; distances in mm, angles in {})\n",
-                                 r.survey.angle_unit == AngleUnit::gon ? "mgon" : "arc-seconds");
+                         angles)
+                   : fmt::format("RESIDUALS (adjusted - observed; distances in mm, angles in {})\n", angles);
   out += fmt::format("  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9} {:>5} {:>7} {:>7} {:>8}  {}\n", "#",
                      "station", "target", "kind", "observed", "residual", "r", "w", "tau", "MDB", "note");
-  std::vector<std::string> const stations =
-      padded(net.stations(), [](auto const& st) -> std::string_view { return st.name; });
-  std::vector<std::string> const points =
-      padded(net.points(), [](auto const& pt) -> std::string_view { return pt.name; });
-  std::vector<std::string_view> kind_names;
-  for (std::size_t k = 0; k < model::kObservationKindCount; ++k)
-    kind_names.emplace_back(model::name(static_cast<model::ObservationKind>(k)));
-  std::vector<std::string> const kinds = padded(kind_names, [](std::string_view k) { return k; });
-  std::string const no_station = fmt::format("{:<10}", "-"), roll = fmt::format("{:<10}", "roll"),
-                    pitch = fmt::format("{:<10}", "pitch");
+}
+
+// The names of the residual table's columns, each padded once: "{:<10}".
+struct ResidualColumns {
+  std::vector<std::string> stations, points, kinds;
+  std::string no_station = fmt::format("{:<10}", "-"), roll = fmt::format("{:<10}", "roll"),
+              pitch = fmt::format("{:<10}", "pitch");
+  explicit ResidualColumns(model::Network const& net)
+      : stations(padded(net.stations(), [](auto const& st) -> std::string_view { return st.name; })),
+        points(padded(net.points(), [](auto const& pt) -> std::string_view { return pt.name; })) {
+    std::vector<std::string_view> kind_names;
+    for (std::size_t k = 0; k < model::kObservationKindCount; ++k)
+      kind_names.emplace_back(model::name(static_cast<model::ObservationKind>(k)));
+    kinds = padded(kind_names, [](std::string_view k) { return k; });
+  }
+};
+
+// A row's note: its suspect rank, its test's verdict, its weight, face and sight.
+void residual_note(std::string& note, Result const& r, std::size_t i) {
+  auto const& o = r.network.observations()[i];
+  auto const& t = r.tests[i];
+  double const factor = r.adjustment.factor[static_cast<Eigen::Index>(i)];
+  note.clear();
+  for (std::size_t k = 0; k < r.suspects.size(); ++k) {
+    if (r.suspects[k].observation == i) note = fmt::format("SUSPECT {} ", k + 1);
+  }
+  if (factor <= 0.0)
+    note += "REMOVED";
+  else if (t.outlier)
+    note += "OUTLIER";
+  else if (t.control == stats::Control::uncontrolled)
+    note += "uncontrolled";
+  else if (t.control == stats::Control::poorly_controlled)
+    note += "poorly controlled";
+  if (factor > 0.0 && factor < 0.999) note += fmt::format(" weight x{:.3g}", factor);
+  if (o.face_two) note += " face II";
+  if (o.vertical) note += o.direction_unused ? "; vertical sight, direction not used" : "; vertical sight";
+  if (note.starts_with(';')) note.erase(0, 2);
+}
+
+// "  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9.2f} {:>5.2f} {:>7} {:>7} {:>8}  {}\n"
+void residual_row(Row& row, Result const& r, ResidualColumns const& columns, std::size_t i,
+                  std::string_view note) {
+  auto const& o = r.network.observations()[i];
+  auto const& t = r.tests[i];
+  AngleUnit const unit = r.survey.angle_unit;
+  double const sign = o.as_read_sign();
+  bool const angular = o.angular();
+  double const scale = angular ? angle_display(unit).per_rad : kMmPerM;
+  row.clear();
+  row.text("  ");
+  row.integer(i + 1, 3);
+  row.text(" ");
+  row.text(o.polar() ? std::string_view(columns.stations[o.station]) : columns.no_station);
+  row.text(" ");
+  row.text(o.kind == model::ObservationKind::tilt ? (o.axis == 0 ? columns.roll : columns.pitch)
+                                                  : columns.points[o.point]);
+  row.text(" ");
+  row.text(columns.kinds[static_cast<std::size_t>(o.kind)]);
+  row.text(" ");
+  char const axis[] = {' ', "xyz"[o.axis], '\0'};
+  bool const with_axis = o.kind == model::ObservationKind::coordinate || o.vertical;
+  row.fixed(angular ? from_rad(o.as_read, unit) : o.as_read, angular ? 6 : 4, 14,
+            with_axis ? std::string_view(axis, 2) : std::string_view());
+  row.text(" ");
+  row.fixed(r.planned ? 0.0 : sign * r.adjustment.residual[static_cast<Eigen::Index>(i)] * scale, 2, 9);
+  row.text(" ");
+  row.fixed(t.redundancy, 2, 5);
+  row.text(" ");
+  row.fixed(t.w && !r.planned ? std::optional(sign * *t.w) : std::nullopt, 2, 7);
+  row.text(" ");
+  row.fixed(t.tau && !r.planned ? std::optional(sign * *t.tau) : std::nullopt, 2, 7);
+  row.text(" ");
+  row.fixed(t.mdb ? std::optional(*t.mdb * scale) : std::nullopt, 2, 8);
+  row.text("  ");
+  row.text(note);
+  row.text("\n");
+}
+
+}  // namespace
+
+std::string text_residuals(ReportModel const& m) {
+  Result const& r = m.result;
+  if (!r.usable()) return {};
+  std::string out;
+  residual_header(out, r);
+  ResidualColumns const columns(r.network);
   Row row;
   std::string note;
-  for (std::size_t i = 0; i < net.observations().size(); ++i) {
-    auto const& o = net.observations()[i];
-    auto const& t = r.tests[i];
-    auto const ii = static_cast<Eigen::Index>(i);
-    double const sign = o.as_read_sign();
-    bool const angular = o.angular();
-    double const scale = angular ? ad.per_rad : kMmPerM;
-    note.clear();
-    for (std::size_t k = 0; k < r.suspects.size(); ++k) {
-      if (r.suspects[k].observation == i) note = fmt::format("SUSPECT {} ", k + 1);
-    }
-    if (adj.factor[ii] <= 0.0)
-      note += "REMOVED";
-    else if (t.outlier)
-      note += "OUTLIER";
-    else if (t.control == stats::Control::uncontrolled)
-      note += "uncontrolled";
-    else if (t.control == stats::Control::poorly_controlled)
-      note += "poorly controlled";
-    if (adj.factor[ii] > 0.0 && adj.factor[ii] < 0.999)
-      note += fmt::format(" weight x{:.3g}", adj.factor[ii]);
-    if (o.face_two) note += " face II";
-    if (o.vertical) note += o.direction_unused ? "; vertical sight, direction not used" : "; vertical sight";
-    if (note.starts_with(';')) note.erase(0, 2);
-    // "  {:>3} {:<10} {:<10} {:<10} {:>14} {:>9.2f} {:>5.2f} {:>7} {:>7} {:>8}  {}\n"
-    row.clear();
-    row.text("  ");
-    row.integer(i + 1, 3);
-    row.text(" ");
-    row.text(o.polar() ? std::string_view(stations[o.station]) : no_station);
-    row.text(" ");
-    row.text(o.kind == model::ObservationKind::tilt ? (o.axis == 0 ? roll : pitch) : points[o.point]);
-    row.text(" ");
-    row.text(kinds[static_cast<std::size_t>(o.kind)]);
-    row.text(" ");
-    char const axis[] = {' ', "xyz"[o.axis], '\0'};
-    bool const with_axis = o.kind == model::ObservationKind::coordinate || o.vertical;
-    row.fixed(angular ? from_rad(o.as_read, r.survey.angle_unit) : o.as_read, angular ? 6 : 4, 14,
-              with_axis ? std::string_view(axis, 2) : std::string_view());
-    row.text(" ");
-    row.fixed(r.planned ? 0.0 : sign * adj.residual[ii] * scale, 2, 9);
-    row.text(" ");
-    row.fixed(t.redundancy, 2, 5);
-    row.text(" ");
-    row.fixed(t.w && !r.planned ? std::optional(sign * *t.w) : std::nullopt, 2, 7);
-    row.text(" ");
-    row.fixed(t.tau && !r.planned ? std::optional(sign * *t.tau) : std::nullopt, 2, 7);
-    row.text(" ");
-    row.fixed(t.mdb ? std::optional(*t.mdb * scale) : std::nullopt, 2, 8);
-    row.text("  ");
-    row.text(note);
-    row.text("\n");
+  for (std::size_t i = 0; i < r.network.observations().size(); ++i) {
+    residual_note(note, r, i);
+    residual_row(row, r, columns, i, note);
     out += row.view();
   }
   return out;
 }
 
-}  // namespace
-
-std::string text_report(Result const& r, std::function<void()> const& await_components) {
-  if (!r.usable()) return failure_report(r);
-  std::string const table = residual_table(r);
-  if (await_components) await_components();
-  return report_head(r) + table;
+std::string text_report(ReportModel const& m, std::string_view residuals) {
+  if (!m.result.usable()) return failure_report(m.result);
+  std::string out;
+  header(out, m.result);
+  summary(out, m);
+  lever_arms(out, m);
+  points(out, m);
+  stations(out, m);
+  tilt(out, m);
+  out += "\n";
+  snooping(out, m);
+  set_aside(out, m);
+  robust(out, m);
+  suspects(out, m);
+  warnings(out, m);
+  variance_components(out, m);
+  out += residuals;
+  return out;
 }
 
-std::string text_report(Result const& r) { return text_report(r, {}); }
+std::string text_report(Result const& r) {
+  ReportModel const model = build_report_model(r);
+  return text_report(model, text_residuals(model));
+}
 
 std::string simulation_report(SimulationResult const& sim) {
   Result const& r = sim.truth;

@@ -9,6 +9,7 @@
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/findings.hpp"
 #include "leverarm/model/network.hpp"
+#include "leverarm/report/observation_label.hpp"
 #include "leverarm/stats/quality.hpp"
 
 namespace leverarm::report {
@@ -19,11 +20,6 @@ namespace leverarm::report {
 [[nodiscard]] std::vector<std::string> describe(std::vector<Finding> const& findings,
                                                 model::Network const& network,
                                                 AngleUnit unit = AngleUnit::deg);
-/// "#12 zenith S1 -> M7 (line 45)": observation i as every report numbers it (1-based).
-[[nodiscard]] std::string observation_label(std::size_t i, model::Network const& network);
-/// A value of observation i's kind with its unit: "+17.4 mm", "+0.0452 gon".
-[[nodiscard]] std::string observation_quantity(double value, std::size_t i, model::Network const& network,
-                                               AngleUnit unit);
 /// A variance component's verdict in words (Eq. M47): realistic, too optimistic or pessimistic
 /// (with the suggested factor on σ), or not estimable.
 [[nodiscard]] std::string verdict(stats::VarianceComponent const& component);

@@ -5,10 +5,12 @@
 /// 95 % ellipsoids, the findings and suspects in words, plan and side views of stations, markers
 /// and sensors with lines of sight and exaggerated error ellipses, |w| of every observation
 /// against the critical value, the residuals per station, the variance components, and where it
-/// came from (input, its SHA-256, program version, date). Formats a Result; computes nothing.
+/// came from (input, its SHA-256, program version, date). Renders a ReportModel, one function per
+/// section.
 
 #include <string>
 
+#include "leverarm/report/model.hpp"
 #include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "leverarm/suggest.hpp"
@@ -24,6 +26,9 @@ struct HtmlContext {
 
 /// With a suggestion (`plan --suggest`), a plan view of the candidates coloured by their rank and
 /// the ranking's table follow the lever arms.
+[[nodiscard]] std::string html_report(ReportModel const& model, HtmlContext const& context,
+                                      Suggestion const* suggestion = nullptr);
+/// The same, of a result's model.
 [[nodiscard]] std::string html_report(Result const& result, HtmlContext const& context,
                                       Suggestion const* suggestion = nullptr);
 /// `simulate --report`: the truth's plan page with the Monte Carlo's section after the lever

@@ -8,9 +8,11 @@
 /// as the shortest text that reads back to the same double, non-finite numbers as null.
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 
+#include "leverarm/report/model.hpp"
 #include "leverarm/simulate.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "leverarm/suggest.hpp"
@@ -26,12 +28,28 @@ namespace leverarm::report {
 using TextSink = std::function<void(std::string_view)>;
 /// The text of result_to_json, handed to `sink` in pieces of 64 KiB as it is formed: a large
 /// survey's JSON (48 MB at 500 stations) is never held whole. With `suggestion`, `leverarm plan
-/// --suggest`'s JSON: the plan JSON of `result` (the file's stations, or the best candidate's
-/// when the file has none) with `suggest` (docs/format.md).
-/// `await_components`, when given, is called before the first part that needs the variance
-/// components or the findings: the residuals of a SolveInProgress are written while its
-/// components are still being estimated, and the call completes it.
-void write_result_json(Result const& result, Suggestion const* suggestion, TextSink const& sink,
-                       std::function<void()> const& await_components = {});
+/// --suggest`'s JSON: the plan JSON of the model's result (the file's stations, or the best
+/// candidate's when the file has none) with `suggest` (docs/format.md).
+/// Written in two parts: write_solution() needs only what a SolveInProgress's result has when it
+/// is handed over (the residuals are most of the text), write_diagnostics() the variance
+/// components and the findings, so it follows SolveInProgress::complete(). The model and the
+/// sink must outlive the writer.
+class ResultJsonWriter {
+ public:
+  ResultJsonWriter(ReportModel const& model, Suggestion const* suggestion, TextSink const& sink);
+  ResultJsonWriter(ResultJsonWriter const&) = delete;
+  ResultJsonWriter& operator=(ResultJsonWriter const&) = delete;
+  ~ResultJsonWriter();
+  /// Everything up to the residuals, snooping, set-aside rows, suspects and robust estimation;
+  /// without a usable solution, the whole text but its last piece.
+  void write_solution();
+  /// The variance components, warnings, findings and suggestion; hands over the last piece.
+  void write_diagnostics();
+
+  class Impl;  ///< the writer's state (result_json.cpp)
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace leverarm::report
