@@ -1,3 +1,5 @@
+/// @file
+/// Findings in words (findings.hpp): one function per kind of finding.
 #include "leverarm/report/findings.hpp"
 
 #include <fmt/format.h>
@@ -124,6 +126,215 @@ std::string blunder(Finding const& f, model::Network const& net, AngleUnit unit)
   return out;
 }
 
+// A station or point that the closed-form start cannot place.
+std::string not_placed(Finding const& f, model::Network const& net) {
+  if (f.subject == Finding::Subject::station) {
+    return fmt::format(
+        "hint: station {}: cannot be placed in closed form: that needs distances, directions and zenith "
+        "angles to at least two points of known position (markers, or targets with approximate "
+        "coordinates)",
+        net.stations()[f.index].name);
+  }
+  return fmt::format(
+      "hint: point {}: cannot be placed in closed form: that needs a distance, direction and zenith "
+      "angle from one placed station, or directions and zenith angles from two",
+      net.points()[f.index].name);
+}
+
+// Markers so nearly on a line that the tilt about it cannot settle.
+std::string weak_tilt(Finding const& f) {
+  return fmt::format(
+      "tilt: the markers lie within {:.1f} mm (RMS) of one line, so with {:.1f} mm distances the "
+      "rotation "
+      "about that line is determined only to about {:.0f} degrees and the iteration cannot settle; "
+      "observe the tilt (`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
+      f.value("offset_m").value_or(0.0) * 1e3, f.value("sigma_m").value_or(0.0) * 1e3,
+      std::min(f.value("roll_sd_rad").value_or(0.0), kPi) * 180.0 / kPi);
+}
+
+// A point whose observations have redundancy 0.
+std::string uncontrolled(Finding const& f, model::Network const& net) {
+  auto const& point = net.points()[f.index];
+  bool const is_target = point.role == model::Point::Role::target;
+  std::size_t const n = f.observations.size();
+  return fmt::format(
+      "{} {}: {} ({}) {} redundancy 0: a blunder there would be invisible to every test and would move "
+      "{} by its full effect. {}",
+      is_target ? "target" : "marker", point.name, plural(static_cast<double>(n), "observation"),
+      observation_list(f.observations, net, false), n == 1 ? "has" : "have",
+      is_target ? "its position and lever arm" : "the solution",
+      is_target ? "To control it, observe it from a second station, or measure it again in face two "
+                  "(each repeated pointing gives the tests something to compare)."
+                : "Observe it from a second station or repeat the pointing.");
+}
+
+// More failed w-tests than independent blunders plausibly explain: a model error.
+std::string many_outliers(Finding const& f) {
+  return fmt::format(
+      "{} of {} tested observations fail the w-test, and it takes {}{} independent blunders to explain "
+      "them: that many are unlikely. It points at a model error: a priori standard deviations too small "
+      "(see the variance components), a tilted "
+      "casing (try `tilt: free`) or marker coordinates off (give them a `sigma_mm`).",
+      f.value("flagged").value_or(0.0), f.value("tested").value_or(0.0),
+      f.value("explanations").value_or(0.0) >= 10.0 ? "at least " : "",
+      f.value("explanations").value_or(0.0));
+}
+
+std::string poorly_controlled(Finding const& f, model::Network const& net) {
+  return fmt::format(
+      "{} observation{} poorly controlled (redundancy below {}: a blunder there shows in its residual at "
+      "less than a tenth of its size): {}.",
+      f.observations.size(), f.observations.size() == 1 ? " is" : "s are", stats::kPoorlyControlled,
+      observation_list(f.observations, net, true));
+}
+
+std::string snooping_stopped(Finding const& f) {
+  return fmt::format(
+      "data snooping stopped: removing observation #{} (|w| = {:.1f}) would leave the adjustment {}",
+      f.observations.front() + 1, f.value("w").value_or(0.0), f.message);
+}
+
+// One constant on the distances to a point explains them better than a blunder.
+std::string prism_constant(Finding const& f, model::Network const& net) {
+  double const e_mm = f.value("estimate_m").value_or(0.0) * 1e3;
+  return fmt::format(
+      "prism constant? the {} distances to {} are all {:.1f} ± {:.1f} mm too {} (w = {:.1f}; one "
+      "constant explains them better than a blunder in any one, largest |w| {:.1f}). A forgotten or "
+      "wrong prism constant does this: add {:+.1f} mm to the prism constant of {}'s distances and solve "
+      "again.",
+      f.value("distances").value_or(0.0), net.points()[f.index].name, std::abs(e_mm),
+      f.value("sd_m").value_or(0.0) * 1e3, e_mm > 0.0 ? "long" : "short",
+      std::abs(f.value("w").value_or(0.0)), f.value("largest_single_w").value_or(0.0), -e_mm,
+      net.points()[f.index].name);
+}
+
+// An observed tilt that the markers fit with the opposite sign.
+std::string tilt_sign(Finding const& f, model::Network const& net, AngleUnit unit) {
+  bool const pitch = !f.components.empty() && f.components.front() == 1;
+  Tilt const& tilt = net.tilt_setting();
+  // In the file's own convention: what the user typed.
+  double const s = pitch ? pitch_sign(net.frame(), tilt.convention) : 1.0;
+  std::string rule;
+  if (pitch) {
+    rule = net.frame() == MarkerFrame::FLU && tilt.convention == Tilt::Convention::frame
+               ? " With `frame: FLU` and the default `convention: frame`, a positive pitch lowers the "
+                 "nose; an INS reports nose-up pitch as positive: add `convention: aerospace` to the tilt, "
+                 "or change its sign."
+               : " Change its sign (FORMAT.md, tilt: the sign rule of each convention).";
+  } else {
+    rule = " Roll is positive with the right side down in both conventions: change its sign.";
+  }
+  return fmt::format(
+      "tilt sign? the {} you gave, {}, fits the markers with the opposite sign: they say {} ± {} "
+      "(w = {:.1f}).{}",
+      pitch ? "pitch" : "roll", angle_text(s * f.value("observed_rad").value_or(0.0), unit, true),
+      angle_text(s * f.value("markers_rad").value_or(0.0), unit, true),
+      angle_text(f.value("sd_rad").value_or(0.0), unit, false), std::abs(f.value("w").value_or(0.0)), rule);
+}
+
+// A group whose a priori σ the variance component rejects (Eq. M47).
+std::string sigma_realism(Finding const& f) {
+  double const factor = f.value("factor").value_or(1.0);
+  return fmt::format(
+      "a priori σ of '{}' too {}: its variance factor is {:.2f}, outside {:.2f} to {:.2f}, where {:.0f} "
+      "% "
+      "of factors fall when the σ are right (χ² with {:.1f} degrees of freedom); the data suggest σ × "
+      "{:.2f}{}",
+      f.group, factor > 1.0 ? "optimistic" : "pessimistic", factor, f.value("lower").value_or(0.0),
+      f.value("upper").value_or(0.0), 100.0 * (1.0 - f.value("alpha").value_or(0.05)),
+      f.value("redundancy").value_or(0.0), f.value("sigma_scale").value_or(1.0),
+      factor > 1.0 ? " (or a blunder or model error inflates it: see the suspects first)" : "");
+}
+
+std::string not_settled(Finding const& f) {
+  return fmt::format(
+      "the robust estimator did not settle ({}; weight factors still changing by {:.2g}): its "
+      "down-weighting is not a verdict. Solve with `estimator: snooping`, and check the suspects.",
+      f.message, f.value("change").value_or(0.0));
+}
+
+// Markers of one station whose directions and zenith angles only the distances check, merged.
+std::string poor_marker_geometry(Finding const& f, model::Network const& net) {
+  std::string names;
+  std::vector<std::size_t> seen;
+  for (std::size_t i : f.observations) {
+    std::size_t const p = net.observations()[i].point;
+    if (std::find(seen.begin(), seen.end(), p) != seen.end()) continue;
+    seen.push_back(p);
+    names += (names.empty() ? "" : ", ") + net.points()[p].name;
+  }
+  auto const station = net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name;
+  return fmt::format(
+      "{} {}: {} poorly controlled or uncontrolled observation{} ({}): a direction or zenith angle is "
+      "checked only by the far less precise distances. Remedy: measure {} again {} (face two, or a "
+      "second "
+      "set); the smallest redundancy would rise from {:.2f} to {:.2f} (each marker alone, the stations "
+      "held "
+      "fixed).",
+      seen.size() == 1 ? "marker" : "markers", names, f.observations.size(),
+      f.observations.size() == 1 ? "" : "s", observation_list(f.observations, net, true),
+      f.observations.size() == 1 ? "it" : "them",
+      f.value("remedy").value_or(1.0) == 1.0 ? "from " + station : std::string("from every station"),
+      f.value("r_min_now").value_or(0.0), f.value("r_min_new").value_or(0.0));
+}
+
+// What would control a poorly controlled point: measure again, a second station, or move one.
+std::string geometry_remedy(Finding const& f, std::string const& station) {
+  switch (static_cast<int>(f.value("remedy").value_or(1.0))) {
+    case 1:
+      return fmt::format("measure it again from {} (face two, or a second set)", station);
+    case 4:
+      return "measure it again from every station that sees it (face two, or a second set)";
+    case 2:
+      return fmt::format(
+          "observe it also from a second station at about ({:.2f}, {:.2f}, {:.2f}) m, 90° around "
+          "it from {}",
+          f.value("x_m").value_or(0.0), f.value("y_m").value_or(0.0), f.value("z_m").value_or(0.0), station);
+    default:
+      return fmt::format("move {} to about ({:.2f}, {:.2f}, {:.2f}) m, so that the sight lines cross at 90°",
+                         station, f.value("x_m").value_or(0.0), f.value("y_m").value_or(0.0),
+                         f.value("z_m").value_or(0.0));
+  }
+}
+
+// A point whose observations are poorly controlled: why, and the remedy's gain.
+std::string poor_point_geometry(Finding const& f, model::Network const& net) {
+  auto const& point = net.points()[f.index];
+  double const seeing = f.value("stations_seeing").value_or(0.0);
+  double const crossing = f.value("crossing_deg").value_or(0.0);
+  std::string const cause =
+      seeing <= 1.0
+          ? fmt::format("it is seen from one station only ({}), so nothing checks those observations",
+                        net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name)
+      : crossing < 30.0
+          ? fmt::format(
+                "its sight lines cross at only {:.0f}° (the stations stand nearly on one line with it)",
+                crossing)
+          : "each direction and zenith angle is checked only by the distances from the other stations, "
+            "which "
+            "are far less precise";
+  auto const station = net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name;
+  std::string const remedy = geometry_remedy(f, station);
+  return fmt::format(
+      "{} {}: {} of its observations {} poorly controlled or uncontrolled ({}): {}. Remedy: {}; the "
+      "smallest "
+      "redundancy of its observations would rise from {:.2f} to {:.2f} and its largest sd go from {:.2f} "
+      "to "
+      "{:.2f} mm ({} alone, the stations held fixed).",
+      point.role == model::Point::Role::target ? "target" : "marker", point.name, f.observations.size(),
+      f.observations.size() == 1 ? "is" : "are", observation_list(f.observations, net, false), cause, remedy,
+      f.value("r_min_now").value_or(0.0), f.value("r_min_new").value_or(0.0),
+      f.value("sd_now_m").value_or(0.0) * 1e3, f.value("sd_new_m").value_or(0.0) * 1e3, point.name);
+}
+
+std::string robust_disagrees(Finding const& f, model::Network const& net) {
+  return fmt::format(
+      "the robust estimator gave {} almost no weight, but least squares does not suspect {} once the "
+      "suspects are accounted for: a large blunder can drag good observations under the robust "
+      "threshold. Compare with `estimator: snooping`.",
+      observation_list(f.observations, net, true), f.observations.size() == 1 ? "it" : "them");
+}
+
 }  // namespace
 
 std::string describe(Finding const& f, model::Network const& net, AngleUnit unit) {
@@ -134,190 +345,33 @@ std::string describe(Finding const& f, model::Network const& net, AngleUnit unit
     case FindingKind::too_large:
     case FindingKind::left_out:
       return f.message;
-    case FindingKind::not_placed:
-      if (f.subject == Finding::Subject::station) {
-        return fmt::format(
-            "hint: station {}: cannot be placed in closed form: that needs distances, directions and zenith "
-            "angles to at least two points of known position (markers, or targets with approximate "
-            "coordinates)",
-            net.stations()[f.index].name);
-      }
-      return fmt::format(
-          "hint: point {}: cannot be placed in closed form: that needs a distance, direction and zenith "
-          "angle from one placed station, or directions and zenith angles from two",
-          net.points()[f.index].name);
-    case FindingKind::weak_tilt:
-      return fmt::format(
-          "tilt: the markers lie within {:.1f} mm (RMS) of one line, so with {:.1f} mm distances the "
-          "rotation "
-          "about that line is determined only to about {:.0f} degrees and the iteration cannot settle; "
-          "observe the tilt (`tilt: {{roll, pitch, sigma}}`) or add markers off that line",
-          f.value("offset_m").value_or(0.0) * 1e3, f.value("sigma_m").value_or(0.0) * 1e3,
-          std::min(f.value("roll_sd_rad").value_or(0.0), kPi) * 180.0 / kPi);
-    case FindingKind::uncontrolled: {
-      auto const& point = net.points()[f.index];
-      bool const is_target = point.role == model::Point::Role::target;
-      std::size_t const n = f.observations.size();
-      return fmt::format(
-          "{} {}: {} ({}) {} redundancy 0: a blunder there would be invisible to every test and would move "
-          "{} by its full effect. {}",
-          is_target ? "target" : "marker", point.name, plural(static_cast<double>(n), "observation"),
-          observation_list(f.observations, net, false), n == 1 ? "has" : "have",
-          is_target ? "its position and lever arm" : "the solution",
-          is_target ? "To control it, observe it from a second station, or measure it again in face two "
-                      "(each repeated pointing gives the tests something to compare)."
-                    : "Observe it from a second station or repeat the pointing.");
-    }
-    case FindingKind::many_outliers:
-      return fmt::format(
-          "{} of {} tested observations fail the w-test, and it takes {}{} independent blunders to explain "
-          "them: that many are unlikely. It points at a model error: a priori standard deviations too small "
-          "(see the variance components), a tilted "
-          "casing (try `tilt: free`) or marker coordinates off (give them a `sigma_mm`).",
-          f.value("flagged").value_or(0.0), f.value("tested").value_or(0.0),
-          f.value("explanations").value_or(0.0) >= 10.0 ? "at least " : "",
-          f.value("explanations").value_or(0.0));
-    case FindingKind::poorly_controlled:
-      return fmt::format(
-          "{} observation{} poorly controlled (redundancy below {}: a blunder there shows in its residual at "
-          "less than a tenth of its size): {}.",
-          f.observations.size(), f.observations.size() == 1 ? " is" : "s are", stats::kPoorlyControlled,
-          observation_list(f.observations, net, true));
-    case FindingKind::snooping_stopped:
-      return fmt::format(
-          "data snooping stopped: removing observation #{} (|w| = {:.1f}) would leave the adjustment {}",
-          f.observations.front() + 1, f.value("w").value_or(0.0), f.message);
     case FindingKind::blunder:
       return blunder(f, net, unit);
-    case FindingKind::prism_constant: {
-      double const e_mm = f.value("estimate_m").value_or(0.0) * 1e3;
-      return fmt::format(
-          "prism constant? the {} distances to {} are all {:.1f} ± {:.1f} mm too {} (w = {:.1f}; one "
-          "constant explains them better than a blunder in any one, largest |w| {:.1f}). A forgotten or "
-          "wrong prism constant does this: add {:+.1f} mm to the prism constant of {}'s distances and solve "
-          "again.",
-          f.value("distances").value_or(0.0), net.points()[f.index].name, std::abs(e_mm),
-          f.value("sd_m").value_or(0.0) * 1e3, e_mm > 0.0 ? "long" : "short",
-          std::abs(f.value("w").value_or(0.0)), f.value("largest_single_w").value_or(0.0), -e_mm,
-          net.points()[f.index].name);
-    }
-    case FindingKind::tilt_sign: {
-      bool const pitch = !f.components.empty() && f.components.front() == 1;
-      Tilt const& tilt = net.tilt_setting();
-      // In the file's own convention: what the user typed.
-      double const s = pitch ? pitch_sign(net.frame(), tilt.convention) : 1.0;
-      std::string rule;
-      if (pitch) {
-        rule =
-            net.frame() == MarkerFrame::FLU && tilt.convention == Tilt::Convention::frame
-                ? " With `frame: FLU` and the default `convention: frame`, a positive pitch lowers the "
-                  "nose; an INS reports nose-up pitch as positive: add `convention: aerospace` to the tilt, "
-                  "or change its sign."
-                : " Change its sign (FORMAT.md, tilt: the sign rule of each convention).";
-      } else {
-        rule = " Roll is positive with the right side down in both conventions: change its sign.";
-      }
-      return fmt::format(
-          "tilt sign? the {} you gave, {}, fits the markers with the opposite sign: they say {} ± {} "
-          "(w = {:.1f}).{}",
-          pitch ? "pitch" : "roll", angle_text(s * f.value("observed_rad").value_or(0.0), unit, true),
-          angle_text(s * f.value("markers_rad").value_or(0.0), unit, true),
-          angle_text(f.value("sd_rad").value_or(0.0), unit, false), std::abs(f.value("w").value_or(0.0)),
-          rule);
-    }
-    case FindingKind::sigma_realism: {
-      double const factor = f.value("factor").value_or(1.0);
-      return fmt::format(
-          "a priori σ of '{}' too {}: its variance factor is {:.2f}, outside {:.2f} to {:.2f}, where {:.0f} "
-          "% "
-          "of factors fall when the σ are right (χ² with {:.1f} degrees of freedom); the data suggest σ × "
-          "{:.2f}{}",
-          f.group, factor > 1.0 ? "optimistic" : "pessimistic", factor, f.value("lower").value_or(0.0),
-          f.value("upper").value_or(0.0), 100.0 * (1.0 - f.value("alpha").value_or(0.05)),
-          f.value("redundancy").value_or(0.0), f.value("sigma_scale").value_or(1.0),
-          factor > 1.0 ? " (or a blunder or model error inflates it: see the suspects first)" : "");
-    }
+    case FindingKind::not_placed:
+      return not_placed(f, net);
+    case FindingKind::weak_tilt:
+      return weak_tilt(f);
+    case FindingKind::uncontrolled:
+      return uncontrolled(f, net);
+    case FindingKind::many_outliers:
+      return many_outliers(f);
+    case FindingKind::poorly_controlled:
+      return poorly_controlled(f, net);
+    case FindingKind::snooping_stopped:
+      return snooping_stopped(f);
+    case FindingKind::prism_constant:
+      return prism_constant(f, net);
+    case FindingKind::tilt_sign:
+      return tilt_sign(f, net, unit);
+    case FindingKind::sigma_realism:
+      return sigma_realism(f);
     case FindingKind::not_settled:
-      return fmt::format(
-          "the robust estimator did not settle ({}; weight factors still changing by {:.2g}): its "
-          "down-weighting is not a verdict. Solve with `estimator: snooping`, and check the suspects.",
-          f.message, f.value("change").value_or(0.0));
-    case FindingKind::poor_geometry: {
-      if (f.subject == Finding::Subject::more_points) {  // markers, merged
-        std::string names;
-        std::vector<std::size_t> seen;
-        for (std::size_t i : f.observations) {
-          std::size_t const p = net.observations()[i].point;
-          if (std::find(seen.begin(), seen.end(), p) != seen.end()) continue;
-          seen.push_back(p);
-          names += (names.empty() ? "" : ", ") + net.points()[p].name;
-        }
-        auto const station = net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name;
-        return fmt::format(
-            "{} {}: {} poorly controlled or uncontrolled observation{} ({}): a direction or zenith angle is "
-            "checked only by the far less precise distances. Remedy: measure {} again {} (face two, or a "
-            "second "
-            "set); the smallest redundancy would rise from {:.2f} to {:.2f} (each marker alone, the stations "
-            "held "
-            "fixed).",
-            seen.size() == 1 ? "marker" : "markers", names, f.observations.size(),
-            f.observations.size() == 1 ? "" : "s", observation_list(f.observations, net, true),
-            f.observations.size() == 1 ? "it" : "them",
-            f.value("remedy").value_or(1.0) == 1.0 ? "from " + station : std::string("from every station"),
-            f.value("r_min_now").value_or(0.0), f.value("r_min_new").value_or(0.0));
-      }
-      auto const& point = net.points()[f.index];
-      double const seeing = f.value("stations_seeing").value_or(0.0);
-      double const crossing = f.value("crossing_deg").value_or(0.0);
-      std::string const cause =
-          seeing <= 1.0
-              ? fmt::format("it is seen from one station only ({}), so nothing checks those observations",
-                            net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name)
-          : crossing < 30.0
-              ? fmt::format(
-                    "its sight lines cross at only {:.0f}° (the stations stand nearly on one line with it)",
-                    crossing)
-              : "each direction and zenith angle is checked only by the distances from the other stations, "
-                "which "
-                "are far less precise";
-      auto const station = net.stations()[static_cast<std::size_t>(f.value("station").value_or(0.0))].name;
-      std::string remedy;
-      switch (static_cast<int>(f.value("remedy").value_or(1.0))) {
-        case 1:
-          remedy = fmt::format("measure it again from {} (face two, or a second set)", station);
-          break;
-        case 4:
-          remedy = "measure it again from every station that sees it (face two, or a second set)";
-          break;
-        case 2:
-          remedy = fmt::format(
-              "observe it also from a second station at about ({:.2f}, {:.2f}, {:.2f}) m, 90° around "
-              "it from {}",
-              f.value("x_m").value_or(0.0), f.value("y_m").value_or(0.0), f.value("z_m").value_or(0.0),
-              station);
-          break;
-        default:
-          remedy = fmt::format(
-              "move {} to about ({:.2f}, {:.2f}, {:.2f}) m, so that the sight lines cross at 90°", station,
-              f.value("x_m").value_or(0.0), f.value("y_m").value_or(0.0), f.value("z_m").value_or(0.0));
-      }
-      return fmt::format(
-          "{} {}: {} of its observations {} poorly controlled or uncontrolled ({}): {}. Remedy: {}; the "
-          "smallest "
-          "redundancy of its observations would rise from {:.2f} to {:.2f} and its largest sd go from {:.2f} "
-          "to "
-          "{:.2f} mm ({} alone, the stations held fixed).",
-          point.role == model::Point::Role::target ? "target" : "marker", point.name, f.observations.size(),
-          f.observations.size() == 1 ? "is" : "are", observation_list(f.observations, net, false), cause,
-          remedy, f.value("r_min_now").value_or(0.0), f.value("r_min_new").value_or(0.0),
-          f.value("sd_now_m").value_or(0.0) * 1e3, f.value("sd_new_m").value_or(0.0) * 1e3, point.name);
-    }
+      return not_settled(f);
+    case FindingKind::poor_geometry:
+      return f.subject == Finding::Subject::more_points ? poor_marker_geometry(f, net)
+                                                        : poor_point_geometry(f, net);
     case FindingKind::robust_disagrees:
-      return fmt::format(
-          "the robust estimator gave {} almost no weight, but least squares does not suspect {} once the "
-          "suspects are accounted for: a large blunder can drag good observations under the robust "
-          "threshold. Compare with `estimator: snooping`.",
-          observation_list(f.observations, net, true), f.observations.size() == 1 ? "it" : "them");
+      return robust_disagrees(f, net);
   }
   return "?";
 }

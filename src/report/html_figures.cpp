@@ -62,91 +62,128 @@ std::string scale_bar(View const& view, double y) {
          fmt::format(R"~(<text x="20" y="{:.1f}" font-size="11">{} m</text>)~", y - 5, bar_m);
 }
 
+// One view of the geometry: the model's coordinates on axes a and b, drawn layer by layer.
+class GeometryFigure {
+ public:
+  GeometryFigure(ReportModel const& m, int a, int b) : m_(m), a_(a), b_(b) {
+    // FRD seen from above (−z): x right, y down the page; from the right side: x right, z down.
+    // FLU: y and z point up the page.
+    sv_ = m.survey().frame == MarkerFrame::FLU ? -1.0 : 1.0;
+    std::vector<std::pair<double, double>> uv;
+    for (auto const& s : m.stations) uv.emplace_back(s.xyz_m[a], s.xyz_m[b]);
+    for (auto const& p : m.points) uv.emplace_back(p.xyz_m[a], p.xyz_m[b]);
+    view_ = fit(uv, su_, sv_, 520, 380);
+  }
+
+  std::string svg(bool plan) const {
+    std::string svg = fmt::format(R"~(<svg width="{0}" height="{1}" viewBox="0 0 {0} {1}" role="img">)~",
+                                  view_.width, view_.height);
+    sight_lines(svg);
+    points(svg);
+    double const exaggeration = ellipses(svg, plan);
+    stations(svg);
+    axes(svg, exaggeration);
+    svg += "</svg>";
+    return svg;
+  }
+
+ private:
+  [[nodiscard]] double x(Eigen::Vector3d const& xyz) const { return view_.X(xyz[a_]); }
+  [[nodiscard]] double y(Eigen::Vector3d const& xyz) const { return view_.Y(xyz[b_]); }
+  [[nodiscard]] Eigen::Vector3d const& station(std::size_t s) const { return m_.stations[s].xyz_m; }
+  [[nodiscard]] Eigen::Vector3d const& point(std::size_t p) const { return m_.points[p].xyz_m; }
+
+  // Lines of sight: one per station and point it observes, a suspect's dashed red.
+  void sight_lines(std::string& svg) const {
+    model::Network const& net = m_.network();
+    std::set<std::pair<std::size_t, std::size_t>> sights;
+    std::set<std::pair<std::size_t, std::size_t>> suspect_sights;
+    for (std::size_t i = 0; i < net.observations().size(); ++i) {
+      auto const& o = net.observations()[i];
+      if (!o.polar()) continue;
+      sights.insert({o.station, o.point});
+      for (auto const& s : m_.result.suspects)
+        if (s.observation == i) suspect_sights.insert({o.station, o.point});
+    }
+    for (auto const& [s, p] : sights) {
+      bool const sus = suspect_sights.count({s, p}) > 0;
+      svg += fmt::format(
+          R"~(<line x1="{:.1f}" y1="{:.1f}" x2="{:.1f}" y2="{:.1f}" stroke="{}" stroke-width="{}"{}/>)~",
+          x(station(s)), y(station(s)), x(point(p)), y(point(p)), sus ? "#b3261e" : "#b8c2cc",
+          sus ? 1.5 : 0.6, sus ? R"~( stroke-dasharray="5 3")~" : "");
+    }
+  }
+
+  // Markers and targets.
+  void points(std::string& svg) const {
+    for (std::size_t p = 0; p < m_.network().points().size(); ++p) {
+      auto const& pt = m_.network().points()[p];
+      double const px = x(point(p)), py = y(point(p));
+      if (pt.role == model::Point::Role::target) {
+        svg += fmt::format(R"~(<circle cx="{:.1f}" cy="{:.1f}" r="3.5" fill="#e8710a"/>)~", px, py);
+        svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="11" fill="#7a3b00">{}</text>)~", px + 5,
+                           py - 5, esc(pt.name));
+      } else {
+        svg += fmt::format(R"~(<rect x="{:.1f}" y="{:.1f}" width="5" height="5" fill="#4a6fa5"/>)~", px - 2.5,
+                           py - 2.5);
+      }
+    }
+  }
+
+  // Sensors' error ellipses, exaggerated by one factor for the whole figure; returns it.
+  double ellipses(std::string& svg, bool plan) const {
+    double largest = 0.0;
+    for (auto const& s : m_.result.sensors) {
+      auto const& e = plan ? s.plan_marker : s.side_marker;
+      largest = std::max(largest, e.semi_major_m * s.region.scale);
+    }
+    double const exaggeration =
+        largest > 0 ? nice_below(0.06 * (view_.width - 2 * view_.margin) / view_.scale / largest) : 1.0;
+    for (auto const& s : m_.result.sensors) {
+      auto const& e = plan ? s.plan_marker : s.side_marker;
+      double const px = x(point(s.point)), py = y(point(s.point));
+      // The ellipse's angle runs from the first axis toward the second; on the page the second
+      // axis may point up (sv = −1).
+      double const screen_deg =
+          std::atan2(sv_ * std::sin(e.angle_rad), su_ * std::cos(e.angle_rad)) * 180.0 / kPi;
+      svg += fmt::format(
+          R"~(<ellipse cx="{:.1f}" cy="{:.1f}" rx="{:.2f}" ry="{:.2f}" transform="rotate({:.2f} {:.1f} {:.1f})" fill="rgba(179,38,30,0.15)" stroke="#b3261e" stroke-width="1.2"/>)~",
+          px, py, std::max(e.semi_major_m * s.region.scale * exaggeration * view_.scale, 0.5),
+          std::max(e.semi_minor_m * s.region.scale * exaggeration * view_.scale, 0.5), screen_deg, px, py);
+    }
+    return exaggeration;
+  }
+
+  void stations(std::string& svg) const {
+    for (std::size_t s = 0; s < m_.stations.size(); ++s) {
+      double const px = x(station(s)), py = y(station(s));
+      svg += fmt::format(R"~(<polygon points="{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}" fill="#1d2630"/>)~",
+                         px, py - 6, px - 5, py + 4, px + 5, py + 4);
+      svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="12" font-weight="600">{}</text>)~",
+                         px + 7, py + 4, esc(m_.network().stations()[s].name));
+    }
+  }
+
+  // Axes and scale bar.
+  void axes(std::string& svg, double exaggeration) const {
+    char const* const names = "xyz";
+    double const by = view_.height - 14;
+    svg += scale_bar(view_, by);
+    svg += fmt::format(
+        R"~(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="end">{} →   {} {}   ellipses: 95 % × {}</text>)~",
+        view_.width - 10, by, names[a_], names[b_], sv_ > 0 ? "↓" : "↑", exaggeration);
+  }
+
+  ReportModel const& m_;
+  int a_, b_;
+  double su_ = 1.0, sv_ = 1.0;  // +1 or −1: screen direction of the model axes
+  View view_;
+};
+
 }  // namespace
 
 std::string geometry_svg(ReportModel const& m, int a, int b, bool plan) {
-  model::Network const& net = m.network();
-  Result const& r = m.result;
-  auto station_xyz = [&](std::size_t s) -> Eigen::Vector3d const& { return m.stations[s].xyz_m; };
-  auto point_xyz = [&](std::size_t p) -> Eigen::Vector3d const& { return m.points[p].xyz_m; };
-  bool const flu = r.survey.frame == MarkerFrame::FLU;
-  // FRD seen from above (−z): x right, y down the page; from the right side: x right, z down.
-  // FLU: y and z point up the page.
-  double const su = 1.0, sv = flu ? -1.0 : 1.0;
-  std::vector<std::pair<double, double>> uv;
-  for (auto const& s : m.stations) uv.emplace_back(s.xyz_m[a], s.xyz_m[b]);
-  for (auto const& p : m.points) uv.emplace_back(p.xyz_m[a], p.xyz_m[b]);
-  View const view = fit(uv, su, sv, 520, 380);
-  std::string svg = fmt::format(R"~(<svg width="{0}" height="{1}" viewBox="0 0 {0} {1}" role="img">)~",
-                                view.width, view.height);
-  // Lines of sight: one per station and point it observes.
-  std::set<std::pair<std::size_t, std::size_t>> sights;
-  std::set<std::pair<std::size_t, std::size_t>> suspect_sights;
-  for (std::size_t i = 0; i < net.observations().size(); ++i) {
-    auto const& o = net.observations()[i];
-    if (!o.polar()) continue;
-    sights.insert({o.station, o.point});
-    for (auto const& s : r.suspects)
-      if (s.observation == i) suspect_sights.insert({o.station, o.point});
-  }
-  for (auto const& [s, p] : sights) {
-    bool const sus = suspect_sights.count({s, p}) > 0;
-    svg += fmt::format(
-        R"~(<line x1="{:.1f}" y1="{:.1f}" x2="{:.1f}" y2="{:.1f}" stroke="{}" stroke-width="{}"{}/>)~",
-        view.X(station_xyz(s)[a]), view.Y(station_xyz(s)[b]), view.X(point_xyz(p)[a]),
-        view.Y(point_xyz(p)[b]), sus ? "#b3261e" : "#b8c2cc", sus ? 1.5 : 0.6,
-        sus ? R"~( stroke-dasharray="5 3")~" : "");
-  }
-  // Markers and targets.
-  for (std::size_t p = 0; p < net.points().size(); ++p) {
-    auto const& point = net.points()[p];
-    double const x = view.X(point_xyz(p)[a]), y = view.Y(point_xyz(p)[b]);
-    if (point.role == model::Point::Role::target) {
-      svg += fmt::format(R"~(<circle cx="{:.1f}" cy="{:.1f}" r="3.5" fill="#e8710a"/>)~", x, y);
-      svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="11" fill="#7a3b00">{}</text>)~", x + 5,
-                         y - 5, esc(point.name));
-    } else {
-      svg += fmt::format(R"~(<rect x="{:.1f}" y="{:.1f}" width="5" height="5" fill="#4a6fa5"/>)~", x - 2.5,
-                         y - 2.5);
-    }
-  }
-  // Sensors' error ellipses, exaggerated by one factor for the whole figure.
-  double largest = 0.0;
-  for (auto const& s : r.sensors) {
-    auto const& e = plan ? s.plan_marker : s.side_marker;
-    largest = std::max(largest, e.semi_major_m * s.region.scale);
-  }
-  double const exaggeration =
-      largest > 0 ? nice_below(0.06 * (view.width - 2 * view.margin) / view.scale / largest) : 1.0;
-  for (auto const& s : r.sensors) {
-    auto const& e = plan ? s.plan_marker : s.side_marker;
-    double const x = view.X(point_xyz(s.point)[a]), y = view.Y(point_xyz(s.point)[b]);
-    // The ellipse's angle runs from the first axis toward the second; on the page the second
-    // axis may point up (sv = −1).
-    double const screen_deg =
-        std::atan2(sv * std::sin(e.angle_rad), su * std::cos(e.angle_rad)) * 180.0 / kPi;
-    svg += fmt::format(
-        R"~(<ellipse cx="{:.1f}" cy="{:.1f}" rx="{:.2f}" ry="{:.2f}" transform="rotate({:.2f} {:.1f} {:.1f})" fill="rgba(179,38,30,0.15)" stroke="#b3261e" stroke-width="1.2"/>)~",
-        x, y, std::max(e.semi_major_m * s.region.scale * exaggeration * view.scale, 0.5),
-        std::max(e.semi_minor_m * s.region.scale * exaggeration * view.scale, 0.5), screen_deg, x, y);
-  }
-  // Stations.
-  for (std::size_t s = 0; s < m.stations.size(); ++s) {
-    double const x = view.X(station_xyz(s)[a]), y = view.Y(station_xyz(s)[b]);
-    svg += fmt::format(R"~(<polygon points="{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}" fill="#1d2630"/>)~", x,
-                       y - 6, x - 5, y + 4, x + 5, y + 4);
-    svg += fmt::format(R"~(<text x="{:.1f}" y="{:.1f}" font-size="12" font-weight="600">{}</text>)~", x + 7,
-                       y + 4, esc(net.stations()[s].name));
-  }
-  // Axes and scale bar.
-  char const* const names = "xyz";
-  double const by = view.height - 14;
-  svg += scale_bar(view, by);
-  svg += fmt::format(
-      R"~(<text x="{:.1f}" y="{:.1f}" font-size="11" text-anchor="end">{} →   {} {}   ellipses: 95 % × {}</text>)~",
-      view.width - 10, by, names[a], names[b], sv > 0 ? "↓" : "↑", exaggeration);
-  svg += "</svg>";
-  return svg;
+  return GeometryFigure(m, a, b).svg(plan);
 }
 
 // A bar chart of values with ±critical lines (signed) or a critical line (|w|).

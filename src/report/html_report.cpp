@@ -1,3 +1,5 @@
+/// @file
+/// The HTML report (html_report.hpp): the page of a report model, one function per section.
 #include "leverarm/report/html_report.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,5 @@
+/// @file
+/// The result JSON (result_json.hpp): the report model written section by section.
 #include "leverarm/report/result_json.hpp"
 
 #include <algorithm>
