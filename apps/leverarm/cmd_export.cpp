@@ -62,7 +62,8 @@ int run_export(ExportArgs const& args) {
   if (!result.usable()) {
     for (std::string const& problem : report::describe(result.problems, result.network))
       std::cerr << "  - " << problem << "\n";
-    std::cerr << "leverarm: no usable solution (exit 3); run `leverarm solve` for the report\n";
+    std::cerr << fmt::format("leverarm: no usable solution (exit {}); run `leverarm solve` for the report\n",
+                             kExitNoSolution);
     return result.exit_code();
   }
   report::Exported const out = report::export_lever_arms(result, *target, options);
@@ -70,8 +71,10 @@ int run_export(ExportArgs const& args) {
     for (std::string const& n : out.notes) std::cerr << "note: " << n << "\n";
   for (std::string const& w : out.warnings) std::cerr << "warning: " << w << "\n";
   if (result.exit_code() == kExitTestFailed)
-    std::cerr << "warning: the global test or an outlier test failed (exit 1); run `leverarm solve` for the "
-                 "report before using these lever arms\n";
+    std::cerr << fmt::format(
+        "warning: the global test or an outlier test failed (exit {}); run `leverarm solve` for the "
+        "report before using these lever arms\n",
+        kExitTestFailed);
   std::cout << out.text << std::flush;
   if (!std::cout) throw Error("standard output: writing the export failed (disk full, or closed?)");
   return result.exit_code();

@@ -1,4 +1,4 @@
-// `leverarm solve FILE [--json OUT]`: read, adjust, test, report.
+// `leverarm solve`, `plan` and `simulate`: read, adjust (or simulate), test, write the reports.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -193,7 +193,7 @@ std::vector<io::FileIdentity> input_files(io::InputText const& input, Survey con
 }  // namespace
 
 int run_simulate(SimulateArgs const& args) {
-  // The seed whole or refused: "-1" and 99999999999999999999 were both taken as 2^64 − 1.
+  // The seed whole or refused: strtoull would take "-1" and 99999999999999999999 as 2^64 − 1.
   std::uint64_t seed = 0;
   auto const [end, error] = std::from_chars(args.seed.data(), args.seed.data() + args.seed.size(), seed);
   if (args.seed.empty() || error != std::errc() || end != args.seed.data() + args.seed.size())

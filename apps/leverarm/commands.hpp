@@ -8,7 +8,7 @@
 
 namespace leverarm::app {
 
-// FORMAT.md's exit codes.
+// FORMAT.md's exit codes, named here only: every command returns and quotes these.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitTestFailed = 1;
 inline constexpr int kExitBadInput = 2;

@@ -20,12 +20,12 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   // Matrices of a megabyte and more go straight to the system and back when freed. glibc's
   // default raises that threshold after the first such free, and then keeps what each thread's
-  // arena freed: at 500 stations 391 MB resident for a 265 MB heap peak, 274 MB with this
-  // (docs/performance.md). The cost, page faults on each new large matrix, was not measurable.
+  // arena freed: a large survey's resident size would far exceed its heap's peak
+  // (docs/performance.md). The cost, page faults on each new large matrix, is not measurable.
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
-  // Fixing that threshold also fixes the trim threshold at its 128 kB default: the heap's top was
-  // returned and faulted in again for every few hundred kB matrix (at 50 stations 8 300 page
-  // faults, 4 700 with this, and 5 % of the time). Up to 8 MB of free top is kept instead.
+  // Fixing that threshold also fixes the trim threshold at its 128 kB default, which returns the
+  // heap's top, to fault it in again, for every few hundred kB matrix (docs/performance.md). Up
+  // to 8 MB of free top is kept instead.
   mallopt(M_TRIM_THRESHOLD, 8 << 20);
   CLI::App app{"leverarm: lever arms of aiding sensors in the IMU frame from total-station surveys"};
   app.set_version_flag("--version", std::string("leverarm ") + leverarm::kVersion);
