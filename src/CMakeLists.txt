@@ -91,9 +91,9 @@ target_link_libraries(leverarm_io
   PRIVATE leverarm_yaml leverarm_yaml_cpp tinyxml2::tinyxml2 OpenSSL::Crypto leverarm_warnings leverarm_sanitizers)
 
 # leverarm::report: human-readable reports.
-add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xml.cpp report/html_figures.cpp report/html_report.cpp
-  report/json_writer.cpp report/model.cpp report/observation_label.cpp report/result_json.cpp
-  report/text_report.cpp)
+add_library(leverarm_report report/export.cpp report/findings.cpp report/gama_xml.cpp
+  report/html_figures.cpp report/html_report.cpp report/json_writer.cpp report/model.cpp
+  report/observation_label.cpp report/result_json.cpp report/text_report.cpp)
 add_library(leverarm::report ALIAS leverarm_report)
 target_link_libraries(leverarm_report
   PUBLIC leverarm::core
