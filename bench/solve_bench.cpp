@@ -7,6 +7,7 @@
 #include "leverarm/solve/adjustment.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "solve/normal_equations.hpp"
 #include "support/synthetic_network.hpp"
 #include "support/synthetic_survey.hpp"
 

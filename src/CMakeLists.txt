@@ -18,9 +18,14 @@ add_library(leverarm_core
   model/kinds/zenith.cpp
   solve/adjustment.cpp
   solve/column_kernel.cpp
+  solve/covariance.cpp
+  solve/covariance_observation.cpp
+  solve/elimination.cpp
   solve/linear_solver.cpp
   solve/normal_equations.cpp
+  solve/point_eliminator.cpp
   solve/reduced_matrix.cpp
+  solve/second_order.cpp
   solve/initial_values.cpp
   stats/diagnosis.cpp
   stats/quality.cpp

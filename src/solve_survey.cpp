@@ -18,9 +18,9 @@
 #include "leverarm/core/frames.hpp"
 #include "leverarm/core/text.hpp"
 #include "leverarm/model/observation_equations.hpp"
-#include "leverarm/solve/column_kernel.hpp"
 #include "leverarm/solve/initial_values.hpp"
 #include "leverarm/stats/remedies.hpp"
+#include "solve/column_kernel.hpp"
 
 namespace leverarm {
 

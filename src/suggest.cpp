@@ -16,7 +16,7 @@
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/error.hpp"
 #include "leverarm/model/network.hpp"
-#include "leverarm/solve/normal_equations.hpp"
+#include "leverarm/solve/covariance.hpp"
 
 namespace leverarm {
 

@@ -10,6 +10,8 @@ target_link_libraries(leverarm_test_support PUBLIC leverarm_synthetic leverarm::
 function(leverarm_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE leverarm_test_support GTest::gtest_main leverarm_warnings leverarm_sanitizers)
+  # The solver's and the diagnosis' private headers (src/solve, src/stats), for white-box tests.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE
     LEVERARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LEVERARM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

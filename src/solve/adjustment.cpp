@@ -6,6 +6,10 @@
 #include <cmath>
 #include <optional>
 
+#include "linear_solver.hpp"
+#include "normal_equations.hpp"
+#include "second_order.hpp"
+
 namespace leverarm::solve {
 
 char const* name(Termination termination) {
@@ -85,7 +89,7 @@ Eigen::VectorXd step(model::Network const& net, Elimination const& elim, Factore
   for (std::size_t b = 0; b < pblocks.size(); ++b) {
     if (auto const off = elim.reduced_offset[b])
       dx.segment(static_cast<Eigen::Index>(pblocks[b].offset), pblocks[b].dim) =
-          dxs.segment(static_cast<Eigen::Index>(*off), pblocks[b].dim);
+          dxs.segment(*off, pblocks[b].dim);
   }
   for (std::size_t e = 0; e < elim.eliminated.size(); ++e) {
     PointFactor const& pf = f.normal.points[e];
@@ -118,7 +122,7 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
       for (std::size_t b = 0; b < pblocks.size(); ++b) {
         if (auto const off = elim.reduced_offset[b])
           full.segment(static_cast<Eigen::Index>(pblocks[b].offset), pblocks[b].dim) =
-              z.segment(static_cast<Eigen::Index>(*off), pblocks[b].dim);
+              z.segment(*off, pblocks[b].dim);
       }
       for (std::size_t e = 0; e < elim.eliminated.size(); ++e) {
         auto const& el = elim.eliminated[e];
@@ -148,116 +152,9 @@ void undetermined_parameters(model::Network const& net, Elimination const& elim,
   }
 }
 
-// When a residual exceeds this many σ, every row gets its second-order term p_i v_i ∇²f_i
-// (Eq. M19''): Gauss–Newton drops it, which is harmless for residuals of a few σ but makes it
-// converge only linearly (halving the error per iteration) around a blunder of thousands of σ.
-constexpr double kLargeResidual = 30.0;
-// Forward-difference step for ∇²f_i from the analytic Jacobian [m or rad]: truncation
-// ~h·|∇³f|/|∇²f| ~ h/d, 1e-5 relative on a sight d of 1 m, rounding ~ε·|∇f|/h; the term only
-// shapes the step, never the solution (whose gradient JᵀPv is exact), so the central
-// difference's h² was not worth twice the Jacobians.
-constexpr double kCurvatureStep = 1e-5;
 // Gauss–Newton converges quadratically on small residuals (each full step a small fraction of
 // the one before); a step above this fraction of the previous one is linear convergence.
 constexpr double kLinearRate = 0.2;
-
-// Newton's terms are wanted when a residual is large; then every row's, since a partial Hessian
-// can be worse than none (the seed paper as printed: its 20 large rows alone triple the step, all
-// 57 shorten it).
-bool large_residual(model::Network const& net, Eigen::VectorXd const& v, Eigen::VectorXd const& w) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (net.observations()[static_cast<std::size_t>(i)].polar() &&
-        std::abs(v[i]) * std::sqrt(w[i]) > kLargeResidual)
-      return true;
-  }
-  return false;
-}
-
-// ∇²f_i of every weighted polar row at x, unscaled (Eq. M19'').
-struct RowHessians {
-  Eigen::VectorXd x;              // where they were formed
-  std::vector<std::size_t> rows;  // observation i of each
-  std::vector<Curvature> unit;
-};
-
-// A row's ∇²f_i changes by about |Δx|/d over a move Δx (5 % for 5 cm on a 1 m sight): within
-// this distance of where they were formed, the iterations scale the same ones by their p_i v_i
-// instead of forming them again. The Newton step is taken only if it lowers vᵀPv, and the
-// solution is where the gradient JᵀPv vanishes, whatever Hessian led there.
-constexpr double kHessianReuse_m = 0.05;
-
-RowHessians row_hessians(model::Network const& net, Eigen::VectorXd const& x, model::Linearization const& lin,
-                         Eigen::VectorXd const& w) {
-  RowHessians out;
-  out.x = x;
-  out.rows.reserve(net.observations().size());
-  out.unit.reserve(net.observations().size());
-  auto const& pblocks = net.parameter_blocks();
-  // The rotations depend on the tilt alone: at x, and at x + step in roll and in pitch, formed
-  // once for every row (each row's differences would otherwise form them 9 times).
-  Eigen::VectorXd plus = x;
-  model::Network::Rotations const at_x = net.rotations_at(x);
-  std::array<model::Network::Rotations, 2> at_tilt{};  // roll, pitch
-  auto const tilt = net.tilt_parameter();
-  if (tilt) {
-    for (std::size_t k = 0; k < 2; ++k) {
-      auto const j = static_cast<Eigen::Index>(*tilt + k);
-      plus[j] += kCurvatureStep;
-      at_tilt[k] = net.rotations_at(plus);
-      plus[j] = x[j];
-    }
-  }
-  for (std::size_t i = 0; i < net.observations().size(); ++i) {
-    auto const ii = static_cast<Eigen::Index>(i);
-    model::Observation const& o = net.observations()[i];
-    if (!o.polar() || w[ii] == 0.0) continue;
-    model::ObservationBlock const& ob = net.blocks()[o.block];
-    auto const row_in_block = static_cast<Eigen::Index>(i - ob.first_row);
-    // Row i's gradient over its parameters, stacked block after block (at most 9).
-    auto stacked = [&](std::array<model::JacobianBlock, model::kMaxTouched> const& J, Eigen::Index row_of_i) {
-      Eigen::Matrix<double, 9, 1> g = Eigen::Matrix<double, 9, 1>::Zero();
-      Eigen::Index row = 0;
-      for (int t = 0; t < ob.touched; ++t) {
-        auto const& Jt = J[static_cast<std::size_t>(t)];
-        g.segment(row, Jt.cols()) = Jt.row(row_of_i).transpose();
-        row += Jt.cols();
-      }
-      return g;
-    };
-    Eigen::Matrix<double, 9, 1> const at = stacked(lin.J[o.block], row_in_block);
-    Curvature c;
-    c.block = static_cast<std::uint32_t>(o.block);
-    Eigen::Index column = 0;
-    for (int t = 0; t < ob.touched; ++t) {
-      auto const& pb = pblocks[ob.parameter_blocks[static_cast<std::size_t>(t)]];
-      for (int k = 0; k < pb.dim; ++k, ++column) {
-        std::size_t const param = pb.offset + static_cast<std::size_t>(k);
-        auto const p = static_cast<Eigen::Index>(param);
-        bool const is_tilt = tilt && param >= *tilt && param < *tilt + 2;
-        plus[p] += kCurvatureStep;
-        c.H.col(column) =
-            (stacked(net.polar_jacobian(plus, i, is_tilt ? at_tilt[param - *tilt] : at_x), 0) - at) /
-            kCurvatureStep;
-        plus[p] = x[p];
-      }
-    }
-    c.H = 0.5 * (c.H + c.H.transpose()).eval();
-    out.rows.push_back(i);
-    out.unit.push_back(c);
-  }
-  return out;
-}
-
-// The second-order terms p_i v_i ∇²f_i (Eq. M19'').
-std::vector<Curvature> curvature_terms(RowHessians const& hessians, Eigen::VectorXd const& v,
-                                       Eigen::VectorXd const& w) {
-  std::vector<Curvature> out = hessians.unit;
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    auto const i = static_cast<Eigen::Index>(hessians.rows[k]);
-    out[k].H *= w[i] * v[i];
-  }
-  return out;
-}
 
 // Longest computed sight, the length that turns an angular correction into metres (Eq. M20).
 double longest_sight_m(model::Network const& network, Eigen::VectorXd const& computed) {
@@ -280,6 +177,285 @@ double step_size_m(model::Network const& network, Eigen::VectorXd const& dx, dou
 
 }  // namespace
 
+namespace {
+
+// f(x), v, P and vᵀPv (Eq. M16); the Jacobian only where a step is taken.
+struct State {
+  model::Linearization lin;
+  Eigen::VectorXd v, w;
+  double cost = 0.0;
+};
+
+// The iteration of `adjust` (Eqs. M18–M20'): per iteration the Newton step around a large
+// residual, else the Gauss–Newton step, shortened steps along it and then Levenberg–Marquardt
+// damping until one lowers the cost; then the convergence test and the weights' renewal.
+class GaussNewton {
+ public:
+  GaussNewton(model::Network const& network, SolveOptions const& options,
+              std::shared_ptr<Elimination const> elimination, Adjustment& adj)
+      : network_(network),
+        options_(options),
+        shared_elim_(std::move(elimination)),
+        elim_(*shared_elim_),
+        adj_(adj) {
+    evaluate(state_, adj_.x, true);
+  }
+
+  // Iterates until converged, stopped, or out of iterations; the outcome is in adj.summary.
+  void run() {
+    for (int iteration = 1; iteration <= options_.max_iterations && !converged_; ++iteration) {
+      if (!iterate(iteration)) break;
+    }
+    if (options_.max_iterations <= 0)
+      finish(Termination::max_iterations, "max_iterations is 0: nothing was done");
+  }
+
+  // The adjustment at the last iterate, with the covariance at the solution when converged.
+  void conclude();
+
+ private:
+  bool iterate(int iteration);
+  void evaluate(State& s, Eigen::VectorXd const& x, bool with_jacobian);
+  bool try_step(Eigen::VectorXd const& candidate, bool with_jacobian = false);
+  bool try_newton();
+  bool gauss_newton_step();
+  bool newton_mode_begins();
+  bool try_shortened_steps(double& fraction);
+  bool try_damped_steps();
+  void take_step();
+  void judge_convergence(int iteration);
+  void finish(Termination termination, std::string message) {
+    adj_.summary.termination = termination;
+    adj_.summary.message = std::move(message);
+  }
+
+  model::Network const& network_;
+  SolveOptions const& options_;
+  std::shared_ptr<Elimination const> shared_elim_;
+  Elimination const& elim_;
+  Adjustment& adj_;
+  // The σ the weights use (Eq. M20'): held while Gauss–Newton iterates, so that every step
+  // minimises one cost, and renewed at its solution until σ(x̂) no longer changes. Weights that
+  // follow each iterate (the centring term c/h of a direction) make the iteration circle around
+  // a blunder's large residual instead of converging.
+  Eigen::VectorXd sigma_fixed_;
+  // The current iterate's and the trial's, each reusing its storage.
+  State state_, trial_;
+  double damping_ = 0.0;
+  bool converged_ = false;
+  std::optional<Factored> last_;  // the last iteration's, for covariance_at_last_iterate
+  // Newton's terms are used once Gauss–Newton shows linear convergence (Eq. M19''): a full step
+  // more than kLinearRate of the one before. Far from the solution the steps shrink faster.
+  bool newton_mode_ = false;
+  std::optional<RowHessians> hessians_;  // the last formed, reused near where they were
+  std::optional<double> previous_step_m_;
+
+  // Within one iteration.
+  double sight_m_ = 1.0;  // the longest sight at the iterate (Eq. M20)
+  Eigen::VectorXd dx_;    // the step tried last
+  // The first, full step is evaluated with its Jacobian: it is nearly always taken, and then
+  // that linearization is the next iteration's.
+  bool trial_has_jacobian_ = false;
+  // The full step that convergence is judged on (Eq. M20): Gauss–Newton's, or Newton's when taken.
+  Eigen::VectorXd gauss_newton_;
+};
+
+// Into s, reusing its storage: an iteration keeps two States, the current and the trial.
+void GaussNewton::evaluate(State& s, Eigen::VectorXd const& x, bool with_jacobian) {
+  network_.compute_into(x, with_jacobian, s.lin);
+  s.v = network_.residuals(s.lin.computed);
+  if (sigma_fixed_.size() == 0) sigma_fixed_ = s.lin.sigma;
+  s.w = adj_.factor.cwiseQuotient(sigma_fixed_.cwiseProduct(sigma_fixed_));
+  s.cost = s.v.cwiseProduct(s.v).dot(s.w);
+}
+
+// One iteration; false when the adjustment stops (diverged or rank deficient). Gauss–Newton step
+// (Eq. M18). When it raises the cost, first shorter steps along it (the survey's weak directions
+// are long, curved valleys where the full step overshoots), then Levenberg–Marquardt damping,
+// which also turns the step toward the gradient (Eq. M19').
+bool GaussNewton::iterate(int iteration) {
+  if (!std::isfinite(state_.cost)) {
+    finish(Termination::diverged, fmt::format("the residuals became non-finite at iteration {}", iteration));
+    return false;
+  }
+  last_.reset();
+  sight_m_ = longest_sight_m(network_, state_.lin.computed);
+  dx_ = Eigen::VectorXd();
+  trial_has_jacobian_ = false;
+  gauss_newton_ = Eigen::VectorXd();
+  bool accepted = try_newton();
+  double fraction = 1.0;
+  if (!accepted) {
+    if (!gauss_newton_step()) return false;
+    if (newton_mode_begins()) accepted = try_newton();
+  }
+  if (damping_ == 0.0 && !accepted) accepted = try_shortened_steps(fraction);
+  if (!accepted) accepted = try_damped_steps();
+  double const size_m = step_size_m(network_, dx_, sight_m_);
+  adj_.summary.iterations.push_back(
+      {iteration, state_.cost, size_m, damping_, damping_ == 0.0 ? fraction * 2.0 : 1.0});
+  if (!accepted) {
+    finish(Termination::diverged,
+           fmt::format("no step reduced the weighted sum of squares {:.6g} at iteration {}", state_.cost,
+                       iteration));
+    return false;
+  }
+  take_step();
+  judge_convergence(iteration);
+  return true;
+}
+
+// Evaluates x + candidate into the trial; whether it is accepted.
+bool GaussNewton::try_step(Eigen::VectorXd const& candidate, bool with_jacobian) {
+  dx_ = candidate;
+  evaluate(trial_, adj_.x + dx_, with_jacobian);
+  trial_has_jacobian_ = with_jacobian;
+  // A step below the convergence threshold is taken even if rounding raised the cost by a hair:
+  // near an exact fit the cost is at the level of rounding noise and cannot decrease reliably.
+  bool const negligible = step_size_m(network_, dx_, sight_m_) < options_.convergence_m;
+  return std::isfinite(trial_.cost) &&
+         (negligible || trial_.cost <= state_.cost * (1.0 + kCostRoundingSlack));
+}
+
+// Around a large residual, the Newton step with its second-order terms (Eq. M19''), before any
+// other once in Newton mode: then the Gauss–Newton system is formed only when it fails.
+bool GaussNewton::try_newton() {
+  if (!newton_mode_ || damping_ != 0.0 || !large_residual(network_, state_.v, state_.w)) return false;
+  if (!hessians_ || step_size_m(network_, adj_.x - hessians_->x, sight_m_) > kHessianReuse_m)
+    hessians_ = row_hessians(network_, adj_.x, state_.lin, state_.w);
+  std::vector<Curvature> const curvature = curvature_terms(*hessians_, state_.v, state_.w);
+  Factored const newton = factorize(network_, elim_, state_.lin, state_.v, state_.w, 0.0, 0.0, &curvature);
+  if (!newton.ok()) return false;
+  Eigen::VectorXd newton_step = step(network_, elim_, newton);
+  if (!try_step(newton_step)) return false;
+  gauss_newton_ = std::move(newton_step);
+  return true;
+}
+
+// The Gauss–Newton step into gauss_newton_ (Eq. M18); false, and finished, when the normal
+// equations are singular (Eq. M19).
+bool GaussNewton::gauss_newton_step() {
+  Factored const& f =
+      last_.emplace(factorize(network_, elim_, state_.lin, state_.v, state_.w, 0.0, options_.rank_tolerance));
+  if (!f.ok()) {
+    undetermined_parameters(network_, elim_, f, options_.rank_tolerance, adj_.summary);
+    finish(Termination::rank_deficient,
+           f.points_determined
+               ? fmt::format("the observations do not determine every unknown (smallest scaled pivot "
+                             "{:.1e} < {:.0e})",
+                             f.solver->smallest_pivot(), options_.rank_tolerance)
+               : "the observations do not determine every unknown point");
+    return false;
+  }
+  gauss_newton_ = step(network_, elim_, f);
+  return true;
+}
+
+// Newton mode begins where Gauss–Newton converges linearly: a full step more than kLinearRate of
+// the one before (Eq. M19''). Whether it began with this step.
+bool GaussNewton::newton_mode_begins() {
+  double const gauss_newton_size_m = step_size_m(network_, gauss_newton_, sight_m_);
+  bool const was_newton = newton_mode_;
+  if (previous_step_m_ && gauss_newton_size_m > kLinearRate * *previous_step_m_) newton_mode_ = true;
+  previous_step_m_ = gauss_newton_size_m;
+  return newton_mode_ && !was_newton;
+}
+
+// The full Gauss–Newton step, then halved ones down to kMinStepFraction; `fraction` ends at half
+// the one taken. When none is taken, damping starts.
+bool GaussNewton::try_shortened_steps(double& fraction) {
+  bool accepted = false;
+  for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0)
+    accepted = try_step(fraction * gauss_newton_, fraction == 1.0);
+  if (!accepted) damping_ = kInitialDamping;
+  return accepted;
+}
+
+// Levenberg–Marquardt steps (Eq. M19'), λ ten times larger each time, until one is taken or λ
+// exceeds kMaxDamping.
+bool GaussNewton::try_damped_steps() {
+  bool accepted = false;
+  while (!accepted && damping_ <= kMaxDamping) {
+    Factored const damped = factorize(network_, elim_, state_.lin, state_.v, state_.w, damping_, 0.0);
+    accepted = damped.ok() && try_step(step(network_, elim_, damped));
+    if (!accepted) damping_ *= 10.0;
+  }
+  return accepted;
+}
+
+// Moves to the accepted trial, linearized there, and relaxes the damping.
+void GaussNewton::take_step() {
+  adj_.x += dx_;
+  if (trial_has_jacobian_) {
+    std::swap(state_, trial_);
+  } else {
+    evaluate(state_, adj_.x, true);
+  }
+  damping_ = damping_ / 10.0 < kInitialDamping ? 0.0 : damping_ / 10.0;
+}
+
+// Judged on the full Gauss–Newton step, not on a shortened or damped one, which can be small far
+// from the solution (Eq. M20); the weights renewed (Eq. M20'): at once while they are far from
+// the iterate's (the start was far off), and at the solution until they are the solution's.
+void GaussNewton::judge_convergence(int iteration) {
+  double const gauss_newton_m = step_size_m(network_, gauss_newton_, sight_m_);
+  converged_ = gauss_newton_m < options_.convergence_m;
+  double const change = (state_.lin.sigma - sigma_fixed_).cwiseQuotient(sigma_fixed_).cwiseAbs().maxCoeff();
+  if (change > kSigmaRenew || (converged_ && change > kSigmaTolerance)) {
+    sigma_fixed_ = state_.lin.sigma;
+    state_.w = adj_.factor.cwiseQuotient(sigma_fixed_.cwiseProduct(sigma_fixed_));
+    state_.cost = state_.v.cwiseProduct(state_.v).dot(state_.w);
+    converged_ = false;
+  }
+  if (converged_) {
+    finish(Termination::converged,
+           fmt::format("converged in {} iteration{}, last correction {:.1e} m < {:.1e} m", iteration,
+                       iteration == 1 ? "" : "s", gauss_newton_m, options_.convergence_m));
+  } else if (iteration == options_.max_iterations) {
+    finish(Termination::max_iterations,
+           fmt::format("not converged in {} iteration{}: the last Gauss-Newton correction {:.2e} m "
+                       "is not below {:.1e} m",
+                       iteration, iteration == 1 ? "" : "s", gauss_newton_m, options_.convergence_m));
+  }
+}
+
+void GaussNewton::conclude() {
+  adj_.computed = state_.lin.computed;
+  adj_.residual = state_.v;
+  adj_.sigma = sigma_fixed_;
+  adj_.weight = state_.w;
+  adj_.vtpv = state_.cost;
+  if (converged_) {
+    // Covariance at the solution (Eq. M21): the reduced inverse Q_ss = D (D S D)⁻¹ D and the point
+    // factors; the blocks are formed on demand (Eqs. M21a–M21c).
+    Factored f =
+        options_.covariance_at_last_iterate && last_ && last_->ok()
+            ? std::move(*last_)
+            : factorize(network_, elim_, state_.lin, state_.v, state_.w, 0.0, options_.rank_tolerance);
+    if (!f.ok()) {
+      undetermined_parameters(network_, elim_, f, options_.rank_tolerance, adj_.summary);
+      finish(Termination::rank_deficient, "the normal matrix became singular at the solution");
+    } else {
+      adj_.covariance = std::make_shared<Covariance const>(network_, shared_elim_, f.normal,
+                                                           f.solver->take_inverse(f.scale));
+    }
+  }
+  adj_.linearization = std::make_shared<model::Linearization const>(std::move(state_.lin));
+}
+
+// The adjustment's message when the reduced system exceeds kMaxReducedBytes, or empty.
+std::optional<std::string> too_large(Elimination const& elim) {
+  double const bytes = reduced_bytes(*elim.pattern);
+  if (bytes <= kMaxReducedBytes) return std::nullopt;
+  return fmt::format(
+      "the stations and shared points form a reduced system of {} unknowns ({}) that would need {:.1f} GB, "
+      "more than leverarm's limit of {:.0f} GB: split the survey into parts that share fewer stations",
+      elim.pattern->dim, elim.pattern->sparse ? "sparse" : "every station coupled to most others",
+      bytes / 1e9, kMaxReducedBytes / 1e9);
+}
+
+}  // namespace
+
 Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, SolveOptions const& options,
                   Eigen::VectorXd const& factor, std::shared_ptr<Elimination const> structure) {
   auto const n = static_cast<Eigen::Index>(network.observations().size());
@@ -292,197 +468,17 @@ Adjustment adjust(model::Network const& network, Eigen::VectorXd const& x0, Solv
   adj.factor = factor.size() == 0 ? Eigen::VectorXd::Ones(n) : factor;
   adj.active = (adj.factor.array() > 0.0).count();
   adj.dof = adj.active - u;
-  auto const shared_elim =
+  auto shared_elim =
       structure ? std::move(structure)
                 : std::make_shared<Elimination const>(Elimination::of(network, options.reduced_storage));
-  Elimination const& elim = *shared_elim;
-  if (double const bytes = reduced_bytes(*elim.pattern); bytes > kMaxReducedBytes) {
+  if (auto message = too_large(*shared_elim)) {
     adj.summary.termination = Termination::too_large;
-    adj.summary.message = fmt::format(
-        "the stations and shared points form a reduced system of {} unknowns ({}) that would need {:.1f} GB, "
-        "more than leverarm's limit of {:.0f} GB: split the survey into parts that share fewer stations",
-        elim.pattern->dim, elim.pattern->sparse ? "sparse" : "every station coupled to most others",
-        bytes / 1e9, kMaxReducedBytes / 1e9);
+    adj.summary.message = std::move(*message);
     return adj;
   }
-
-  // f(x), v, P and vᵀPv (Eq. M16); the Jacobian only where a step is taken.
-  struct State {
-    model::Linearization lin;
-    Eigen::VectorXd v, w;
-    double cost = 0.0;
-  };
-  // The σ the weights use (Eq. M20'): held while Gauss–Newton iterates, so that every step
-  // minimises one cost, and renewed at its solution until σ(x̂) no longer changes. Weights that
-  // followed each iterate (the centring term c/h of a direction) made the iteration circle around
-  // a blunder's large residual instead of converging.
-  Eigen::VectorXd sigma_fixed;
-  // Into s, reusing its storage: an iteration keeps two States, the current and the trial.
-  auto evaluate = [&](State& s, Eigen::VectorXd const& x, bool with_jacobian) {
-    network.compute_into(x, with_jacobian, s.lin);
-    s.v = network.residuals(s.lin.computed);
-    if (sigma_fixed.size() == 0) sigma_fixed = s.lin.sigma;
-    s.w = adj.factor.cwiseQuotient(sigma_fixed.cwiseProduct(sigma_fixed));
-    s.cost = s.v.cwiseProduct(s.v).dot(s.w);
-  };
-
-  State state, trial;
-  evaluate(state, adj.x, true);
-  double damping = 0.0;
-  Summary& summary = adj.summary;
-  auto finish = [&](Termination termination, std::string message) {
-    summary.termination = termination;
-    summary.message = std::move(message);
-  };
-
-  bool converged = false;
-  std::optional<Factored> last;  // the last iteration's, for covariance_at_last_iterate
-  // Newton's terms are used once Gauss–Newton shows linear convergence (Eq. M19''): a full step
-  // more than kLinearRate of the one before. Far from the solution the steps shrink faster.
-  bool newton_mode = false;
-  std::optional<RowHessians> hessians;  // the last formed, reused near where they were
-  std::optional<double> previous_step_m;
-  for (int iteration = 1; iteration <= options.max_iterations && !converged; ++iteration) {
-    if (!std::isfinite(state.cost)) {
-      finish(Termination::diverged,
-             fmt::format("the residuals became non-finite at iteration {}", iteration));
-      break;
-    }
-    last.reset();
-    // Gauss–Newton step (Eq. M18). When it raises the cost, first shorter steps along it (the
-    // survey's weak directions are long, curved valleys where the full step overshoots), then
-    // Levenberg–Marquardt damping, which also turns the step toward the gradient (Eq. M19').
-    double const sight_m = longest_sight_m(network, state.lin.computed);
-    Eigen::VectorXd dx;
-    bool accepted = false;
-    // The first, full step is evaluated with its Jacobian: it is nearly always taken, and then
-    // that linearization is the next iteration's.
-    bool trial_has_jacobian = false;
-    auto try_step = [&](Eigen::VectorXd const& candidate, bool with_jacobian = false) {
-      dx = candidate;
-      evaluate(trial, adj.x + dx, with_jacobian);
-      trial_has_jacobian = with_jacobian;
-      // A step below the convergence threshold is taken even if rounding raised the cost by a hair:
-      // near an exact fit the cost is at the level of rounding noise and cannot decrease reliably.
-      bool const negligible = step_size_m(network, dx, sight_m) < options.convergence_m;
-      return std::isfinite(trial.cost) &&
-             (negligible || trial.cost <= state.cost * (1.0 + kCostRoundingSlack));
-    };
-    // The full step that convergence is judged on (Eq. M20): Gauss–Newton's, or Newton's when taken.
-    Eigen::VectorXd gauss_newton;
-    // Around a large residual, the Newton step with its second-order terms (Eq. M19''), before
-    // any other once in Newton mode: then the Gauss–Newton system is formed only when it fails.
-    auto try_newton = [&] {
-      if (!newton_mode || damping != 0.0 || !large_residual(network, state.v, state.w)) return false;
-      if (!hessians || step_size_m(network, adj.x - hessians->x, sight_m) > kHessianReuse_m)
-        hessians = row_hessians(network, adj.x, state.lin, state.w);
-      std::vector<Curvature> const curvature = curvature_terms(*hessians, state.v, state.w);
-      Factored const newton = factorize(network, elim, state.lin, state.v, state.w, 0.0, 0.0, &curvature);
-      if (!newton.ok()) return false;
-      Eigen::VectorXd newton_step = step(network, elim, newton);
-      if (!try_step(newton_step)) return false;
-      gauss_newton = std::move(newton_step);
-      return true;
-    };
-    accepted = try_newton();
-    double fraction = 1.0;
-    if (!accepted) {
-      Factored const& f =
-          last.emplace(factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance));
-      if (!f.ok()) {
-        undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
-        finish(Termination::rank_deficient,
-               f.points_determined
-                   ? fmt::format("the observations do not determine every unknown (smallest scaled pivot "
-                                 "{:.1e} < {:.0e})",
-                                 f.solver->smallest_pivot(), options.rank_tolerance)
-                   : "the observations do not determine every unknown point");
-        break;
-      }
-      gauss_newton = step(network, elim, f);
-      // Newton mode begins where Gauss–Newton converges linearly: a full step more than
-      // kLinearRate of the one before (Eq. M19'').
-      double const gauss_newton_size_m = step_size_m(network, gauss_newton, sight_m);
-      bool const was_newton = newton_mode;
-      if (previous_step_m && gauss_newton_size_m > kLinearRate * *previous_step_m) newton_mode = true;
-      previous_step_m = gauss_newton_size_m;
-      if (newton_mode && !was_newton) accepted = try_newton();
-    }
-    if (damping == 0.0 && !accepted) {
-      for (; fraction >= kMinStepFraction && !accepted; fraction /= 2.0)
-        accepted = try_step(fraction * gauss_newton, fraction == 1.0);
-      if (!accepted) damping = kInitialDamping;
-    }
-    while (!accepted && damping <= kMaxDamping) {
-      Factored const damped = factorize(network, elim, state.lin, state.v, state.w, damping, 0.0);
-      accepted = damped.ok() && try_step(step(network, elim, damped));
-      if (!accepted) damping *= 10.0;
-    }
-    double const size_m = step_size_m(network, dx, sight_m);
-    summary.iterations.push_back(
-        {iteration, state.cost, size_m, damping, damping == 0.0 ? fraction * 2.0 : 1.0});
-    if (!accepted) {
-      finish(Termination::diverged,
-             fmt::format("no step reduced the weighted sum of squares {:.6g} at iteration {}", state.cost,
-                         iteration));
-      break;
-    }
-    adj.x += dx;
-    if (trial_has_jacobian) {
-      std::swap(state, trial);
-    } else {
-      evaluate(state, adj.x, true);
-    }
-    damping = damping / 10.0 < kInitialDamping ? 0.0 : damping / 10.0;
-    // Judged on the full Gauss–Newton step, not on a shortened or damped one, which can be small
-    // far from the solution (Eq. M20).
-    double const gauss_newton_m = step_size_m(network, gauss_newton, sight_m);
-    converged = gauss_newton_m < options.convergence_m;
-    {
-      // Renew the weights (Eq. M20'): at once while they are far from the iterate's (the start was
-      // far off), and at the solution until they are the solution's.
-      double const change = (state.lin.sigma - sigma_fixed).cwiseQuotient(sigma_fixed).cwiseAbs().maxCoeff();
-      if (change > kSigmaRenew || (converged && change > kSigmaTolerance)) {
-        sigma_fixed = state.lin.sigma;
-        state.w = adj.factor.cwiseQuotient(sigma_fixed.cwiseProduct(sigma_fixed));
-        state.cost = state.v.cwiseProduct(state.v).dot(state.w);
-        converged = false;
-      }
-    }
-    if (converged) {
-      finish(Termination::converged,
-             fmt::format("converged in {} iteration{}, last correction {:.1e} m < {:.1e} m", iteration,
-                         iteration == 1 ? "" : "s", gauss_newton_m, options.convergence_m));
-    } else if (iteration == options.max_iterations) {
-      finish(Termination::max_iterations,
-             fmt::format("not converged in {} iteration{}: the last Gauss-Newton correction {:.2e} m "
-                         "is not below {:.1e} m",
-                         iteration, iteration == 1 ? "" : "s", gauss_newton_m, options.convergence_m));
-    }
-  }
-  if (options.max_iterations <= 0)
-    finish(Termination::max_iterations, "max_iterations is 0: nothing was done");
-
-  adj.computed = state.lin.computed;
-  adj.residual = state.v;
-  adj.sigma = sigma_fixed;
-  adj.weight = state.w;
-  adj.vtpv = state.cost;
-  if (converged) {
-    // Covariance at the solution (Eq. M21): the reduced inverse Q_ss = D (D S D)⁻¹ D and the point
-    // factors; the blocks are formed on demand (Eqs. M21a–M21c).
-    Factored f = options.covariance_at_last_iterate && last && last->ok()
-                     ? std::move(*last)
-                     : factorize(network, elim, state.lin, state.v, state.w, 0.0, options.rank_tolerance);
-    if (!f.ok()) {
-      undetermined_parameters(network, elim, f, options.rank_tolerance, summary);
-      finish(Termination::rank_deficient, "the normal matrix became singular at the solution");
-    } else {
-      adj.covariance =
-          std::make_shared<Covariance const>(network, shared_elim, f.normal, f.solver->take_inverse(f.scale));
-    }
-  }
-  adj.linearization = std::make_shared<model::Linearization const>(std::move(state.lin));
+  GaussNewton gauss_newton(network, options, std::move(shared_elim), adj);
+  gauss_newton.run();
+  gauss_newton.conclude();
   return adj;
 }
 

@@ -1,4 +1,4 @@
-#include "leverarm/solve/column_kernel.hpp"
+#include "column_kernel.hpp"
 
 namespace leverarm::solve {
 
@@ -12,8 +12,8 @@ namespace leverarm::solve {
 #endif
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(LEVERARM_SANITIZED)
-// Three builds of the loop below: the vectorizer emits 8-, 4- and 2-wide code (measured at 500
-// stations: docs/performance.md). This file is compiled without floating-point contraction
+// Three builds of the loop below: the vectorizer emits 8-, 4- and 2-wide code (docs/performance.md,
+// at 500 stations). This file is compiled without floating-point contraction
 // (src/CMakeLists.txt), so each clone rounds o + a·q the same way: the same numbers on every
 // machine. The sanitizer builds keep one, which they instrument.
 #define LEVERARM_VECTOR_CLONES [[gnu::target_clones("avx512f", "avx2", "default")]]

@@ -246,297 +246,394 @@ std::optional<Pose> fit_resection(std::vector<double> const& directions,
   return std::nullopt;
 }
 
-}  // namespace
+// A station's pointing to a known point: its vector in the instrument frame and the point.
+struct Sighting {
+  std::size_t point;
+  Eigen::Vector3d instrument, marker;
+};
+// A station's pose in the marker frame, with the level_R_marker it implies.
+using PoseFit = std::pair<Pose, Eigen::Matrix3d>;
+// A point placed from one station (the station, the point's position).
+using Placement = std::pair<std::size_t, Eigen::Vector3d>;
 
-InitialValues initial_values(model::Network const& net, bool use_given, bool screen) {
-  Tilt const& tilt = net.tilt_setting();
-  auto const& points = net.points();
-  auto const& stations = net.stations();
-  InitialValues out;
-  out.x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.parameter_count()));
+// How far each sighting lands from its known point under a fit.
+std::vector<double> offsets(PoseFit const& f, std::vector<Sighting> const& use) {
+  auto const& [pose_f, R_f] = f;
+  std::vector<double> off;
+  off.reserve(use.size());
+  for (Sighting const& g : use)
+    off.push_back((pose_f.position_m +
+                   R_f.transpose() * (rotation_z(-pose_f.orientation_rad) * g.instrument) - g.marker)
+                      .norm());
+  return off;
+}
 
-  std::vector<std::optional<Eigen::Vector3d>> known(points.size());
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    bool const is_marker = points[p].role != model::Point::Role::target;
-    if (points[p].has_approx && (use_given || is_marker)) known[p] = points[p].xyz_m;
+// The closed-form start (Eqs. M23–M26a): stations and points placed in turn from what is known,
+// until nothing more can be placed; then placeholders for the rest (Eq. M26'').
+class ClosedForm {
+ public:
+  ClosedForm(model::Network const& net, bool use_given, bool screen);
+
+  [[nodiscard]] InitialValues run() {
+    for (bool progress = true; progress;) {
+      bool const stations_placed = place_stations();
+      bool const points_placed = place_points();
+      progress = stations_placed || points_placed;
+    }
+    place_the_rest();
+    assemble();
+    return std::move(out_);
   }
-  Eigen::Vector2d roll_pitch = Eigen::Vector2d::Zero();
-  if (tilt.mode == Tilt::Mode::observed) roll_pitch = {tilt.roll_rad, tilt.pitch_rad};
-  bool tilt_known = tilt.mode != Tilt::Mode::free;
 
-  PolarTable const polar(net);
-
-  std::vector<std::optional<Pose>> pose(stations.size());
-  std::set<std::pair<std::size_t, std::size_t>> aside;  // (station, point) pointings set aside (M26a)
+ private:
   // level_R_marker at the current roll and pitch, formed again only when they change.
-  Eigen::Vector2d R_at = roll_pitch;
-  Eigen::Matrix3d R_now = level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]);
-  auto R = [&]() -> Eigen::Matrix3d const& {
-    if (R_at != roll_pitch) {
-      R_at = roll_pitch;
-      R_now = level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]);
+  Eigen::Matrix3d const& R() {
+    if (R_at_ != roll_pitch_) {
+      R_at_ = roll_pitch_;
+      R_now_ = level_R_marker(net_.frame(), roll_pitch_[0], roll_pitch_[1]);
     }
-    return R_now;
+    return R_now_;
+  }
+  bool place_stations();
+  bool place_station(std::size_t s);
+  std::optional<PoseFit> fit(std::vector<Sighting> const& use);
+  void screen_sightings(std::size_t s, std::vector<Sighting>& sights, std::optional<PoseFit>& pose_fit);
+  std::optional<Pose> resect(std::size_t s);
+  std::optional<Pose> given_station(std::size_t s, std::optional<Pose> const& fitted);
+  bool place_points();
+  bool place_point(std::size_t p);
+  void screen_two_placements(std::size_t p, std::vector<Placement>& placed);
+  void screen_placements(std::size_t p, std::vector<Placement>& placed);
+  void set_aside(std::size_t s, std::size_t p);
+  void place_the_rest();
+  void assemble();
+
+  model::Network const& net_;
+  bool use_given_;
+  bool screen_;
+  std::vector<model::Point> const& points_;
+  std::vector<model::Station> const& stations_;
+  PolarTable const polar_;
+  InitialValues out_;
+  std::vector<std::optional<Eigen::Vector3d>> known_;
+  std::vector<std::optional<Pose>> pose_;
+  std::set<std::pair<std::size_t, std::size_t>> aside_;  // (station, point) pointings set aside (M26a)
+  Eigen::Vector2d roll_pitch_ = Eigen::Vector2d::Zero();
+  bool tilt_known_;
+  Eigen::Vector2d R_at_;
+  Eigen::Matrix3d R_now_;
+};
+
+ClosedForm::ClosedForm(model::Network const& net, bool use_given, bool screen)
+    : net_(net),
+      use_given_(use_given),
+      screen_(screen),
+      points_(net.points()),
+      stations_(net.stations()),
+      polar_(net),
+      known_(net.points().size()),
+      pose_(net.stations().size()) {
+  Tilt const& tilt = net.tilt_setting();
+  out_.x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.parameter_count()));
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    bool const is_marker = points_[p].role != model::Point::Role::target;
+    if (points_[p].has_approx && (use_given || is_marker)) known_[p] = points_[p].xyz_m;
+  }
+  if (tilt.mode == Tilt::Mode::observed) roll_pitch_ = {tilt.roll_rad, tilt.pitch_rad};
+  tilt_known_ = tilt.mode != Tilt::Mode::free;
+  R_at_ = roll_pitch_;
+  R_now_ = level_R_marker(net.frame(), roll_pitch_[0], roll_pitch_[1]);
+}
+
+// Every station not yet placed, from its pointings to known points; whether one was placed.
+bool ClosedForm::place_stations() {
+  bool progress = false;
+  for (std::size_t s = 0; s < stations_.size(); ++s) {
+    if (pose_[s]) continue;
+    if (place_station(s)) progress = true;
+  }
+  return progress;
+}
+
+bool ClosedForm::place_station(std::size_t s) {
+  // The station's pointings to known points, fitted (Eqs. M24, M25) and screened (M26a).
+  std::vector<Sighting> sights;
+  for (auto const& [p, pp] : polar_.of_station(s)) {
+    if (!known_[p] || !pp.full()) continue;
+    sights.push_back({p, level_vector(*pp.distance(), *pp.pointing(), *pp.zenith()), *known_[p]});
+  }
+  std::optional<PoseFit> pose_fit = fit(sights);
+  screen_sightings(s, sights, pose_fit);
+  std::optional<Pose> fitted;
+  if (pose_fit) {
+    fitted = pose_fit->first;
+    if (fitted->tilt_rad && !tilt_known_) {
+      roll_pitch_ = *fitted->tilt_rad;
+      tilt_known_ = true;
+    }
+  } else {
+    fitted = resect(s);
+  }
+  if (stations_[s].approx_m && use_given_) {
+    fitted = given_station(s, fitted);
+    if (!fitted) return false;
+  }
+  if (!fitted) return false;
+  pose_[s] = fitted;
+  return true;
+}
+
+// A pose in the marker frame from sightings, with the level_R_marker it implies.
+std::optional<PoseFit> ClosedForm::fit(std::vector<Sighting> const& use) {
+  std::vector<Eigen::Vector3d> instrument, marker, level;
+  for (Sighting const& g : use) {
+    instrument.push_back(g.instrument);
+    marker.push_back(g.marker);
+    level.push_back(R() * g.marker);
+  }
+  if (!tilt_known_) {
+    if (auto const rigid = fit_rigid(instrument, marker, net_.frame()))
+      return std::pair(*rigid, level_R_marker(net_.frame(), (*rigid->tilt_rad)[0], (*rigid->tilt_rad)[1]));
+  }
+  auto yaw = fit_yaw(instrument, level);
+  if (!yaw) return std::nullopt;
+  yaw->position_m = R().transpose() * yaw->position_m;
+  return std::pair(*yaw, R());
+}
+
+// The worst sighting of the fit is taken out and the station fitted again without it; it is
+// gross when it lands far from its point under that fit, beside the others' spread. (Under the
+// fit that uses it, a gross one drags every other along: a 137 m distance error moves the median
+// of twelve markers by 12 m.)
+void ClosedForm::screen_sightings(std::size_t s, std::vector<Sighting>& sights,
+                                  std::optional<PoseFit>& pose_fit) {
+  while (screen_ && pose_fit && sights.size() >= kScreenFrom) {
+    std::vector<double> const off = offsets(*pose_fit, sights);
+    auto const worst = static_cast<std::size_t>(std::max_element(off.begin(), off.end()) - off.begin());
+    std::vector<Sighting> rest = sights;
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(worst));
+    auto refit = fit(rest);
+    if (!refit) break;
+    double const out_by = offsets(*refit, {sights[worst]}).front();
+    if (out_by <= std::max(kGross_m, kGrossPerMedian * median(offsets(*refit, rest)))) break;
+    aside_.emplace(s, sights[worst].point);
+    for (std::size_t row : polar_.at(s, sights[worst].point).rows) out_.set_aside.push_back(row);
+    sights = std::move(rest);
+    pose_fit = std::move(refit);
+  }
+}
+
+// Too few distances: resect from directions (and zenith angles) to known points.
+std::optional<Pose> ClosedForm::resect(std::size_t s) {
+  std::vector<double> directions;
+  std::vector<std::optional<double>> zeniths;
+  std::vector<Eigen::Vector3d> points_level;
+  for (auto const& [p, pp] : polar_.of_station(s)) {
+    auto const dir = pp.direction();
+    if (!known_[p] || !dir) continue;
+    directions.push_back(*dir);
+    zeniths.push_back(pp.zenith());
+    points_level.push_back(R() * *known_[p]);
+  }
+  std::optional<Pose> fitted = fit_resection(directions, zeniths, points_level);
+  if (fitted) fitted->position_m = R().transpose() * fitted->position_m;
+  return fitted;
+}
+
+// Given position; orientation from every direction to a known point (circular mean), else the
+// fit's. Empty when neither gives one.
+std::optional<Pose> ClosedForm::given_station(std::size_t s, std::optional<Pose> const& fitted) {
+  std::complex<double> sum{0.0, 0.0};
+  for (auto const& [p, pp] : polar_.of_station(s)) {
+    auto const dir = pp.direction();
+    if (!known_[p] || !dir) continue;
+    Eigen::Vector3d const d = R() * (*known_[p] - *stations_[s].approx_m);
+    sum += std::polar(1.0, *dir - std::atan2(d.y(), d.x()));
+  }
+  if (sum == 0.0 && !fitted) return std::nullopt;
+  double const omega = sum != 0.0 ? wrap_two_pi(std::arg(sum)) : fitted->orientation_rad;
+  return Pose{*stations_[s].approx_m, omega, std::nullopt};
+}
+
+// Every point not yet known, from the placed stations; whether one was placed.
+bool ClosedForm::place_points() {
+  bool progress = false;
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    if (known_[p]) continue;
+    if (place_point(p)) progress = true;
+  }
+  return progress;
+}
+
+bool ClosedForm::place_point(std::size_t p) {
+  // Polar points from every placed station that measured all three values.
+  std::vector<Placement> placed;
+  // Rays from placed stations with a direction and a zenith angle, for an intersection.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  int rays = 0;
+  for (std::size_t s : polar_.stations_of(p)) {
+    Polar const& pp = polar_.at(s, p);
+    if (!pose_[s] || !pp.pointing() || !pp.zenith() || aside_.count({s, p}) > 0) continue;
+    double const az = *pp.pointing() - pose_[s]->orientation_rad;
+    Eigen::Vector3d const ray = R().transpose() * level_vector(1.0, az, *pp.zenith());
+    if (pp.distance()) placed.emplace_back(s, pose_[s]->position_m + *pp.distance() * ray);
+    Eigen::Matrix3d const across = Eigen::Matrix3d::Identity() - ray * ray.transpose();
+    A += across;
+    b += across * pose_[s]->position_m;
+    ++rays;
+  }
+  if (screen_ && placed.size() == 2) screen_two_placements(p, placed);
+  if (screen_ && placed.size() >= 3) screen_placements(p, placed);
+  if (!placed.empty()) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (auto const& [s, xyz] : placed) sum += xyz;
+    known_[p] = sum / static_cast<double>(placed.size());
+    return true;
+  }
+  if (rays < 2) return false;
+  Eigen::JacobiSVD<Eigen::Matrix3d> const svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  if (svd.singularValues()[2] < kDegenerate * svd.singularValues()[0]) return false;
+  known_[p] = svd.solve(b);
+  return true;
+}
+
+void ClosedForm::set_aside(std::size_t s, std::size_t p) {
+  aside_.emplace(s, p);
+  for (std::size_t row : polar_.at(s, p).rows) out_.set_aside.push_back(row);
+}
+
+// Eq. M26a for a point placed from two stations: each placement is a hypothesis, scored by how
+// many of the point's values from every placed station agree with it (within kGross_m along or
+// across the sight); the pointings that disagree with a strictly better-scored placement are
+// gross. A swapped distance and direction leaves its own zenith angle, and the other station's
+// three values, agreeing with the true placement.
+void ClosedForm::screen_two_placements(std::size_t p, std::vector<Placement>& placed) {
+  auto agreeing = [&](Eigen::Vector3d const& c, std::size_t s, Polar const& pp) {
+    Eigen::Vector3d const level = R() * (c - pose_[s]->position_m);
+    double const range = level.norm();
+    std::vector<bool> agree;
+    if (auto const d = pp.distance()) agree.push_back(std::abs(*d - range) <= kGross_m);
+    if (auto const dir = pp.direction()) {
+      double const az = std::atan2(level.y(), level.x());
+      double const off = std::abs(std::remainder(*dir - pose_[s]->orientation_rad - az, 2.0 * kPi));
+      agree.push_back(off * std::hypot(level.x(), level.y()) <= kGross_m);
+    }
+    if (auto const z = pp.zenith(); z && !pp.vertical)
+      agree.push_back(std::abs(*z - std::atan2(std::hypot(level.x(), level.y()), -level.z())) * range <=
+                      kGross_m);
+    return agree;
   };
-
-  // Alternate between placing stations and points until nothing more can be placed (Eq. M26).
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (std::size_t s = 0; s < stations.size(); ++s) {
-      if (pose[s]) continue;
-      // The station's pointings to known points, fitted (Eqs. M24, M25) and screened (M26a).
-      struct Sighting {
-        std::size_t point;
-        Eigen::Vector3d instrument, marker;
-      };
-      std::vector<Sighting> sights;
-      for (auto const& [p, pp] : polar.of_station(s)) {
-        if (!known[p] || !pp.full()) continue;
-        sights.push_back({p, level_vector(*pp.distance(), *pp.pointing(), *pp.zenith()), *known[p]});
-      }
-      // A pose in the marker frame, with the level_R_marker it implies.
-      auto fit = [&](std::vector<Sighting> const& use) -> std::optional<std::pair<Pose, Eigen::Matrix3d>> {
-        std::vector<Eigen::Vector3d> instrument, marker, level;
-        for (Sighting const& g : use) {
-          instrument.push_back(g.instrument);
-          marker.push_back(g.marker);
-          level.push_back(R() * g.marker);
-        }
-        if (!tilt_known) {
-          if (auto const rigid = fit_rigid(instrument, marker, net.frame()))
-            return std::pair(*rigid,
-                             level_R_marker(net.frame(), (*rigid->tilt_rad)[0], (*rigid->tilt_rad)[1]));
-        }
-        auto yaw = fit_yaw(instrument, level);
-        if (!yaw) return std::nullopt;
-        yaw->position_m = R().transpose() * yaw->position_m;
-        return std::pair(*yaw, R());
-      };
-      // How far each sighting lands from its known point under a fit.
-      auto offsets = [](std::pair<Pose, Eigen::Matrix3d> const& f, std::vector<Sighting> const& use) {
-        auto const& [pose_f, R_f] = f;
-        std::vector<double> off;
-        off.reserve(use.size());
-        for (Sighting const& g : use)
-          off.push_back((pose_f.position_m +
-                         R_f.transpose() * (rotation_z(-pose_f.orientation_rad) * g.instrument) - g.marker)
-                            .norm());
-        return off;
-      };
-      auto pose_fit = fit(sights);
-      // The worst sighting of the fit is taken out and the station fitted again without it; it is
-      // gross when it lands far from its point under that fit, beside the others' spread. (Under
-      // the fit that used it, a gross one drags every other along: a 137 m distance error moved
-      // the median of twelve markers by 12 m.)
-      while (screen && pose_fit && sights.size() >= kScreenFrom) {
-        std::vector<double> const off = offsets(*pose_fit, sights);
-        auto const worst = static_cast<std::size_t>(std::max_element(off.begin(), off.end()) - off.begin());
-        std::vector<Sighting> rest = sights;
-        rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(worst));
-        auto refit = fit(rest);
-        if (!refit) break;
-        double const out_by = offsets(*refit, {sights[worst]}).front();
-        if (out_by <= std::max(kGross_m, kGrossPerMedian * median(offsets(*refit, rest)))) break;
-        aside.emplace(s, sights[worst].point);
-        for (std::size_t row : polar.at(s, sights[worst].point).rows) out.set_aside.push_back(row);
-        sights = std::move(rest);
-        pose_fit = std::move(refit);
-      }
-      std::optional<Pose> fitted;
-      if (pose_fit) {
-        fitted = pose_fit->first;
-        if (fitted->tilt_rad && !tilt_known) {
-          roll_pitch = *fitted->tilt_rad;
-          tilt_known = true;
-        }
-      } else {
-        // Too few distances: resect from directions (and zenith angles) to known points.
-        std::vector<double> directions;
-        std::vector<std::optional<double>> zeniths;
-        std::vector<Eigen::Vector3d> points_level;
-        for (auto const& [p, pp] : polar.of_station(s)) {
-          auto const dir = pp.direction();
-          if (!known[p] || !dir) continue;
-          directions.push_back(*dir);
-          zeniths.push_back(pp.zenith());
-          points_level.push_back(R() * *known[p]);
-        }
-        fitted = fit_resection(directions, zeniths, points_level);
-        if (fitted) fitted->position_m = R().transpose() * fitted->position_m;
-      }
-      if (stations[s].approx_m && use_given) {
-        // Given position; orientation from every direction to a known point (circular mean).
-        std::complex<double> sum{0.0, 0.0};
-        for (auto const& [p, pp] : polar.of_station(s)) {
-          auto const dir = pp.direction();
-          if (!known[p] || !dir) continue;
-          Eigen::Vector3d const d = R() * (*known[p] - *stations[s].approx_m);
-          sum += std::polar(1.0, *dir - std::atan2(d.y(), d.x()));
-        }
-        if (sum == 0.0 && !fitted) continue;
-        double const omega = sum != 0.0 ? wrap_two_pi(std::arg(sum)) : fitted->orientation_rad;
-        fitted = Pose{*stations[s].approx_m, omega, std::nullopt};
-      }
-      if (fitted) {
-        pose[s] = fitted;
-        progress = true;
-      }
-    }
-    for (std::size_t p = 0; p < points.size(); ++p) {
-      if (known[p]) continue;
-      // Polar points from every placed station that measured all three values.
-      std::vector<std::pair<std::size_t, Eigen::Vector3d>> placed;
-      // Rays from placed stations with a direction and a zenith angle, for an intersection.
-      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d b = Eigen::Vector3d::Zero();
-      int rays = 0;
-      for (std::size_t s : polar.stations_of(p)) {
-        Polar const& pp = polar.at(s, p);
-        if (!pose[s] || !pp.pointing() || !pp.zenith() || aside.count({s, p}) > 0) continue;
-        double const az = *pp.pointing() - pose[s]->orientation_rad;
-        Eigen::Vector3d const ray = R().transpose() * level_vector(1.0, az, *pp.zenith());
-        if (pp.distance()) placed.emplace_back(s, pose[s]->position_m + *pp.distance() * ray);
-        Eigen::Matrix3d const across = Eigen::Matrix3d::Identity() - ray * ray.transpose();
-        A += across;
-        b += across * pose[s]->position_m;
-        ++rays;
-      }
-      // Eq. M26a for a point placed from two stations: each placement is a hypothesis, scored by
-      // how many of the point's values from every placed station agree with it (within kGross_m
-      // along or across the sight); the pointings that disagree with a strictly better-scored
-      // placement are gross. A swapped distance and direction leaves its own zenith angle, and
-      // the other station's three values, agreeing with the true placement.
-      if (screen && placed.size() == 2) {
-        auto agreeing = [&](Eigen::Vector3d const& c, std::size_t s, Polar const& pp) {
-          Eigen::Vector3d const level = R() * (c - pose[s]->position_m);
-          double const range = level.norm();
-          std::vector<bool> agree;
-          if (auto const d = pp.distance()) agree.push_back(std::abs(*d - range) <= kGross_m);
-          if (auto const dir = pp.direction()) {
-            double const az = std::atan2(level.y(), level.x());
-            double const off = std::abs(std::remainder(*dir - pose[s]->orientation_rad - az, 2.0 * kPi));
-            agree.push_back(off * std::hypot(level.x(), level.y()) <= kGross_m);
-          }
-          if (auto const z = pp.zenith(); z && !pp.vertical)
-            agree.push_back(std::abs(*z - std::atan2(std::hypot(level.x(), level.y()), -level.z())) * range <=
-                            kGross_m);
-          return agree;
-        };
-        std::array<int, 2> score{0, 0};
-        for (std::size_t c = 0; c < 2; ++c)
-          for (std::size_t s : polar.stations_of(p))
-            if (pose[s] && aside.count({s, p}) == 0)
-              for (bool a : agreeing(placed[c].second, s, polar.at(s, p))) score[c] += a ? 1 : 0;
-        if (score[0] != score[1]) {
-          std::size_t const best = score[0] > score[1] ? 0 : 1;
-          std::vector<std::pair<std::size_t, Eigen::Vector3d>> kept;
-          for (std::size_t s : polar.stations_of(p)) {
-            if (!pose[s] || aside.count({s, p}) > 0) continue;
-            std::vector<bool> const agree = agreeing(placed[best].second, s, polar.at(s, p));
-            if (std::all_of(agree.begin(), agree.end(), [](bool a) { return a; })) continue;
-            aside.emplace(s, p);
-            for (std::size_t row : polar.at(s, p).rows) out.set_aside.push_back(row);
-          }
-          for (auto const& pl : placed)
-            if (aside.count({pl.first, p}) == 0) kept.push_back(pl);
-          placed = std::move(kept);
-        }
-      }
-      // Eq. M26a for a point placed from three stations or more: a placement far from their
-      // median, beside the others' spread, is a gross pointing.
-      if (screen && placed.size() >= 3) {
-        Eigen::Vector3d middle;
-        for (int c = 0; c < 3; ++c) {
-          std::vector<double> values;
-          values.reserve(placed.size());
-          for (auto const& [s, xyz] : placed) values.push_back(xyz[c]);
-          middle[c] = median(values);
-        }
-        std::vector<double> off;
-        off.reserve(placed.size());
-        for (auto const& [s, xyz] : placed) off.push_back((xyz - middle).norm());
-        double const limit = std::max(kGross_m, kGrossPerMedian * median(off));
-        std::vector<std::pair<std::size_t, Eigen::Vector3d>> kept;
-        for (std::size_t k = 0; k < placed.size(); ++k) {
-          if (off[k] <= limit) {
-            kept.push_back(placed[k]);
-            continue;
-          }
-          aside.emplace(placed[k].first, p);
-          for (std::size_t row : polar.at(placed[k].first, p).rows) out.set_aside.push_back(row);
-        }
-        placed = std::move(kept);
-      }
-      if (!placed.empty()) {
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        for (auto const& [s, xyz] : placed) sum += xyz;
-        known[p] = sum / static_cast<double>(placed.size());
-      } else if (rays >= 2) {
-        Eigen::JacobiSVD<Eigen::Matrix3d> const svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-        if (svd.singularValues()[2] < kDegenerate * svd.singularValues()[0]) continue;
-        known[p] = svd.solve(b);
-      } else {
-        continue;
-      }
-      progress = true;
-    }
+  std::array<int, 2> score{0, 0};
+  for (std::size_t c = 0; c < 2; ++c)
+    for (std::size_t s : polar_.stations_of(p))
+      if (pose_[s] && aside_.count({s, p}) == 0)
+        for (bool a : agreeing(placed[c].second, s, polar_.at(s, p))) score[c] += a ? 1 : 0;
+  if (score[0] == score[1]) return;
+  std::size_t const best = score[0] > score[1] ? 0 : 1;
+  std::vector<Placement> kept;
+  for (std::size_t s : polar_.stations_of(p)) {
+    if (!pose_[s] || aside_.count({s, p}) > 0) continue;
+    std::vector<bool> const agree = agreeing(placed[best].second, s, polar_.at(s, p));
+    if (std::all_of(agree.begin(), agree.end(), [](bool a) { return a; })) continue;
+    set_aside(s, p);
   }
+  for (auto const& pl : placed)
+    if (aside_.count({pl.first, p}) == 0) kept.push_back(pl);
+  placed = std::move(kept);
+}
 
-  if (!use_given) {
+// Eq. M26a for a point placed from three stations or more: a placement far from their median,
+// beside the others' spread, is a gross pointing.
+void ClosedForm::screen_placements(std::size_t p, std::vector<Placement>& placed) {
+  Eigen::Vector3d middle;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> values;
+    values.reserve(placed.size());
+    for (auto const& [s, xyz] : placed) values.push_back(xyz[c]);
+    middle[c] = median(values);
+  }
+  std::vector<double> off;
+  off.reserve(placed.size());
+  for (auto const& [s, xyz] : placed) off.push_back((xyz - middle).norm());
+  double const limit = std::max(kGross_m, kGrossPerMedian * median(off));
+  std::vector<Placement> kept;
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    if (off[k] <= limit) {
+      kept.push_back(placed[k]);
+      continue;
+    }
+    set_aside(placed[k].first, p);
+  }
+  placed = std::move(kept);
+}
+
+// Whatever the closed form could not place gets a placeholder, so that the adjustment's rank test
+// (not a count here) decides and names what is undetermined (Eq. M26'').
+void ClosedForm::place_the_rest() {
+  if (!use_given_) {
     // The closed form could not place everything: fall back to the given values there.
-    for (std::size_t p = 0; p < points.size(); ++p) {
-      if (!known[p] && points[p].has_approx) known[p] = points[p].xyz_m;
+    for (std::size_t p = 0; p < points_.size(); ++p) {
+      if (!known_[p] && points_[p].has_approx) known_[p] = points_[p].xyz_m;
     }
   }
-  // Whatever the closed form could not place gets a placeholder, so that the adjustment's rank
-  // test (not a count here) decides and names what is undetermined (Eq. M26'').
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   int known_count = 0;
-  for (auto const& k : known) {
+  for (auto const& k : known_) {
     if (k) centroid += *k, ++known_count;
   }
   if (known_count > 0) centroid /= known_count;
-  for (std::size_t s = 0; s < stations.size(); ++s) {
-    if (pose[s]) continue;
-    out.problems.push_back({FindingKind::not_placed, Finding::Subject::station, s, {}, {}, {}, {}, {}});
-    Pose guess{stations[s].approx_m.value_or(centroid + Eigen::Vector3d(10.0, 0.0, 0.0)), 0.0, std::nullopt};
-    for (auto const& [p, pp] : polar.of_station(s)) {
-      if (stations[s].approx_m) break;
-      if (known[p] && pp.full()) {
+  for (std::size_t s = 0; s < stations_.size(); ++s) {
+    if (pose_[s]) continue;
+    out_.problems.push_back({FindingKind::not_placed, Finding::Subject::station, s, {}, {}, {}, {}, {}});
+    Pose guess{stations_[s].approx_m.value_or(centroid + Eigen::Vector3d(10.0, 0.0, 0.0)), 0.0, std::nullopt};
+    for (auto const& [p, pp] : polar_.of_station(s)) {
+      if (stations_[s].approx_m) break;
+      if (known_[p] && pp.full()) {
         guess.position_m =
-            *known[p] - R().transpose() * level_vector(*pp.distance(), *pp.pointing(), *pp.zenith());
+            *known_[p] - R().transpose() * level_vector(*pp.distance(), *pp.pointing(), *pp.zenith());
         break;
       }
     }
-    pose[s] = guess;
+    pose_[s] = guess;
   }
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    if (known[p] || !points[p].parameter) continue;
-    out.problems.push_back({FindingKind::not_placed, Finding::Subject::point, p, {}, {}, {}, {}, {}});
-    known[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
-    for (std::size_t s : polar.stations_of(p)) {
-      Polar const& pp = polar.at(s, p);
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    if (known_[p] || !points_[p].parameter) continue;
+    out_.problems.push_back({FindingKind::not_placed, Finding::Subject::point, p, {}, {}, {}, {}, {}});
+    known_[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
+    for (std::size_t s : polar_.stations_of(p)) {
+      Polar const& pp = polar_.at(s, p);
       auto const dir = pp.pointing();
       if (!dir) continue;
-      double const az = *dir - pose[s]->orientation_rad;
+      double const az = *dir - pose_[s]->orientation_rad;
       double const zen = pp.zenith().value_or(kPi / 2);
-      double const range = std::max((centroid - pose[s]->position_m).norm(), 1.0);
-      known[p] = pose[s]->position_m + R().transpose() * level_vector(pp.distance().value_or(range), az, zen);
+      double const range = std::max((centroid - pose_[s]->position_m).norm(), 1.0);
+      known_[p] =
+          pose_[s]->position_m + R().transpose() * level_vector(pp.distance().value_or(range), az, zen);
       break;
     }
   }
-  for (std::size_t s = 0; s < stations.size(); ++s) {
-    auto const j = static_cast<Eigen::Index>(stations[s].parameter);
-    out.x.segment<3>(j) = pose[s]->position_m;
-    out.x[j + 3] = pose[s]->orientation_rad;
+}
+
+// The start vector x from the poses, the points and the tilt.
+void ClosedForm::assemble() {
+  for (std::size_t s = 0; s < stations_.size(); ++s) {
+    auto const j = static_cast<Eigen::Index>(stations_[s].parameter);
+    out_.x.segment<3>(j) = pose_[s]->position_m;
+    out_.x[j + 3] = pose_[s]->orientation_rad;
   }
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    if (!points[p].parameter) continue;
-    out.x.segment<3>(static_cast<Eigen::Index>(*points[p].parameter)) = *known[p];
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    if (!points_[p].parameter) continue;
+    out_.x.segment<3>(static_cast<Eigen::Index>(*points_[p].parameter)) = *known_[p];
   }
-  if (auto const t = net.tilt_parameter()) out.x.segment<2>(static_cast<Eigen::Index>(*t)) = roll_pitch;
-  std::sort(out.set_aside.begin(), out.set_aside.end());
-  return out;
+  if (auto const t = net_.tilt_parameter()) out_.x.segment<2>(static_cast<Eigen::Index>(*t)) = roll_pitch_;
+  std::sort(out_.set_aside.begin(), out_.set_aside.end());
+}
+
+}  // namespace
+
+InitialValues initial_values(model::Network const& net, bool use_given, bool screen) {
+  return ClosedForm(net, use_given, screen).run();
 }
 
 }  // namespace leverarm::solve

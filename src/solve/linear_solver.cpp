@@ -1,4 +1,4 @@
-#include "leverarm/solve/linear_solver.hpp"
+#include "linear_solver.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -12,7 +12,7 @@
 #include <random>
 #include <string_view>
 
-#include "leverarm/solve/column_kernel.hpp"
+#include "column_kernel.hpp"
 
 #ifdef LEVERARM_HAVE_LAPACKE
 #include <lapacke.h>
@@ -36,8 +36,8 @@ namespace leverarm::solve {
 namespace {
 
 // One BLAS thread: a threaded dgemm sums in an order that depends on the thread count, so the
-// last digits of every result would too (issue 8: the same input gives byte-identical output on
-// any machine setting). Measured, the second thread gained 10 % at order 2 000 and spun a core.
+// last digits of every result would too (the same input gives byte-identical output on any
+// machine setting). A second thread gains about 10 % at order 2 000 and keeps a core spinning.
 //
 // And kernels for the processor: Debian 12's OpenBLAS (0.3.21) chooses its kernels by CPU model
 // and falls back to its SSE3 ones ("Prescott") for a model newer than itself, such as this
@@ -69,7 +69,7 @@ namespace {
 #ifdef LEVERARM_HAVE_LAPACKE
 // OpenBLAS starts its worker threads when it loads, and each spins (sched_yield) for a while
 // waiting for work, which never comes since the solver calls the BLAS on one thread (below):
-// at 200 stations they took 9 % of the process's samples and the second core from the
+// at 200 stations they take 9 % of the process's samples and the second core from the
 // program's own threads. Stopped at program start, before main; a threaded call would start
 // them again. Linked statically, OpenBLAS has not started yet when this runs (constructors run
 // in link order): it is started first, and its own constructor then finds it started.
@@ -93,8 +93,8 @@ StopBlasWorkers const stop_blas_workers;
   (void)once;
 }
 
-// Below this order Eigen's Cholesky and inverse are as fast as LAPACK's (measured on this
-// machine class: 64: 79 vs 83 µs; 128: 529 vs 292 µs; docs/performance.md), without its threads.
+// Below this order Eigen's Cholesky and inverse are as fast as LAPACK's (docs/performance.md),
+// without its threads.
 [[maybe_unused]] constexpr Eigen::Index kLapackFrom = 96;
 // Up to this order (two stations) the inverse is formed by plain loops (take_inverse).
 constexpr Eigen::Index kPlainInverseUpTo = 8;

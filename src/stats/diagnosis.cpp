@@ -1,8 +1,12 @@
+/// @file
+/// Diagnosis beyond the single-observation tests (Eqs. M48–M52'): the extensions' tests and
+/// correlations, their greedy ranking, the suspects, and the model-error findings.
 #include "leverarm/stats/diagnosis.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "extension_analysis.hpp"
 #include "leverarm/core/error.hpp"
 
 namespace leverarm::stats {
@@ -336,25 +340,32 @@ std::vector<Chosen> rank_extensions(std::vector<ExtensionAnalysis const*> const&
   return out;
 }
 
+SingleExtensions::SingleExtensions(model::Network const& network, solve::Adjustment const& adj)
+    : network_(&network), adj_(&adj), made_(std::make_unique<Made>()) {}
+SingleExtensions::SingleExtensions(SingleExtensions&&) noexcept = default;
+SingleExtensions& SingleExtensions::operator=(SingleExtensions&&) noexcept = default;
+SingleExtensions::~SingleExtensions() = default;
+
 ExtensionAnalysis const& SingleExtensions::of(std::size_t i) {
-  auto it = made_.find(i);
-  if (it == made_.end()) {
+  auto it = made_->extensions.find(i);
+  if (it == made_->extensions.end()) {
     std::pair<std::size_t, double> const single{i, 1.0};
-    it = made_.try_emplace(i, *network_, *adj_, std::span(&single, 1)).first;
+    it = made_->extensions.try_emplace(i, *network_, *adj_, std::span(&single, 1)).first;
   }
   return it->second;
 }
 
 std::vector<Chosen> const& SingleExtensions::ranking(std::vector<std::size_t> const& observations,
                                                      double critical, std::size_t limit) {
-  if (ranked_ && ranked_->observations == observations && ranked_->critical == critical &&
-      ranked_->limit == limit)
-    return ranked_->chosen;
+  auto& ranked = made_->ranked;
+  if (ranked && ranked->observations == observations && ranked->critical == critical &&
+      ranked->limit == limit)
+    return ranked->chosen;
   std::vector<ExtensionAnalysis const*> pool;
   pool.reserve(observations.size());
   for (std::size_t i : observations) pool.push_back(&of(i));
-  ranked_ = Ranking{observations, critical, limit, rank_extensions(pool, critical, limit)};
-  return ranked_->chosen;
+  ranked = Made::Ranking{observations, critical, limit, rank_extensions(pool, critical, limit)};
+  return ranked->chosen;
 }
 
 std::vector<Suspect> rank_suspects(SingleExtensions& singles, std::vector<ObservationTest> const& tests,
@@ -377,6 +388,89 @@ std::vector<Suspect> rank_suspects(SingleExtensions& singles, std::vector<Observ
   return out;
 }
 
+namespace {
+
+// Per point, its active distances as one extension (a constant on all of them, Eq. M52), listed
+// for the points with two distances or more.
+struct PointDistances {
+  std::vector<int> count;
+  std::vector<Extension> distances;
+};
+
+PointDistances point_distances(model::Network const& network, solve::Adjustment const& adj) {
+  auto active_distance = [&](std::size_t i) {
+    return network.observations()[i].kind == model::ObservationKind::distance &&
+           adj.weight[static_cast<Eigen::Index>(i)] > 0.0;
+  };
+  // Counted first: only a point with two distances or more gets its list (a marker seen once,
+  // most of a survey's points, would be an allocation for nothing).
+  PointDistances out;
+  out.count.assign(network.points().size(), 0);
+  for (std::size_t i = 0; i < network.observations().size(); ++i) {
+    if (active_distance(i)) ++out.count[network.observations()[i].point];
+  }
+  out.distances.resize(network.points().size());
+  for (std::size_t i = 0; i < network.observations().size(); ++i) {
+    std::size_t const p = network.observations()[i].point;
+    if (active_distance(i) && out.count[p] >= 2) out.distances[p].emplace_back(i, 1.0);
+  }
+  return out;
+}
+
+// The flagged single observations, largest |w| first, at most `limit`.
+std::vector<std::size_t> flagged_singles(std::vector<ObservationTest> const& tests, std::size_t limit) {
+  std::vector<std::pair<double, std::size_t>> flagged;
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    if (tests[i].outlier && tests[i].w && tests[i].control != Control::excluded)
+      flagged.emplace_back(std::abs(*tests[i].w), i);
+  }
+  std::sort(flagged.begin(), flagged.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < std::min(limit, flagged.size()); ++k) out.push_back(flagged[k].second);
+  return out;
+}
+
+// The finding `prism_constant` of point p's distances, chosen as `c` (Eq. M52).
+Finding prism_constant(std::size_t p, Extension const& distances, std::vector<ObservationTest> const& tests,
+                       Chosen const& c) {
+  double largest_single = 0.0;
+  for (auto const& [i, unused] : distances)
+    largest_single = std::max(largest_single, std::abs(tests[i].w.value_or(0.0)));
+  Finding f;
+  f.kind = FindingKind::prism_constant;
+  f.subject = Finding::Subject::point;
+  f.index = p;
+  for (auto const& [i, unused] : distances) f.observations.push_back(i);
+  f.values = {{"estimate_m", c.test.estimate},
+              {"sd_m", c.test.sd},
+              {"w", c.test.w},
+              {"distances", static_cast<double>(distances.size())},
+              {"largest_single_w", largest_single}};
+  return f;
+}
+
+// Eq. M52': a chosen tilt observation l that fits as −l. A sign error is the blunder ∇ = 2l.
+std::optional<Finding> tilt_sign(model::Observation const& o, std::size_t i, Chosen const& c,
+                                 double critical) {
+  if (o.kind != model::ObservationKind::tilt) return std::nullopt;
+  double const sign_error = 2.0 * o.value;
+  bool const fits_flipped = std::abs(c.test.estimate - sign_error) <= critical * c.test.sd;
+  bool const distinguishable = std::abs(sign_error) > critical * c.test.sd;
+  if (!fits_flipped || !distinguishable) return std::nullopt;
+  Finding f;
+  f.kind = FindingKind::tilt_sign;
+  f.subject = Finding::Subject::tilt;
+  f.components = {o.axis};
+  f.observations = {i};
+  f.values = {{"observed_rad", o.value},
+              {"markers_rad", o.value - c.test.estimate},
+              {"sd_rad", c.test.sd},
+              {"w", c.test.w}};
+  return f;
+}
+
+}  // namespace
+
 std::vector<Finding> model_error_findings(SingleExtensions& singles,
                                           std::vector<ObservationTest> const& tests, double alpha) {
   model::Network const& network = singles.network();
@@ -384,44 +478,23 @@ std::vector<Finding> model_error_findings(SingleExtensions& singles,
   double const critical = w_critical(alpha);
   // The pool: one constant on every distance to a point that passes its own test (Eq. M52), and
   // the flagged single observations it competes with.
-  auto active_distance = [&](std::size_t i) {
-    return network.observations()[i].kind == model::ObservationKind::distance &&
-           adj.weight[static_cast<Eigen::Index>(i)] > 0.0;
-  };
-  // Counted first: only a point with two distances or more gets its list (a marker seen once,
-  // most of a survey's points, would be an allocation for nothing).
-  std::vector<int> count(network.points().size(), 0);
-  for (std::size_t i = 0; i < network.observations().size(); ++i) {
-    if (active_distance(i)) ++count[network.observations()[i].point];
-  }
-  std::vector<Extension> distances(network.points().size());
-  for (std::size_t i = 0; i < network.observations().size(); ++i) {
-    std::size_t const p = network.observations()[i].point;
-    if (active_distance(i) && count[p] >= 2) distances[p].emplace_back(i, 1.0);
-  }
+  PointDistances const points = point_distances(network, adj);
   std::vector<ExtensionAnalysis> constants;          // the pool's distance constants, before the singles
   std::vector<std::optional<std::size_t>> point_of;  // per pool entry: the point, or none (single)
   std::vector<std::size_t> single_of;
-  for (std::size_t p = 0; p < distances.size(); ++p) {
-    if (count[p] < 2) continue;  // one distance: its own w-test says it all
-    ExtensionAnalysis a(network, adj, distances[p]);
+  for (std::size_t p = 0; p < points.distances.size(); ++p) {
+    if (points.count[p] < 2) continue;  // one distance: its own w-test says it all
+    ExtensionAnalysis a(network, adj, points.distances[p]);
     if (!a.test().estimable || std::abs(a.test().w) <= critical) continue;
     constants.push_back(std::move(a));
     point_of.emplace_back(p);
     single_of.push_back(0);
   }
-  std::vector<std::pair<double, std::size_t>> flagged;
-  for (std::size_t i = 0; i < tests.size(); ++i) {
-    if (tests[i].outlier && tests[i].w && tests[i].control != Control::excluded)
-      flagged.emplace_back(std::abs(*tests[i].w), i);
-  }
-  std::sort(flagged.begin(), flagged.end(), [](auto const& a, auto const& b) { return a.first > b.first; });
   constexpr std::size_t kSingles = 50;  // the cost grows with the pool's square
-  std::vector<std::size_t> singles_pooled;
-  for (std::size_t k = 0; k < std::min(kSingles, flagged.size()); ++k) {
-    singles_pooled.push_back(flagged[k].second);
+  std::vector<std::size_t> const singles_pooled = flagged_singles(tests, kSingles);
+  for (std::size_t i : singles_pooled) {
     point_of.emplace_back(std::nullopt);
-    single_of.push_back(flagged[k].second);
+    single_of.push_back(i);
   }
   std::vector<Finding> out;
   if (constants.empty() && singles_pooled.empty()) return out;
@@ -438,40 +511,11 @@ std::vector<Finding> model_error_findings(SingleExtensions& singles,
   for (Chosen const& c :
        constants.empty() ? singles.ranking(singles_pooled, critical, kExplanations) : mixed) {
     if (auto const p = point_of[c.index]) {
-      double largest_single = 0.0;
-      for (auto const& [i, unused] : distances[*p])
-        largest_single = std::max(largest_single, std::abs(tests[i].w.value_or(0.0)));
-      Finding f;
-      f.kind = FindingKind::prism_constant;
-      f.subject = Finding::Subject::point;
-      f.index = *p;
-      for (auto const& [i, unused] : distances[*p]) f.observations.push_back(i);
-      f.values = {{"estimate_m", c.test.estimate},
-                  {"sd_m", c.test.sd},
-                  {"w", c.test.w},
-                  {"distances", static_cast<double>(distances[*p].size())},
-                  {"largest_single_w", largest_single}};
-      out.push_back(std::move(f));
+      out.push_back(prism_constant(*p, points.distances[*p], tests, c));
       continue;
     }
-    // Eq. M52': a chosen tilt observation l that fits as −l. A sign error is the blunder ∇ = 2l.
     std::size_t const i = single_of[c.index];
-    auto const& o = network.observations()[i];
-    if (o.kind != model::ObservationKind::tilt) continue;
-    double const sign_error = 2.0 * o.value;
-    bool const fits_flipped = std::abs(c.test.estimate - sign_error) <= critical * c.test.sd;
-    bool const distinguishable = std::abs(sign_error) > critical * c.test.sd;
-    if (!fits_flipped || !distinguishable) continue;
-    Finding f;
-    f.kind = FindingKind::tilt_sign;
-    f.subject = Finding::Subject::tilt;
-    f.components = {o.axis};
-    f.observations = {i};
-    f.values = {{"observed_rad", o.value},
-                {"markers_rad", o.value - c.test.estimate},
-                {"sd_rad", c.test.sd},
-                {"w", c.test.w}};
-    out.push_back(std::move(f));
+    if (auto f = tilt_sign(network.observations()[i], i, c, critical)) out.push_back(std::move(*f));
   }
   return out;
 }

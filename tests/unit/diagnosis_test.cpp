@@ -11,6 +11,7 @@
 #include "leverarm/core/angle.hpp"
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "stats/extension_analysis.hpp"
 #include "support/synthetic_survey.hpp"
 
 namespace leverarm {

@@ -11,8 +11,8 @@
 #include "leverarm/model/network.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/report/text_report.hpp"
-#include "leverarm/solve/normal_equations.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "solve/normal_equations.hpp"
 #include "support/synthetic_network.hpp"
 #include "support/synthetic_survey.hpp"
 

@@ -1,10 +1,10 @@
 #pragma once
 /// @file
-/// Gauss–Newton adjustment of indirect observations (docs/method.md §3, Eqs. M16–M22), with
+/// Gauss–Newton adjustment of indirect observations (docs/method.md, Eqs. M16–M22), with
 /// shortened steps and Levenberg–Marquardt damping whenever a full step would increase the
 /// weighted sum of squares. The normal equations are built block by block with the points
-/// eliminated (normal_equations.hpp, Eqs. M18a–M18c); rank defects are found in the points' own
-/// factors and in the reduced system's pivots, and named (Eq. M19).
+/// eliminated (Eqs. M18a–M18c); rank defects are found in the points' own factors and in the
+/// reduced system's pivots, and named (Eq. M19).
 
 #include <Eigen/Core>
 #include <memory>
@@ -12,9 +12,14 @@
 #include <vector>
 
 #include "leverarm/model/network.hpp"
-#include "leverarm/solve/normal_equations.hpp"
+#include "leverarm/solve/covariance.hpp"
+#include "leverarm/solve/reduced_storage.hpp"
 
 namespace leverarm::solve {
+
+/// Which parameter blocks the solver eliminates and how its reduced system is laid out: the
+/// solver's own (src/solve/normal_equations.hpp), passed on between adjustments of one network.
+struct Elimination;
 
 struct SolveOptions {
   int max_iterations = Options{}.max_iterations;  ///< defaults are the project file's (Options)

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Approximate values in closed form, so that no approximation is needed in the project file
-/// (docs/method.md §6, Eqs. M23–M26):
+/// (docs/method.md, Eqs. M23–M26a):
 ///  - a station's position and orientation from the polar vectors to points already known, by a
 ///    least-squares fit: yaw only (2D Procrustes) when the tilt is known, a full rigid fit (Kabsch)
 ///    that also gives roll and pitch when the tilt is free;

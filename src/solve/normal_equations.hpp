@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The Gauss–Newton normal equations N Δx = n (Eq. M17) of a Network, built block by block and
-/// never as a dense n × u Jacobian (docs/method.md §3, Eqs. M18a–M18c, M21a–M21c):
+/// never as a dense n × u Jacobian (docs/method.md, Eqs. M18a–M18c):
 ///
 ///  - every point block that shares no observation block with another point block is
 ///    *eliminated*: the Householder QR of its own whitened rows [A_p | A_s | b] (A_s: the station
@@ -13,22 +13,36 @@
 ///    S z = s, dense, factorized by a LinearSolver after Jacobi scaling (Eq. M18b);
 ///  - points follow by back-substitution, x_p = R_pp⁺ (y − R_ps x_s) (Eq. M18c).
 ///
-/// The covariance (Eq. M21) is formed on demand from the reduced inverse and the point factors:
-/// only the blocks that are asked for (Eqs. M21a–M21c).
+/// A private header of the solver (src/solve/): its types stay in leverarm::solve, where the
+/// public Adjustment and Covariance name them by declaration only.
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cstdint>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "leverarm/model/network.hpp"
-#include "leverarm/solve/linear_solver.hpp"
-#include "leverarm/solve/reduced_matrix.hpp"
+#include "leverarm/solve/reduced_storage.hpp"
+#include "linear_solver.hpp"
+#include "reduced_matrix.hpp"
 
 namespace leverarm::solve {
+
+/// How many parameter blocks `ob` touches, as a position in its arrays.
+[[nodiscard]] inline std::size_t touched_count(model::ObservationBlock const& ob) {
+  return static_cast<std::size_t>(ob.touched);
+}
+/// The parameter blocks `ob` touches.
+[[nodiscard]] inline std::span<std::uint32_t const> touched_blocks(model::ObservationBlock const& ob) {
+  return {ob.parameter_blocks.data(), touched_count(ob)};
+}
+
+/// Reduced blocks as segments of the reduced system: (first scalar, dim) each.
+using Segments = std::vector<std::pair<Eigen::Index, int>>;
 
 /// Which parameter blocks are eliminated and how the reduced system is laid out. Depends on the
 /// network's structure only: computed once.
@@ -46,8 +60,8 @@ struct Elimination {
       return local_offset[static_cast<std::size_t>(it - reduced_blocks.begin())];
     }
   };
-  std::vector<std::optional<std::size_t>> reduced_offset;  ///< per parameter block; empty if eliminated
-  std::vector<int> eliminated_index;                       ///< per parameter block; −1 if reduced
+  std::vector<std::optional<Eigen::Index>> reduced_offset;  ///< per parameter block; empty if eliminated
+  std::vector<int> eliminated_index;                        ///< per parameter block; −1 if reduced
   std::vector<Eliminated> eliminated;
   std::vector<std::uint32_t> direct_blocks;  ///< observation blocks that touch no eliminated block
   std::size_t reduced_dim = 0;
@@ -109,70 +123,9 @@ inline constexpr double kPointRankTolerance = 1e-12;
 /// ≈ ε·cond² ≤ 1e-10 relative; a worse one by the QR of all its columns (Eq. M18a).
 inline constexpr double kExplicitSchurCondition = 1e3;
 
-/// Up to this many parameters the whole Qxx is formed (at most 32 KB) on the first query: the
-/// statistics' many small queries (a lever-arm survey asks thousands) then read it instead of
-/// recombining the factors each time, which costs more in bookkeeping than in arithmetic at
-/// these sizes (the seed paper's whole job: 2.08 M instructions before, 1.40 M after). Every
-/// query of one problem takes the same path, so the numbers do not depend on which came first.
-inline constexpr std::size_t kDenseCovarianceUpTo = 64;
-
-/// The parameters' cofactor matrix Qxx = N⁻¹ at the solution (Eq. M21), held as the reduced
-/// inverse and the point factors; blocks are formed when asked for (Eqs. M21a–M21c), or read
-/// from the whole Qxx for a small problem (kDenseCovarianceUpTo).
-class Covariance {
- public:
-  Covariance(model::Network const& network, std::shared_ptr<Elimination const> elimination,
-             NormalEquations const& normal, ReducedInverse reduced_inverse);
-
-  /// The elimination it was formed with (shared: the next adjustment of the network reuses it).
-  [[nodiscard]] std::shared_ptr<Elimination const> const& elimination() const { return elimination_; }
-
-  /// Q between two parameter blocks (dim_a × dim_b).
-  [[nodiscard]] Eigen::MatrixXd block(std::size_t a, std::size_t b) const;
-  /// g_aᵀ Q(a, b) g_b for vectors over two parameter blocks.
-  [[nodiscard]] double quadratic(std::size_t a, Eigen::Ref<Eigen::VectorXd const> const& g_a, std::size_t b,
-                                 Eigen::Ref<Eigen::VectorXd const> const& g_b) const;
-  /// Q of `count` consecutive parameters from `first`, all in one parameter block.
-  [[nodiscard]] Eigen::MatrixXd of_parameters(std::size_t first, std::size_t count) const;
-  /// a_i Qxx a_iᵀ: the cofactor of the adjusted observation i (Eq. M29).
-  [[nodiscard]] double observation(model::Linearization const& lin, std::size_t i) const;
-  /// Q(q, :): the rows of Qxx of parameter block q over all parameters (dim_q × u), for the
-  /// effect of every observation on one block (Eq. M39): Q(q, :) a_iᵀ.
-  [[nodiscard]] Eigen::MatrixXd rows_of(std::size_t q) const { return rows_of(std::vector{q}); }
-  /// The rows of several blocks, stacked in the order given: one pass over the points for all.
-  [[nodiscard]] Eigen::MatrixXd rows_of(std::vector<std::size_t> const& blocks) const;
-  /// Q·g for a g that is nonzero on a few parameter blocks only, given as (block, g_block)
-  /// pairs. Over all parameters (u).
-  [[nodiscard]] Eigen::VectorXd times(std::span<std::pair<std::uint32_t, model::BlockVector> const> g) const;
-  /// The whole Qxx, dense (u × u): for tests and small problems only.
-  [[nodiscard]] Eigen::MatrixXd dense() const;
-
- private:
-  // Q(q, :) over the reduced parameters (dim_q × m).
-  [[nodiscard]] Eigen::MatrixXd reduced_row(std::size_t q) const;
-  // rows_of from the reduced inverse and the point factors (Eqs. M21b, M21c).
-  [[nodiscard]] Eigen::MatrixXd rows_from_factors(std::vector<std::size_t> const& blocks) const;
-  // The whole Qxx from a dense Q_ss, each point's rows formed once (Eqs. M21a–M21c).
-  [[nodiscard]] Eigen::MatrixXd whole_from_dense() const;
-  // a Q aᵀ of row r of observation block k, which touches eliminated point e, in the point's own
-  // form (Eqs. M21b, M29a): precise where the sum over Q's blocks cancels.
-  [[nodiscard]] double point_row(model::Linearization const& lin, std::uint32_t k, Eigen::Index r,
-                                 std::size_t e) const;
-  // The network's structure, copied: a Covariance outlives moves of the Network it came from.
-  std::vector<model::ParameterBlock> parameter_blocks_;
-  std::vector<model::ObservationBlock> blocks_;
-  std::vector<std::uint32_t> block_of_row_;
-  std::shared_ptr<Elimination const> elimination_;
-  ReducedInverse Qss_;
-  std::vector<Eigen::Matrix3d> Qpp_;    // per eliminated point (Eq. M21b)
-  std::vector<Eigen::MatrixXd> K_;      // R⁺ R_ps per eliminated point (3 × local_dim)
-  std::vector<Eigen::Matrix3d> Rpinv_;  // R⁺ per eliminated point
-  std::vector<Eigen::MatrixXd> Qps_;    // Q(p, loc_p) = −K Q_loc per eliminated point (Eq. M21c)
-  // All of Qxx for a small problem (kDenseCovarianceUpTo), formed once on first use; else empty.
-  [[nodiscard]] Eigen::MatrixXd const* whole() const;
-  bool small_ = false;
-  mutable std::once_flag whole_once_;
-  mutable Eigen::MatrixXd whole_;
-};
+/// Consecutive segments (reduced offset, dim) that are adjacent in the reduced layout too (a point
+/// seen from a run of stations) merged into one: a dense matrix takes them as one block, not as a
+/// 4 × 4 block per pair of them.
+[[nodiscard]] Segments adjacent_runs(Segments const& segments);
 
 }  // namespace leverarm::solve

@@ -7,7 +7,7 @@
 ///  - `SparseCholesky`: Eigen's simplicial Cholesky of the block-sparse S̃ in the pattern's
 ///    fill-reducing order (Eq. M18d); the ordering is computed once per network.
 /// Which one a network gets is decided by ReducedPattern from the predicted work (Eq. M18d).
-/// See docs/performance.md for the costs and the crossover.
+/// See docs/performance.md for the costs and the crossover. A private header of the solver.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "leverarm/solve/reduced_matrix.hpp"
+#include "reduced_matrix.hpp"
 
 namespace leverarm::solve {
 

@@ -7,7 +7,8 @@
 /// only and are computed once (ReducedPattern); every linearization fills a ReducedMatrix.
 ///
 /// A ReducedMatrix is addressed in the *logical* layout (Elimination::reduced_offset); a sparse
-/// one stores the lower block triangle in the permuted order internally.
+/// one stores the lower block triangle in the permuted order internally. A private header of the
+/// solver.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -15,11 +16,9 @@
 #include <vector>
 
 #include "leverarm/core/error.hpp"
+#include "leverarm/solve/reduced_storage.hpp"
 
 namespace leverarm::solve {
-
-/// How the reduced system is factorized: by the predicted cost (docs/performance.md), or forced.
-enum class ReducedStorage { automatic, dense, sparse };
 
 struct ReducedPattern {
   Eigen::Index dim = 0;
@@ -49,7 +48,7 @@ struct ReducedPattern {
 };
 
 /// The most memory the reduced system may take at its peak (reduced_bytes). 1 GiB, so that a
-/// whole run stays under issue 8's bound of 1 GB with the observations' own storage.
+/// whole run stays within about 1 GB with the observations' own storage.
 inline constexpr double kMaxReducedBytes = 1024.0 * 1024.0 * 1024.0;
 /// The predicted peak memory of the reduced system of `pattern`, in bytes.
 [[nodiscard]] double reduced_bytes(ReducedPattern const& pattern);

@@ -3,7 +3,7 @@
 /// The one vector kernel of the covariance's column work (Eqs. M21c, M39): sums of a few scaled
 /// columns of a tall column-major matrix. Compiled for AVX-512, AVX2 and the baseline x86-64,
 /// and chosen when the program starts (GCC's and Clang's target_clones), so that a binary built
-/// for any x86-64 uses the vector units of the machine it runs on.
+/// for any x86-64 uses the vector units of the machine it runs on. A private header of the solver.
 
 #include <cstddef>
 
