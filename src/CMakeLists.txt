@@ -26,6 +26,7 @@ add_library(leverarm_core
   solve/point_eliminator.cpp
   solve/reduced_matrix.cpp
   solve/second_order.cpp
+  solve/station_fit.cpp
   solve/initial_values.cpp
   stats/diagnosis.cpp
   stats/quality.cpp

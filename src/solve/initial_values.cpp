@@ -11,6 +11,7 @@
 #include <set>
 
 #include "leverarm/core/error.hpp"
+#include "station_fit.hpp"
 
 namespace leverarm::solve {
 
@@ -112,11 +113,6 @@ Eigen::Vector3d level_vector(double distance_m, double azimuth_rad, double zenit
                                       std::sin(zenith_rad) * std::sin(azimuth_rad), -std::cos(zenith_rad));
 }
 
-// Singular values below this fraction of the largest mark a degenerate point configuration
-// (collinear markers for the 3D fit, parallel rays for an intersection): 1e-6 of the spread is
-// a micrometre in a metre.
-constexpr double kDegenerate = 1e-6;
-
 // Eq. M26a: a pointing whose point, placed from its station's fit, lands farther than both of
 // these from where the point is known is a gross error (a distance and a direction swapped, a
 // wrong point number): set aside, and the station fitted again without it. 0.1 m is a hundred
@@ -133,118 +129,6 @@ double median(std::vector<double> v) {
 }
 // A fit is screened only with this many pointings: one set aside leaves a fit with redundancy.
 constexpr std::size_t kScreenFrom = 4;
-
-struct Pose {
-  Eigen::Vector3d position_m;
-  double orientation_rad;
-  std::optional<Eigen::Vector2d> tilt_rad;  // from the full rigid fit only
-};
-
-// Eq. M24: yaw-only least-squares fit of instrument-frame polar vectors to known level points.
-std::optional<Pose> fit_yaw(std::vector<Eigen::Vector3d> const& instrument,
-                            std::vector<Eigen::Vector3d> const& level) {
-  auto const k = static_cast<double>(instrument.size());
-  if (instrument.size() < 2) return std::nullopt;
-  Eigen::Vector3d v_mean = Eigen::Vector3d::Zero(), q_mean = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < instrument.size(); ++i) {
-    v_mean += instrument[i] / k;
-    q_mean += level[i] / k;
-  }
-  double cross = 0.0, dot = 0.0, spread = 0.0;
-  for (std::size_t i = 0; i < instrument.size(); ++i) {
-    Eigen::Vector2d const a = (instrument[i] - v_mean).head<2>(), b = (level[i] - q_mean).head<2>();
-    cross += a.x() * b.y() - a.y() * b.x();
-    dot += a.dot(b);
-    spread += a.squaredNorm();
-  }
-  if (spread <= 0.0 || std::hypot(cross, dot) <= 0.0) return std::nullopt;
-  double const rotation = std::atan2(cross, dot);  // level = Rz(rotation)·instrument, rotation = −ω
-  Eigen::Matrix3d const Rz = rotation_z(rotation);
-  return Pose{q_mean - Rz * v_mean, wrap_two_pi(-rotation), std::nullopt};
-}
-
-// Eq. M25: full rigid fit (Kabsch) of instrument vectors to marker coordinates; gives the tilt.
-std::optional<Pose> fit_rigid(std::vector<Eigen::Vector3d> const& instrument,
-                              std::vector<Eigen::Vector3d> const& marker, MarkerFrame frame) {
-  if (instrument.size() < 3) return std::nullopt;
-  auto const k = static_cast<double>(instrument.size());
-  Eigen::Vector3d v_mean = Eigen::Vector3d::Zero(), m_mean = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < instrument.size(); ++i) {
-    v_mean += instrument[i] / k;
-    m_mean += marker[i] / k;
-  }
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < instrument.size(); ++i)
-    H += (instrument[i] - v_mean) * (marker[i] - m_mean).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> const svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  if (svd.singularValues()[1] < kDegenerate * svd.singularValues()[0]) return std::nullopt;
-  Eigen::Matrix3d const &U = svd.matrixU(), &V = svd.matrixV();
-  Eigen::Vector3d const signs(1.0, 1.0, (V * U.transpose()).determinant() < 0.0 ? -1.0 : 1.0);
-  Eigen::Matrix3d const marker_R_instrument = V * signs.asDiagonal() * U.transpose();
-  // instrument_R_marker = Rz(ω)·F·Ry(θ)·Rx(φ) = F·Rz(±ω)·Ry(θ)·Rx(φ): a z-y-x Euler split of F·M.
-  Eigen::Matrix3d const E = level_R_marker(frame, 0.0, 0.0) * marker_R_instrument.transpose();
-  double const yaw = std::atan2(E(1, 0), E(0, 0));
-  double const pitch = std::asin(std::clamp(-E(2, 0), -1.0, 1.0));
-  double const roll = std::atan2(E(2, 1), E(2, 2));
-  double const omega = frame == MarkerFrame::FRD ? yaw : -yaw;
-  return Pose{m_mean - marker_R_instrument * v_mean, wrap_two_pi(omega), Eigen::Vector2d(roll, pitch)};
-}
-
-// Eq. M25': angles-only resection of a station with known tilt, from directions r_i to three or
-// more known points q_i (level coordinates). The ray from s through q_i has azimuth r_i − ω:
-//   (q_x − s_x)·sin(r − ω) − (q_y − s_y)·cos(r − ω) = 0,
-// which is linear and homogeneous in (cos ω, sin ω, P, Q) with P = −s_x cos ω + s_y sin ω,
-// Q = s_x sin ω + s_y cos ω:
-//   cos ω·(q_x sin r − q_y cos r) − sin ω·(q_x cos r + q_y sin r) + P·sin r + Q·cos r = 0.
-// Its null vector (smallest singular vector) gives ω and s_x, s_y; the sign is the one that
-// puts the points in front of the instrument. The height follows from the zenith angles,
-// d_z = −h·cot z. Fails near the danger circle (points and station on one circle).
-std::optional<Pose> fit_resection(std::vector<double> const& directions,
-                                  std::vector<std::optional<double>> const& zeniths,
-                                  std::vector<Eigen::Vector3d> const& level) {
-  auto const k = static_cast<Eigen::Index>(directions.size());
-  if (k < 3) return std::nullopt;
-  Eigen::MatrixXd M(k, 4);
-  for (Eigen::Index i = 0; i < k; ++i) {
-    double const r = directions[static_cast<std::size_t>(i)];
-    Eigen::Vector3d const& q = level[static_cast<std::size_t>(i)];
-    M.row(i) << q.x() * std::sin(r) - q.y() * std::cos(r), -(q.x() * std::cos(r) + q.y() * std::sin(r)),
-        std::sin(r), std::cos(r);
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> const svd(M, Eigen::ComputeFullV);
-  // min(k, 4) singular values; a small third one means a second null vector (degenerate).
-  Eigen::VectorXd const& singular = svd.singularValues();
-  if (singular[2] < kDegenerate * singular[0]) return std::nullopt;
-  Eigen::Vector4d v = svd.matrixV().col(3);
-  double const norm = std::hypot(v[0], v[1]);
-  if (norm < kDegenerate) return std::nullopt;
-  v /= norm;
-  for (int attempt = 0; attempt < 2; ++attempt, v = -v) {
-    double const c = v[0], s = v[1];
-    // [−c s; s c]·[s_x; s_y] = [P; Q], an orthogonal matrix with determinant −1: its own inverse.
-    Eigen::Vector2d const xy(-c * v[2] + s * v[3], s * v[2] + c * v[3]);
-    double const omega = std::atan2(s, c);
-    bool in_front = true;
-    for (Eigen::Index i = 0; i < k && in_front; ++i) {
-      double const az = directions[static_cast<std::size_t>(i)] - omega;
-      in_front = (level[static_cast<std::size_t>(i)].head<2>() - xy)
-                     .dot(Eigen::Vector2d(std::cos(az), std::sin(az))) > 0.0;
-    }
-    if (!in_front) continue;
-    double z_sum = 0.0;
-    int z_count = 0;
-    for (Eigen::Index i = 0; i < k; ++i) {
-      auto const& zen = zeniths[static_cast<std::size_t>(i)];
-      if (!zen) continue;
-      double const h = (level[static_cast<std::size_t>(i)].head<2>() - xy).norm();
-      z_sum += level[static_cast<std::size_t>(i)].z() + h / std::tan(*zen);  // s_z = q_z − d_z
-      ++z_count;
-    }
-    if (z_count == 0) return std::nullopt;
-    return Pose{Eigen::Vector3d(xy.x(), xy.y(), z_sum / z_count), wrap_two_pi(omega), std::nullopt};
-  }
-  return std::nullopt;
-}
 
 // A station's pointing to a known point: its vector in the instrument frame and the point.
 struct Sighting {
@@ -296,6 +180,7 @@ class ClosedForm {
   }
   bool place_stations();
   bool place_station(std::size_t s);
+  std::optional<Pose> fit_station(std::size_t s);
   std::optional<PoseFit> fit(std::vector<Sighting> const& use);
   void screen_sightings(std::size_t s, std::vector<Sighting>& sights, std::optional<PoseFit>& pose_fit);
   std::optional<Pose> resect(std::size_t s);
@@ -356,7 +241,16 @@ bool ClosedForm::place_stations() {
 }
 
 bool ClosedForm::place_station(std::size_t s) {
-  // The station's pointings to known points, fitted (Eqs. M24, M25) and screened (M26a).
+  std::optional<Pose> fitted = fit_station(s);
+  if (stations_[s].approx_m && use_given_) fitted = given_station(s, fitted);
+  if (!fitted) return false;
+  pose_[s].emplace(*fitted);
+  return true;
+}
+
+// The station's pose from its pointings to known points, fitted (Eqs. M24, M25) and screened
+// (M26a); with too few distances, resected (M25').
+std::optional<Pose> ClosedForm::fit_station(std::size_t s) {
   std::vector<Sighting> sights;
   for (auto const& [p, pp] : polar_.of_station(s)) {
     if (!known_[p] || !pp.full()) continue;
@@ -364,23 +258,13 @@ bool ClosedForm::place_station(std::size_t s) {
   }
   std::optional<PoseFit> pose_fit = fit(sights);
   screen_sightings(s, sights, pose_fit);
-  std::optional<Pose> fitted;
-  if (pose_fit) {
-    fitted = pose_fit->first;
-    if (fitted->tilt_rad && !tilt_known_) {
-      roll_pitch_ = *fitted->tilt_rad;
-      tilt_known_ = true;
-    }
-  } else {
-    fitted = resect(s);
+  if (!pose_fit) return resect(s);
+  Pose const& fitted = pose_fit->first;
+  if (fitted.tilt_rad && !tilt_known_) {
+    roll_pitch_ = *fitted.tilt_rad;
+    tilt_known_ = true;
   }
-  if (stations_[s].approx_m && use_given_) {
-    fitted = given_station(s, fitted);
-    if (!fitted) return false;
-  }
-  if (!fitted) return false;
-  pose_[s] = fitted;
-  return true;
+  return fitted;
 }
 
 // A pose in the marker frame from sightings, with the level_R_marker it implies.
@@ -492,9 +376,9 @@ bool ClosedForm::place_point(std::size_t p) {
     return true;
   }
   if (rays < 2) return false;
-  Eigen::JacobiSVD<Eigen::Matrix3d> const svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  if (svd.singularValues()[2] < kDegenerate * svd.singularValues()[0]) return false;
-  known_[p] = svd.solve(b);
+  std::optional<Eigen::Vector3d> const crossing = intersect_rays(A, b);
+  if (!crossing) return false;
+  known_[p] = *crossing;
   return true;
 }
 
