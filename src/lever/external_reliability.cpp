@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "leverarm/solve/column_kernel.hpp"
+#include "solve/column_kernel.hpp"
 
 namespace leverarm::lever::detail {
 

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "leverarm/core/error.hpp"
+#include "station_fit.hpp"
 
 namespace leverarm::solve {
 
@@ -112,11 +113,6 @@ Eigen::Vector3d level_vector(double distance_m, double azimuth_rad, double zenit
                                       std::sin(zenith_rad) * std::sin(azimuth_rad), -std::cos(zenith_rad));
 }
 
-// Singular values below this fraction of the largest mark a degenerate point configuration
-// (collinear markers for the 3D fit, parallel rays for an intersection): 1e-6 of the spread is
-// a micrometre in a metre.
-constexpr double kDegenerate = 1e-6;
-
 // Eq. M26a: a pointing whose point, placed from its station's fit, lands farther than both of
 // these from where the point is known is a gross error (a distance and a direction swapped, a
 // wrong point number): set aside, and the station fitted again without it. 0.1 m is a hundred
@@ -134,409 +130,394 @@ double median(std::vector<double> v) {
 // A fit is screened only with this many pointings: one set aside leaves a fit with redundancy.
 constexpr std::size_t kScreenFrom = 4;
 
-struct Pose {
-  Eigen::Vector3d position_m;
-  double orientation_rad;
-  std::optional<Eigen::Vector2d> tilt_rad;  // from the full rigid fit only
+// A station's pointing to a known point: its vector in the instrument frame and the point.
+struct Sighting {
+  std::size_t point;
+  Eigen::Vector3d instrument, marker;
+};
+// A station's pose in the marker frame, with the level_R_marker it implies.
+using PoseFit = std::pair<Pose, Eigen::Matrix3d>;
+// A point placed from one station (the station, the point's position).
+using Placement = std::pair<std::size_t, Eigen::Vector3d>;
+
+// How far each sighting lands from its known point under a fit.
+std::vector<double> offsets(PoseFit const& f, std::vector<Sighting> const& use) {
+  auto const& [pose_f, R_f] = f;
+  std::vector<double> off;
+  off.reserve(use.size());
+  for (Sighting const& g : use)
+    off.push_back((pose_f.position_m +
+                   R_f.transpose() * (rotation_z(-pose_f.orientation_rad) * g.instrument) - g.marker)
+                      .norm());
+  return off;
+}
+
+// The closed-form start (Eqs. M23–M26a): stations and points placed in turn from what is known,
+// until nothing more can be placed; then placeholders for the rest (Eq. M26'').
+class ClosedForm {
+ public:
+  ClosedForm(model::Network const& net, bool use_given, bool screen);
+
+  [[nodiscard]] InitialValues run() {
+    for (bool progress = true; progress;) {
+      bool const stations_placed = place_stations();
+      bool const points_placed = place_points();
+      progress = stations_placed || points_placed;
+    }
+    place_the_rest();
+    assemble();
+    return std::move(out_);
+  }
+
+ private:
+  // level_R_marker at the current roll and pitch, formed again only when they change.
+  Eigen::Matrix3d const& R() {
+    if (R_at_ != roll_pitch_) {
+      R_at_ = roll_pitch_;
+      R_now_ = level_R_marker(net_.frame(), roll_pitch_[0], roll_pitch_[1]);
+    }
+    return R_now_;
+  }
+  bool place_stations();
+  bool place_station(std::size_t s);
+  std::optional<Pose> fit_station(std::size_t s);
+  std::optional<PoseFit> fit(std::vector<Sighting> const& use);
+  void screen_sightings(std::size_t s, std::vector<Sighting>& sights, std::optional<PoseFit>& pose_fit);
+  std::optional<Pose> resect(std::size_t s);
+  std::optional<Pose> given_station(std::size_t s, std::optional<Pose> const& fitted);
+  bool place_points();
+  bool place_point(std::size_t p);
+  void screen_two_placements(std::size_t p, std::vector<Placement>& placed);
+  void screen_placements(std::size_t p, std::vector<Placement>& placed);
+  void set_aside(std::size_t s, std::size_t p);
+  void place_the_rest();
+  void assemble();
+
+  model::Network const& net_;
+  bool use_given_;
+  bool screen_;
+  std::vector<model::Point> const& points_;
+  std::vector<model::Station> const& stations_;
+  PolarTable const polar_;
+  InitialValues out_;
+  std::vector<std::optional<Eigen::Vector3d>> known_;
+  std::vector<std::optional<Pose>> pose_;
+  std::set<std::pair<std::size_t, std::size_t>> aside_;  // (station, point) pointings set aside (M26a)
+  Eigen::Vector2d roll_pitch_ = Eigen::Vector2d::Zero();
+  bool tilt_known_;
+  Eigen::Vector2d R_at_;
+  Eigen::Matrix3d R_now_;
 };
 
-// Eq. M24: yaw-only least-squares fit of instrument-frame polar vectors to known level points.
-std::optional<Pose> fit_yaw(std::vector<Eigen::Vector3d> const& instrument,
-                            std::vector<Eigen::Vector3d> const& level) {
-  auto const k = static_cast<double>(instrument.size());
-  if (instrument.size() < 2) return std::nullopt;
-  Eigen::Vector3d v_mean = Eigen::Vector3d::Zero(), q_mean = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < instrument.size(); ++i) {
-    v_mean += instrument[i] / k;
-    q_mean += level[i] / k;
+ClosedForm::ClosedForm(model::Network const& net, bool use_given, bool screen)
+    : net_(net),
+      use_given_(use_given),
+      screen_(screen),
+      points_(net.points()),
+      stations_(net.stations()),
+      polar_(net),
+      known_(net.points().size()),
+      pose_(net.stations().size()) {
+  Tilt const& tilt = net.tilt_setting();
+  out_.x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.parameter_count()));
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    bool const is_marker = points_[p].role != model::Point::Role::target;
+    if (points_[p].has_approx && (use_given || is_marker)) known_[p] = points_[p].xyz_m;
   }
-  double cross = 0.0, dot = 0.0, spread = 0.0;
-  for (std::size_t i = 0; i < instrument.size(); ++i) {
-    Eigen::Vector2d const a = (instrument[i] - v_mean).head<2>(), b = (level[i] - q_mean).head<2>();
-    cross += a.x() * b.y() - a.y() * b.x();
-    dot += a.dot(b);
-    spread += a.squaredNorm();
-  }
-  if (spread <= 0.0 || std::hypot(cross, dot) <= 0.0) return std::nullopt;
-  double const rotation = std::atan2(cross, dot);  // level = Rz(rotation)·instrument, rotation = −ω
-  Eigen::Matrix3d const Rz = rotation_z(rotation);
-  return Pose{q_mean - Rz * v_mean, wrap_two_pi(-rotation), std::nullopt};
+  if (tilt.mode == Tilt::Mode::observed) roll_pitch_ = {tilt.roll_rad, tilt.pitch_rad};
+  tilt_known_ = tilt.mode != Tilt::Mode::free;
+  R_at_ = roll_pitch_;
+  R_now_ = level_R_marker(net.frame(), roll_pitch_[0], roll_pitch_[1]);
 }
 
-// Eq. M25: full rigid fit (Kabsch) of instrument vectors to marker coordinates; gives the tilt.
-std::optional<Pose> fit_rigid(std::vector<Eigen::Vector3d> const& instrument,
-                              std::vector<Eigen::Vector3d> const& marker, MarkerFrame frame) {
-  if (instrument.size() < 3) return std::nullopt;
-  auto const k = static_cast<double>(instrument.size());
-  Eigen::Vector3d v_mean = Eigen::Vector3d::Zero(), m_mean = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < instrument.size(); ++i) {
-    v_mean += instrument[i] / k;
-    m_mean += marker[i] / k;
+// Every station not yet placed, from its pointings to known points; whether one was placed.
+bool ClosedForm::place_stations() {
+  bool progress = false;
+  for (std::size_t s = 0; s < stations_.size(); ++s) {
+    if (pose_[s]) continue;
+    if (place_station(s)) progress = true;
   }
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < instrument.size(); ++i)
-    H += (instrument[i] - v_mean) * (marker[i] - m_mean).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> const svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  if (svd.singularValues()[1] < kDegenerate * svd.singularValues()[0]) return std::nullopt;
-  Eigen::Matrix3d const &U = svd.matrixU(), &V = svd.matrixV();
-  Eigen::Vector3d const signs(1.0, 1.0, (V * U.transpose()).determinant() < 0.0 ? -1.0 : 1.0);
-  Eigen::Matrix3d const marker_R_instrument = V * signs.asDiagonal() * U.transpose();
-  // instrument_R_marker = Rz(ω)·F·Ry(θ)·Rx(φ) = F·Rz(±ω)·Ry(θ)·Rx(φ): a z-y-x Euler split of F·M.
-  Eigen::Matrix3d const E = level_R_marker(frame, 0.0, 0.0) * marker_R_instrument.transpose();
-  double const yaw = std::atan2(E(1, 0), E(0, 0));
-  double const pitch = std::asin(std::clamp(-E(2, 0), -1.0, 1.0));
-  double const roll = std::atan2(E(2, 1), E(2, 2));
-  double const omega = frame == MarkerFrame::FRD ? yaw : -yaw;
-  return Pose{m_mean - marker_R_instrument * v_mean, wrap_two_pi(omega), Eigen::Vector2d(roll, pitch)};
+  return progress;
 }
 
-// Eq. M25': angles-only resection of a station with known tilt, from directions r_i to three or
-// more known points q_i (level coordinates). The ray from s through q_i has azimuth r_i − ω:
-//   (q_x − s_x)·sin(r − ω) − (q_y − s_y)·cos(r − ω) = 0,
-// which is linear and homogeneous in (cos ω, sin ω, P, Q) with P = −s_x cos ω + s_y sin ω,
-// Q = s_x sin ω + s_y cos ω:
-//   cos ω·(q_x sin r − q_y cos r) − sin ω·(q_x cos r + q_y sin r) + P·sin r + Q·cos r = 0.
-// Its null vector (smallest singular vector) gives ω and s_x, s_y; the sign is the one that
-// puts the points in front of the instrument. The height follows from the zenith angles,
-// d_z = −h·cot z. Fails near the danger circle (points and station on one circle).
-std::optional<Pose> fit_resection(std::vector<double> const& directions,
-                                  std::vector<std::optional<double>> const& zeniths,
-                                  std::vector<Eigen::Vector3d> const& level) {
-  auto const k = static_cast<Eigen::Index>(directions.size());
-  if (k < 3) return std::nullopt;
-  Eigen::MatrixXd M(k, 4);
-  for (Eigen::Index i = 0; i < k; ++i) {
-    double const r = directions[static_cast<std::size_t>(i)];
-    Eigen::Vector3d const& q = level[static_cast<std::size_t>(i)];
-    M.row(i) << q.x() * std::sin(r) - q.y() * std::cos(r), -(q.x() * std::cos(r) + q.y() * std::sin(r)),
-        std::sin(r), std::cos(r);
+bool ClosedForm::place_station(std::size_t s) {
+  std::optional<Pose> fitted = fit_station(s);
+  if (stations_[s].approx_m && use_given_) fitted = given_station(s, fitted);
+  if (!fitted) return false;
+  pose_[s].emplace(*fitted);
+  return true;
+}
+
+// The station's pose from its pointings to known points, fitted (Eqs. M24, M25) and screened
+// (M26a); with too few distances, resected (M25').
+std::optional<Pose> ClosedForm::fit_station(std::size_t s) {
+  std::vector<Sighting> sights;
+  for (auto const& [p, pp] : polar_.of_station(s)) {
+    if (!known_[p] || !pp.full()) continue;
+    sights.push_back({p, level_vector(*pp.distance(), *pp.pointing(), *pp.zenith()), *known_[p]});
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> const svd(M, Eigen::ComputeFullV);
-  // min(k, 4) singular values; a small third one means a second null vector (degenerate).
-  Eigen::VectorXd const& singular = svd.singularValues();
-  if (singular[2] < kDegenerate * singular[0]) return std::nullopt;
-  Eigen::Vector4d v = svd.matrixV().col(3);
-  double const norm = std::hypot(v[0], v[1]);
-  if (norm < kDegenerate) return std::nullopt;
-  v /= norm;
-  for (int attempt = 0; attempt < 2; ++attempt, v = -v) {
-    double const c = v[0], s = v[1];
-    // [−c s; s c]·[s_x; s_y] = [P; Q], an orthogonal matrix with determinant −1: its own inverse.
-    Eigen::Vector2d const xy(-c * v[2] + s * v[3], s * v[2] + c * v[3]);
-    double const omega = std::atan2(s, c);
-    bool in_front = true;
-    for (Eigen::Index i = 0; i < k && in_front; ++i) {
-      double const az = directions[static_cast<std::size_t>(i)] - omega;
-      in_front = (level[static_cast<std::size_t>(i)].head<2>() - xy)
-                     .dot(Eigen::Vector2d(std::cos(az), std::sin(az))) > 0.0;
-    }
-    if (!in_front) continue;
-    double z_sum = 0.0;
-    int z_count = 0;
-    for (Eigen::Index i = 0; i < k; ++i) {
-      auto const& zen = zeniths[static_cast<std::size_t>(i)];
-      if (!zen) continue;
-      double const h = (level[static_cast<std::size_t>(i)].head<2>() - xy).norm();
-      z_sum += level[static_cast<std::size_t>(i)].z() + h / std::tan(*zen);  // s_z = q_z − d_z
-      ++z_count;
-    }
-    if (z_count == 0) return std::nullopt;
-    return Pose{Eigen::Vector3d(xy.x(), xy.y(), z_sum / z_count), wrap_two_pi(omega), std::nullopt};
+  std::optional<PoseFit> pose_fit = fit(sights);
+  screen_sightings(s, sights, pose_fit);
+  if (!pose_fit) return resect(s);
+  Pose const& fitted = pose_fit->first;
+  if (fitted.tilt_rad && !tilt_known_) {
+    roll_pitch_ = *fitted.tilt_rad;
+    tilt_known_ = true;
   }
-  return std::nullopt;
+  return fitted;
+}
+
+// A pose in the marker frame from sightings, with the level_R_marker it implies.
+std::optional<PoseFit> ClosedForm::fit(std::vector<Sighting> const& use) {
+  std::vector<Eigen::Vector3d> instrument, marker, level;
+  for (Sighting const& g : use) {
+    instrument.push_back(g.instrument);
+    marker.push_back(g.marker);
+    level.push_back(R() * g.marker);
+  }
+  if (!tilt_known_) {
+    if (auto const rigid = fit_rigid(instrument, marker, net_.frame()))
+      return std::pair(*rigid, level_R_marker(net_.frame(), (*rigid->tilt_rad)[0], (*rigid->tilt_rad)[1]));
+  }
+  auto yaw = fit_yaw(instrument, level);
+  if (!yaw) return std::nullopt;
+  yaw->position_m = R().transpose() * yaw->position_m;
+  return std::pair(*yaw, R());
+}
+
+// The worst sighting of the fit is taken out and the station fitted again without it; it is
+// gross when it lands far from its point under that fit, beside the others' spread. (Under the
+// fit that uses it, a gross one drags every other along: a 137 m distance error moves the median
+// of twelve markers by 12 m.)
+void ClosedForm::screen_sightings(std::size_t s, std::vector<Sighting>& sights,
+                                  std::optional<PoseFit>& pose_fit) {
+  while (screen_ && pose_fit && sights.size() >= kScreenFrom) {
+    std::vector<double> const off = offsets(*pose_fit, sights);
+    auto const worst = static_cast<std::size_t>(std::max_element(off.begin(), off.end()) - off.begin());
+    std::vector<Sighting> rest = sights;
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(worst));
+    auto refit = fit(rest);
+    if (!refit) break;
+    double const out_by = offsets(*refit, {sights[worst]}).front();
+    if (out_by <= std::max(kGross_m, kGrossPerMedian * median(offsets(*refit, rest)))) break;
+    aside_.emplace(s, sights[worst].point);
+    for (std::size_t row : polar_.at(s, sights[worst].point).rows) out_.set_aside.push_back(row);
+    sights = std::move(rest);
+    pose_fit = std::move(refit);
+  }
+}
+
+// Too few distances: resect from directions (and zenith angles) to known points.
+std::optional<Pose> ClosedForm::resect(std::size_t s) {
+  std::vector<double> directions;
+  std::vector<std::optional<double>> zeniths;
+  std::vector<Eigen::Vector3d> points_level;
+  for (auto const& [p, pp] : polar_.of_station(s)) {
+    auto const dir = pp.direction();
+    if (!known_[p] || !dir) continue;
+    directions.push_back(*dir);
+    zeniths.push_back(pp.zenith());
+    points_level.push_back(R() * *known_[p]);
+  }
+  std::optional<Pose> fitted = fit_resection(directions, zeniths, points_level);
+  if (fitted) fitted->position_m = R().transpose() * fitted->position_m;
+  return fitted;
+}
+
+// Given position; orientation from every direction to a known point (circular mean), else the
+// fit's. Empty when neither gives one.
+std::optional<Pose> ClosedForm::given_station(std::size_t s, std::optional<Pose> const& fitted) {
+  std::complex<double> sum{0.0, 0.0};
+  for (auto const& [p, pp] : polar_.of_station(s)) {
+    auto const dir = pp.direction();
+    if (!known_[p] || !dir) continue;
+    Eigen::Vector3d const d = R() * (*known_[p] - *stations_[s].approx_m);
+    sum += std::polar(1.0, *dir - std::atan2(d.y(), d.x()));
+  }
+  if (sum == 0.0 && !fitted) return std::nullopt;
+  double const omega = sum != 0.0 ? wrap_two_pi(std::arg(sum)) : fitted->orientation_rad;
+  return Pose{*stations_[s].approx_m, omega, std::nullopt};
+}
+
+// Every point not yet known, from the placed stations; whether one was placed.
+bool ClosedForm::place_points() {
+  bool progress = false;
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    if (known_[p]) continue;
+    if (place_point(p)) progress = true;
+  }
+  return progress;
+}
+
+bool ClosedForm::place_point(std::size_t p) {
+  // Polar points from every placed station that measured all three values.
+  std::vector<Placement> placed;
+  // Rays from placed stations with a direction and a zenith angle, for an intersection.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  int rays = 0;
+  for (std::size_t s : polar_.stations_of(p)) {
+    Polar const& pp = polar_.at(s, p);
+    if (!pose_[s] || !pp.pointing() || !pp.zenith() || aside_.count({s, p}) > 0) continue;
+    double const az = *pp.pointing() - pose_[s]->orientation_rad;
+    Eigen::Vector3d const ray = R().transpose() * level_vector(1.0, az, *pp.zenith());
+    if (pp.distance()) placed.emplace_back(s, pose_[s]->position_m + *pp.distance() * ray);
+    Eigen::Matrix3d const across = Eigen::Matrix3d::Identity() - ray * ray.transpose();
+    A += across;
+    b += across * pose_[s]->position_m;
+    ++rays;
+  }
+  if (screen_ && placed.size() == 2) screen_two_placements(p, placed);
+  if (screen_ && placed.size() >= 3) screen_placements(p, placed);
+  if (!placed.empty()) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (auto const& [s, xyz] : placed) sum += xyz;
+    known_[p] = sum / static_cast<double>(placed.size());
+    return true;
+  }
+  if (rays < 2) return false;
+  std::optional<Eigen::Vector3d> const crossing = intersect_rays(A, b);
+  if (!crossing) return false;
+  known_[p] = *crossing;
+  return true;
+}
+
+void ClosedForm::set_aside(std::size_t s, std::size_t p) {
+  aside_.emplace(s, p);
+  for (std::size_t row : polar_.at(s, p).rows) out_.set_aside.push_back(row);
+}
+
+// Eq. M26a for a point placed from two stations: each placement is a hypothesis, scored by how
+// many of the point's values from every placed station agree with it (within kGross_m along or
+// across the sight); the pointings that disagree with a strictly better-scored placement are
+// gross. A swapped distance and direction leaves its own zenith angle, and the other station's
+// three values, agreeing with the true placement.
+void ClosedForm::screen_two_placements(std::size_t p, std::vector<Placement>& placed) {
+  auto agreeing = [&](Eigen::Vector3d const& c, std::size_t s, Polar const& pp) {
+    Eigen::Vector3d const level = R() * (c - pose_[s]->position_m);
+    double const range = level.norm();
+    std::vector<bool> agree;
+    if (auto const d = pp.distance()) agree.push_back(std::abs(*d - range) <= kGross_m);
+    if (auto const dir = pp.direction()) {
+      double const az = std::atan2(level.y(), level.x());
+      double const off = std::abs(std::remainder(*dir - pose_[s]->orientation_rad - az, 2.0 * kPi));
+      agree.push_back(off * std::hypot(level.x(), level.y()) <= kGross_m);
+    }
+    if (auto const z = pp.zenith(); z && !pp.vertical)
+      agree.push_back(std::abs(*z - std::atan2(std::hypot(level.x(), level.y()), -level.z())) * range <=
+                      kGross_m);
+    return agree;
+  };
+  std::array<int, 2> score{0, 0};
+  for (std::size_t c = 0; c < 2; ++c)
+    for (std::size_t s : polar_.stations_of(p))
+      if (pose_[s] && aside_.count({s, p}) == 0)
+        for (bool a : agreeing(placed[c].second, s, polar_.at(s, p))) score[c] += a ? 1 : 0;
+  if (score[0] == score[1]) return;
+  std::size_t const best = score[0] > score[1] ? 0 : 1;
+  std::vector<Placement> kept;
+  for (std::size_t s : polar_.stations_of(p)) {
+    if (!pose_[s] || aside_.count({s, p}) > 0) continue;
+    std::vector<bool> const agree = agreeing(placed[best].second, s, polar_.at(s, p));
+    if (std::all_of(agree.begin(), agree.end(), [](bool a) { return a; })) continue;
+    set_aside(s, p);
+  }
+  for (auto const& pl : placed)
+    if (aside_.count({pl.first, p}) == 0) kept.push_back(pl);
+  placed = std::move(kept);
+}
+
+// Eq. M26a for a point placed from three stations or more: a placement far from their median,
+// beside the others' spread, is a gross pointing.
+void ClosedForm::screen_placements(std::size_t p, std::vector<Placement>& placed) {
+  Eigen::Vector3d middle;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> values;
+    values.reserve(placed.size());
+    for (auto const& [s, xyz] : placed) values.push_back(xyz[c]);
+    middle[c] = median(values);
+  }
+  std::vector<double> off;
+  off.reserve(placed.size());
+  for (auto const& [s, xyz] : placed) off.push_back((xyz - middle).norm());
+  double const limit = std::max(kGross_m, kGrossPerMedian * median(off));
+  std::vector<Placement> kept;
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    if (off[k] <= limit) {
+      kept.push_back(placed[k]);
+      continue;
+    }
+    set_aside(placed[k].first, p);
+  }
+  placed = std::move(kept);
+}
+
+// Whatever the closed form could not place gets a placeholder, so that the adjustment's rank test
+// (not a count here) decides and names what is undetermined (Eq. M26'').
+void ClosedForm::place_the_rest() {
+  if (!use_given_) {
+    // The closed form could not place everything: fall back to the given values there.
+    for (std::size_t p = 0; p < points_.size(); ++p) {
+      if (!known_[p] && points_[p].has_approx) known_[p] = points_[p].xyz_m;
+    }
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  int known_count = 0;
+  for (auto const& k : known_) {
+    if (k) centroid += *k, ++known_count;
+  }
+  if (known_count > 0) centroid /= known_count;
+  for (std::size_t s = 0; s < stations_.size(); ++s) {
+    if (pose_[s]) continue;
+    out_.problems.push_back({FindingKind::not_placed, Finding::Subject::station, s, {}, {}, {}, {}, {}});
+    Pose guess{stations_[s].approx_m.value_or(centroid + Eigen::Vector3d(10.0, 0.0, 0.0)), 0.0, std::nullopt};
+    for (auto const& [p, pp] : polar_.of_station(s)) {
+      if (stations_[s].approx_m) break;
+      if (known_[p] && pp.full()) {
+        guess.position_m =
+            *known_[p] - R().transpose() * level_vector(*pp.distance(), *pp.pointing(), *pp.zenith());
+        break;
+      }
+    }
+    pose_[s] = guess;
+  }
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    if (known_[p] || !points_[p].parameter) continue;
+    out_.problems.push_back({FindingKind::not_placed, Finding::Subject::point, p, {}, {}, {}, {}, {}});
+    known_[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
+    for (std::size_t s : polar_.stations_of(p)) {
+      Polar const& pp = polar_.at(s, p);
+      auto const dir = pp.pointing();
+      if (!dir) continue;
+      double const az = *dir - pose_[s]->orientation_rad;
+      double const zen = pp.zenith().value_or(kPi / 2);
+      double const range = std::max((centroid - pose_[s]->position_m).norm(), 1.0);
+      known_[p] =
+          pose_[s]->position_m + R().transpose() * level_vector(pp.distance().value_or(range), az, zen);
+      break;
+    }
+  }
+}
+
+// The start vector x from the poses, the points and the tilt.
+void ClosedForm::assemble() {
+  for (std::size_t s = 0; s < stations_.size(); ++s) {
+    auto const j = static_cast<Eigen::Index>(stations_[s].parameter);
+    out_.x.segment<3>(j) = pose_[s]->position_m;
+    out_.x[j + 3] = pose_[s]->orientation_rad;
+  }
+  for (std::size_t p = 0; p < points_.size(); ++p) {
+    if (!points_[p].parameter) continue;
+    out_.x.segment<3>(static_cast<Eigen::Index>(*points_[p].parameter)) = *known_[p];
+  }
+  if (auto const t = net_.tilt_parameter()) out_.x.segment<2>(static_cast<Eigen::Index>(*t)) = roll_pitch_;
+  std::sort(out_.set_aside.begin(), out_.set_aside.end());
 }
 
 }  // namespace
 
 InitialValues initial_values(model::Network const& net, bool use_given, bool screen) {
-  Tilt const& tilt = net.tilt_setting();
-  auto const& points = net.points();
-  auto const& stations = net.stations();
-  InitialValues out;
-  out.x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(net.parameter_count()));
-
-  std::vector<std::optional<Eigen::Vector3d>> known(points.size());
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    bool const is_marker = points[p].role != model::Point::Role::target;
-    if (points[p].has_approx && (use_given || is_marker)) known[p] = points[p].xyz_m;
-  }
-  Eigen::Vector2d roll_pitch = Eigen::Vector2d::Zero();
-  if (tilt.mode == Tilt::Mode::observed) roll_pitch = {tilt.roll_rad, tilt.pitch_rad};
-  bool tilt_known = tilt.mode != Tilt::Mode::free;
-
-  PolarTable const polar(net);
-
-  std::vector<std::optional<Pose>> pose(stations.size());
-  std::set<std::pair<std::size_t, std::size_t>> aside;  // (station, point) pointings set aside (M26a)
-  // level_R_marker at the current roll and pitch, formed again only when they change.
-  Eigen::Vector2d R_at = roll_pitch;
-  Eigen::Matrix3d R_now = level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]);
-  auto R = [&]() -> Eigen::Matrix3d const& {
-    if (R_at != roll_pitch) {
-      R_at = roll_pitch;
-      R_now = level_R_marker(net.frame(), roll_pitch[0], roll_pitch[1]);
-    }
-    return R_now;
-  };
-
-  // Alternate between placing stations and points until nothing more can be placed (Eq. M26).
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (std::size_t s = 0; s < stations.size(); ++s) {
-      if (pose[s]) continue;
-      // The station's pointings to known points, fitted (Eqs. M24, M25) and screened (M26a).
-      struct Sighting {
-        std::size_t point;
-        Eigen::Vector3d instrument, marker;
-      };
-      std::vector<Sighting> sights;
-      for (auto const& [p, pp] : polar.of_station(s)) {
-        if (!known[p] || !pp.full()) continue;
-        sights.push_back({p, level_vector(*pp.distance(), *pp.pointing(), *pp.zenith()), *known[p]});
-      }
-      // A pose in the marker frame, with the level_R_marker it implies.
-      auto fit = [&](std::vector<Sighting> const& use) -> std::optional<std::pair<Pose, Eigen::Matrix3d>> {
-        std::vector<Eigen::Vector3d> instrument, marker, level;
-        for (Sighting const& g : use) {
-          instrument.push_back(g.instrument);
-          marker.push_back(g.marker);
-          level.push_back(R() * g.marker);
-        }
-        if (!tilt_known) {
-          if (auto const rigid = fit_rigid(instrument, marker, net.frame()))
-            return std::pair(*rigid,
-                             level_R_marker(net.frame(), (*rigid->tilt_rad)[0], (*rigid->tilt_rad)[1]));
-        }
-        auto yaw = fit_yaw(instrument, level);
-        if (!yaw) return std::nullopt;
-        yaw->position_m = R().transpose() * yaw->position_m;
-        return std::pair(*yaw, R());
-      };
-      // How far each sighting lands from its known point under a fit.
-      auto offsets = [](std::pair<Pose, Eigen::Matrix3d> const& f, std::vector<Sighting> const& use) {
-        auto const& [pose_f, R_f] = f;
-        std::vector<double> off;
-        off.reserve(use.size());
-        for (Sighting const& g : use)
-          off.push_back((pose_f.position_m +
-                         R_f.transpose() * (rotation_z(-pose_f.orientation_rad) * g.instrument) - g.marker)
-                            .norm());
-        return off;
-      };
-      auto pose_fit = fit(sights);
-      // The worst sighting of the fit is taken out and the station fitted again without it; it is
-      // gross when it lands far from its point under that fit, beside the others' spread. (Under
-      // the fit that used it, a gross one drags every other along: a 137 m distance error moved
-      // the median of twelve markers by 12 m.)
-      while (screen && pose_fit && sights.size() >= kScreenFrom) {
-        std::vector<double> const off = offsets(*pose_fit, sights);
-        auto const worst = static_cast<std::size_t>(std::max_element(off.begin(), off.end()) - off.begin());
-        std::vector<Sighting> rest = sights;
-        rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(worst));
-        auto refit = fit(rest);
-        if (!refit) break;
-        double const out_by = offsets(*refit, {sights[worst]}).front();
-        if (out_by <= std::max(kGross_m, kGrossPerMedian * median(offsets(*refit, rest)))) break;
-        aside.emplace(s, sights[worst].point);
-        for (std::size_t row : polar.at(s, sights[worst].point).rows) out.set_aside.push_back(row);
-        sights = std::move(rest);
-        pose_fit = std::move(refit);
-      }
-      std::optional<Pose> fitted;
-      if (pose_fit) {
-        fitted = pose_fit->first;
-        if (fitted->tilt_rad && !tilt_known) {
-          roll_pitch = *fitted->tilt_rad;
-          tilt_known = true;
-        }
-      } else {
-        // Too few distances: resect from directions (and zenith angles) to known points.
-        std::vector<double> directions;
-        std::vector<std::optional<double>> zeniths;
-        std::vector<Eigen::Vector3d> points_level;
-        for (auto const& [p, pp] : polar.of_station(s)) {
-          auto const dir = pp.direction();
-          if (!known[p] || !dir) continue;
-          directions.push_back(*dir);
-          zeniths.push_back(pp.zenith());
-          points_level.push_back(R() * *known[p]);
-        }
-        fitted = fit_resection(directions, zeniths, points_level);
-        if (fitted) fitted->position_m = R().transpose() * fitted->position_m;
-      }
-      if (stations[s].approx_m && use_given) {
-        // Given position; orientation from every direction to a known point (circular mean).
-        std::complex<double> sum{0.0, 0.0};
-        for (auto const& [p, pp] : polar.of_station(s)) {
-          auto const dir = pp.direction();
-          if (!known[p] || !dir) continue;
-          Eigen::Vector3d const d = R() * (*known[p] - *stations[s].approx_m);
-          sum += std::polar(1.0, *dir - std::atan2(d.y(), d.x()));
-        }
-        if (sum == 0.0 && !fitted) continue;
-        double const omega = sum != 0.0 ? wrap_two_pi(std::arg(sum)) : fitted->orientation_rad;
-        fitted = Pose{*stations[s].approx_m, omega, std::nullopt};
-      }
-      if (fitted) {
-        pose[s] = fitted;
-        progress = true;
-      }
-    }
-    for (std::size_t p = 0; p < points.size(); ++p) {
-      if (known[p]) continue;
-      // Polar points from every placed station that measured all three values.
-      std::vector<std::pair<std::size_t, Eigen::Vector3d>> placed;
-      // Rays from placed stations with a direction and a zenith angle, for an intersection.
-      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d b = Eigen::Vector3d::Zero();
-      int rays = 0;
-      for (std::size_t s : polar.stations_of(p)) {
-        Polar const& pp = polar.at(s, p);
-        if (!pose[s] || !pp.pointing() || !pp.zenith() || aside.count({s, p}) > 0) continue;
-        double const az = *pp.pointing() - pose[s]->orientation_rad;
-        Eigen::Vector3d const ray = R().transpose() * level_vector(1.0, az, *pp.zenith());
-        if (pp.distance()) placed.emplace_back(s, pose[s]->position_m + *pp.distance() * ray);
-        Eigen::Matrix3d const across = Eigen::Matrix3d::Identity() - ray * ray.transpose();
-        A += across;
-        b += across * pose[s]->position_m;
-        ++rays;
-      }
-      // Eq. M26a for a point placed from two stations: each placement is a hypothesis, scored by
-      // how many of the point's values from every placed station agree with it (within kGross_m
-      // along or across the sight); the pointings that disagree with a strictly better-scored
-      // placement are gross. A swapped distance and direction leaves its own zenith angle, and
-      // the other station's three values, agreeing with the true placement.
-      if (screen && placed.size() == 2) {
-        auto agreeing = [&](Eigen::Vector3d const& c, std::size_t s, Polar const& pp) {
-          Eigen::Vector3d const level = R() * (c - pose[s]->position_m);
-          double const range = level.norm();
-          std::vector<bool> agree;
-          if (auto const d = pp.distance()) agree.push_back(std::abs(*d - range) <= kGross_m);
-          if (auto const dir = pp.direction()) {
-            double const az = std::atan2(level.y(), level.x());
-            double const off = std::abs(std::remainder(*dir - pose[s]->orientation_rad - az, 2.0 * kPi));
-            agree.push_back(off * std::hypot(level.x(), level.y()) <= kGross_m);
-          }
-          if (auto const z = pp.zenith(); z && !pp.vertical)
-            agree.push_back(std::abs(*z - std::atan2(std::hypot(level.x(), level.y()), -level.z())) * range <=
-                            kGross_m);
-          return agree;
-        };
-        std::array<int, 2> score{0, 0};
-        for (std::size_t c = 0; c < 2; ++c)
-          for (std::size_t s : polar.stations_of(p))
-            if (pose[s] && aside.count({s, p}) == 0)
-              for (bool a : agreeing(placed[c].second, s, polar.at(s, p))) score[c] += a ? 1 : 0;
-        if (score[0] != score[1]) {
-          std::size_t const best = score[0] > score[1] ? 0 : 1;
-          std::vector<std::pair<std::size_t, Eigen::Vector3d>> kept;
-          for (std::size_t s : polar.stations_of(p)) {
-            if (!pose[s] || aside.count({s, p}) > 0) continue;
-            std::vector<bool> const agree = agreeing(placed[best].second, s, polar.at(s, p));
-            if (std::all_of(agree.begin(), agree.end(), [](bool a) { return a; })) continue;
-            aside.emplace(s, p);
-            for (std::size_t row : polar.at(s, p).rows) out.set_aside.push_back(row);
-          }
-          for (auto const& pl : placed)
-            if (aside.count({pl.first, p}) == 0) kept.push_back(pl);
-          placed = std::move(kept);
-        }
-      }
-      // Eq. M26a for a point placed from three stations or more: a placement far from their
-      // median, beside the others' spread, is a gross pointing.
-      if (screen && placed.size() >= 3) {
-        Eigen::Vector3d middle;
-        for (int c = 0; c < 3; ++c) {
-          std::vector<double> values;
-          values.reserve(placed.size());
-          for (auto const& [s, xyz] : placed) values.push_back(xyz[c]);
-          middle[c] = median(values);
-        }
-        std::vector<double> off;
-        off.reserve(placed.size());
-        for (auto const& [s, xyz] : placed) off.push_back((xyz - middle).norm());
-        double const limit = std::max(kGross_m, kGrossPerMedian * median(off));
-        std::vector<std::pair<std::size_t, Eigen::Vector3d>> kept;
-        for (std::size_t k = 0; k < placed.size(); ++k) {
-          if (off[k] <= limit) {
-            kept.push_back(placed[k]);
-            continue;
-          }
-          aside.emplace(placed[k].first, p);
-          for (std::size_t row : polar.at(placed[k].first, p).rows) out.set_aside.push_back(row);
-        }
-        placed = std::move(kept);
-      }
-      if (!placed.empty()) {
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        for (auto const& [s, xyz] : placed) sum += xyz;
-        known[p] = sum / static_cast<double>(placed.size());
-      } else if (rays >= 2) {
-        Eigen::JacobiSVD<Eigen::Matrix3d> const svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-        if (svd.singularValues()[2] < kDegenerate * svd.singularValues()[0]) continue;
-        known[p] = svd.solve(b);
-      } else {
-        continue;
-      }
-      progress = true;
-    }
-  }
-
-  if (!use_given) {
-    // The closed form could not place everything: fall back to the given values there.
-    for (std::size_t p = 0; p < points.size(); ++p) {
-      if (!known[p] && points[p].has_approx) known[p] = points[p].xyz_m;
-    }
-  }
-  // Whatever the closed form could not place gets a placeholder, so that the adjustment's rank
-  // test (not a count here) decides and names what is undetermined (Eq. M26'').
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  int known_count = 0;
-  for (auto const& k : known) {
-    if (k) centroid += *k, ++known_count;
-  }
-  if (known_count > 0) centroid /= known_count;
-  for (std::size_t s = 0; s < stations.size(); ++s) {
-    if (pose[s]) continue;
-    out.problems.push_back({FindingKind::not_placed, Finding::Subject::station, s, {}, {}, {}, {}, {}});
-    Pose guess{stations[s].approx_m.value_or(centroid + Eigen::Vector3d(10.0, 0.0, 0.0)), 0.0, std::nullopt};
-    for (auto const& [p, pp] : polar.of_station(s)) {
-      if (stations[s].approx_m) break;
-      if (known[p] && pp.full()) {
-        guess.position_m =
-            *known[p] - R().transpose() * level_vector(*pp.distance(), *pp.pointing(), *pp.zenith());
-        break;
-      }
-    }
-    pose[s] = guess;
-  }
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    if (known[p] || !points[p].parameter) continue;
-    out.problems.push_back({FindingKind::not_placed, Finding::Subject::point, p, {}, {}, {}, {}, {}});
-    known[p] = centroid + Eigen::Vector3d(0.3, 0.3, 0.3);
-    for (std::size_t s : polar.stations_of(p)) {
-      Polar const& pp = polar.at(s, p);
-      auto const dir = pp.pointing();
-      if (!dir) continue;
-      double const az = *dir - pose[s]->orientation_rad;
-      double const zen = pp.zenith().value_or(kPi / 2);
-      double const range = std::max((centroid - pose[s]->position_m).norm(), 1.0);
-      known[p] = pose[s]->position_m + R().transpose() * level_vector(pp.distance().value_or(range), az, zen);
-      break;
-    }
-  }
-  for (std::size_t s = 0; s < stations.size(); ++s) {
-    auto const j = static_cast<Eigen::Index>(stations[s].parameter);
-    out.x.segment<3>(j) = pose[s]->position_m;
-    out.x[j + 3] = pose[s]->orientation_rad;
-  }
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    if (!points[p].parameter) continue;
-    out.x.segment<3>(static_cast<Eigen::Index>(*points[p].parameter)) = *known[p];
-  }
-  if (auto const t = net.tilt_parameter()) out.x.segment<2>(static_cast<Eigen::Index>(*t)) = roll_pitch;
-  std::sort(out.set_aside.begin(), out.set_aside.end());
-  return out;
+  return ClosedForm(net, use_given, screen).run();
 }
 
 }  // namespace leverarm::solve
