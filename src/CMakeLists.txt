@@ -80,8 +80,13 @@ add_library(leverarm_io
   io/digest.cpp
   io/import_csv.cpp
   io/import_gsi.cpp
+  io/import_raw.cpp
   io/import_xml.cpp
+  io/read_candidates.cpp
+  io/read_options.cpp
   io/read_project.cpp
+  io/read_stations.cpp
+  io/read_vehicle.cpp
   io/yaml_tree.cpp
   io/write_project.cpp
   io/write_file.cpp)

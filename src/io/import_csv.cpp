@@ -2,13 +2,11 @@
 // is one pointing. The escape hatch for any instrument or spreadsheet.
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <map>
 #include <optional>
 #include <sstream>
 
+#include "import_tools.hpp"
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/error.hpp"
 #include "leverarm/core/text.hpp"
@@ -91,137 +89,109 @@ std::vector<std::string> cells(std::string const& line, char delimiter) {
   return out;
 }
 
-}  // namespace
+// A cell's value, in SI, into the pointing's field for its column.
+void set_value(Pointing& p, Column column, double si) {
+  switch (column) {
+    case Column::distance:
+      p.distance_m = si;
+      break;
+    case Column::direction:
+      p.direction_rad = si;
+      break;
+    case Column::zenith:
+      p.zenith_rad = si;
+      break;
+    case Column::hdist:
+      p.hdist_m = si;
+      break;
+    case Column::dh:
+      p.dh_m = si;
+      break;
+    case Column::prism_constant:
+      p.prism_constant_m = si;
+      break;
+    case Column::sigma_distance:
+      p.sigma_distance_m = si;
+      break;
+    case Column::sigma_direction:
+      p.sigma_direction_rad = si;
+      break;
+    case Column::sigma_zenith:
+      p.sigma_zenith_rad = si;
+      break;
+    case Column::station:
+    case Column::target:
+      break;
+  }
+}
 
-RawImport import_csv(std::string const& text, std::string const& source_name,
-                     std::string const& default_station) {
-  FileName const file(source_name);  // shared by the rows' locations
-  if (looks_like_xml(text))
-    throw InputError({source_name, 1, 1},
-                     "this is an XML file, not CSV: import it with `leverarm import landxml` "
-                     "(LandXML, Leica HeXML) or `leverarm import jobxml` (Trimble JobXML)");
-  RawImport out;
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
-  std::vector<std::optional<ColumnSpec>> columns;
-  char delimiter = ',';
-  bool station_column = false;
-  std::map<std::string, std::size_t> setup_of;  // station name → index in out.setups
-  std::vector<std::string> names;
-  for (auto const& [n, spec] : column_names()) names.push_back(n);
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column's name.
-    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
-    if (trim(line).empty() || trim(line)[0] == '#') continue;
-    if (auto const bad = invalid_utf8(line); bad || control_character(line, true))
-      throw InputError({source_name, line_no, 1}, "the line is not UTF-8 text without control characters");
-    if (columns.empty()) {
-      // The header: its delimiter is the first of ',', ';' or a tab that it holds.
-      for (char d : {',', ';', '\t'}) {
-        if (line.find(d) != std::string::npos) {
-          delimiter = d;
-          break;
-        }
+// The header row, then one pointing per row, each added to its station's set-up.
+class CsvReader {
+ public:
+  CsvReader(std::string const& source_name, std::string const& default_station)
+      : source_name_(source_name), file_(source_name), default_station_(default_station) {}
+
+  [[nodiscard]] bool has_header() const { return !columns_.empty(); }
+  [[nodiscard]] bool station_column() const { return station_column_; }
+
+  // The header: its delimiter is the first of ',', ';' or a tab that it holds; each cell names a
+  // known column or one to skip (x_...).
+  void read_header(std::string const& line, int line_no) {
+    for (char d : {',', ';', '\t'}) {
+      if (line.find(d) != std::string::npos) {
+        delimiter_ = d;
+        break;
       }
-      int column = 1;
-      bool target = false;
-      for (std::string const& c : cells(line, delimiter)) {
-        auto const it = column_names().find(c);
-        if (it == column_names().end() && c.rfind("x_", 0) != 0) {
-          std::string const hint = did_you_mean(c, names);
-          throw InputError(
-              {source_name, line_no, column},
-              fmt::format("CSV header: unknown column '{}'{}; columns are station, target, distance_m, "
-                          "direction_gon|deg|rad, zenith_gon|deg|rad, hdist_m, dh_m, "
-                          "prism_constant_mm and sigma_*; a column named x_... is skipped",
-                          printable(c, 30), hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-        }
-        // One quantity, one column: `distance_m` twice, or `direction_gon` beside `direction_deg`,
-        // would keep one of them silently.
-        if (it != column_names().end()) {
-          for (std::size_t k = 0; k < columns.size(); ++k) {
-            if (columns[k] && columns[k]->column == it->second.column)
-              throw InputError({source_name, line_no, column},
-                               fmt::format("CSV header: column '{}' gives what column {} already gives; keep "
-                                           "one of them",
-                                           printable(c, 30), k + 1));
-          }
-        }
-        columns.push_back(it == column_names().end() ? std::nullopt : std::optional(it->second));
-        target = target || (columns.back() && columns.back()->column == Column::target);
-        station_column = station_column || (columns.back() && columns.back()->column == Column::station);
-        ++column;
-      }
-      if (!target)
-        throw InputError({source_name, line_no, 1},
-                         "CSV header: a `target` column is required (the point pointed at)");
-      continue;
     }
-    std::vector<std::string> const row = cells(line, delimiter);
-    if (row.size() != columns.size())
-      throw InputError({source_name, line_no, 1},
-                       fmt::format("{} cells where the header has {} columns", row.size(), columns.size()));
+    std::vector<std::string> names;
+    for (auto const& [n, spec] : column_names()) names.push_back(n);
+    int column = 1;
+    bool target = false;
+    for (std::string const& c : cells(line, delimiter_)) {
+      auto const it = column_names().find(c);
+      if (it == column_names().end() && c.rfind("x_", 0) != 0) {
+        std::string const hint = did_you_mean(c, names);
+        throw InputError(
+            {source_name_, line_no, column},
+            fmt::format("CSV header: unknown column '{}'{}; columns are station, target, distance_m, "
+                        "direction_gon|deg|rad, zenith_gon|deg|rad, hdist_m, dh_m, "
+                        "prism_constant_mm and sigma_*; a column named x_... is skipped",
+                        printable(c, 30), hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+      }
+      if (it != column_names().end()) refuse_second(it->second.column, c, line_no, column);
+      columns_.push_back(it == column_names().end() ? std::nullopt : std::optional(it->second));
+      target = target || (columns_.back() && columns_.back()->column == Column::target);
+      station_column_ = station_column_ || (columns_.back() && columns_.back()->column == Column::station);
+      ++column;
+    }
+    if (!target)
+      throw InputError({source_name_, line_no, 1},
+                       "CSV header: a `target` column is required (the point pointed at)");
+  }
+
+  // One row: a pointing, kept when it measured anything, in the set-up of its station.
+  void read_row(std::string const& line, int line_no, RawImport& out) {
+    std::vector<std::string> const row = cells(line, delimiter_);
+    if (row.size() != columns_.size())
+      throw InputError({source_name_, line_no, 1},
+                       fmt::format("{} cells where the header has {} columns", row.size(), columns_.size()));
     Pointing p;
-    p.where = {file, line_no, 1};
-    std::string station = default_station;
+    p.where = {file_, line_no, 1};
+    std::string station = default_station_;
     for (std::size_t k = 0; k < row.size(); ++k) {
-      if (!columns[k] || row[k].empty()) continue;
-      ColumnSpec const spec = *columns[k];
+      if (!columns_[k] || row[k].empty()) continue;
+      ColumnSpec const spec = *columns_[k];
       if (spec.column == Column::station) {
         station = row[k];
-        continue;
-      }
-      if (spec.column == Column::target) {
+      } else if (spec.column == Column::target) {
         p.target = row[k];
-        continue;
-      }
-      char* end = nullptr;
-      errno = 0;
-      double const v = std::strtod(row[k].c_str(), &end);
-      bool const decimal = row[k].find_first_not_of("0123456789+-.eE") == std::string::npos;
-      if (!decimal || end != row[k].c_str() + row[k].size() || !std::isfinite(v) || errno == ERANGE)
-        throw InputError({source_name, line_no, static_cast<int>(k) + 1},
-                         fmt::format("column {}: '{}' is not a number", k + 1, printable(row[k], 30)));
-      double const si = v * spec.to_si;
-      switch (spec.column) {
-        case Column::distance:
-          p.distance_m = si;
-          break;
-        case Column::direction:
-          p.direction_rad = si;
-          break;
-        case Column::zenith:
-          p.zenith_rad = si;
-          break;
-        case Column::hdist:
-          p.hdist_m = si;
-          break;
-        case Column::dh:
-          p.dh_m = si;
-          break;
-        case Column::prism_constant:
-          p.prism_constant_m = si;
-          break;
-        case Column::sigma_distance:
-          p.sigma_distance_m = si;
-          break;
-        case Column::sigma_direction:
-          p.sigma_direction_rad = si;
-          break;
-        case Column::sigma_zenith:
-          p.sigma_zenith_rad = si;
-          break;
-        case Column::station:
-        case Column::target:
-          break;
+      } else {
+        set_value(p, spec.column, number(row[k], k, line_no) * spec.to_si);
       }
     }
     if (p.target.empty()) throw InputError(p.where, "the target cell is empty");
-    if (!p.measured_anything()) continue;
-    auto [it, fresh] = setup_of.emplace(station, out.setups.size());
+    if (!p.measured_anything()) return;
+    auto [it, fresh] = setup_of_.emplace(station, out.setups.size());
     if (fresh) {
       Setup s;
       s.name = station;
@@ -230,11 +200,66 @@ RawImport import_csv(std::string const& text, std::string const& source_name,
     }
     out.setups[it->second].pointings.push_back(p);
   }
-  if (columns.empty())
+
+ private:
+  // One quantity, one column: `distance_m` twice, or `direction_gon` beside `direction_deg`,
+  // would keep one of them silently.
+  void refuse_second(Column quantity, std::string const& cell, int line_no, int column) const {
+    for (std::size_t k = 0; k < columns_.size(); ++k) {
+      if (columns_[k] && columns_[k]->column == quantity)
+        throw InputError({source_name_, line_no, column},
+                         fmt::format("CSV header: column '{}' gives what column {} already gives; keep "
+                                     "one of them",
+                                     printable(cell, 30), k + 1));
+    }
+  }
+
+  double number(std::string const& cell, std::size_t k, int line_no) const {
+    auto const v = detail::decimal_number(cell);
+    if (!v)
+      throw InputError({source_name_, line_no, static_cast<int>(k) + 1},
+                       fmt::format("column {}: '{}' is not a number", k + 1, printable(cell, 30)));
+    return *v;
+  }
+
+  std::string const& source_name_;
+  FileName file_;  // shared by the rows' locations
+  std::string const& default_station_;
+  std::vector<std::optional<ColumnSpec>> columns_;  // by position; empty for a skipped column
+  char delimiter_ = ',';
+  bool station_column_ = false;
+  std::map<std::string, std::size_t> setup_of_;  // station name → index in the set-ups
+};
+
+}  // namespace
+
+RawImport import_csv(std::string const& text, std::string const& source_name,
+                     std::string const& default_station) {
+  detail::refuse_xml(text, source_name, "CSV");
+  RawImport out;
+  CsvReader reader(source_name, default_station);
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column's name.
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    if (auto const bad = invalid_utf8(line); bad || control_character(line, true))
+      throw InputError({source_name, line_no, 1}, "the line is not UTF-8 text without control characters");
+    if (reader.has_header()) {
+      reader.read_row(line, line_no, out);
+    } else {
+      reader.read_header(line, line_no);
+    }
+  }
+  if (!reader.has_header())
     throw InputError({source_name, 0, 0}, "no CSV header row (station, target, distance_m, ...)");
   if (out.setups.empty()) throw InputError({source_name, 0, 0}, "the CSV file has no row with a measurement");
   out.notes.push_back(fmt::format("{}: values as written (no corrections applied){}", source_name,
-                                  station_column ? "" : "; one station, named after the file"));
+                                  reader.station_column() ? "" : "; one station, named after the file"));
   return out;
 }
 

@@ -1,4 +1,4 @@
-// Leica GSI-8 / GSI-16 (docs/import.md; ../shared/reference/FORMATS.md §1.1). A block is a line;
+// Leica GSI-8 / GSI-16 (docs/import.md, "`gsi`: Leica GSI-8 and GSI-16"). A block is a line;
 // words are separated by blanks. A word is WI (2 or 3 digits), info (the last info position is
 // the unit), the sign, then 8 (GSI-8) or 16 (GSI-16) data characters with implied decimals.
 #include <fmt/format.h>
@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "import_tools.hpp"
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/error.hpp"
 #include "leverarm/core/limits.hpp"
@@ -19,7 +20,7 @@
 namespace leverarm::io {
 namespace {
 
-constexpr double kFoot_m = 0.3048;  // international foot (Leica's "ft")
+using detail::kFoot_m;
 constexpr double kMil_rad = 2.0 * kPi / 6400.0;
 
 struct Word {
@@ -153,152 +154,12 @@ class GsiReader {
   }
 
   void read(std::string const& raw, std::string const& default_station) {
-    // Instruments end blocks with CR/LF or CR alone: a lone CR is a line end too.
-    std::string text = raw;
-    for (std::size_t k = 0; k < text.size(); ++k)
-      if (text[k] == '\r' && (k + 1 == text.size() || text[k + 1] != '\n')) text[k] = '\n';
-    std::istringstream in(text);
+    std::istringstream in(with_line_ends(raw));
     std::string line;
     int line_no = 0;
-    std::optional<Setup> current;
-    std::map<std::string, int> used;  // set-up name → how many set-ups took it
-    auto start = [&](std::string name, int at_line, double instrument_height_m,
-                     bool new_orientation = false) {
-      // The station block repeated unchanged is the same set-up; a new orientation (WI25), or a
-      // station met again after another, is a set-up of its own (its own orientation unknown).
-      if (current && current->name == name && !new_orientation) return;
-      if (int const n = ++used[name]; n > 1) {
-        std::string const again = fmt::format("{}#{}", name, n);
-        note(fmt::format("{}:{}: station {} again{}: a set-up of its own, {}, with its own orientation",
-                         source_.str(), at_line, printable(name, 40),
-                         new_orientation ? " with a new orientation (WI25)" : " after another",
-                         printable(again, 40)));
-        name = again;
-      }
-      if (current) out_.setups.push_back(std::move(*current));
-      current = Setup{};
-      current->name = std::move(name);
-      current->where = {source_, at_line, 1};
-      if (instrument_height_m != 0.0)
-        note(
-            fmt::format("{}:{}: instrument height {:.4f} m not used: the station is free (its position is "
-                        "estimated), so the height does not enter",
-                        source_.str(), at_line, instrument_height_m));
-    };
-    while (std::getline(in, line)) {
-      ++line_no;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (line.find_first_not_of(" \t") == std::string::npos) continue;
-      int column = 1;
-      std::string body = line;
-      if (body.front() == '*') {  // GSI-16
-        body.erase(0, 1);
-        column = 2;
-      }
-      // Words, with their columns.
-      std::vector<Word> words;
-      std::size_t pos = 0;
-      while (pos < body.size()) {
-        if (body[pos] == ' ') {
-          ++pos;
-          continue;
-        }
-        std::size_t const end = std::min(body.find(' ', pos), body.size());
-        words.push_back(
-            word(body.substr(pos, end - pos), line_no, column + static_cast<int>(pos), words.empty()));
-        pos = end;
-      }
-      if (words.empty()) continue;
-      std::map<int, Word> by_wi;
-      for (Word const& w : words) by_wi.emplace(w.wi, w);
-      auto has = [&](int wi) { return by_wi.count(wi) > 0; };
-      if (words.front().wi == 41) {
-        // A code block. Code 2 (GeoEasy's convention) or 21 (Leica's set-up block, as an MS60
-        // writes it) starts a station: WI42 its name, WI43 the instrument height. Other codes are
-        // kept out, and said so once.
-        std::string const code = point_id(words.front());
-        if (code == "2" || code == "21") {
-          if (!has(42))
-            fail(line_no, 1,
-                 fmt::format("code block 41 code {} (a station) without WI42, the station's name", code));
-          if (control_character(point_id(by_wi.at(42)), false) || invalid_utf8(point_id(by_wi.at(42))))
-            fail(line_no, by_wi.at(42).column,
-                 "WI42: the station name holds a control character or invalid UTF-8");
-          start(point_id(by_wi.at(42)), line_no,
-                has(43) ? length_m(by_wi.at(43), line_no, "instrument height") : 0.0);
-        } else {
-          other_codes_.insert(printable(code, 10));
-        }
-        continue;
-      }
-      if (words.front().wi != 11)
-        fail(line_no, column,
-             fmt::format("a GSI block starts with WI11 (a point) or WI41 (a code), not WI{}",
-                         words.front().wi));
-      std::string const point = point_id(words.front());
-      if (control_character(point, false) || invalid_utf8(point))
-        fail(line_no, words.front().column, "WI11: the point id holds a control character or invalid UTF-8");
-      // A digital level's block (staff distance WI32 with staff readings 33x, 39x or 57x) is no
-      // total-station pointing: its staff distance is not a horizontal distance to a point.
-      bool levelling = false;
-      for (auto const& [wi, w] : by_wi)
-        levelling =
-            levelling || (wi >= 330 && wi <= 339) || (wi >= 390 && wi <= 399) || (wi >= 570 && wi <= 579);
-      if (levelling && !has(21) && !has(22) && !has(31))
-        fail(line_no, 1,
-             "this is a digital level's block (a staff distance with staff readings, WI 33x/39x/57x), not a "
-             "total station's: leverarm imports pointings with WI21, WI22 and WI31");
-      bool const measured = has(21) || has(22) || has(31) || has(32) || has(33);
-      if (!measured && (has(81) || has(82) || has(83))) ++coordinate_blocks_;
-      if (!measured) {
-        // A station block: the point is the instrument's (coordinates or instrument height).
-        if (has(84) || has(85) || has(86) || has(88) || has(25))
-          start(point, line_no, has(88) ? length_m(by_wi.at(88), line_no, "instrument height") : 0.0,
-                has(25));
-        continue;
-      }
-      if (!current) start(default_station, line_no, 0.0);
-      Pointing p;
-      p.target = point;
-      p.where = {source_, line_no, 1};
-      if (has(21)) p.direction_rad = angle_rad(by_wi.at(21), line_no, "horizontal direction");
-      if (has(22)) p.zenith_rad = angle_rad(by_wi.at(22), line_no, "zenith angle");
-      if (has(31)) {
-        p.distance_m = length_m(by_wi.at(31), line_no, "slope distance");
-        // 0 is no distance: the EDM failed or was off; the angles are a pointing still.
-        if (*p.distance_m == 0.0) {
-          p.distance_m.reset();
-          ++zero_distances_;
-        }
-      } else {
-        // Horizontal distance and height difference only where no slope distance is: they are
-        // computed from it and the zenith angle, not measured again.
-        if (has(32)) p.hdist_m = length_m(by_wi.at(32), line_no, "horizontal distance");
-        if (has(33)) p.dh_m = length_m(by_wi.at(33), line_no, "height difference");
-      }
-      if (p.distance_m && *p.distance_m <= 0.0)
-        fail(line_no, by_wi.at(31).column, "WI31: the slope distance is not positive");
-      if (has(31) && (has(32) || has(33))) derived_ignored_ = true;
-      if (has(51)) {
-        auto const [ppm, constant_mm] = ppm_and_constant_mm(by_wi.at(51), line_no);
-        seen_ppm_.insert(ppm);
-        seen_constant_mm_.insert(constant_mm);
-      }
-      if (has(58)) seen_constant_mm_.insert(length_m(by_wi.at(58), line_no, "prism constant") * 1e3);
-      if (has(59)) seen_ppm_.insert(length_m(by_wi.at(59), line_no, "ppm"));
-      if (has(87)) {
-        double const h = length_m(by_wi.at(87), line_no, "reflector height");
-        if (h != 0.0) {
-          auto& [count, first_line] = reflector_heights_[h];
-          if (count++ == 0) first_line = line_no;
-        }
-      }
-      if (has(88) && length_m(by_wi.at(88), line_no, "instrument height") != 0.0) ++instrument_heights_;
-      if (!p.measured_anything()) continue;
-      current->pointings.push_back(p);
-    }
-    if (current) out_.setups.push_back(std::move(*current));
-    std::erase_if(out_.setups, [](Setup const& s) { return s.pointings.empty(); });
+    while (std::getline(in, line)) read_block(line, ++line_no, default_station);
+    if (current_) out_.setups.push_back(std::move(*current_));
+    detail::drop_empty_setups(out_);
     if (out_.setups.empty())
       throw InputError(
           {source_, 0, 0},
@@ -311,6 +172,178 @@ class GsiReader {
   }
 
  private:
+  using Block = std::map<int, Word>;  // a block's words by their WI (the first of a WI given twice)
+
+  static bool has(Block const& block, int wi) { return block.count(wi) > 0; }
+
+  // Instruments end blocks with CR/LF or CR alone: a lone CR is a line end too.
+  static std::string with_line_ends(std::string text) {
+    for (std::size_t k = 0; k < text.size(); ++k)
+      if (text[k] == '\r' && (k + 1 == text.size() || text[k + 1] != '\n')) text[k] = '\n';
+    return text;
+  }
+
+  // One block (a line): a code block, a station block or a measurement block.
+  void read_block(std::string line, int line_no, std::string const& default_station) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) return;
+    int column = 1;
+    if (line.front() == '*') {  // GSI-16
+      line.erase(0, 1);
+      column = 2;
+    }
+    std::vector<Word> const words = words_of(line, line_no, column);
+    if (words.empty()) return;
+    Block block;
+    for (Word const& w : words) block.emplace(w.wi, w);
+    if (words.front().wi == 41) {
+      read_code_block(words.front(), block, line_no);
+      return;
+    }
+    if (words.front().wi != 11)
+      fail(
+          line_no, column,
+          fmt::format("a GSI block starts with WI11 (a point) or WI41 (a code), not WI{}", words.front().wi));
+    std::string const point = point_id(words.front());
+    if (control_character(point, false) || invalid_utf8(point))
+      fail(line_no, words.front().column, "WI11: the point id holds a control character or invalid UTF-8");
+    refuse_levelling(block, line_no);
+    bool const measured =
+        has(block, 21) || has(block, 22) || has(block, 31) || has(block, 32) || has(block, 33);
+    if (!measured && (has(block, 81) || has(block, 82) || has(block, 83))) ++coordinate_blocks_;
+    if (!measured) {
+      // A station block: the point is the instrument's (coordinates or instrument height).
+      if (has(block, 84) || has(block, 85) || has(block, 86) || has(block, 88) || has(block, 25))
+        start(point, line_no, has(block, 88) ? length_m(block.at(88), line_no, "instrument height") : 0.0,
+              has(block, 25));
+      return;
+    }
+    if (!current_) start(default_station, line_no, 0.0);
+    Pointing const p = read_pointing(point, block, line_no);
+    record_corrections(block, line_no);
+    if (!p.measured_anything()) return;
+    current_->pointings.push_back(p);
+  }
+
+  // The words of a block's text, with their columns (`column` is the text's first).
+  std::vector<Word> words_of(std::string const& body, int line_no, int column) const {
+    std::vector<Word> words;
+    std::size_t pos = 0;
+    while (pos < body.size()) {
+      if (body[pos] == ' ') {
+        ++pos;
+        continue;
+      }
+      std::size_t const end = std::min(body.find(' ', pos), body.size());
+      words.push_back(
+          word(body.substr(pos, end - pos), line_no, column + static_cast<int>(pos), words.empty()));
+      pos = end;
+    }
+    return words;
+  }
+
+  // A code block. Code 2 (GeoEasy's convention) or 21 (Leica's set-up block, as an MS60 writes
+  // it) starts a station: WI42 its name, WI43 the instrument height. Other codes are kept out,
+  // and said so once.
+  void read_code_block(Word const& first, Block const& block, int line_no) {
+    std::string const code = point_id(first);
+    if (code != "2" && code != "21") {
+      other_codes_.insert(printable(code, 10));
+      return;
+    }
+    if (!has(block, 42))
+      fail(line_no, 1,
+           fmt::format("code block 41 code {} (a station) without WI42, the station's name", code));
+    if (control_character(point_id(block.at(42)), false) || invalid_utf8(point_id(block.at(42))))
+      fail(line_no, block.at(42).column, "WI42: the station name holds a control character or invalid UTF-8");
+    start(point_id(block.at(42)), line_no,
+          has(block, 43) ? length_m(block.at(43), line_no, "instrument height") : 0.0);
+  }
+
+  // A digital level's block (staff distance WI32 with staff readings 33x, 39x or 57x) is no
+  // total-station pointing: its staff distance is not a horizontal distance to a point.
+  void refuse_levelling(Block const& block, int line_no) const {
+    bool levelling = false;
+    for (auto const& [wi, w] : block)
+      levelling =
+          levelling || (wi >= 330 && wi <= 339) || (wi >= 390 && wi <= 399) || (wi >= 570 && wi <= 579);
+    if (levelling && !has(block, 21) && !has(block, 22) && !has(block, 31))
+      fail(line_no, 1,
+           "this is a digital level's block (a staff distance with staff readings, WI 33x/39x/57x), not a "
+           "total station's: leverarm imports pointings with WI21, WI22 and WI31");
+  }
+
+  // Starts set-up `name` at `at_line`. The station block repeated unchanged is the same set-up; a
+  // new orientation (WI25), or a station met again after another, is a set-up of its own (its own
+  // orientation unknown).
+  void start(std::string name, int at_line, double instrument_height_m, bool new_orientation = false) {
+    if (current_ && current_->name == name && !new_orientation) return;
+    if (int const n = ++used_[name]; n > 1) {
+      std::string const again = fmt::format("{}#{}", name, n);
+      note(fmt::format("{}:{}: station {} again{}: a set-up of its own, {}, with its own orientation",
+                       source_.str(), at_line, printable(name, 40),
+                       new_orientation ? " with a new orientation (WI25)" : " after another",
+                       printable(again, 40)));
+      name = again;
+    }
+    if (current_) out_.setups.push_back(std::move(*current_));
+    current_ = Setup{};
+    current_->name = std::move(name);
+    current_->where = {source_, at_line, 1};
+    if (instrument_height_m != 0.0)
+      note(
+          fmt::format("{}:{}: instrument height {:.4f} m not used: the station is free (its position is "
+                      "estimated), so the height does not enter",
+                      source_.str(), at_line, instrument_height_m));
+  }
+
+  // A measurement block's pointing to `point`: WI21 direction, WI22 zenith angle, WI31 slope
+  // distance, or WI32 and WI33 where no slope distance is.
+  Pointing read_pointing(std::string const& point, Block const& block, int line_no) {
+    Pointing p;
+    p.target = point;
+    p.where = {source_, line_no, 1};
+    if (has(block, 21)) p.direction_rad = angle_rad(block.at(21), line_no, "horizontal direction");
+    if (has(block, 22)) p.zenith_rad = angle_rad(block.at(22), line_no, "zenith angle");
+    if (has(block, 31)) {
+      p.distance_m = length_m(block.at(31), line_no, "slope distance");
+      // 0 is no distance: the EDM failed or was off; the angles are a pointing still.
+      if (*p.distance_m == 0.0) {
+        p.distance_m.reset();
+        ++zero_distances_;
+      }
+    } else {
+      // Horizontal distance and height difference only where no slope distance is: they are
+      // computed from it and the zenith angle, not measured again.
+      if (has(block, 32)) p.hdist_m = length_m(block.at(32), line_no, "horizontal distance");
+      if (has(block, 33)) p.dh_m = length_m(block.at(33), line_no, "height difference");
+    }
+    if (p.distance_m && *p.distance_m <= 0.0)
+      fail(line_no, block.at(31).column, "WI31: the slope distance is not positive");
+    if (has(block, 31) && (has(block, 32) || has(block, 33))) derived_ignored_ = true;
+    return p;
+  }
+
+  // What a measurement block says the instrument applied or was set to, for the notes: ppm and
+  // prism constant (WI51, 58, 59), reflector height (WI87), instrument height (WI88).
+  void record_corrections(Block const& block, int line_no) {
+    if (has(block, 51)) {
+      auto const [ppm, constant_mm] = ppm_and_constant_mm(block.at(51), line_no);
+      seen_ppm_.insert(ppm);
+      seen_constant_mm_.insert(constant_mm);
+    }
+    if (has(block, 58)) seen_constant_mm_.insert(length_m(block.at(58), line_no, "prism constant") * 1e3);
+    if (has(block, 59)) seen_ppm_.insert(length_m(block.at(59), line_no, "ppm"));
+    if (has(block, 87)) {
+      double const h = length_m(block.at(87), line_no, "reflector height");
+      if (h != 0.0) {
+        auto& [count, first_line] = reflector_heights_[h];
+        if (count++ == 0) first_line = line_no;
+      }
+    }
+    if (has(block, 88) && length_m(block.at(88), line_no, "instrument height") != 0.0) ++instrument_heights_;
+  }
+
   void note(std::string n) { out_.notes.push_back(std::move(n)); }
 
   void summarize() {
@@ -371,6 +404,8 @@ class GsiReader {
 
   FileName source_;  // one name for every location in the file
   RawImport& out_;
+  std::optional<Setup> current_;     // the set-up being read
+  std::map<std::string, int> used_;  // set-up name → how many set-ups took it
   std::set<double> seen_ppm_, seen_constant_mm_;
   std::set<std::string> other_codes_;
   std::map<double, std::pair<std::size_t, int>> reflector_heights_;  // height → pointings, first line
@@ -382,83 +417,11 @@ class GsiReader {
 
 RawImport import_gsi(std::string const& text, std::string const& source_name,
                      std::string const& default_station) {
-  if (looks_like_xml(text))
-    throw InputError({source_name, 1, 1},
-                     "this is an XML file, not GSI: import it with `leverarm import landxml` "
-                     "(LandXML, Leica HeXML) or `leverarm import jobxml` (Trimble JobXML)");
+  detail::refuse_xml(text, source_name, "GSI");
   RawImport out;
   GsiReader reader(source_name, out);
   reader.read(text, default_station);
   return out;
-}
-
-bool looks_like_xml(std::string const& text) {
-  auto const first = text.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
-  return first != std::string::npos && text[first] == '<';
-}
-
-namespace {
-
-// A pointing's values within the ranges the project reader holds them to (docs/format.md,
-// "Limits"), refused at the raw file's own line: a GSI distance of 1e13 m or a CSV distance of −5
-// made a project that `solve` then refused at a line of a file that does not exist.
-void check_ranges(Pointing const& p) {
-  auto fail = [&](std::string const& what) { throw InputError(p.where, what); };
-  auto length = [&](std::optional<double> const& v, char const* what, bool signed_value) {
-    if (!v) return;
-    bool const ok =
-        signed_value ? std::abs(*v) <= limits::kMaxDistance_m : *v > 0.0 && *v <= limits::kMaxDistance_m;
-    if (!ok)
-      fail(fmt::format("{} to {}: {:.6g} m is outside {} (a unit or an exponent mistyped?)", what,
-                       printable(p.target, 40), *v, signed_value ? "±100 km" : "(0, 100 km]"));
-  };
-  length(p.distance_m, "slope distance", false);
-  length(p.hdist_m, "horizontal distance", false);
-  length(p.dh_m, "height difference", true);
-  auto angle = [&](std::optional<double> const& v, char const* what) {
-    if (v && !(*v >= 0.0 && *v < 2.0 * kPi))
-      fail(fmt::format("{} to {}: {:.9g} rad is outside a full circle [0, 2π)", what, printable(p.target, 40),
-                       *v));
-  };
-  angle(p.direction_rad, "direction");
-  angle(p.zenith_rad, "zenith angle");
-  if (!limits::kPrismConstant_mm.contains(p.prism_constant_m * 1e3))
-    fail(fmt::format("prism constant to {}: {:.6g} mm is outside ±1000 mm", printable(p.target, 40),
-                     p.prism_constant_m * 1e3));
-}
-
-}  // namespace
-
-Survey merge_into(Survey base, std::vector<Setup> const& setups) {
-  std::set<std::string> known;
-  std::map<std::string, SourceLocation> stations;  // name → where it came from
-  for (Marker const& m : base.markers) known.insert(m.name);
-  for (Target const& t : base.targets) known.insert(t.name);
-  std::set<std::string> in_base;
-  for (Setup const& s : base.stations) {
-    stations.emplace(s.name, s.where);
-    in_base.insert(s.name);
-  }
-  for (Setup const& s : setups) {
-    if (auto const [it, fresh] = stations.emplace(s.name, s.where); !fresh) {
-      bool const from_base = in_base.count(s.name) > 0;
-      throw InputError(s.where, from_base
-                                    ? fmt::format("station '{}' is already in BASE ({}): rename the raw "
-                                                  "file or its station, or remove the station from BASE",
-                                                  printable(s.name, 40), it->second.str())
-                                    : fmt::format("station '{}' comes twice from the raw files (first at "
-                                                  "{}): rename one of the files or stations",
-                                                  printable(s.name, 40), it->second.str()));
-    }
-    if (s.pointings.empty())
-      throw InputError(s.where, fmt::format("set-up '{}' has no pointing", printable(s.name, 40)));
-    for (Pointing const& p : s.pointings) {
-      check_ranges(p);
-      if (known.insert(p.target).second) base.targets.push_back({p.target, std::nullopt, p.where});
-    }
-    base.stations.push_back(s);
-  }
-  return base;
 }
 
 }  // namespace leverarm::io

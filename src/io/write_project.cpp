@@ -1,3 +1,5 @@
+// Writing a Survey as a project file (`format: leverarm/1`, docs/format.md), section by section
+// in the order of the format, numbers exact or rounded (NumberStyle).
 #include "leverarm/io/write_project.hpp"
 
 #include <fmt/format.h>
@@ -81,27 +83,9 @@ void pointing(YAML::Emitter& out, Pointing const& p, AngleUnit unit) {
   out << YAML::EndMap;
 }
 
-}  // namespace
-
-std::string write_project(Survey const& s, AngleUnit unit, NumberStyle number_style) {
-  struct Scoped {
-    explicit Scoped(NumberStyle v) { style = v; }
-    ~Scoped() { style = NumberStyle::exact; }
-    Scoped(Scoped const&) = delete;
-    Scoped& operator=(Scoped const&) = delete;
-  } const scoped(number_style);
-  double const to_unit = from_rad(1.0, unit);
-  YAML::Emitter out;
-  out << YAML::BeginMap;
-  out << YAML::Key << "format" << YAML::Value << "leverarm/1";
-  if (!s.title.empty()) out << YAML::Key << "title" << YAML::Value << s.title;
-  out << YAML::Key << "angle_unit" << YAML::Value << std::string(name(unit));
-  out << YAML::Key << "frame" << YAML::Value << std::string(name(s.frame));
-  out << YAML::Key << "instrument" << YAML::Value;
-  accuracy(out, s.instrument);
-
+void markers(YAML::Emitter& out, std::vector<Marker> const& markers) {
   out << YAML::Key << "markers" << YAML::Value << YAML::BeginMap;
-  for (Marker const& m : s.markers) {
+  for (Marker const& m : markers) {
     out << YAML::Key << m.name << YAML::Value;
     if (m.fixed()) {
       vec(out, m.xyz_m);
@@ -114,22 +98,25 @@ std::string write_project(Survey const& s, AngleUnit unit, NumberStyle number_st
     }
   }
   out << YAML::EndMap;
+}
 
-  if (!s.targets.empty()) {
-    out << YAML::Key << "targets" << YAML::Value << YAML::BeginMap;
-    for (Target const& t : s.targets) {
-      out << YAML::Key << t.name << YAML::Value;
-      if (t.approx_m) {
-        vec(out, *t.approx_m);
-      } else {
-        out << YAML::Null;
-      }
+void targets(YAML::Emitter& out, std::vector<Target> const& targets) {
+  if (targets.empty()) return;
+  out << YAML::Key << "targets" << YAML::Value << YAML::BeginMap;
+  for (Target const& t : targets) {
+    out << YAML::Key << t.name << YAML::Value;
+    if (t.approx_m) {
+      vec(out, *t.approx_m);
+    } else {
+      out << YAML::Null;
     }
-    out << YAML::EndMap;
   }
+  out << YAML::EndMap;
+}
 
+void stations(YAML::Emitter& out, std::vector<Setup> const& stations, AngleUnit unit) {
   out << YAML::Key << "stations" << YAML::Value << YAML::BeginSeq;
-  for (Setup const& st : s.stations) {
+  for (Setup const& st : stations) {
     out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << st.name;
     if (st.approx_m) {
       out << YAML::Key << "approx" << YAML::Value;
@@ -144,53 +131,60 @@ std::string write_project(Survey const& s, AngleUnit unit, NumberStyle number_st
     out << YAML::EndSeq << YAML::EndMap;
   }
   out << YAML::EndSeq;
+}
 
-  if (s.tilt.mode == Tilt::Mode::free) out << YAML::Key << "tilt" << YAML::Value << "free";
-  if (s.tilt.mode == Tilt::Mode::observed) {
+// The tilt (nothing when level) and the IMU, angles in `to_unit` per radian.
+void tilt_and_imu(YAML::Emitter& out, Tilt const& tilt, Imu const& imu, double to_unit) {
+  if (tilt.mode == Tilt::Mode::free) out << YAML::Key << "tilt" << YAML::Value << "free";
+  if (tilt.mode == Tilt::Mode::observed) {
     out << YAML::Key << "tilt" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "roll"
-        << YAML::Value << num(s.tilt.roll_rad * to_unit) << YAML::Key << "pitch" << YAML::Value
-        << num(s.tilt.pitch_rad * to_unit) << YAML::Key << "sigma" << YAML::Value
-        << num(s.tilt.sigma_rad * to_unit) << YAML::EndMap;
+        << YAML::Value << num(tilt.roll_rad * to_unit) << YAML::Key << "pitch" << YAML::Value
+        << num(tilt.pitch_rad * to_unit) << YAML::Key << "sigma" << YAML::Value
+        << num(tilt.sigma_rad * to_unit) << YAML::EndMap;
   }
   out << YAML::Key << "imu" << YAML::Value << YAML::BeginMap << YAML::Key << "origin" << YAML::Value;
-  vec(out, s.imu.origin_m);
+  vec(out, imu.origin_m);
   out << YAML::Key << "rpy" << YAML::Value;
-  vec(out, s.imu.rpy_rad, to_unit);
-  if (s.imu.vehicle_rpy_rad) {
+  vec(out, imu.rpy_rad, to_unit);
+  if (imu.vehicle_rpy_rad) {
     out << YAML::Key << "vehicle_rpy" << YAML::Value;
-    vec(out, *s.imu.vehicle_rpy_rad, to_unit);
+    vec(out, *imu.vehicle_rpy_rad, to_unit);
   }
   out << YAML::EndMap;
+}
 
-  if (!s.sensors.empty()) {
-    out << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
-    for (Sensor const& sensor : s.sensors) {
-      out << YAML::Key << sensor.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "point"
-          << YAML::Value << sensor.point << YAML::Key << "offset" << YAML::Value;
-      vec(out, sensor.offset_imu_m);
-      if (sensor.type != SensorType::other) out << YAML::Key << "type" << YAML::Value << name(sensor.type);
-      if (sensor.antenna) {
-        // The offset itself, so that the file stands alone (an ANTEX path was relative to another file).
-        out << YAML::Key << "antenna" << YAML::Value << YAML::Flow << YAML::BeginMap;
-        if (!sensor.antenna->type.empty()) out << YAML::Key << "type" << YAML::Value << sensor.antenna->type;
-        out << YAML::Key << "pco_mm" << YAML::Value;
-        vec(out, sensor.antenna->pco_neu_m, kMmPerM);
-        if (sensor.antenna->axis_vehicle) {
-          out << YAML::Key << "axis" << YAML::Value;
-          vec(out, *sensor.antenna->axis_vehicle);
-        }
-        if (sensor.antenna->north_vehicle) {
-          out << YAML::Key << "north" << YAML::Value;
-          vec(out, *sensor.antenna->north_vehicle);
-        }
-        out << YAML::EndMap;
-      }
-      out << YAML::EndMap;
-    }
+// The offset itself, so that the file stands alone (an ANTEX path was relative to another file).
+void antenna(YAML::Emitter& out, Antenna const& a) {
+  out << YAML::Key << "antenna" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  if (!a.type.empty()) out << YAML::Key << "type" << YAML::Value << a.type;
+  out << YAML::Key << "pco_mm" << YAML::Value;
+  vec(out, a.pco_neu_m, kMmPerM);
+  if (a.axis_vehicle) {
+    out << YAML::Key << "axis" << YAML::Value;
+    vec(out, *a.axis_vehicle);
+  }
+  if (a.north_vehicle) {
+    out << YAML::Key << "north" << YAML::Value;
+    vec(out, *a.north_vehicle);
+  }
+  out << YAML::EndMap;
+}
+
+void sensors(YAML::Emitter& out, std::vector<Sensor> const& sensors) {
+  if (sensors.empty()) return;
+  out << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
+  for (Sensor const& sensor : sensors) {
+    out << YAML::Key << sensor.name << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "point"
+        << YAML::Value << sensor.point << YAML::Key << "offset" << YAML::Value;
+    vec(out, sensor.offset_imu_m);
+    if (sensor.type != SensorType::other) out << YAML::Key << "type" << YAML::Value << name(sensor.type);
+    if (sensor.antenna) antenna(out, *sensor.antenna);
     out << YAML::EndMap;
   }
+  out << YAML::EndMap;
+}
 
-  Options const& o = s.options;
+void options(YAML::Emitter& out, Options const& o) {
   out << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "estimator" << YAML::Value << name(o.estimator);
   out << YAML::Key << "alpha" << YAML::Value << num(o.alpha);
@@ -202,6 +196,31 @@ std::string write_project(Survey const& s, AngleUnit unit, NumberStyle number_st
   out << YAML::Key << "huber_k" << YAML::Value << num(o.huber_k);
   out << YAML::Key << "danish_k" << YAML::Value << num(o.danish_k);
   out << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string write_project(Survey const& s, AngleUnit unit, NumberStyle number_style) {
+  struct Scoped {
+    explicit Scoped(NumberStyle v) { style = v; }
+    ~Scoped() { style = NumberStyle::exact; }
+    Scoped(Scoped const&) = delete;
+    Scoped& operator=(Scoped const&) = delete;
+  } const scoped(number_style);
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << "leverarm/1";
+  if (!s.title.empty()) out << YAML::Key << "title" << YAML::Value << s.title;
+  out << YAML::Key << "angle_unit" << YAML::Value << std::string(name(unit));
+  out << YAML::Key << "frame" << YAML::Value << std::string(name(s.frame));
+  out << YAML::Key << "instrument" << YAML::Value;
+  accuracy(out, s.instrument);
+  markers(out, s.markers);
+  targets(out, s.targets);
+  stations(out, s.stations, unit);
+  tilt_and_imu(out, s.tilt, s.imu, from_rad(1.0, unit));
+  sensors(out, s.sensors);
+  options(out, s.options);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
