@@ -2,8 +2,8 @@
 // A read-only YAML tree built from libyaml's event parser, for the project-file reader: only what
 // the reader needs (scalars, sequences, mappings, aliases resolved, 1-based line and column of
 // every node). libyaml parses several times faster than yaml-cpp and this tree costs one pass
-// (docs/performance.md). A mapping keeps its keys in file order; a key given twice is kept twice,
-// so that the reader can name both.
+// (docs/performance.md, "How the work is organised"). A mapping keeps its keys in file order; a
+// key given twice is kept twice, so that the reader can name both.
 #include <string>
 #include <string_view>
 #include <utility>

@@ -3,7 +3,8 @@
 /// Phase-centre offsets from an ANTEX 1.4 file (IGS, "ANTEX: The Antenna Exchange Format"): the
 /// receiver antenna's mean phase centre relative to its antenna reference point, north, east and
 /// up, for one frequency. Only what a lever arm needs is read: TYPE / SERIAL NO, START OF
-/// FREQUENCY and NORTH / EAST / UP; the phase-centre variations are not used (docs/exports.md).
+/// FREQUENCY and NORTH / EAST / UP; the phase-centre variations are not used (docs/exports.md,
+/// "The phase centre").
 
 #include <Eigen/Core>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Raw total-station files to project stations (FORMAT.md `leverarm import`). Each importer reads
-/// the setups a file holds, in SI units with each pointing's file and line, and says what it
+/// Raw total-station files to project stations (docs/import.md, `leverarm import`). Each importer
+/// reads the setups a file holds, in SI units with each pointing's file and line, and says what it
 /// applied and where the file leaves a correction unclear. `merge_into` adds them to a BASE
 /// project (markers, targets, tilt, IMU and sensors from the drawing).
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Reads a project file (`format: leverarm/1`, FORMAT.md) into a `Survey` in SI units. The only
-/// place where the file's units (angle_unit, mm, ppm, arcsec) are interpreted.
+/// Reads a project file (`format: leverarm/1`, docs/format.md, "Project file") into a `Survey` in
+/// SI units. The only place where the file's units (angle_unit, mm, ppm, arcsec) are interpreted.
 ///
 /// @throws InputError for anything the file gets wrong: a YAML syntax error, an unknown key (with
 /// a "did you mean"), a value of the wrong type or out of range, a duplicate or unknown name. The
