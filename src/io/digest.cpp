@@ -1,3 +1,4 @@
+// The SHA-256 of an input in lowercase hex, computed with OpenSSL's EVP interface.
 #include "leverarm/io/digest.hpp"
 
 #include <fmt/format.h>

@@ -373,7 +373,7 @@ class GsiReader {
           fmt::format("{}: the file does not record the ppm (no WI51/59): whether the instrument applied an "
                       "atmospheric correction is unknown (at lever-arm ranges at most ~0.1 mm)",
                       source_.str()));
-    // One note per height, not per pointing (a file of 1 400 pointings gave 1 400 notes).
+    // One note per height, not per pointing: a thousand pointings at one height are one note.
     for (auto const& [h, seen] : reflector_heights_)
       note(fmt::format(
           "{}: reflector height {:.4f} m on {} pointing{} (the first at line {}) not applied: leverarm "

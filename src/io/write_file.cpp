@@ -1,3 +1,6 @@
+// Reading inputs (a size limit, no FIFO waits, standard input as `-`) and writing outputs
+// through a temporary file renamed into place, so that a failed run never leaves a half-written
+// or lost file (docs/format.md, "Files").
 #include "leverarm/io/write_file.hpp"
 
 #include <fcntl.h>

@@ -1,3 +1,5 @@
+// The YAML tree built from libyaml's events: the parser loop, the limits on depth, nodes and
+// scalar bytes, aliases expanded, and the line and column of every node.
 #include "yaml_tree.hpp"
 
 #include <fmt/format.h>
@@ -11,7 +13,7 @@ namespace leverarm::io::yaml {
 namespace {
 Node const kAbsent{};
 // A project needs fewer than 10 levels; the tree is built by recursion, one frame a level, so
-// 20 000 nested `[` overflowed the stack.
+// the depth is limited before 20 000 nested `[` could overflow the stack.
 constexpr int kMaxDepth = 100;
 // What the tree may hold, aliases expanded into copies: a 500-station network of 90 000
 // observations is 0.15 M nodes and 2.5 MB of scalars. Nested aliases can multiply a 473-byte file
