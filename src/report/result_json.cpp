@@ -503,7 +503,7 @@ class ResultJsonWriter::Impl {
   }
 
   void robust() {
-    stats::RobustSummary const& robust = m_.result.robust;
+    estimate::RobustSummary const& robust = m_.result.robust;
     if (!robust.used) return;
     j_.key("robust").begin_object();
     j_.key("k").number(robust.k);

@@ -7,7 +7,7 @@
 /// parameter block directly (a marker's drawing coordinates, an observed tilt).
 ///
 /// Adding a kind: its file under src/model/kinds/, an enumerator, its model's declaration and an
-/// entry in polar_kind here, and the reader key that fills it (io/read_project.cpp).
+/// entry in polar_kind here, and the reader key that fills it (io/read_stations.cpp).
 
 #include <Eigen/Core>
 
