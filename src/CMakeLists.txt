@@ -40,6 +40,7 @@ add_library(leverarm_core
   pipeline/diagnose.cpp
   pipeline/findings.cpp
   pipeline/plan.cpp
+  pipeline/steps.cpp
   simulate.cpp
   suggest.cpp
   solve_survey.cpp)
