@@ -118,6 +118,7 @@ UndeterminedOwners counted_defects(model::Network const& net) {
   return out;
 }
 
+// NOLINTNEXTLINE(performance-unnecessary-value-param): each owner's components are sorted in place
 std::vector<Finding> undetermined_findings(model::Network const& net, UndeterminedOwners owners) {
   Coverage const coverage(net);
   std::vector<Finding> out;
