@@ -1,3 +1,4 @@
+// Angle units by name, and angles wrapped to [0, 2π) or (−π, π].
 #include "leverarm/core/angle.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// The error types of the three tiers (error.hpp): what an InputError prints, with file, line and column.
 #include "leverarm/core/error.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// The names of the finding kinds, as the JSON writes them.
 #include "leverarm/core/findings.hpp"
 
 namespace leverarm {

@@ -1,3 +1,4 @@
+// Rotations between the frames (Eqs. M1–M4, M57, M60): roll-pitch-yaw, Euler sequences, the tilt.
 #include "leverarm/core/frames.hpp"
 
 #include <Eigen/Geometry>

@@ -1,3 +1,5 @@
+// The survey's vocabulary: names of estimators, conventions and sensor types, the options' check, and the
+// vehicle and antenna frames (Eqs. M57, M58).
 #include "leverarm/core/survey.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// Text from a user's file made safe to show: UTF-8 checked, control characters escaped, names cut.
 #include "leverarm/core/text.hpp"
 
 #include <fmt/format.h>

@@ -1,6 +1,4 @@
 // The sensors' lever arms, covariances and confidence regions (Eqs. M37–M38, M42–M44).
-#include <fmt/format.h>
-
 #include "external_reliability.hpp"
 #include "leverarm/core/error.hpp"
 #include "leverarm/core/frames.hpp"
@@ -30,8 +28,7 @@ SensorResult lever_arm(Survey const& survey, model::Network const& net, solve::A
   SensorResult s;
   s.name = sensor.name;
   auto const p = net.find_point(sensor.point);
-  if (!p)
-    throw InputError(sensor.where, fmt::format("sensor {}: unknown point '{}'", sensor.name, sensor.point));
+  LEVERARM_ASSERT(p, "Network::from_survey checks every sensor's point");
   s.point = *p;
   s.type = sensor.type;
   s.prism_lever_arm_imu_m = frames.imu_R_marker * (net.point_position(adj.x, *p) - survey.imu.origin_m);

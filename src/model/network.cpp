@@ -139,6 +139,7 @@ Network Network::from_survey(Survey const& survey) {
   net.frame_ = survey.frame;
   net.tilt_ = survey.tilt;
   net.add_points(survey);
+  net.check_sensor_points(survey);
   net.lay_out_parameters(survey);
   for (std::size_t s = 0; s < survey.stations.size(); ++s) {
     Setup const& setup = survey.stations[s];
@@ -148,6 +149,14 @@ Network Network::from_survey(Survey const& survey) {
   net.add_marker_coordinates(survey);
   net.add_observed_tilt(survey);
   return net;
+}
+
+// The project reader names the point it expected; a survey built in code is checked here, before
+// any numerics.
+void Network::check_sensor_points(Survey const& survey) const {
+  for (Sensor const& s : survey.sensors)
+    if (!find_point(s.point))
+      throw InputError(s.where, fmt::format("sensor {}: unknown point '{}'", s.name, s.point));
 }
 
 void Network::add_points(Survey const& survey) {

@@ -1,3 +1,4 @@
+// The Gauss–Newton adjustment (Eqs. M16–M22) as the GaussNewton class: one method per step of an iteration.
 #include "leverarm/solve/adjustment.hpp"
 
 #include <fmt/format.h>

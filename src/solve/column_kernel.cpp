@@ -1,3 +1,4 @@
+// The column kernel (Eqs. M21c, M39), compiled for several instruction sets (target_clones).
 #include "column_kernel.hpp"
 
 namespace leverarm::solve {

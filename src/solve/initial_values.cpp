@@ -1,3 +1,4 @@
+// Approximate values in closed form (Eqs. M23–M26a): stations fitted to the markers, then points placed.
 #include "leverarm/solve/initial_values.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// The reduced normal equations' factorization: dense (LAPACK or Eigen) or sparse (Eq. M18d).
 #include "linear_solver.hpp"
 
 #include <Eigen/Cholesky>

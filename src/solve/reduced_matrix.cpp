@@ -1,3 +1,4 @@
+// The reduced normal matrix's pattern and storage, and its predicted size (Eq. M18d).
 #include "reduced_matrix.hpp"
 
 #include <Eigen/OrderingMethods>

@@ -1,3 +1,4 @@
+// Confidence regions (Eqs. M42–M44), observation groups and variance components (Eqs. M45–M47).
 #include "leverarm/stats/quality.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// The global test, redundancy numbers, w- and τ-tests and MDBs of an adjustment (Eqs. M27–M36).
 #include "leverarm/stats/testing.hpp"
 
 #include <cmath>

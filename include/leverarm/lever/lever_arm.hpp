@@ -60,7 +60,6 @@ struct LeverFrames {
 /// Every sensor of `survey` (sensors_of) from the usable adjustment `adj` of `network` and its
 /// observation tests (for the MDBs and the uncontrolled rows of Eq. M39). `sigma0`: the a
 /// posteriori σ0, empty at zero redundancy or for a plan (regions are then a priori).
-/// Throws InputError for a sensor on a point the network does not have.
 [[nodiscard]] std::vector<SensorResult> lever_arms(Survey const& survey, model::Network const& network,
                                                    solve::Adjustment const& adj,
                                                    std::span<stats::ObservationTest const> tests,

@@ -196,8 +196,10 @@ class Network {
   // The steps of from_survey, in its order: the points (markers, then targets), the parameter
   // layout (Eq. M12), each pointing row's observations (Eqs. M8–M11), the weighted markers'
   // coordinates (Eq. M13) and the observed tilt (Eq. M14). add_pointing throws InputError for an
-  // unknown point, a row that measures nothing, or a measured value without a σ.
+  // unknown point, a row that measures nothing, or a measured value without a σ;
+  // check_sensor_points for a sensor on a point the survey does not declare.
   void add_points(Survey const& survey);
+  void check_sensor_points(Survey const& survey) const;
   void lay_out_parameters(Survey const& survey);
   std::size_t add_parameter_block(ParameterInfo::Owner owner, std::size_t index, int dim);
   void add_pointing(std::size_t station, Pointing const& row, Accuracy const& acc);
