@@ -6,14 +6,9 @@
 #include <string>
 #include <vector>
 
-namespace leverarm::app {
+#include "leverarm/core/exit_code.hpp"  // FORMAT.md's exit codes, kExitOk ... kExitInternal
 
-// FORMAT.md's exit codes, named here only: every command returns and quotes these.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitTestFailed = 1;
-inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitNoSolution = 3;
-inline constexpr int kExitInternal = 4;
+namespace leverarm::app {
 
 struct SolveArgs {
   std::string input;

@@ -14,6 +14,7 @@
 
 int main(int argc, char** argv) {
   using namespace leverarm::app;
+  using leverarm::kExitBadInput, leverarm::kExitInternal, leverarm::kExitOk;
   // A closed pipe or a file-size limit is a write error reported with exit 2 (and no partial
   // file left), not a death by signal.
   std::signal(SIGPIPE, SIG_IGN);
