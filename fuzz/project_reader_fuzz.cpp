@@ -1,4 +1,4 @@
-// libFuzzer target: the project-file reader, and the whole job on what it accepts (issue 8).
+// libFuzzer target: the project-file reader, and the whole job on what it accepts.
 // Any input must end in a refusal (InputError / Error: exit 2) or a result; an InternalError, any
 // other exception, a crash, a sanitizer report, a leak or a hang is a bug.
 #include <algorithm>

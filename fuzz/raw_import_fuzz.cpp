@@ -1,5 +1,5 @@
 // libFuzzer target: the raw-file readers (GSI, CSV, LandXML, JobXML, ANTEX) and the project written from what
-// they accept (issue 9). Any input must end in a refusal (InputError: exit 2) or setups that write and read
+// they accept. Any input must end in a refusal (InputError: exit 2) or setups that write and read
 // back as a project; an InternalError, any other exception, a crash or a sanitizer report is a bug.
 #include <cstddef>
 #include <cstdint>

@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets and runs each for SECONDS (default 60), seeded with the examples,
 # tests/regress/ (deep and aliased YAML among them) and fuzz/seeds/ (wide: a 150-entry flow mapping
 # on one line and rows with every key; long: 40 stations, a 30 000-character title), at most 1 GB
-# and 10 s per input (issue 8's bounds). A finding is left in
+# and 10 s per input (the reader's bounds, docs/format.md "Limits"). A finding is left in
 # build/fuzz/findings/: reproduce it with `leverarm solve FILE`, fix it, and add it to
 # tests/regress/ as YYYY-MM-DD-what.exitN.yaml (N: the exit code it must give).
 set -euo pipefail

@@ -93,7 +93,7 @@ else()
   message(STATUS "leverarm: reduced normal equations by Eigen (no LAPACKE found)")
 endif()
 
-# leverarm::io: the project-file reader, JSON, atomic output files.
+# leverarm::io: the project-file reader, the raw imports, ANTEX, the writers, atomic output files.
 add_library(leverarm_io
   io/antex.cpp
   io/digest.cpp

@@ -1,6 +1,5 @@
-// The whole job on one survey, as an outline: each step is a call into its room (solve/ for the
-// start and the adjustment, estimate/ for screening, snooping and reweighting, stats/ for the
-// tests, pipeline/ for the findings, lever/ for the lever arms).
+// The whole job on one survey, as an outline: each step is pipeline/steps.hpp's (which call
+// solve/, estimate/ and stats/), and the lever arms are lever/'s.
 #include "leverarm/solve_survey.hpp"
 
 #include <exception>

@@ -47,7 +47,7 @@ CLI::App* add_export_command(CLI::App& app, ExportArgs& args);
 int run_export(ExportArgs const& args);
 
 struct ImportArgs {
-  std::string format;  // gsi
+  std::string format;  // gsi, csv, landxml or jobxml
   std::vector<std::string> raw;
   std::optional<std::string> into;    // BASE.yaml
   std::optional<std::string> output;  // -o; standard output without

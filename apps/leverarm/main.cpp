@@ -1,4 +1,4 @@
-// leverarm: the command line. A dispatch table over the library; no numerics here.
+// leverarm: the command line. Dispatches to the subcommands (commands.hpp); no numerics here.
 #include <fmt/format.h>
 #include <malloc.h>
 

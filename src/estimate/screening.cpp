@@ -1,4 +1,4 @@
-// Screening for gross errors before the adjustment (Eq. M26a).
+// Screening for gross errors (Eq. M26a): after a failed first adjustment, and before snooping.
 #include "leverarm/estimate/screening.hpp"
 
 #include <cmath>

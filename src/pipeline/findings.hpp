@@ -1,8 +1,10 @@
 #pragma once
-// The findings of one solve, built in one place: what is undetermined or why the adjustment
-// failed, what the tests cannot see, the diagnosis' suspects and model errors, the groups whose
-// a priori σ fails, and the order the reports list them in. Each builder takes what it reads and
-// returns its findings; the orchestrator (solve_survey.cpp) places them in the result.
+// The pipeline's findings: what is undetermined or why the adjustment failed, what the tests
+// cannot see, the diagnosis' suspects and model errors, the groups whose a priori σ fails, and
+// the order the reports list all findings in. Each builder takes what it reads and returns its
+// findings; the steps (steps.cpp) place them in the result. Findings that a room's own
+// computation makes come from there: snooping's stop (estimate/), the start's unplaced points
+// (solve/initial_values), the model errors (stats/diagnosis), the remedies (stats/remedies).
 
 #include <optional>
 #include <utility>

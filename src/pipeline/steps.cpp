@@ -70,9 +70,9 @@ Start choose_start(model::Network const& net) {
 }
 
 // The least-squares adjustment from the chosen start, screened (Eq. M26a) when it failed, and
-// always before snooping, which asks for removals: a gross row that the adjustment absorbed (a
-// target seen from two stations) made snooping take out the good rows around it and keep the
-// gross one.
+// always before snooping, which asks for removals: a gross row that the adjustment absorbs (a
+// target seen from two stations) would make snooping take out the good rows around it and keep
+// the gross one.
 solve::Adjustment first_adjustment(Result& result, Start const& start, Settings const& settings) {
   solve::Adjustment adj = solve::adjust(result.network, start.values.x, settings.solve);
   bool const failed = !adj.summary.usable() &&

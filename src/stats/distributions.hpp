@@ -1,8 +1,9 @@
 #pragma once
+/// @file
 /// The distributions the tests use (Boost.Math), computed in double throughout. Boost's default
-/// policy promotes double to long double inside (x87 arithmetic, several times slower: the seed
-/// paper's quantiles were a tenth of its whole job); in double its quantiles keep about 1e-15
-/// relative, far below the digits reported and any meaning of a critical value.
+/// policy promotes double to long double inside (x87 arithmetic, several times slower; the cost
+/// is in docs/performance.md); in double its quantiles keep about 1e-15 relative, far below the
+/// digits reported and any meaning of a critical value.
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Large synthetic networks for benchmarks and scaling tests (issue 7): S stations, F fixed and U
+// Large synthetic networks for benchmarks and scaling tests: S stations, F fixed and U
 // unknown points in a square of side L metres with heights 0–10 m; each station observes k random
 // fixed and m random unknown points with direction, slant distance and zenith angle, drawn with
 // 3 mm and 3″ noise; approximate coordinates of stations and unknown points up to 5 cm off.

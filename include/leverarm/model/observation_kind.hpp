@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The kinds of observation (docs/method.md Eqs. M5–M11). Each kind is one file under src/model/kinds/:
+/// The kinds of observation (docs/method.md Eqs. M5–M11). Each polar kind is one file under src/model/kinds/:
 /// its observation equation f, the gradient of f and its a priori variance model. A *polar*
 /// kind is a function of the sight d = level_R_marker · (p − s) from a station to a point
 /// (Eq. M4), and for directions of the station's orientation ω; a *parameter* kind observes one
