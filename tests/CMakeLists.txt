@@ -22,18 +22,28 @@ endfunction()
 leverarm_test(unit_tests
   unit/angle_frames_test.cpp
   unit/observation_equations_test.cpp
-  unit/reader_test.cpp
-  unit/hardening_test.cpp
+  unit/read_project_test.cpp
+  unit/write_project_test.cpp
+  unit/text_test.cpp
+  unit/limits_test.cpp
   unit/adjustment_test.cpp
+  unit/normal_equations_test.cpp
+  unit/covariance_test.cpp
+  unit/solve_survey_test.cpp
+  unit/screening_test.cpp
+  unit/robust_test.cpp
+  unit/testing_test.cpp
+  unit/quality_test.cpp
   unit/diagnosis_test.cpp
   unit/plan_test.cpp
   unit/suggest_test.cpp
-  unit/stats_test.cpp
   unit/defects_test.cpp
-  unit/encodings_test.cpp
-  unit/general_survey_test.cpp
-  unit/block_core_test.cpp
-  unit/exchange_test.cpp
+  unit/lever_arm_test.cpp
+  unit/write_file_test.cpp
+  unit/antex_test.cpp
+  unit/import_raw_test.cpp
+  unit/export_test.cpp
+  unit/gama_xml_test.cpp
   unit/export_mounting_test.cpp)
 leverarm_test(paper_tests unit/paper_test.cpp unit/independent_solver_test.cpp)
 leverarm_test(simulation_tests unit/simulation_test.cpp unit/monte_carlo_test.cpp)
@@ -41,9 +51,12 @@ leverarm_test(cli_tests cli/cli_test.cpp cli/golden_test.cpp)
 add_dependencies(cli_tests leverarm)
 
 # GCC 12 reports -Wmaybe-uninitialized inside <regex>'s std::function under the sanitizers (GCC
-# PR 105562, a false positive in the library); the exports' syntax checks use std::regex.
+# PR 105562, a false positive in the library); the exports' syntax checks use std::regex, and so
+# does support/files.hpp.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(unit/exchange_test.cpp unit/export_mounting_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  set_source_files_properties(unit/antex_test.cpp unit/import_raw_test.cpp unit/export_test.cpp
+                              unit/gama_xml_test.cpp unit/export_mounting_test.cpp
+                              PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
 # The HTML report: well-formed, self-contained, and rendered by headless Chromium (Debian's

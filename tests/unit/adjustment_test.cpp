@@ -1,3 +1,5 @@
+// The adjustment (solve::adjust): exact observations solved back from any start, intersections
+// and resections, tilt free or observed, and the outcomes of surveys it cannot solve.
 #include "leverarm/solve/adjustment.hpp"
 
 #include <gtest/gtest.h>
@@ -204,6 +206,23 @@ TEST(Adjustment, ZeroRedundancyTargetIsThePolarPoint) {
   Eigen::Vector3d const polar =
       s + D * Eigen::Vector3d(std::sin(z) * std::cos(a), std::sin(z) * std::sin(a), -std::cos(z));
   EXPECT_LT((r.sensors[0].lever_arm_imu_m + syn.survey.imu.origin_m - polar).norm(), kRoundTripTol_m);
+}
+
+TEST(BlockCore, NotConvergedMessageNamesACorrectionAboveTheLimit) {
+  test::SyntheticOptions opt;
+  opt.seed = 3;
+  opt.approximations = false;
+  test::SyntheticSurvey const syn = test::make_synthetic_survey(opt);
+  model::Network const net = model::Network::from_survey(syn.survey);
+  solve::SolveOptions options;
+  options.max_iterations = 1;
+  options.convergence_m = 1e-12;
+  Eigen::VectorXd x0 = solve::initial_values(net).x;
+  x0.head<3>() += Eigen::Vector3d(0.05, -0.03, 0.02);
+  solve::Adjustment const adj = solve::adjust(net, x0, options);
+  ASSERT_EQ(adj.summary.termination, solve::Termination::max_iterations);
+  double const printed = std::stod(adj.summary.message.substr(adj.summary.message.find("correction ") + 11));
+  EXPECT_GE(printed, options.convergence_m) << adj.summary.message;
 }
 
 }  // namespace

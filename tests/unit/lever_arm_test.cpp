@@ -1,15 +1,11 @@
-// General surveys: vehicle-like layouts over many seeds, uncertain markers, IMU axes and sensor
-// offsets, prism constants and the fuller stochastic model.
+// The lever arms of general surveys (lever/lever_arm.hpp): vehicle-like layouts over many seeds,
+// uncertain markers, IMU axes and sensor offsets, prism constants and the fuller stochastic model.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <Eigen/Cholesky>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "leverarm/io/read_project.hpp"
-#include "leverarm/io/write_file.hpp"
 #include "leverarm/io/write_project.hpp"
 #include "leverarm/solve/adjustment.hpp"
 #include "leverarm/solve/initial_values.hpp"
@@ -171,35 +167,6 @@ stations:
   EXPECT_NEAR(lin.sigma[3], std::sqrt(16e-6 + c * c), 1e-15);
   EXPECT_NEAR(lin.sigma[4], std::sqrt(std::pow(3 * as, 2) + std::pow(c / h_B, 2)), 1e-15);
   EXPECT_NEAR(lin.sigma[5], std::sqrt(std::pow(7 * as, 2) + std::pow(c / D_B, 2)), 1e-15);
-}
-
-}  // namespace
-}  // namespace leverarm
-
-namespace leverarm {
-namespace {
-
-// Output files are whole or absent: a write into a missing folder fails with a message naming
-// the file and leaves nothing behind; a successful one replaces the old content entirely.
-TEST(Output, FilesAreWrittenWholeOrNotAtAll) {
-  namespace fs = std::filesystem;
-  fs::path const dir = fs::temp_directory_path() / ("leverarm-write-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  fs::path const target = dir / "result.json";
-  io::write_file_atomically(target, std::string(10000, 'a'));
-  io::write_file_atomically(target, "short");
-  std::ifstream in(target);
-  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(content, "short");
-  fs::path const missing = dir / "no-such-folder" / "out.json";
-  try {
-    io::write_file_atomically(missing, "x");
-    ADD_FAILURE() << "expected an Error";
-  } catch (Error const& e) {
-    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
-  }
-  for (auto const& entry : fs::directory_iterator(dir)) EXPECT_EQ(entry.path().filename(), "result.json");
-  fs::remove_all(dir);
 }
 
 }  // namespace

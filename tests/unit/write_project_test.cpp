@@ -1,12 +1,14 @@
-// Equivalent encodings of one survey give the same lever arms (to 1e-9 m): angle units, marker
-// frames, faces, order, a rigid motion of the whole survey, with and without approximate values.
+// The project writer (io::write_project) read back, and equivalent encodings of one survey: they
+// give the same lever arms (to 1e-9 m) in any angle unit, marker frame, face or order, after a
+// rigid motion of the whole survey, with and without approximate values.
+#include "leverarm/io/write_project.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
 #include "leverarm/io/read_project.hpp"
-#include "leverarm/io/write_project.hpp"
 #include "leverarm/solve_survey.hpp"
 #include "support/synthetic_survey.hpp"
 

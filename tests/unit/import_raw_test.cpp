@@ -1,451 +1,39 @@
-// Files in and out: ANTEX phase-centre offsets, GSI import, exports to INS and ROS syntax.
+// Importing instruments' raw files (io/import_raw.hpp): Leica GSI, CSV, LandXML and Trimble JobXML.
 // Every number is checked against an independent reading (the fixture's own text, the vendors'
-// documented syntax, the axis change written out), never against the code's earlier output.
+// documented syntax), never against the code's earlier output.
+#include "leverarm/io/import_raw.hpp"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <tinyxml2.h>
 
 #include <cmath>
-#include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/error.hpp"
-#include "leverarm/core/frames.hpp"
-#include "leverarm/io/antex.hpp"
-#include "leverarm/io/import_raw.hpp"
 #include "leverarm/io/read_project.hpp"
 #include "leverarm/io/write_project.hpp"
-#include "leverarm/report/export.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "support/files.hpp"
 #include "support/synthetic_survey.hpp"
 
 namespace {
 
 using namespace leverarm;
 
-std::string const kAntex = std::string(LEVERARM_SOURCE_DIR) + "/tests/data/antex/leverarm_test.atx";
-// ANTEX gives offsets to 0.01 mm (F10.2); the fixture's numbers are read back exactly up to the
-// mm → m conversion's rounding.
-constexpr double kExact_m = 1e-12;
-// Exports print metres with four decimals: half a unit of the last digit.
-constexpr double kPrinted_m = 0.5e-4 + 1e-12;
+using test::error_of;
+using test::numbers;
+using test::slurp;
+
 // Imported angles and distances against the values the GSI words were made from: GSI-16 holds
 // 1e-5 gon (1.6e-7 rad) and 0.01 mm; the generator writes exactly representable integers, so
 // only the unit conversions' rounding (~1e-15 relative) remains.
 constexpr double kImported_rad = 1e-12, kImported_m = 1e-12;
+
 // Lever arms of the imported project against the same survey written by hand: the same
 // observations to 1e-12, so the adjustment's own convergence limit (1e-6 m) bounds nothing
 // here; agreement to 1e-9 m shows the two projects are the same.
 constexpr double kSameSolution_m = 1e-9;
-
-std::string slurp(std::string const& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string error_of(auto&& f) {
-  try {
-    f();
-  } catch (Error const& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-// ---------------------------------------------------------------------------------------------
-// ANTEX
-
-TEST(Antex, ReadsTheTypeMeanOffsetOfEachFrequency) {
-  std::string const text = slurp(kAntex);
-  auto pco = [&](std::string const& type, std::string const& f) {
-    return io::antex_pco_neu_m(text, kAntex, type, f);
-  };
-  // The fixture's NORTH / EAST / UP records, in mm; the type mean, not the individual antenna 12345.
-  EXPECT_LT((pco("LVA_GEODETIC1 NONE", "G01") - Eigen::Vector3d(0.61, -0.42, 88.37) * 1e-3).norm(), kExact_m);
-  EXPECT_LT((pco("LVA_GEODETIC1 NONE", "G02") - Eigen::Vector3d(0.18, 0.27, 116.95) * 1e-3).norm(), kExact_m);
-  EXPECT_LT((pco("LVA_GEODETIC1  LVAD", "G01") - Eigen::Vector3d(0.72, -0.35, 91.04) * 1e-3).norm(),
-            kExact_m);
-  // No radome written: NONE, ANTEX's spelling.
-  EXPECT_LT((pco("LVA_PATCH", "G01") - Eigen::Vector3d(-0.80, 1.10, 24.60) * 1e-3).norm(), kExact_m);
-}
-
-TEST(Antex, SaysWhatTheFileHasWhenTheAntennaOrFrequencyIsMissing) {
-  std::string const text = slurp(kAntex);
-  std::string e = error_of([&] { (void)io::antex_pco_neu_m(text, "x.atx", "LVA_GEODETIC2 NONE", "G01"); });
-  EXPECT_NE(e.find("is not in this file"), std::string::npos) << e;
-  EXPECT_NE(e.find("LVA_GEODETIC1 NONE"), std::string::npos) << e;
-  EXPECT_EQ(e.find("BLOCK IIF"), std::string::npos) << "satellite antennas are not offered: " << e;
-  e = error_of([&] { (void)io::antex_pco_neu_m(text, "x.atx", "LVA_PATCH NONE", "G02"); });
-  EXPECT_NE(e.find("no frequency G02"), std::string::npos) << e;
-  EXPECT_NE(e.find("G01"), std::string::npos) << e;
-  e = error_of([&] { (void)io::antex_pco_neu_m("not an antex file\n", "x.atx", "LVA_PATCH", "G01"); });
-  EXPECT_NE(e.find("not an ANTEX file"), std::string::npos) << e;
-  std::string broken = text;
-  broken.replace(broken.find("     -0.80"), 10, "      abc ");
-  e = error_of([&] { (void)io::antex_pco_neu_m(broken, "x.atx", "LVA_PATCH", "G01"); });
-  EXPECT_NE(e.find("x.atx:"), std::string::npos) << e;
-  EXPECT_NE(e.find("NORTH / EAST / UP"), std::string::npos) << e;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Antennas and exports on synthetic vans (FRD and FLU marker frames).
-
-struct Van {
-  Survey survey;
-  Result result;
-};
-
-// Two GNSS antennas and an odometer on a synthetic survey of two stations, both faces.
-Van van(MarkerFrame frame) {
-  test::SyntheticOptions opt;
-  opt.seed = 4242;
-  opt.stations = 2;
-  opt.sensors = 3;
-  opt.frame = frame;
-  opt.face_two = true;
-  opt.noise = true;
-  Survey s = test::make_synthetic_survey(opt).survey;
-  s.sensors[0].type = SensorType::gnss;
-  s.sensors[0].offset_imu_m = Eigen::Vector3d(0.0, 0.0, frame == MarkerFrame::FRD ? -0.0621 : 0.0621);
-  s.sensors[0].antenna =
-      Antenna{"LVA_GEODETIC1 NONE", "", "", "G01", Eigen::Vector3d(0.61, -0.42, 88.37) * 1e-3, {}, {}, {}};
-  s.sensors[1].type = SensorType::gnss;
-  s.sensors[1].antenna = Antenna{"", "", "", "", Eigen::Vector3d(-0.8, 1.1, 24.6) * 1e-3, {}, {}, {}};
-  s.sensors[2].type = SensorType::odometer;
-  Result r = solve_survey(s);
-  return {s, std::move(r)};
-}
-
-// The three numbers after each of `keys` in `text`.
-std::vector<double> numbers(std::string const& text) {
-  std::vector<double> out;
-  std::regex const number(R"([-+]?[0-9]+(\.[0-9]+)?)");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), number); it != std::sregex_iterator(); ++it)
-    out.push_back(std::stod(it->str()));
-  return out;
-}
-
-// An individual calibration (a serial number) is another antenna, never taken for the type mean;
-// two differing type means, or an offset beyond a metre, are refused at the ANTEX line (issue 26,
-// items 10 and 16).
-TEST(Antex, TypeMeansOnlyOnceEachAndWithinAMetre) {
-  std::string const text = slurp(kAntex);
-  auto pco = [](std::string const& t) {
-    return io::antex_pco_neu_m(t, "x.atx", "LVA_GEODETIC1 NONE", "G01");
-  };
-  // Without its type mean, the type's individual calibration (serial 12345) is not used.
-  std::string no_mean = text;
-  no_mean.replace(no_mean.find("LVA_GEODETIC1   NONE      "), 26, "LVA_GEODETIC2   NONE      ");
-  std::string e = error_of([&] { (void)pco(no_mean); });
-  EXPECT_NE(e.find("has only individual calibrations here (serial 12345), no type mean for G01"),
-            std::string::npos)
-      << e;
-  // A second, different type mean of the same antenna.
-  std::size_t const from = text.find(
-      "                                                            START OF ANTENNA\nLVA_GEODETIC1   NONE    "
-      "  ");
-  std::size_t const to = text.find("END OF ANTENNA", from) + std::string("END OF ANTENNA\n").size();
-  ASSERT_NE(from, std::string::npos);
-  std::string block = text.substr(from, to - from);
-  block.replace(block.find("      0.61"), 10, "      0.71");
-  std::string twice = text + block;
-  e = error_of([&] { (void)pco(twice); });
-  EXPECT_NE(e.find("a second type mean for G01 that differs from the one at line 19"), std::string::npos)
-      << e;
-  // The same one twice is the same offset.
-  EXPECT_LT((pco(text + text.substr(from, to - from)) - Eigen::Vector3d(0.61, -0.42, 88.37) * 1e-3).norm(),
-            kExact_m);
-  std::string huge = text;
-  huge.replace(huge.find("     88.37"), 10, "    1e+300");
-  e = error_of([&] { (void)pco(huge); });
-  EXPECT_NE(e.find("x.atx:19:"), std::string::npos) << e;
-  EXPECT_NE(e.find("outside ±1000 mm"), std::string::npos) << e;
-}
-
-// Names from an ANTEX file reach a message escaped (issue 26, item 15).
-TEST(Antex, NamesInItsListsAreEscaped) {
-  std::string text = slurp(kAntex);
-  text.replace(text.find("LVA_PATCH       "), 16, "LVA\x1b[2JPATCH    ");
-  std::string const e = error_of([&] { (void)io::antex_pco_neu_m(text, "x.atx", "NOPE NONE", "G01"); });
-  EXPECT_EQ(e.find('\x1b'), std::string::npos) << e;
-  EXPECT_NE(e.find("LVA\\x1B[2JPATCH"), std::string::npos) << e;
-}
-
-TEST(Antennas, PhaseCentreIsArpPlusPcoWithTheAntennasUpAlongTheImusUp) {
-  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
-    Van const v = van(frame);
-    ASSERT_TRUE(v.result.usable()) << v.result.adjustment.summary.message;
-    SensorResult const& g = v.result.sensors[0];
-    ASSERT_TRUE(g.apc_lever_arm_imu_m.has_value());
-    // Written out per convention (M37a): FRD (n, e, −u), FLU (n, −e, u).
-    Eigen::Vector3d const pco = frame == MarkerFrame::FRD ? Eigen::Vector3d(0.61, -0.42, -88.37) * 1e-3
-                                                          : Eigen::Vector3d(0.61, 0.42, 88.37) * 1e-3;
-    EXPECT_LT((*g.apc_lever_arm_imu_m - g.lever_arm_imu_m - pco).norm(), kExact_m) << name(frame);
-    EXPECT_LT((g.lever_arm_imu_m - g.prism_lever_arm_imu_m - v.survey.sensors[0].offset_imu_m).norm(),
-              kExact_m);
-    EXPECT_FALSE(v.result.sensors[2].apc_lever_arm_imu_m.has_value());
-  }
-}
-
-TEST(Antennas, ProjectFileReadsAnAntexEntryRelativeToItself) {
-  Survey const s = io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
-  ASSERT_TRUE(s.sensors[0].antenna.has_value());
-  EXPECT_LT((s.sensors[0].antenna->pco_neu_m - Eigen::Vector3d(0.61, -0.42, 88.37) * 1e-3).norm(), kExact_m);
-  ASSERT_TRUE(s.sensors[1].antenna.has_value());
-  EXPECT_LT((s.sensors[1].antenna->pco_neu_m - Eigen::Vector3d(-0.8, 1.1, 24.6) * 1e-3).norm(), kExact_m);
-  // And the written project stands alone: the offset itself, not the ANTEX path.
-  Survey const again = io::parse_project(io::write_project(s, s.angle_unit), "/elsewhere/written.yaml");
-  EXPECT_LT((again.sensors[0].antenna->pco_neu_m - s.sensors[0].antenna->pco_neu_m).norm(), kExact_m);
-}
-
-TEST(Antennas, BadAntennaEntriesAreRefusedWithTheFix) {
-  std::string const base = slurp(std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
-  auto with = [&](std::string const& from, std::string const& to) {
-    std::string t = base;
-    t.replace(t.find(from), from.size(), to);
-    return error_of([&] {
-      (void)io::parse_project(t, std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
-    });
-  };
-  EXPECT_NE(with("LVA_GEODETIC1 NONE", "LVA_GEODETIC9 NONE").find("is not in this file"), std::string::npos);
-  EXPECT_NE(with("frequency: G01", "frequency: G05").find("no frequency G05"), std::string::npos);
-  EXPECT_NE(with("antennas/leverarm_demo.atx", "antennas/missing.atx").find("missing.atx"),
-            std::string::npos);
-  EXPECT_NE(with("{pco_mm: [-0.8, 1.1, 24.6]}", "{pco_mm: [1, 2]}").find("[north, east, up]"),
-            std::string::npos);
-  EXPECT_NE(with("type: odometer}", "type: odometer, antenna: {pco_mm: [0, 0, 1]}}").find("type: gnss"),
-            std::string::npos);
-  // The antenna's own axes (Eq. M58): a zero direction, a north along the axis, an axis along the
-  // vehicle's x without a north.
-  std::string const pco = "{pco_mm: [-0.8, 1.1, 24.6]}";
-  std::string e = with(pco, "{pco_mm: [-0.8, 1.1, 24.6], axis: [0, 0, 0]}");
-  EXPECT_NE(e.find("antenna axis: a direction needs a length"), std::string::npos) << e;
-  EXPECT_NE(e.find("van_two_stations.yaml:"), std::string::npos) << e;
-  e = with(pco, "{pco_mm: [-0.8, 1.1, 24.6], axis: [0, 1, 0], north: [0, 2, 0.1]}");
-  EXPECT_NE(e.find("north: within 30 degrees of the antenna's axis"), std::string::npos) << e;
-  e = with(pco, "{pco_mm: [-0.8, 1.1, 24.6], axis: [1, 0, 0.1]}");
-  EXPECT_NE(e.find("give `north: [x, y, z]`"), std::string::npos) << e;
-  e = with(pco, "{pco_mm: [-0.8, 1.1, 24.6], north: [0, 0, -1]}");
-  EXPECT_NE(e.find("within 30 degrees of the antenna's up"), std::string::npos) << e;
-  e = with(pco, "{pco_mm: [-0.8, 1.1, 24.6], axis: up}");
-  EXPECT_NE(e.find("expected a direction [x, y, z] in vehicle axes"), std::string::npos) << e;
-}
-
-// A written project keeps the antenna's axes.
-TEST(Antennas, AxisAndNorthRoundTripThroughAWrittenProject) {
-  std::string text = slurp(std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
-  std::string const pco = "{pco_mm: [-0.8, 1.1, 24.6]}";
-  text.replace(text.find(pco), pco.size(), "{pco_mm: [-0.8, 1.1, 24.6], axis: [0, 2, 0], north: [1, 0, 0]}");
-  Survey const s =
-      io::parse_project(text, std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
-  ASSERT_TRUE(s.sensors[1].antenna->axis_vehicle.has_value());
-  EXPECT_LT((*s.sensors[1].antenna->axis_vehicle - Eigen::Vector3d(0, 1, 0)).norm(), kExact_m);
-  Survey const again = io::parse_project(io::write_project(s, s.angle_unit), "/elsewhere/written.yaml");
-  EXPECT_LT((*again.sensors[1].antenna->axis_vehicle - Eigen::Vector3d(0, 1, 0)).norm(), kExact_m);
-  EXPECT_LT((*again.sensors[1].antenna->north_vehicle - Eigen::Vector3d(1, 0, 0)).norm(), kExact_m);
-}
-
-// The FRD ↔ FLU axis change is its own inverse, and the one exports use.
-TEST(Exports, AxisChangesRoundTrip) {
-  Eigen::Matrix3d const flu_R_frd = frd_R(MarkerFrame::FLU);
-  EXPECT_LT((flu_R_frd * flu_R_frd - Eigen::Matrix3d::Identity()).norm(), kExact_m);
-  Eigen::Vector3d const v(0.5, 0.2, -1.5);  // forward, right, up 1.5 m
-  EXPECT_LT((flu_R_frd * v - Eigen::Vector3d(0.5, -0.2, 1.5)).norm(), kExact_m);
-}
-
-// In FLU axes from the IMU frame of a project of convention `frame`.
-Eigen::Vector3d flu(Eigen::Vector3d const& l, MarkerFrame frame) {
-  return frd_R(MarkerFrame::FLU) * frd_R(frame) * l;
-}
-
-TEST(Exports, NovatelWritesThePhaseCentresInImuAxesWithTheirSd) {
-  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
-    Van const v = van(frame);
-    report::Exported const e = report::export_lever_arms(v.result, report::ExportTarget::novatel);
-    // OEM7 syntax: SETINSTRANSLATION type x y z [sx sy sz] [input frame].
-    std::regex const line(R"(SETINSTRANSLATION ANT([12])( -?[0-9]+\.[0-9]{4}){6} IMUBODY)");
-    std::istringstream in(e.text);
-    std::string l;
-    int count = 0;
-    while (std::getline(in, l)) {
-      if (l.rfind("SETINSROTATION RBV ", 0) == 0) continue;  // the mounting (export_mounting_test)
-      std::smatch m;
-      ASSERT_TRUE(std::regex_match(l, m, line)) << l;
-      SensorResult const& s = v.result.sensors[static_cast<std::size_t>(std::stoi(m[1]) - 1)];
-      std::vector<double> const n = numbers(l.substr(l.find("ANT") + 4));
-      ASSERT_EQ(n.size(), 6U);
-      Eigen::Vector3d const sd = (s.cov_apriori_imu * v.result.variance_factor()).diagonal().cwiseSqrt();
-      for (int k = 0; k < 3; ++k) {
-        EXPECT_NEAR(n[static_cast<std::size_t>(k)], (*s.apc_lever_arm_imu_m)[k], kPrinted_m) << l;
-        // The sd rounded up to the printed 0.1 mm, never down to an exact-looking 0.0000.
-        double const printed_sd = n[static_cast<std::size_t>(k) + 3];
-        EXPECT_GE(printed_sd, sd[k] - 1e-10) << l;
-        EXPECT_LT(printed_sd - sd[k], 1e-4) << l;
-        EXPECT_GT(printed_sd, 0.0) << l;
-      }
-      ++count;
-    }
-    EXPECT_EQ(count, 2);
-    ASSERT_EQ(e.warnings.size(), 1U);  // SPAN has no field for the odometer
-    EXPECT_NE(e.warnings[0].find("(odometer) is not written"), std::string::npos) << e.warnings[0];
-  }
-}
-
-TEST(Exports, RosWritesTheReferencePointsInRep103Axes) {
-  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
-    Van const v = van(frame);
-    std::string const tf = report::export_lever_arms(v.result, report::ExportTarget::ros_tf).text;
-    std::regex const line(
-        R"(ros2 run tf2_ros static_transform_publisher --x (\S+) --y (\S+) --z (\S+) --roll 0 --pitch 0 --yaw 0 --frame-id imu_link --child-frame-id ([A-Za-z0-9_]+))");
-    std::istringstream in(tf);
-    std::string l;
-    std::size_t k = 0;
-    for (; std::getline(in, l); ++k) {
-      std::smatch m;
-      ASSERT_TRUE(std::regex_match(l, m, line)) << l;
-      ASSERT_LT(k, v.result.sensors.size());
-      Eigen::Vector3d const want = flu(v.result.sensors[k].lever_arm_imu_m, frame);
-      for (int a = 0; a < 3; ++a)
-        EXPECT_NEAR(std::stod(m[static_cast<std::size_t>(a) + 1]), want[a], kPrinted_m) << l;
-      EXPECT_EQ(m[4].str(), v.result.sensors[k].name + "_link");
-    }
-    EXPECT_EQ(k, v.result.sensors.size());
-    std::string const urdf = report::export_lever_arms(v.result, report::ExportTarget::ros_urdf).text;
-    std::regex const origin(R"x(<origin xyz="(\S+) (\S+) (\S+)" rpy="0 0 0"/>)x");
-    k = 0;
-    for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), origin); it != std::sregex_iterator();
-         ++it, ++k) {
-      Eigen::Vector3d const want = flu(v.result.sensors[k].lever_arm_imu_m, frame);
-      for (int a = 0; a < 3; ++a)
-        EXPECT_NEAR(std::stod((*it)[static_cast<std::size_t>(a) + 1]), want[a], kPrinted_m);
-    }
-    EXPECT_EQ(k, v.result.sensors.size());
-    EXPECT_EQ(urdf.find("<parent link=\"imu_link\"/>") != std::string::npos, true);
-  }
-}
-
-TEST(Exports, UbloxWritesWholeCentimetresOfTheFirstAntennaAndTheOdometerInFlu) {
-  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
-    Van const v = van(frame);
-    report::Exported const e = report::export_lever_arms(v.result, report::ExportTarget::ublox);
-    std::regex const line(R"((CFG-SFIMU-IMU2ANT_LA|CFG-SFODO-IMU2VRP_LA)_([XYZ]) (-?[0-9]+))");
-    std::istringstream in(e.text);
-    std::string l;
-    int count = 0;
-    while (std::getline(in, l)) {
-      if (l.find("_LA_") == std::string::npos) continue;  // the mounting keys (export_mounting_test)
-      std::smatch m;
-      ASSERT_TRUE(std::regex_match(l, m, line)) << l;
-      bool const antenna = m[1] == "CFG-SFIMU-IMU2ANT_LA";
-      SensorResult const& s = v.result.sensors[antenna ? 0 : 2];
-      // The installation frame: the vehicle's (here the marker frame's) axes, forward-left-up.
-      Eigen::Vector3d const want = flu(
-          v.result.imu_R_vehicle.transpose() * (antenna ? *s.apc_lever_arm_imu_m : s.lever_arm_imu_m), frame);
-      int const axis = m[2].str()[0] - 'X';
-      EXPECT_EQ(std::stoi(m[3]), static_cast<int>(std::lround(want[axis] * 100.0))) << l;
-      ++count;
-    }
-    EXPECT_EQ(count, 6);
-    // Millimetre-level sds against centimetre rounding: warned; and GNSS2 is not written.
-    bool rounding = false, second = false;
-    for (auto const& w : e.warnings) {
-      rounding = rounding || w.find("whole centimetres") != std::string::npos;
-      second = second || w.find(v.result.sensors[1].name + " (gnss) is not written") != std::string::npos;
-    }
-    EXPECT_TRUE(rounding);
-    EXPECT_TRUE(second);
-  }
-}
-
-// VectorNav: every line's checksum recomputed (the numbers in every mounting:
-// export_mounting_test); an IMU-axes target takes the IMU's axes as they are, in an FLU project
-// too (no axis change).
-TEST(Exports, VectornavChecksumsAndImuAxesInAnFluProject) {
-  Van const v = van(MarkerFrame::FLU);
-  auto const& s = v.result.sensors;
-  std::string const vn = report::export_lever_arms(v.result, report::ExportTarget::vectornav).text;
-  std::istringstream in(vn);
-  std::string l;
-  int lines = 0;
-  while (std::getline(in, l)) {
-    ASSERT_EQ(l.front(), '$');
-    auto const star = l.find('*');
-    unsigned sum = 0;
-    for (char c : l.substr(1, star - 1)) sum ^= static_cast<unsigned char>(c);
-    EXPECT_EQ(std::stoul(l.substr(star + 1), nullptr, 16), sum) << l;
-    if (l.rfind("$VNWRG,57,", 0) == 0 || l.rfind("$VNWRG,93,", 0) == 0) {
-      std::vector<double> const x = numbers(l.substr(10, star - 10));
-      Eigen::Vector3d const want =
-          l[7] == '5' ? *s[0].apc_lever_arm_imu_m
-                      : Eigen::Vector3d(*s[1].apc_lever_arm_imu_m - *s[0].apc_lever_arm_imu_m);
-      for (int a = 0; a < 3; ++a) EXPECT_NEAR(x[static_cast<std::size_t>(a)], want[a], 2 * kPrinted_m) << l;
-    }
-    ++lines;
-  }
-  EXPECT_EQ(lines, 5);  // 26, 57, 93, WNV, RST
-}
-
-// A TF tree holds each frame once: two sensors whose names make one frame id, or a sensor named
-// as the parent, are refused with both names (issue 26, item 11).
-TEST(Exports, RosRefusesTwoSensorsInOneFrame) {
-  Van v = van(MarkerFrame::FRD);
-  v.survey.sensors[0].name = "GNSS 1";
-  v.survey.sensors[1].name = "GNSS_1";
-  Result const r = solve_survey(v.survey);
-  for (report::ExportTarget t : {report::ExportTarget::ros_tf, report::ExportTarget::ros_urdf}) {
-    std::string const e = error_of([&] { (void)report::export_lever_arms(r, t); });
-    EXPECT_NE(e.find("sensors 'GNSS 1' and 'GNSS_1' both become the frame GNSS_1_link"), std::string::npos)
-        << e;
-  }
-  v.survey.sensors[1].name = "imu";
-  std::string const e = error_of(
-      [&] { (void)report::export_lever_arms(solve_survey(v.survey), report::ExportTarget::ros_tf); });
-  EXPECT_NE(e.find("sensor 'imu' would be the frame imu_link"), std::string::npos) << e;
-}
-
-TEST(Exports, CsvAndJsonCarryTheResultExactly) {
-  Van const v = van(MarkerFrame::FRD);
-  std::string const csv = report::export_lever_arms(v.result, report::ExportTarget::csv).text;
-  std::istringstream in(csv);
-  std::string header, row;
-  std::getline(in, header);
-  EXPECT_EQ(header.substr(0, 20), "name,type,x_m,y_m,z_");
-  for (SensorResult const& s : v.result.sensors) {
-    ASSERT_TRUE(std::getline(in, row));
-    std::vector<std::string> cells;
-    std::stringstream cs(row);
-    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
-    EXPECT_EQ(cells[0], s.name);
-    EXPECT_EQ(cells[1], name(s.type));
-    for (int a = 0; a < 3; ++a)
-      EXPECT_EQ(std::stod(cells[static_cast<std::size_t>(2 + a)]), s.lever_arm_imu_m[a]);
-  }
-  std::string const json = report::export_lever_arms(v.result, report::ExportTarget::json).text;
-  EXPECT_NE(json.find("\"format\": \"leverarm-export/1\""), std::string::npos);
-  EXPECT_NE(json.find("\"lever_arm_apc\": null"), std::string::npos);  // the odometer
-}
-
-TEST(Exports, ATargetForAntennasNeedsAGnssSensor) {
-  test::SyntheticOptions opt;
-  opt.seed = 5;
-  Result const r = solve_survey(test::make_synthetic_survey(opt).survey);
-  ASSERT_TRUE(r.usable());
-  std::string const e = error_of([&] { (void)report::export_lever_arms(r, report::ExportTarget::novatel); });
-  EXPECT_NE(e.find("no `type: gnss` sensor"), std::string::npos) << e;
-  // Without an antenna a phase-centre target warns that it wrote the reference point.
-  Survey s = test::make_synthetic_survey(opt).survey;
-  s.sensors[0].type = SensorType::gnss;
-  report::Exported const x = report::export_lever_arms(solve_survey(s), report::ExportTarget::novatel);
-  ASSERT_EQ(x.warnings.size(), 1U);
-  EXPECT_NE(x.warnings[0].find("has no `antenna`"), std::string::npos) << x.warnings[0];
-}
-
-// ---------------------------------------------------------------------------------------------
-// GSI
 
 TEST(Gsi, DecodesTheSpecificationsExamples) {
   // FORMATS.md §1.1: GSI-16, M01 in face I then face II (gon, 0.1 mm); GSI-8 in DMS and mm.
@@ -518,7 +106,7 @@ TEST(Gsi, ReportsTheCorrectionsTheInstrumentApplied) {
   EXPECT_NE(all.find("Leica - 34.4 mm"), std::string::npos) << all;
 }
 
-// Real instruments' shapes (issue 26, items 21-23): set-ups in WI41 code 21 blocks (MS60), blocks
+// Real instruments' shapes: set-ups in WI41 code 21 blocks (MS60), blocks
 // ended by CR alone, a pointing whose WI31 is 0 (no distance measured).
 TEST(Gsi, SetupBlocksOfCode21LoneCarriageReturnsAndZeroDistances) {
   std::string const text =
@@ -545,8 +133,8 @@ TEST(Gsi, SetupBlocksOfCode21LoneCarriageReturnsAndZeroDistances) {
   EXPECT_NE(all.find("code blocks (WI41) with code 7 were left out"), std::string::npos) << all;
 }
 
-// What an importer reads is held to the project's ranges at the raw file's own line (issue 26,
-// item 12): a GSI distance of 1e13 m, a CSV distance of −5, a JobXML ppm of −1e6.
+// What an importer reads is held to the project's ranges at the raw file's own line:
+// a GSI distance of 1e13 m, a CSV distance of −5, a JobXML ppm of −1e6.
 TEST(Gsi, ImportedValuesAreRangeCheckedAtTheRawLine) {
   io::RawImport const far = io::import_gsi(
       "*110001+00000000000000M1 21.322+0000000010000000 31...0+1000000000000000\n", "far.gsi", "TS");
@@ -569,8 +157,7 @@ TEST(Gsi, ImportedValuesAreRangeCheckedAtTheRawLine) {
 }
 
 // A station block repeated unchanged is the same set-up; one with a new orientation (WI25) is a
-// set-up of its own; a station coming twice from the raw files is blamed on them, not on a BASE
-// (issue 26, item 24).
+// set-up of its own; a station coming twice from the raw files is blamed on them, not on a BASE.
 TEST(Gsi, RepeatedStationBlocks) {
   std::string const m1 =
       "*110002+00000000000000M1 21.322+0000000010000000 22.322+0000000010000000 31...8+0000000000500000\n";
@@ -596,8 +183,7 @@ TEST(Gsi, RepeatedStationBlocks) {
   EXPECT_EQ(e.find("BASE"), std::string::npos) << e;
 }
 
-// A digital level's file and a file of coordinates only are refused, saying what they are (issue
-// 26, item 25).
+// A digital level's file and a file of coordinates only are refused, saying what they are.
 TEST(Gsi, LevellingAndCoordinateFilesAreRefusedForWhatTheyAre) {
   std::string e = error_of([] {
     (void)io::import_gsi("*110001+00000000000000A1 32...8+0000000002512345 331.08+0000000001234567\n",
@@ -615,8 +201,7 @@ TEST(Gsi, LevellingAndCoordinateFilesAreRefusedForWhatTheyAre) {
       << e;
 }
 
-// One note per reflector height, not per pointing; WI88 inside a measurement block is noted (issue
-// 26, item 26).
+// One note per reflector height, not per pointing; WI88 inside a measurement block is noted.
 TEST(Gsi, NotesAreAggregated) {
   std::string text;
   for (int k = 0; k < 300; ++k)
@@ -760,13 +345,6 @@ TEST(Gsi, MergingAddsUnknownPointsAsTargetsAndRefusesATakenStationName) {
   EXPECT_NE(e.find("station 'A' is already in BASE"), std::string::npos) << e;
 }
 
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// CSV
-
-namespace {
-
 TEST(Csv, ReadsNamedColumnsInAnyOrderWithTheirUnits) {
   std::string const text =
       "# a comment\n"
@@ -801,7 +379,7 @@ TEST(Csv, BadHeadersAndCellsNameTheLineAndTheFix) {
   e = error_of([] { (void)io::import_csv("target,distance_m\nM1,1.2.3\n", "c.csv", "S"); });
   EXPECT_NE(e.find("c.csv:2:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("not a number"), std::string::npos) << e;
-  // One quantity in two columns: refused, not the last kept (issue 26, item 9).
+  // One quantity in two columns: refused, not the last kept.
   e = error_of([] { (void)io::import_csv("target,distance_m,distance_m\nM1,1,2\n", "c.csv", "S"); });
   EXPECT_NE(e.find("c.csv:1:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("column 'distance_m' gives what column 2 already gives"), std::string::npos) << e;
@@ -846,13 +424,6 @@ TEST(Csv, ASurveyWrittenAsCsvImportsExactlyAndSolvesTheSame) {
   ASSERT_TRUE(ra.usable() && rb.usable());
   EXPECT_LT((ra.sensors[0].lever_arm_imu_m - rb.sensors[0].lever_arm_imu_m).norm(), kSameSolution_m);
 }
-
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// LandXML and JobXML
-
-namespace {
 
 TEST(LandXml, DecodesTheSpecificationsExampleInGrads) {
   // FORMATS.md §1.3's own example: M01 in face I and II.
@@ -930,7 +501,7 @@ TEST(LandXml, BadFilesNameTheLine) {
   EXPECT_NE(e.find("horizAngle: 'x1' is not a number"), std::string::npos) << e;
 }
 
-// LandXML from TOPS names the point only in TargetPoint desc (issue 26, item 27).
+// LandXML from TOPS names the point only in TargetPoint desc.
 TEST(LandXml, TargetPointDescNamesThePointWithANote) {
   std::string t = slurp(std::string(LEVERARM_SOURCE_DIR) + "/tests/data/raw/spec_landxml.xml");
   t.replace(t.find("<TargetPoint name=\"M01\"/>"), 25, "<TargetPoint desc=\"M01\"/>");
@@ -941,7 +512,7 @@ TEST(LandXml, TargetPointDescNamesThePointWithANote) {
   EXPECT_NE(all.find("1 observation names its point only in TargetPoint desc"), std::string::npos) << all;
 }
 
-// A number is whole or refused: never read by its valid prefix (issue 26, item 8).
+// A number is whole or refused: never read by its valid prefix.
 TEST(RawXml, ANumberIsReadWholeOrRefused) {
   std::string const landxml = slurp(std::string(LEVERARM_SOURCE_DIR) + "/tests/data/raw/spec_landxml.xml");
   std::string const jobxml = slurp(std::string(LEVERARM_SOURCE_DIR) + "/tests/data/raw/spec_jobxml.jxl");
@@ -1016,7 +587,7 @@ TEST(JobXml, BadRecordsNameTheLine) {
 }
 
 // A JobXML file with no target or atmosphere record does not claim a 0 mm constant and 0 ppm: it
-// says they are unknown (issue 26, item 26).
+// says they are unknown.
 TEST(JobXml, WhatTheFileDoesNotRecordIsUnknownNotZero) {
   io::RawImport const r = io::import_jobxml(
       "<JOBFile><FieldBook>\n<StationRecord ID=\"s\"><StationName>A</StationName></StationRecord>\n"
@@ -1105,115 +676,6 @@ TEST(Xml, SurveysWrittenAsLandXmlAndJobXmlImportAndSolveTheSame) {
     EXPECT_LT((ra.sensors[0].lever_arm_imu_m - rb.sensors[0].lever_arm_imu_m).norm(), kSameSolution_m)
         << (landxml ? "LandXML" : "JobXML");
   }
-}
-
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// gama-xml
-
-namespace {
-
-TEST(GamaXml, WritesEveryActiveObservationInGamaUnitsAndRefusesATilt) {
-  test::SyntheticOptions opt;
-  opt.seed = 80;
-  opt.stations = 2;
-  opt.face_two = true;
-  opt.noise = true;
-  opt.marker_sigma_m = 0.3e-3;
-  Result const r = solve_survey(test::make_synthetic_survey(opt).survey);
-  ASSERT_TRUE(r.usable());
-  std::string const xml = report::export_lever_arms(r, report::ExportTarget::gama_xml).text;
-  tinyxml2::XMLDocument doc;
-  ASSERT_EQ(doc.Parse(xml.c_str()), tinyxml2::XML_SUCCESS) << xml.substr(0, 400);
-  tinyxml2::XMLElement const* net = doc.RootElement()->FirstChildElement("network");
-  ASSERT_NE(net, nullptr);
-  EXPECT_STREQ(net->Attribute("axes-xy"), "ne");
-  EXPECT_STREQ(net->Attribute("angles"), "left-handed");
-  tinyxml2::XMLElement const* po = net->FirstChildElement("points-observations");
-  std::size_t directions = 0, zeniths = 0, distances = 0, clusters = 0;
-  for (auto const* obs = po->FirstChildElement("obs"); obs;
-       obs = obs->NextSiblingElement("obs"), ++clusters) {
-    for (auto const* o = obs->FirstChildElement(); o; o = o->NextSiblingElement()) {
-      std::string const kind = o->Name();
-      double const val = o->DoubleAttribute("val"), stdev = o->DoubleAttribute("stdev");
-      if (kind == "direction") {
-        ++directions;
-        EXPECT_GE(val, 0.0);
-        EXPECT_LT(val, 400.0);
-        EXPECT_GT(stdev, 3.0864);  // ≥ 1″ = 3.0864 cc, plus the centring term
-      } else if (kind == "z-angle") {
-        ++zeniths;
-        EXPECT_LT(val, 200.0) << "face two is reduced to face one";
-      } else if (kind == "s-distance") {
-        ++distances;
-        EXPECT_GE(stdev, 1.0);  // mm
-      }
-    }
-  }
-  std::size_t want_directions = 0, want_zeniths = 0, want_distances = 0;
-  for (auto const& o : r.network.observations()) {
-    want_directions += o.kind == model::ObservationKind::direction;
-    want_zeniths += o.kind == model::ObservationKind::zenith;
-    want_distances += o.kind == model::ObservationKind::distance;
-  }
-  EXPECT_EQ(clusters, r.network.stations().size());
-  EXPECT_EQ(directions, want_directions);
-  EXPECT_EQ(zeniths, want_zeniths);
-  EXPECT_EQ(distances, want_distances);
-  // Uncertain markers: observed coordinates with variances in mm² (0.3 mm → 0.09).
-  tinyxml2::XMLElement const* coordinates = po->FirstChildElement("coordinates");
-  ASSERT_NE(coordinates, nullptr);
-  EXPECT_NE(std::string(coordinates->FirstChildElement("cov-mat")->GetText()).find("0.09 0.09 0.09"),
-            std::string::npos);
-
-  opt.tilt = Tilt::Mode::free;
-  opt.marker_sigma_m = 0.0;
-  Result const tilted = solve_survey(test::make_synthetic_survey(opt).survey);
-  std::string const e =
-      error_of([&] { (void)report::export_lever_arms(tilted, report::ExportTarget::gama_xml); });
-  EXPECT_NE(e.find("levelled surveys"), std::string::npos) << e;
-}
-
-}  // namespace
-
-namespace {
-
-// Vehicle-frame targets with imu.vehicle_rpy: the lever arm in the vehicle's axes, and back.
-TEST(Exports, VehicleFrameRoundTripsAndAHalfTurnIsWrittenOutByHand) {
-  Van v = van(MarkerFrame::FRD);
-  Eigen::Vector3d const arp = v.result.sensors[0].lever_arm_imu_m;
-  // A vehicle turned half round about the IMU's z: its x is the IMU's −x, its y the IMU's −y.
-  v.survey.imu.vehicle_rpy_rad = Eigen::Vector3d(0.0, 0.0, kPi);
-  Result r = solve_survey(v.survey);
-  auto sial = [](Result const& result) {
-    std::string const t = report::export_lever_arms(result, report::ExportTarget::septentrio).text;
-    std::size_t const at = t.find("sial, ");
-    return numbers(t.substr(at + 6, t.find('\n', at) - at - 6));
-  };
-  std::vector<double> n = sial(r);
-  ASSERT_EQ(n.size(), 3U);
-  EXPECT_NEAR(n[0], -arp.x(), kPrinted_m);
-  EXPECT_NEAR(n[1], -arp.y(), kPrinted_m);
-  EXPECT_NEAR(n[2], arp.z(), kPrinted_m);
-  // Any attitude: vehicle → IMU with imu_R_vehicle gives the IMU-frame lever arm back.
-  for (MarkerFrame frame : {MarkerFrame::FRD, MarkerFrame::FLU}) {
-    Van w = van(frame);
-    w.survey.imu.vehicle_rpy_rad = Eigen::Vector3d(0.1, -0.2, 1.3);
-    r = solve_survey(w.survey);
-    n = sial(r);
-    ASSERT_EQ(n.size(), 3U);
-    Eigen::Vector3d const back =
-        rotation_from_rpy(*w.survey.imu.vehicle_rpy_rad) * (frd_R(frame) * Eigen::Vector3d(n[0], n[1], n[2]));
-    EXPECT_LT((back - r.sensors[0].lever_arm_imu_m).norm(), 2.0 * kPrinted_m) << name(frame);
-    // The vehicle attitude does not change a target in IMU axes.
-    std::vector<double> const nov = numbers(report::export_lever_arms(r, report::ExportTarget::novatel).text);
-    EXPECT_NEAR(nov[1], (*r.sensors[0].apc_lever_arm_imu_m).x(), kPrinted_m);  // nov[0]: ANT1's 1
-  }
-  // And the project file keeps it.
-  Survey const again = io::parse_project(io::write_project(v.survey, AngleUnit::deg), "v.yaml");
-  ASSERT_TRUE(again.imu.vehicle_rpy_rad.has_value());
-  EXPECT_NEAR((*again.imu.vehicle_rpy_rad).z(), kPi, 1e-12);
 }
 
 }  // namespace

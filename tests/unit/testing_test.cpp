@@ -1,11 +1,13 @@
+// The statistical tests (stats/testing.hpp): the quantiles against printed tables, and the
+// observation tests' w, redundancy and MDB against a full-matrix computation.
+#include "leverarm/stats/testing.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
 
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve_survey.hpp"
-#include "leverarm/stats/quality.hpp"
-#include "leverarm/stats/testing.hpp"
 #include "support/numdiff.hpp"
 #include "support/synthetic_survey.hpp"
 
@@ -44,17 +46,6 @@ TEST(Quantiles, TauTendsToNormalAndConfidenceScales) {
   EXPECT_NEAR(known.scale * known.scale, 7.815, 1e-3);
   stats::ConfidenceRegion const est = stats::confidence_region(Eigen::Matrix3d::Identity(), 0.95, 50);
   EXPECT_NEAR(est.scale * est.scale / 3.0, 2.790, 1e-3);
-}
-
-TEST(ConfidenceRegion, AxesOfADiagonalCovariance) {
-  Eigen::Matrix3d cov = Eigen::Vector3d(4e-6, 1e-6, 9e-6).asDiagonal();
-  stats::ConfidenceRegion const r = stats::confidence_region(cov, 0.95, std::nullopt);
-  EXPECT_NEAR(r.semi_axes_m[0], r.scale * 3e-3, 1e-12);
-  EXPECT_NEAR(r.semi_axes_m[2], r.scale * 1e-3, 1e-12);
-  EXPECT_NEAR(std::abs(r.axes.col(0).z()), 1.0, 1e-12);
-  EXPECT_NEAR(r.plan.semi_major_m, 2e-3, 1e-12);
-  EXPECT_NEAR(r.plan.angle_rad, 0.0, 1e-12);
-  EXPECT_NEAR(r.side.angle_rad, kPi / 2, 1e-12);
 }
 
 // Redundancy numbers and w by a second computation: the full Qvv = Qll − A·(AᵀPA)⁻¹·Aᵀ with A from
@@ -128,13 +119,6 @@ TEST(ObservationTests, ExcludedObservationKeepsItsW) {
   EXPECT_NEAR(s.snooping.front().w, *r.tests[obs].w, 1e-9);
   EXPECT_EQ(s.tests[obs].control, stats::Control::excluded);
   EXPECT_NEAR(*s.tests[obs].w, *r.tests[obs].w, 1e-3 * std::abs(*r.tests[obs].w));
-}
-
-TEST(Robust, FactorsAreTheDocumentedFunctions) {
-  EXPECT_EQ(estimate::robust_factor(estimate::Loss::huber, 1.0, 1.5), 1.0);
-  EXPECT_DOUBLE_EQ(estimate::robust_factor(estimate::Loss::huber, -3.0, 1.5), 0.5);
-  EXPECT_EQ(estimate::robust_factor(estimate::Loss::danish, 2.0, 2.0), 1.0);
-  EXPECT_DOUBLE_EQ(estimate::robust_factor(estimate::Loss::danish, 4.0, 2.0), std::exp(-3.0));
 }
 
 }  // namespace

@@ -1,12 +1,20 @@
+// The project reader (io::read_project, io::parse_project): every key in SI units, and what it
+// refuses, at the key's file:line with the accepted range or the fix: numbers out of range, unsafe
+// names, duplicates, text that is not UTF-8, the angle-unit keys.
+#include "leverarm/io/read_project.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 
-#include "leverarm/io/read_project.hpp"
 #include "leverarm/solve_survey.hpp"
+#include "support/base_project.hpp"
 
 namespace leverarm {
 namespace {
+
+using test::kBase;
 
 std::string const kMinimal = R"(format: leverarm/1
 angle_unit: gon
@@ -66,7 +74,7 @@ TEST(Reader, ReadsEveryKeyInSiUnits) {
   EXPECT_EQ(st.pointings[2].where.line, 18);
 }
 
-// A title is one line of printable text, at most 200 characters (issue 26, items 15 and 16).
+// A title is one line of printable text, at most 200 characters.
 TEST(Reader, TitleIsOneShortLineOfText) {
   std::string const long_title = "title: " + std::string(201, 'x') + "\n";
   InputError e = parse_error(long_title + kMinimal);
@@ -182,12 +190,6 @@ TEST(Reader, DidYouMeanIgnoresFarWords) {
   EXPECT_EQ(io::did_you_mean("zzzzzz", {"markers", "targets"}), "");
 }
 
-}  // namespace
-}  // namespace leverarm
-
-namespace leverarm {
-namespace {
-
 // Regression (2026-12-14): a mapping row without one of its values crashed the reader with
 // yaml-cpp's "invalid node" (a missing key cannot be rebound into a Node).
 TEST(Reader, MappingRowMayLeaveValuesOut) {
@@ -198,12 +200,6 @@ TEST(Reader, MappingRowMayLeaveValuesOut) {
   EXPECT_TRUE(p.distance_m && p.direction_rad);
   EXPECT_FALSE(p.zenith_rad.has_value());
 }
-
-}  // namespace
-}  // namespace leverarm
-
-namespace leverarm {
-namespace {
 
 TEST(Model, PlanningRowIsRefusedBySolveWithAPointer) {
   std::string text = kMinimal;
@@ -218,12 +214,6 @@ TEST(Model, PlanningRowIsRefusedBySolveWithAPointer) {
     EXPECT_NE(e.message().find("leverarm plan"), std::string::npos) << e.what();
   }
 }
-
-}  // namespace
-}  // namespace leverarm
-
-namespace leverarm {
-namespace {
 
 TEST(Reader, SensorTypeHdistDhAndOneDocument) {
   std::string text = kMinimal + "sensors:\n  GNSS: {point: R, type: gnss}\n  CAM: {point: Q}\n";
@@ -249,6 +239,143 @@ TEST(Reader, SensorTypeHdistDhAndOneDocument) {
   InputError const second = parse_error(text + "---\nformat: leverarm/1\n");
   EXPECT_EQ(second.where().line, std::count(text.begin(), text.end(), '\n') + 1);  // the `---` line
   EXPECT_NE(second.message().find("a second YAML document"), std::string::npos) << second.what();
+}
+
+struct Refusal {
+  int line = 0;
+  std::string message;
+};
+
+// Replaces `from` by `to` in kBase and returns where and why the reader refused it.
+Refusal refusal(std::string const& from, std::string const& to) {
+  std::string text = kBase;
+  auto const at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  try {
+    (void)io::parse_project(text, "edge.yaml");
+  } catch (InputError const& e) {
+    EXPECT_EQ(e.where().file.str(), "edge.yaml");
+    return {e.where().line, e.message()};
+  }
+  ADD_FAILURE() << "accepted: " << to;
+  return {};
+}
+
+TEST(Hardening, TheBaseFileIsAccepted) { EXPECT_NO_THROW((void)io::parse_project(kBase, "edge.yaml")); }
+
+TEST(Hardening, EveryNumberIsRangeCheckedWhereItIs) {
+  struct Case {
+    std::string from, to;
+    int line;
+    std::string words;
+  };
+  std::vector<Case> const cases = {
+      {"alpha: 0.001", "alpha: 1e-17", 20,
+       "options alpha: 1e-17 is outside the accepted range: from 1e-09 to 0.5"},
+      {"alpha: 0.001", "alpha: 1e-300", 20, "options alpha: 1e-300 is outside"},
+      {"power: 0.8", "power: 0.0005", 20, "options power 0.0005 must exceed alpha 0.001"},
+      {"distance_mm: 1,", "distance_mm: 1e-300,", 3,
+       "instrument.distance_mm: 1e-300 is outside the accepted range: 0, or from 0.001 to 1000 mm"},
+      {"direction_arcsec: 1,", "direction_arcsec: 1e300,", 3,
+       "instrument.direction_arcsec: 1e300 is outside"},
+      {"sigma_mm: 0.5", "sigma_mm: 1e300", 6, "marker B sigma_mm: 1e300 is outside"},
+      {"sigma: 0.01", "sigma: 1e-300", 18, "tilt sigma: 1e-300 is outside"},
+      {"roll: 0.1", "roll: 120", 18, "tilt roll: 120 is outside the accepted range: from -90 to 90 deg"},
+      {"rpy: [0, 0, 180]", "rpy: [0, 0, 1e20]", 19,
+       "imu rpy: 1e20 is outside the accepted range: from -720 to 720 deg"},
+      // A denormal is a number, and too small for a standard deviation.
+      {"prism_constant_mm: -17.5}", "prism_constant_mm: -17.5, sigma_distance_mm: 1e-310}", 16,
+       "sigma_distance_mm: 1e-310 is outside the accepted range: from 0.001 to 1000 mm"},
+      {"prism_constant_mm: -17.5}", "prism_constant_mm: -17.5, sigma_distance_mm: 1e400}", 16,
+       "sigma_distance_mm: 1e400 is too large to be a number here"},
+      {"prism_constant_mm: -17.5", "prism_constant_mm: -7000", 16, "prism_constant_mm: -7000 is outside"},
+      // A constant that makes the distance negative.
+      {"distance: 10.2,", "distance: 0.01,", 16,
+       "prism constant -17.5 mm makes the distance 0.01 m negative"},
+      {"distance: 10.2, ", "", 16, "`prism_constant_mm` is given but the row has no `distance`"},
+      {"prism_constant_mm: -17.5}", "sigma_zenith_arcsec: 2}", -1, ""},  // accepted: the row has a zenith
+  };
+  for (Case const& c : cases) {
+    if (c.line < 0) {
+      std::string text = kBase;
+      text.replace(text.find(c.from), c.from.size(), c.to);
+      EXPECT_NO_THROW((void)io::parse_project(text, "edge.yaml")) << c.to;
+      continue;
+    }
+    Refusal const r = refusal(c.from, c.to);
+    EXPECT_EQ(r.line, c.line) << c.to << ": " << r.message;
+    EXPECT_NE(r.message.find(c.words), std::string::npos) << c.to << ": " << r.message;
+  }
+}
+
+TEST(Hardening, NamesAreCheckedAndEchoedSafely) {
+  Refusal const line_break = refusal("  R: ~", "  \"R\\nFAKE: all tests passed\": ~");
+  EXPECT_EQ(line_break.line, 9);
+  EXPECT_NE(line_break.message.find("target name 'R\\nFAKE: all tests passed' holds a control character"),
+            std::string::npos)
+      << line_break.message;
+  EXPECT_EQ(line_break.message.find('\n'), std::string::npos);
+  std::string const huge(100000, 'Q');
+  Refusal const long_name = refusal("[C, 11.0", "[" + huge + ", 11.0");
+  EXPECT_EQ(long_name.line, 17);
+  EXPECT_NE(long_name.message.find("is 100000 characters long; names have at most 100"), std::string::npos);
+  EXPECT_LT(long_name.message.size(), 300u) << "the name is cut in the message";
+}
+
+TEST(Hardening, DuplicatesAreNamedWithTheRightWords) {
+  EXPECT_NE(refusal("  R: ~", "  R: ~\n  R: ~").message.find("target 'R' is defined twice (first at line 9)"),
+            std::string::npos);
+  EXPECT_NE(refusal("  R: ~", "  R: ~\n  A: ~").message.find("'A' is both a marker and a target"),
+            std::string::npos);
+  std::string const sensors = "sensors:\n  GNSS: {point: R}\n  GNSS: {point: A}\n";
+  Refusal const twice = refusal("options:", sensors + "options:");
+  EXPECT_EQ(twice.line, 22);
+  EXPECT_NE(twice.message.find("sensor 'GNSS' is defined twice (first at line 21)"), std::string::npos)
+      << twice.message;
+  EXPECT_NE(refusal("options:", "---\noptions:").message.find("a second YAML document"), std::string::npos);
+}
+
+TEST(Hardening, TextAndSyntaxMessagesSayWhatIsInTheFile) {
+  Refusal const tab = refusal("  C: [0, 1, 0]", "\tC: [0, 1, 0]");
+  EXPECT_EQ(tab.line, 7);
+  EXPECT_NE(tab.message.find("a tab indents this line"), std::string::npos) << tab.message;
+  Refusal const latin1 = refusal("  C: [0, 1, 0]", "  C\xB0: [0, 1, 0]");
+  EXPECT_EQ(latin1.line, 7);
+  EXPECT_NE(latin1.message.find("byte 0xB0 is not UTF-8 text"), std::string::npos) << latin1.message;
+  Refusal const gradian = refusal("angle_unit: deg", "angle_unit: gradiens");
+  EXPECT_NE(gradian.message.find("not deg, gon (grad) or rad"), std::string::npos) << gradian.message;
+  Refusal const empty = refusal("angle_unit: deg", "angle_unit:");
+  EXPECT_EQ(empty.line, 2);
+  EXPECT_NE(empty.message.find("got nothing"), std::string::npos) << empty.message;
+}
+
+TEST(Hardening, PerStationInstrumentNeedsNoTopLevelOne) {
+  std::string const top = "instrument: {distance_mm: 1, direction_arcsec: 1, zenith_arcsec: 1}\n";
+  std::string text = kBase;
+  text.erase(text.find(top), top.size());
+  text.insert(text.find("    approx:"), "    " + top);
+  Survey const s = io::parse_project(text, "edge.yaml");
+  EXPECT_FALSE(s.instrument.distance_m.has_value());
+  EXPECT_TRUE(s.stations[0].accuracy.distance_m.has_value());
+  EXPECT_TRUE(solve_survey(s).usable());
+}
+
+// Two unit traps: `grad` is gon, and instruments graduated in gon give mgon.
+TEST(Hardening, GradIsGonAndMilligonKeysAreArcsecondsTimes324) {
+  std::string text = kBase;
+  text.replace(text.find("angle_unit: deg"), 15, "angle_unit: grad");
+  EXPECT_EQ(io::parse_project(text, "g.yaml").angle_unit, AngleUnit::gon);
+  text = kBase;
+  text.replace(text.find("direction_arcsec: 1, zenith_arcsec: 1"), 37, "direction_mgon: 0.3, zenith_mgon: 1");
+  Survey const s = io::parse_project(text, "m.yaml");
+  // 1 mgon = 2π/400 000 rad, worked out without the 3.24 factor.
+  EXPECT_NEAR(*s.instrument.direction_rad, 0.3 * 2.0 * kPi / 400000.0, 1e-18);
+  EXPECT_NEAR(*s.instrument.zenith_rad, 2.0 * kPi / 400000.0, 1e-18);
+  Refusal const both = refusal("direction_arcsec: 1,", "direction_arcsec: 1, direction_mgon: 0.3,");
+  EXPECT_NE(both.message.find("not both"), std::string::npos) << both.message;
+  Refusal const range = refusal("direction_arcsec: 1,", "direction_mgon: 5000,");
+  EXPECT_NE(range.message.find("mgon"), std::string::npos) << range.message;
 }
 
 }  // namespace
