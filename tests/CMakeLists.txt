@@ -41,7 +41,9 @@ leverarm_test(unit_tests
   unit/lever_arm_test.cpp
   unit/write_file_test.cpp
   unit/antex_test.cpp
-  unit/import_raw_test.cpp
+  unit/import_gsi_test.cpp
+  unit/import_csv_test.cpp
+  unit/import_xml_test.cpp
   unit/export_test.cpp
   unit/gama_xml_test.cpp
   unit/export_mounting_test.cpp)
@@ -54,7 +56,8 @@ add_dependencies(cli_tests leverarm)
 # PR 105562, a false positive in the library); the exports' syntax checks use std::regex, and so
 # does support/files.hpp.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(unit/antex_test.cpp unit/import_raw_test.cpp unit/export_test.cpp
+  set_source_files_properties(unit/antex_test.cpp unit/import_gsi_test.cpp unit/import_csv_test.cpp
+                              unit/import_xml_test.cpp unit/export_test.cpp
                               unit/gama_xml_test.cpp unit/export_mounting_test.cpp
                               PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
