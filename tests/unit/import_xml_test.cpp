@@ -22,7 +22,6 @@ namespace {
 using namespace leverarm;
 
 using test::error_of;
-using test::numbers;
 using test::slurp;
 
 // Imported angles and distances against the values the file was written from, exactly
