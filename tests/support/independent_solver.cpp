@@ -1,3 +1,4 @@
+// The independent solver of the tests (independent_solver.hpp): its own equations, numeric Jacobians.
 #include "support/independent_solver.hpp"
 
 #include <Eigen/QR>

@@ -1,3 +1,4 @@
+// Large synthetic networks with known truth (synthetic_network.hpp).
 #include "support/synthetic_network.hpp"
 
 #include <algorithm>

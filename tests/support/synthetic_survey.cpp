@@ -1,3 +1,5 @@
+// Synthetic surveys of an IMU box with known truth, their observations written out apart from model/
+// (synthetic_survey.hpp).
 #include "support/synthetic_survey.hpp"
 
 #include <cmath>

@@ -1,3 +1,5 @@
+// Angles and frames (core/angle.hpp, core/frames.hpp, Eqs. M1–M4, M60): units, wrapping, rotations and Euler
+// sequences.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
