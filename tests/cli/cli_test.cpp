@@ -21,7 +21,14 @@
 namespace {
 
 namespace fs = std::filesystem;
-std::string const kBinary = LEVERARM_BINARY;
+// A path as one shell word, whatever it holds: single-quoted, with each ' written as '\''.
+std::string shell_word(std::string const& path) {
+  std::string out = "'";
+  for (char c : path) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string const kBinary = shell_word(LEVERARM_BINARY);
 std::string const kExamples = std::string(LEVERARM_SOURCE_DIR) + "/examples/simav2022/";
 
 struct CliRun {
@@ -45,7 +52,7 @@ std::string slurp(fs::path const& p) {
 
 CliRun run(std::string const& args) {
   fs::path const out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
-  std::string const command = kBinary + " " + args + " >" + out.string() + " 2>" + err.string();
+  std::string const command = kBinary + " " + args + " >" + shell_word(out) + " 2>" + shell_word(err);
   int const status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
@@ -66,7 +73,7 @@ TEST(Cli, HtmlReportNamesItsInputByHashAndIsWrittenOnlyOnSuccess) {
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   // The SHA-256 as coreutils computes it.
   std::string const hash_file = (scratch() / "sha.txt").string();
-  ASSERT_EQ(std::system(("sha256sum " + input + " > " + hash_file).c_str()), 0);
+  ASSERT_EQ(std::system(("sha256sum " + shell_word(input) + " > " + shell_word(hash_file)).c_str()), 0);
   std::string const sha = slurp(hash_file).substr(0, 64);
   EXPECT_NE(html.find(sha), std::string::npos) << sha;
   EXPECT_EQ(html.find("<script"), std::string::npos);
@@ -246,8 +253,8 @@ TEST(Cli, UndeterminedGeometryExitsThreeNamingIt) {
 CliRun run_with(std::string const& prefix, std::string const& args, std::string const& input = "") {
   fs::path const out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
   std::string const command = "(" + prefix + " " + kBinary + " " + args +
-                              (input.empty() ? "" : " <" + input) + ") >" + out.string() + " 2>" +
-                              err.string();
+                              (input.empty() ? "" : " <" + shell_word(input)) + ") >" + shell_word(out) +
+                              " 2>" + shell_word(err);
   int const status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }

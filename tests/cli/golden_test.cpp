@@ -62,6 +62,13 @@ std::string difference(nlohmann::json const& a, nlohmann::json const& b, std::st
   return a == b ? "" : where + ": " + a.dump() + " vs " + b.dump();
 }
 
+// A path as one shell word, whatever it holds: single-quoted, with each ' written as '\''.
+std::string shell_word(std::string const& path) {
+  std::string out = "'";
+  for (char c : path) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 TEST(Golden, EveryExampleSolvesAsRecorded) {
   fs::path const source = LEVERARM_SOURCE_DIR;
   fs::path const golden = source / "tests/golden";
@@ -77,8 +84,9 @@ TEST(Golden, EveryExampleSolvesAsRecorded) {
     for (char& c : name) c = c == '/' ? '_' : c;
     name = name.substr(0, name.size() - std::string(".yaml").size());
     fs::path const json = tmp / (name + ".json"), text = tmp / (name + ".txt");
-    std::string const command = "cd " + source.string() + " && " + LEVERARM_BINARY + " solve " + example +
-                                " --json " + json.string() + " > " + text.string();
+    std::string const command = "cd " + shell_word(source) + " && " + shell_word(LEVERARM_BINARY) +
+                                " solve " + example + " --json " + shell_word(json) + " > " +
+                                shell_word(text);
     int const status = std::system(command.c_str());
     ASSERT_TRUE(WIFEXITED(status)) << example;
     EXPECT_EQ(std::to_string(WEXITSTATUS(status)) + "\n", slurp(golden / (name + ".exit"))) << example;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "leverarm/model/network.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/solve/initial_values.hpp"
@@ -125,8 +127,8 @@ TEST(RoundTrip, BadApproximationsEndAtTheSameSolution) {
   opt.seed = 5;
   opt.stations = 2;
   test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
-  // Tens of metres off: still the same solution (the closed-form start is not used then, so
-  // Levenberg–Marquardt has to bring it back).
+  // Tens of metres off: still the same solution (the start that fits better begins the
+  // iteration, Eq. M26'; the next test adjusts from the bad start itself).
   syn.survey.stations[0].approx_m = syn.station_truth[0] + Eigen::Vector3d(20.0, -15.0, 5.0);
   syn.survey.targets[0].approx_m = syn.truth.at("S1") + Eigen::Vector3d(-5.0, 8.0, 3.0);
   expect_truth(solve_survey(tight(syn.survey)), syn);
@@ -135,6 +137,33 @@ TEST(RoundTrip, BadApproximationsEndAtTheSameSolution) {
     syn.survey.stations[s].approx_m = rotation_z(kPi / 2) * syn.station_truth[s];
   syn.survey.targets[0].approx_m = rotation_z(kPi / 2) * syn.truth.at("S1");
   expect_truth(solve_survey(tight(syn.survey)), syn);
+}
+
+// From the file's approximations alone, tens of metres off, the Gauss–Newton steps overshoot:
+// damped (Levenberg–Marquardt) or shortened steps must bring the iteration back to the truth.
+TEST(Adjustment, DampedStepsBringBackAStartTensOfMetresOff) {
+  test::SyntheticOptions opt;
+  opt.seed = 5;
+  opt.stations = 2;
+  opt.noise = false;
+  test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
+  syn.survey.stations[0].approx_m = syn.station_truth[0] + Eigen::Vector3d(20.0, -15.0, 5.0);
+  syn.survey.targets[0].approx_m = syn.truth.at("S1") + Eigen::Vector3d(-5.0, 8.0, 3.0);
+  Survey const survey = tight(syn.survey);
+  model::Network const net = model::Network::from_survey(survey);
+  solve::SolveOptions options;
+  options.convergence_m = survey.options.convergence_m;
+  solve::Adjustment const adj = solve::adjust(net, solve::initial_values(net, true).x, options);
+  ASSERT_TRUE(adj.summary.usable()) << adj.summary.message;
+  bool const held_back = std::any_of(
+      adj.summary.iterations.begin(), adj.summary.iterations.end(),
+      [](solve::IterationRecord const& it) { return it.damping > 0.0 || it.step_fraction < 1.0; });
+  EXPECT_TRUE(held_back) << "every step was a full Gauss–Newton step: the start was not far enough off";
+  for (std::size_t s = 0; s < syn.station_truth.size(); ++s)
+    EXPECT_LT((net.station_position(adj.x, s) - syn.station_truth[s]).norm(), kRoundTripTol_m);
+  auto const sensor = net.find_point("S1");
+  ASSERT_TRUE(sensor.has_value());
+  EXPECT_LT((net.point_position(adj.x, *sensor) - syn.truth.at("S1")).norm(), kRoundTripTol_m);
 }
 
 TEST(Adjustment, TargetSeenOnceByDirectionIsUndetermined) {

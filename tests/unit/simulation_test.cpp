@@ -170,8 +170,21 @@ TEST(Simulation, MdbEffectIsTheShiftOfAJustUndetectableBlunder) {
   Eigen::Vector3d const shift = (shifted.sensors[0].lever_arm_imu_m - s1.lever_arm_imu_m).cwiseAbs();
   EXPECT_LT((shift - s1.mdb_effect_imu_m).norm(), 0.01 * s1.mdb_effect_imu_m.norm())
       << shift.transpose() << " vs " << s1.mdb_effect_imu_m.transpose();
-  // And no other single observation's MDB moves it further (it is the largest).
+  // And no other single observation's MDB moves it further (it is the largest), to the same 1 %.
   EXPECT_GT(s1.mdb_effect_imu_m.norm(), 0.0);
+  std::size_t const polar_rows = 3 * syn.survey.stations.size() * syn.survey.stations[0].pointings.size();
+  std::size_t tried = 0;
+  for (std::size_t i = 0; i < polar_rows; ++i) {
+    if (!clean.tests[i].mdb) continue;
+    ++tried;
+    test::SyntheticSurvey other = test::make_synthetic_survey(opt);
+    observed_value(other.survey, i) += *clean.tests[i].mdb;
+    Result const moved = solve_survey(other.survey);
+    ASSERT_TRUE(moved.usable()) << "a blunder in observation " << i;
+    double const moved_m = (moved.sensors[0].lever_arm_imu_m - s1.lever_arm_imu_m).norm();
+    EXPECT_LE(moved_m, 1.01 * s1.mdb_effect_imu_m.norm()) << "observation " << i << " moves it " << moved_m;
+  }
+  EXPECT_EQ(tried, polar_rows) << "every polar observation of this survey is controlled";
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve_survey.hpp"
@@ -110,7 +111,15 @@ TEST(ObservationTests, ExcludedObservationKeepsItsW) {
   test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
   *syn.survey.stations[0].pointings[4].distance_m += 0.01;
   Result const r = solve_survey(syn.survey);
-  std::size_t const obs = 12;
+  // The row of that distance: station 0's distance to the fifth pointing's target.
+  auto const target = r.network.find_point(syn.survey.stations[0].pointings[4].target);
+  ASSERT_TRUE(target.has_value());
+  auto const& rows = r.network.observations();
+  auto const row = std::find_if(rows.begin(), rows.end(), [&](model::Observation const& o) {
+    return o.kind == model::ObservationKind::distance && o.station == 0 && o.point == *target;
+  });
+  ASSERT_NE(row, rows.end());
+  auto const obs = static_cast<std::size_t>(row - rows.begin());
   ASSERT_TRUE(r.tests[obs].w);
   syn.survey.options.estimator = Estimator::snooping;
   Result const s = solve_survey(syn.survey);
