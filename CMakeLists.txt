@@ -8,8 +8,8 @@ option(LEVERARM_BUILD_BENCH "Build the benchmarks (Google Benchmark; the bench p
 option(LEVERARM_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
 # The C and C++ libraries that Debian also ships as static archives (libyaml, yaml-cpp, OpenSSL's
 # libcrypto, LAPACKE and OpenBLAS) are linked from them: the dynamic loader's relocations of
-# those shared objects were most of the process's start, 7.6 of its 8 ms (2.5 ms static;
-# docs/performance.md). A missing archive falls back to the shared library.
+# those shared objects are most of the process's start with the shared libraries
+# (docs/performance.md, "Start-up and linking"). A missing archive falls back to the shared library.
 option(LEVERARM_STATIC_DEPS "Link libyaml, yaml-cpp, libcrypto, LAPACKE and OpenBLAS statically" ON)
 
 set(CMAKE_CXX_STANDARD 20)

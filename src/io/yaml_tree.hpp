@@ -1,8 +1,8 @@
 #pragma once
 // A read-only YAML tree built from libyaml's event parser, for the project-file reader: only what
 // the reader needs (scalars, sequences, mappings, aliases resolved, 1-based line and column of
-// every node). libyaml parses several times faster than yaml-cpp and this tree costs one pass
-// (docs/performance.md, "How the work is organised"). A mapping keeps its keys in file order; a
+// every node). libyaml's event parser is the faster of the two YAML libraries Debian ships, and
+// this tree costs one pass over its events (docs/performance.md, "Reading the project file"). A mapping keeps its keys in file order; a
 // key given twice is kept twice, so that the reader can name both.
 #include <string>
 #include <string_view>

@@ -42,7 +42,7 @@ namespace {
 //
 // And kernels for the processor: Debian 12's OpenBLAS (0.3.21) chooses its kernels by CPU model
 // and falls back to its SSE3 ones ("Prescott") for a model newer than itself, such as this
-// project's Xeon (family 6, model 207). There a Cholesky and inverse of order 2 000 take 3.5
+// project's Xeon (family 6, model 207). There a Cholesky and inverse of order 2 000 take several
 // times longer than with the AVX-512 kernels it has (docs/performance.md). OpenBLAS reads
 // OPENBLAS_CORETYPE in its constructor, before main, so the choice is made again here, once,
 // before the first BLAS call: only on that fallback, only when the user did not choose, and

@@ -12,8 +12,8 @@ namespace {
 // A sparse factorization is chosen when its predicted work, times this factor, is below the
 // dense one's (Eq. M18d; docs/performance.md, "Dense or sparse": at 200 stations, order 800, a
 // predicted ratio of 12.8 makes the sparse path take 22 ms against 40, 4.6 makes it 42 against
-// 31). Eigen's simplicial (scalar, up-looking) Cholesky and the selected inverse run
-// about 6–8 times slower per flop than the blocked dense kernels.
+// 31). Eigen's simplicial (scalar, up-looking) Cholesky and the selected inverse run several
+// times slower per flop than the blocked dense kernels.
 constexpr double kSparseSlowdown = 8.0;
 // Below this order the dense path is always taken: a few hundred reduced unknowns factorize in
 // well under a millisecond, and the dense path's rank analysis is the exact one (Eq. M19).

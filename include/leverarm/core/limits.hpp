@@ -49,8 +49,7 @@ inline constexpr double kMaxDistance_m = 1e5;
 inline constexpr std::size_t kMaxNameLength = 100;
 /// The most observations a survey may hold (distances, directions, zenith angles, horizontal
 /// distances, height differences, uncertain marker coordinates): 200 000 adjust, test and
-/// report in under 2 s and 500 MB (docs/performance.md, "Size limits"); 10 000 stations of 13
-/// pointings (390 000) took 3.8 s and 640 MB.
+/// report in under 2 s and 500 MB (docs/performance.md, "Size limits").
 inline constexpr std::size_t kMaxObservations = 200000;
 /// A project title: one line of printable text, shown in every report.
 inline constexpr std::size_t kMaxTitleLength = 200;
