@@ -2,8 +2,8 @@
 // A read-only YAML tree built from libyaml's event parser, for the project-file reader: only what
 // the reader needs (scalars, sequences, mappings, aliases resolved, 1-based line and column of
 // every node). libyaml's event parser is the faster of the two YAML libraries Debian ships, and
-// this tree costs one pass over its events (docs/performance.md, "Reading the project file"). A mapping keeps its keys in file order; a
-// key given twice is kept twice, so that the reader can name both.
+// this tree costs one pass over its events (docs/performance.md, "Reading the project file"). A mapping keeps
+// its keys in file order; a key given twice is kept twice, so that the reader can name both.
 #include <string>
 #include <string_view>
 #include <utility>
