@@ -471,15 +471,22 @@ class ResultJsonWriter::Impl {
     return m_.network().observations()[i].angular() ? from_rad(1.0, m_.unit()) : 1.0;
   }
 
+  // An observation's reference with its w-test and blunder estimate as the file reads it (sign of
+  // the row as read, the file's unit): what a set-aside row and a suspect share.
+  FlatObject& blunder_estimate(std::size_t observation, double w, double estimate, double estimate_sd) {
+    double const sign = m_.network().observations()[observation].as_read_sign();
+    double const scale = to_file(observation);
+    FlatObject& f = observation_ref(observation);
+    f.key("w").number(w * sign);
+    f.key("estimate").number(estimate * sign * scale);
+    f.key("estimate_sd").number(estimate_sd * scale);
+    return f;
+  }
+
   void set_aside() {
     j_.key("set_aside").begin_array();
     for (SetAsideRow const& row : m_.result.set_aside) {
-      double const sign = m_.network().observations()[row.observation].as_read_sign();
-      double const scale = to_file(row.observation);
-      FlatObject& f = observation_ref(row.observation);
-      f.key("w").number(row.w * sign);
-      f.key("estimate").number(row.estimate * sign * scale);
-      f.key("estimate_sd").number(row.estimate_sd * scale);
+      FlatObject& f = blunder_estimate(row.observation, row.w, row.estimate, row.estimate_sd);
       f.key("critical").number(row.critical);
       j_.end_flat();
     }
@@ -489,12 +496,7 @@ class ResultJsonWriter::Impl {
   void suspects() {
     j_.key("suspects").begin_array();
     for (stats::Suspect const& s : m_.result.suspects) {
-      double const sign = m_.network().observations()[s.observation].as_read_sign();
-      double const scale = to_file(s.observation);
-      FlatObject& f = observation_ref(s.observation);
-      f.key("w").number(s.w * sign);
-      f.key("estimate").number(s.estimate * sign * scale);
-      f.key("estimate_sd").number(s.estimate_sd * scale);
+      FlatObject& f = blunder_estimate(s.observation, s.w, s.estimate, s.estimate_sd);
       f.key("removed").boolean(s.removed);
       f.key("confounded_with").integers(s.confounded_with, 1);
       j_.end_flat();
