@@ -90,6 +90,9 @@ struct Trial {
   std::vector<bool> covered;
   std::optional<std::size_t> blundered;  // the observation that carried the blunder
   bool detected = false, identified = false;
+  // What `solve` would have raised (Eq. M55''): the global test failed, a suspect named, a
+  // σ-realism finding made, exit 1.
+  bool global_failed = false, suspect = false, realism = false, exit_1 = false;
 };
 
 // What every trial shares: the true model and its structure (read only; Eq. M55).
@@ -104,7 +107,7 @@ struct Truth {
   std::vector<std::size_t> blunder_candidates;  // controlled observations, with their MDB
   std::vector<double> mdb;
   stats::TestingOptions testing;
-  double critical = 0.0;
+  stats::DecisionLevel level;  // of the plan's tests (Eq. M36a): every trial tests as many
 };
 
 // One thread's trials: its own copy of the model, whose observed values each trial replaces; the
@@ -127,7 +130,9 @@ class Trials {
     std::optional<double> const s0 = stats::sigma0_posterior(adj.vtpv, adj.dof);
     t.sigma0 = s0.value_or(1.0);
     score_sensors(adj, t);
-    if (t.blundered) test_blunder(adj, t);
+    std::vector<stats::ObservationTest> const tests = stats::test_observations(adj, truth_.testing);
+    if (t.blundered) test_blunder(tests, t);
+    raise_alarms(adj, tests, t);
     return t;
   }
 
@@ -172,16 +177,34 @@ class Trials {
 
   // The w-tests as `solve` computes them (Eq. M31), at this trial's solution: did they find the
   // blundered observation, and was its |w| the largest?
-  void test_blunder(solve::Adjustment const& adj, Trial& t) const {
-    std::vector<stats::ObservationTest> const tests = stats::test_observations(adj, truth_.testing);
+  void test_blunder(std::vector<stats::ObservationTest> const& tests, Trial& t) const {
     std::size_t const i = *t.blundered;
     double largest = 0.0;
     for (auto const& test : tests) {
       if (test.w && test.control != stats::Control::excluded) largest = std::max(largest, std::abs(*test.w));
     }
     double const wi = tests[i].w ? std::abs(*tests[i].w) : 0.0;
-    t.detected = wi > truth_.critical;
+    t.detected = wi > truth_.level.critical;
     t.identified = t.detected && wi >= largest;
+  }
+
+  // The decisions of `solve` under least squares (Eq. M55''): a suspect is named exactly when a
+  // w-test fails (the ranking M51' starts from the largest |w|), and the variance components
+  // are solve's own, at the trial's redundancy numbers.
+  void raise_alarms(solve::Adjustment const& adj, std::vector<stats::ObservationTest> const& tests,
+                    Trial& t) const {
+    stats::GlobalTest const global = stats::global_test(adj.vtpv, adj.dof, truth_.testing.alpha_global);
+    t.global_failed = global.applicable && !global.passed;
+    t.suspect = std::any_of(tests.begin(), tests.end(), [](stats::ObservationTest const& test) {
+      return test.outlier && test.control != stats::Control::excluded;
+    });
+    t.exit_1 = t.suspect || global.alarm(truth_.testing.decision);
+    if (adj.dof <= 0) return;
+    std::vector<double> redundancy;
+    redundancy.reserve(tests.size());
+    for (auto const& test : tests) redundancy.push_back(test.redundancy);
+    for (auto const& c : stats::variance_components(network_, adj, truth_.solve_options, truth_.testing, redundancy))
+      t.realism = t.realism || (c.factor && !c.realistic);
   }
 
   model::Network network_;
@@ -271,8 +294,9 @@ Truth truth_of(Result const& plan, Survey const& survey, SimulateOptions const& 
                                                 exact.dof > 0 ? std::optional(exact.dof) : std::nullopt)
                            .scale;
   truth.scale2 = scale * scale;
-  truth.testing = {survey.options.alpha_global, survey.options.alpha, survey.options.power};
-  truth.critical = stats::w_critical(truth.testing.alpha);
+  truth.testing = {survey.options.alpha_global, survey.options.alpha, survey.options.power,
+                   survey.options.decision};
+  truth.level = plan.level;
   if (options.blunder_mdb) add_blunder_candidates(plan, survey.source, truth);
   return truth;
 }
@@ -319,6 +343,7 @@ struct Tally {
   std::vector<Eigen::Vector3d> sum, sum2;
   std::vector<int> covered;
   int blundered = 0, detected = 0, identified = 0;
+  int global_failed = 0, suspect = 0, realism = 0, exit_1 = 0;
   std::map<std::string, std::pair<int, int>> by_kind;  // kind → trials, detections
 };
 
@@ -337,6 +362,10 @@ Tally tally(std::vector<Trial> const& trials, model::Network const& net, std::si
       s.sum2[k] += e.cwiseProduct(e);
       s.covered[k] += t.covered[k] ? 1 : 0;
     }
+    s.global_failed += t.global_failed ? 1 : 0;
+    s.suspect += t.suspect ? 1 : 0;
+    s.realism += t.realism ? 1 : 0;
+    s.exit_1 += t.exit_1 ? 1 : 0;
     if (t.blundered) {
       ++s.blundered;
       s.detected += t.detected ? 1 : 0;
@@ -376,10 +405,10 @@ BlunderSimulation blunder_summary(Tally const& tally, Truth const& truth, double
   blunder.detected = tally.detected / m;
   blunder.identified = tally.identified / m;
   // Eq. M55': w ~ N(K·δ0, 1) under a blunder of K MDBs; it is found when |w| > k.
-  double const shift = size_mdb * stats::noncentrality(truth.testing.alpha, truth.testing.power);
+  double const shift = size_mdb * truth.level.delta0;
   stats::Normal const standard;
-  blunder.planned_power = boost::math::cdf(standard, shift - truth.critical) +
-                          boost::math::cdf(standard, -shift - truth.critical);
+  blunder.planned_power = boost::math::cdf(standard, shift - truth.level.critical) +
+                          boost::math::cdf(standard, -shift - truth.level.critical);
   for (auto const& [kind, counts] : tally.by_kind)
     blunder.by_kind.emplace_back(kind, counts.first, counts.second);
   return blunder;
@@ -412,6 +441,10 @@ SimulationResult simulate(Survey survey, SimulateOptions const& options) {
   out.usable = t.usable;
   out.sensors = sensor_summaries(t, out.truth);
   if (options.blunder_mdb) out.blunder = blunder_summary(t, truth, *options.blunder_mdb);
+  if (!options.blunder_mdb) {
+    double const n = std::max(1, t.usable);
+    out.false_alarms = FalseAlarms{t.global_failed / n, t.suspect / n, t.realism / n, t.exit_1 / n};
+  }
   std::sort(t.s0.begin(), t.s0.end());
   out.sigma0_q05 = quantile(t.s0, 0.05);
   out.sigma0_q50 = quantile(t.s0, 0.50);

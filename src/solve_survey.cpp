@@ -22,7 +22,8 @@ bool Result::any_outlier() const {
 
 int Result::exit_code() const {
   if (!usable()) return kExitNoSolution;
-  bool const global_failed = global.applicable && !global.passed;
+  // Under `family` only the global test's upper tail fails the survey (Eq. M36a).
+  bool const global_failed = global.alarm(survey.options.decision);
   // Rows set aside are removals the user asked for only under snooping.
   bool const removed_unasked = !set_aside.empty() && survey.options.estimator != Estimator::snooping;
   return global_failed || any_outlier() || removed_unasked ? kExitTestFailed : kExitOk;
@@ -48,6 +49,8 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey, bool plan) {
   auto state = std::make_unique<SolveInProgress::State>(pipeline::new_result(std::move(survey), plan));
   Result& result = state->result;
   pipeline::Settings const settings(result.survey.options);
+  // Until the tests count their observations, the level of every row being tested (Eq. M36a).
+  result.level = stats::decision_level(settings.testing, result.network.observations().size());
   if (pipeline::refused_by_counting(result)) return state;
 
   pipeline::Start const start = pipeline::choose_start(result.network);
@@ -93,7 +96,7 @@ Result const& SolveInProgress::complete() {
       if (s.components.valid()) {
         result.variance_components = s.components.get();
         for (Finding& f :
-             pipeline::realism_findings(result.variance_components, result.survey.options.alpha_global))
+             pipeline::realism_findings(result.variance_components))
           result.findings.push_back(std::move(f));
       }
     } catch (...) {  // every caller sees it, not only the first

@@ -48,7 +48,7 @@ leverarm_test(unit_tests
   unit/gama_xml_test.cpp
   unit/export_mounting_test.cpp)
 leverarm_test(paper_tests unit/paper_test.cpp unit/independent_solver_test.cpp)
-leverarm_test(simulation_tests unit/simulation_test.cpp unit/monte_carlo_test.cpp)
+leverarm_test(simulation_tests unit/simulation_test.cpp unit/monte_carlo_test.cpp unit/false_alarm_test.cpp)
 leverarm_test(cli_tests cli/cli_test.cpp cli/golden_test.cpp)
 add_dependencies(cli_tests leverarm)
 

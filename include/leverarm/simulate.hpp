@@ -57,6 +57,15 @@ struct SensorSimulation {
   Eigen::Vector3d sd_predicted_imu_m = Eigen::Vector3d::Zero();  ///< a priori, from the truth
 };
 
+/// How often chance alone raised each alarm of `solve` in the clean trials (Eq. M55''): shares
+/// of the usable trials.
+struct FalseAlarms {
+  double global_test = 0.0;    ///< the global test failed (either side)
+  double suspects = 0.0;       ///< a suspect was named (a w-test failed at the decision level)
+  double sigma_realism = 0.0;  ///< a σ-realism finding was made
+  double exit_1 = 0.0;         ///< `solve` would have exited 1 (least squares)
+};
+
 struct SimulationResult {
   Result truth;  ///< the plan of the true geometry (a priori quantities)
   int trials = 0;
@@ -67,6 +76,7 @@ struct SimulationResult {
   double sigma0_q05 = 0.0, sigma0_q50 = 0.0, sigma0_q95 = 0.0;
   Sigma0Histogram sigma0_histogram;
   std::optional<BlunderSimulation> blunder;
+  std::optional<FalseAlarms> false_alarms;  ///< clean trials only (no blunder)
 };
 
 /// Throws InputError as plan_survey or solve_survey do, and when the true geometry has no usable

@@ -40,6 +40,10 @@ struct Result {
   std::optional<double> sigma0;  ///< a posteriori, empty at zero redundancy
   stats::GlobalTest global;
   std::vector<stats::ObservationTest> tests;
+  stats::DecisionLevel level;  ///< the decision rule in force and its critical values (Eq. M36a)
+  /// The largest |w| of the final tests, with the chance that a clean survey gives one as large
+  /// (Eq. M36b): information, a suspect only beyond level.critical.
+  std::optional<stats::LargestW> largest;
   std::vector<SnoopingStep> snooping;
   /// Gross errors set aside before the adjustment (Eq. M26a), in row order; left out of it.
   std::vector<SetAsideRow> set_aside;

@@ -78,6 +78,15 @@ std::optional<Estimator> parse_estimator(std::string_view text) {
   return std::nullopt;
 }
 
+char const* name(Decision decision) { return decision == Decision::family ? "family" : "single"; }
+
+std::optional<Decision> parse_decision(std::string_view text) {
+  for (Decision d : {Decision::family, Decision::single}) {
+    if (text == name(d)) return d;
+  }
+  return std::nullopt;
+}
+
 std::vector<std::string> Options::validate() const {
   // The reader's ranges (core/limits.hpp), without file positions.
   std::vector<std::string> errors;

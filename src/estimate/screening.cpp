@@ -39,7 +39,9 @@ Screened screened_adjustment(model::Network const& network, solve::Adjustment un
   for (std::size_t i : start.set_aside) factor[static_cast<Eigen::Index>(i)] = 0.0;
   solve::Adjustment adj = solve::adjust(network, start.x, options, factor);
   if (!adj.summary.usable()) return {std::move(unscreened), {}};
-  double const critical = stats::w_critical(testing.alpha);
+  // The decision level of the survey's tests (M36a), counting every row: the few that the
+  // adjustment will find uncontrolled hardly move a Šidák critical value.
+  double const critical = stats::decision_level(testing, network.observations().size()).critical;
   bool back = false;
   for (std::size_t i : start.set_aside) {
     bool const keep_out = only_gross ? off_m(network, adj, i) > solve::kGrossOffset_m

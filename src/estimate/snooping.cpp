@@ -22,11 +22,12 @@ std::optional<std::size_t> worst_failing(std::vector<stats::ObservationTest> con
 
 SnoopingOutcome snoop(model::Network const& network, solve::Adjustment start,
                       solve::SolveOptions const& options, stats::TestingOptions const& testing) {
-  double const critical = stats::w_critical(testing.alpha);
   SnoopingOutcome out{std::move(start), {}, {}, {}};
   for (;;) {
     solve::Adjustment const& adj = out.adjustment;
     std::vector<stats::ObservationTest> const tests = stats::test_observations(adj, testing);
+    // Removed observations stay tested (by their predicted residual): n, and k, do not change.
+    double const critical = stats::decision_level(testing, tests).critical;
     std::optional<std::size_t> const worst = worst_failing(tests, critical);
     if (!worst || adj.dof <= 1) return out;
     Eigen::VectorXd factor = adj.factor;

@@ -7,7 +7,7 @@ namespace leverarm::io::detail {
 Options read_options(Reader const& r, yaml::Node const& node) {
   r.require_map(node, "options");
   r.check_keys(node,
-               {"estimator", "alpha", "alpha_global", "power", "convergence_mm", "max_iterations",
+               {"estimator", "decision", "alpha", "alpha_global", "power", "convergence_mm", "max_iterations",
                 "confidence", "huber_k", "danish_k"},
                "options");
   Options o;
@@ -19,6 +19,18 @@ Options read_options(Reader const& r, yaml::Node const& node) {
     o.estimator = *estimator;
   }
   if (auto const& n = node["alpha"]; n) o.alpha = r.in_range(n, "options alpha", limits::kAlpha, "");
+  // A file that sizes each test itself asks for the single rule (docs/method.md M36a).
+  if (node["alpha"]) o.decision = Decision::single;
+  if (auto const& n = node["decision"]; n) {
+    std::string const d = r.string(n, "options decision");
+    auto const decision = parse_decision(d);
+    if (!decision) r.fail(n, fmt::format("options decision: '{}' is not family or single", d));
+    if (*decision == Decision::family && node["alpha"])
+      r.fail(node["alpha"],
+             "options alpha sizes each single test, which `decision: family` derives from alpha_global "
+             "and the number of tests: drop alpha, or write `decision: single`");
+    o.decision = *decision;
+  }
   if (auto const& n = node["alpha_global"]; n)
     o.alpha_global = r.in_range(n, "options alpha_global", limits::kAlpha, "");
   if (auto const& n = node["power"]; n) o.power = r.in_range(n, "options power", limits::kPower, "");

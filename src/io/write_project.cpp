@@ -187,7 +187,9 @@ void sensors(YAML::Emitter& out, std::vector<Sensor> const& sensors) {
 void options(YAML::Emitter& out, Options const& o) {
   out << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "estimator" << YAML::Value << name(o.estimator);
-  out << YAML::Key << "alpha" << YAML::Value << num(o.alpha);
+  out << YAML::Key << "decision" << YAML::Value << name(o.decision);
+  // Under `family` each test's size follows from alpha_global (M36a); the reader refuses both.
+  if (o.decision == Decision::single) out << YAML::Key << "alpha" << YAML::Value << num(o.alpha);
   out << YAML::Key << "alpha_global" << YAML::Value << num(o.alpha_global);
   out << YAML::Key << "power" << YAML::Value << num(o.power);
   out << YAML::Key << "confidence" << YAML::Value << num(o.confidence);

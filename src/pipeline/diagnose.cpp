@@ -97,6 +97,7 @@ std::vector<Finding> blunder_findings(std::vector<stats::Suspect> const& suspect
                 {"estimate", s.estimate},
                 {"estimate_sd", s.estimate_sd},
                 {"removed", s.removed ? 1.0 : 0.0},
+                {"chance", s.chance},
                 {"rank", static_cast<double>(blunders.size() + 1)}};
     blunders.push_back(std::move(f));
   }
@@ -132,12 +133,12 @@ std::optional<Finding> many_outliers(DiagnosisInput const& in, std::size_t suspe
 // estimator's down-weighted observation is tested with full weight.
 Diagnosis diagnose(DiagnosisInput const& in, std::vector<stats::Suspect> suspects,
                    stats::TestingOptions const& testing) {
-  double const critical = stats::w_critical(testing.alpha);
+  double const critical = stats::decision_level(testing, in.ls_tests).critical;
   bool const same = !in.robust.used && in.snooped == 0;  // the final adjustment is least squares'
   // The flagged observations' single extensions, shared by the model-error and the suspects'
   // rankings where both read the least-squares adjustment.
   stats::SingleExtensions ls_singles(in.network, in.least_squares);
-  std::vector<Finding> model_errors = stats::model_error_findings(ls_singles, in.ls_tests, testing.alpha);
+  std::vector<Finding> model_errors = stats::model_error_findings(ls_singles, in.ls_tests, critical);
   Ranked const flagged = flagged_by_final_tests(in);
   Diagnosis out;
   if (in.robust.used) {
@@ -151,6 +152,8 @@ Diagnosis diagnose(DiagnosisInput const& in, std::vector<stats::Suspect> suspect
                               critical, kMaxSuspects - suspects.size()))
       suspects.push_back(std::move(s));
   }
+  std::size_t const tested = stats::tested_count(in.ls_tests);
+  for (stats::Suspect& s : suspects) s.chance = stats::chance_of_largest(s.w, tested);
   std::vector<Finding> const blunders = blunder_findings(suspects, model_errors);
   if (auto f = many_outliers(in, suspects.size(), model_errors.size())) out.trailing.push_back(std::move(*f));
   out.leading = std::move(model_errors);

@@ -244,7 +244,7 @@ std::optional<Finding> not_settled(estimate::RobustSummary const& robust) {
   return f;
 }
 
-std::vector<Finding> realism_findings(std::vector<stats::VarianceComponent> const& components, double alpha) {
+std::vector<Finding> realism_findings(std::vector<stats::VarianceComponent> const& components) {
   std::vector<Finding> out;
   for (auto const& c : components) {
     if (!c.factor || c.realistic) continue;
@@ -255,7 +255,8 @@ std::vector<Finding> realism_findings(std::vector<stats::VarianceComponent> cons
                 {"upper", c.upper},
                 {"redundancy", c.redundancy},
                 {"sigma_scale", std::sqrt(*c.factor)},
-                {"alpha", alpha}};
+                {"alpha", c.alpha},
+                {"chance", c.chance}};
   }
   return out;
 }

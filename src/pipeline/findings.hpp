@@ -63,9 +63,8 @@ using UndeterminedOwners = std::vector<std::pair<OwnerKey, std::vector<int>>>;
 /// A reweighting whose weights did not settle (Eq. M40'), if so.
 [[nodiscard]] std::optional<Finding> not_settled(estimate::RobustSummary const& robust);
 
-/// Each group whose variance factor fails its test (Eq. M47').
-[[nodiscard]] std::vector<Finding> realism_findings(std::vector<stats::VarianceComponent> const& components,
-                                                    double alpha);
+/// Each group whose variance factor fails its test (Eqs. M47', M47'').
+[[nodiscard]] std::vector<Finding> realism_findings(std::vector<stats::VarianceComponent> const& components);
 
 /// Orders findings as the reports list them: what explains most first (a model error explains
 /// many flags at once, a blunder one), then what the tests cannot see. Stable.

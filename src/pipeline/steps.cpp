@@ -128,13 +128,15 @@ void test_solution(Result& result, stats::TestingOptions const& testing) {
     result.global = stats::global_test(a.vtpv, a.dof, testing.alpha_global);
   }
   result.tests = stats::test_observations(a, testing);
+  result.level = stats::decision_level(testing, result.tests);
+  if (!result.planned) result.largest = stats::largest_w(result.tests);
 }
 
 // A down-weighted observation's own w is small by construction (its weight is); what marks it
 // as an outlier is its robustly standardized residual |ū|/s beyond the critical value.
 void mark_robust_outliers(Result& result, stats::TestingOptions const& testing) {
   if (!result.robust.used || result.robust.normalized.size() != result.adjustment.residual.size()) return;
-  double const critical = stats::w_critical(testing.alpha);
+  double const critical = stats::decision_level(testing, result.tests).critical;
   for (std::size_t i = 0; i < result.tests.size(); ++i) {
     if (std::abs(result.robust.normalized[static_cast<Eigen::Index>(i)]) > critical)
       result.tests[i].outlier = true;
@@ -155,8 +157,8 @@ std::future<std::vector<stats::VarianceComponent>> start_variance_components(Res
   for (auto const& t : result.tests) redundancy.push_back(t.redundancy);
   return std::async(parallel ? std::launch::async : std::launch::deferred,
                     [&network = result.network, &a = result.adjustment, solve = settings.solve,
-                     alpha = settings.testing.alpha_global, r = std::move(redundancy)] {
-                      return stats::variance_components(network, a, solve, alpha, r);
+                     testing = settings.testing, r = std::move(redundancy)] {
+                      return stats::variance_components(network, a, solve, testing, r);
                     });
 }
 

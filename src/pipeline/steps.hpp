@@ -14,7 +14,7 @@ namespace leverarm::pipeline {
 struct Settings {
   explicit Settings(Options const& options)
       : solve{.max_iterations = options.max_iterations, .convergence_m = options.convergence_m},
-        testing{options.alpha_global, options.alpha, options.power} {}
+        testing{options.alpha_global, options.alpha, options.power, options.decision} {}
   solve::SolveOptions solve;
   stats::TestingOptions testing;
 };

@@ -11,9 +11,8 @@ namespace leverarm::report {
 
 namespace {
 
-CriticalValues critical_values(Options const& o, Eigen::Index dof) {
-  return {o.alpha, o.power, stats::w_critical(o.alpha), stats::tau_critical(o.alpha, dof),
-          stats::noncentrality(o.alpha, o.power)};
+CriticalValues critical_values(stats::DecisionLevel const& level, Eigen::Index dof) {
+  return {level.alpha0, level.power, level.critical, stats::tau_critical(level.alpha0, dof), level.delta0};
 }
 
 std::vector<PointReport> point_reports(Result const& r, double sd_factor, double vf) {
@@ -81,7 +80,7 @@ std::vector<SensorReport> sensor_reports(Result const& r, double sd_factor, doub
 }  // namespace
 
 ReportModel build_report_model(Result const& r) {
-  ReportModel model{r, critical_values(r.survey.options, r.adjustment.dof), {}, {}, {}, {}, {}};
+  ReportModel model{r, critical_values(r.level, r.adjustment.dof), {}, {}, {}, {}, {}};
   AngleUnit const unit = r.survey.angle_unit;
   model.imu = {r.survey.imu.origin_m,
                r.survey.imu.rpy_rad.unaryExpr([&](double a) { return from_rad(a, unit); })};

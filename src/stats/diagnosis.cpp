@@ -472,10 +472,9 @@ std::optional<Finding> tilt_sign(model::Observation const& o, std::size_t i, Cho
 }  // namespace
 
 std::vector<Finding> model_error_findings(SingleExtensions& singles,
-                                          std::vector<ObservationTest> const& tests, double alpha) {
+                                          std::vector<ObservationTest> const& tests, double critical) {
   model::Network const& network = singles.network();
   solve::Adjustment const& adj = singles.adjustment();
-  double const critical = w_critical(alpha);
   // The pool: one constant on every distance to a point that passes its own test (Eq. M52), and
   // the flagged single observations it competes with.
   PointDistances const points = point_distances(network, adj);

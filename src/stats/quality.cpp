@@ -80,13 +80,16 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups
 
 std::vector<VarianceComponent> variance_components(model::Network const& network,
                                                    solve::Adjustment const& adj,
-                                                   solve::SolveOptions const& options, double alpha,
+                                                   solve::SolveOptions const& options,
+                                                   TestingOptions const& testing,
                                                    std::span<double const> redundancy) {
   LEVERARM_ASSERT(redundancy.empty() || redundancy.size() == static_cast<std::size_t>(adj.residual.size()),
                   "one redundancy number per observation");
   std::vector<VarianceComponent> components;
   for (auto const& [label, members] : observation_groups(network, adj.factor)) {
-    components.push_back({label, members, 0.0, std::nullopt, std::nullopt, 0.0, 0.0, true});
+    VarianceComponent& c = components.emplace_back();
+    c.group = label;
+    c.members = members;
   }
 
   // Förstner's iteration: σ̂_g² = v_gᵀ P_g v_g / r_g, then P_g /= σ̂_g², until every σ̂_g² ≈ 1 (Eq. M46).
@@ -96,6 +99,7 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
   constexpr double kVceShareOfSd = 0.01;
   constexpr double kVceTolerance = 1e-4;
   std::vector<double> total(components.size(), 1.0);
+  std::vector<double> first_redundancy(components.size(), 0.0);
   // The adjustment being reweighted: the given one, then each reweighting's (not a copy of it).
   std::optional<solve::Adjustment> latest;
   solve::Adjustment const* current = &adj;
@@ -120,6 +124,10 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
       // A group with less than one redundant observation cannot estimate its own variance.
       if (r < 1.0) continue;
       double const estimate = vtpv / r;
+      if (iteration == 0) {  // at H0's weights (Eq. M47')
+        components[g].statistic = estimate;
+        first_redundancy[g] = r;
+      }
       total[g] *= estimate;
       double const tolerance = std::max(kVceTolerance, kVceShareOfSd * std::sqrt(2.0 / r));
       change_over_tolerance = std::max(change_over_tolerance, std::abs(estimate - 1.0) / tolerance);
@@ -131,17 +139,31 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
     latest = std::move(next);
     current = &*latest;
   }
+  // The groups are tested as one family (Eq. M47''): m tests at α_g each under `family`.
+  auto const estimable = [&](std::size_t g) {
+    return components[g].redundancy >= 1.0 && first_redundancy[g] >= 1.0;
+  };
+  double tested = 0.0;
+  for (std::size_t g = 0; g < components.size(); ++g) tested += estimable(g) ? 1.0 : 0.0;
+  double const alpha = testing.decision == Decision::family
+                           ? -std::expm1(std::log1p(-testing.alpha_global) / std::max(1.0, tested))
+                           : testing.alpha_global;
   for (std::size_t g = 0; g < components.size(); ++g) {
     VarianceComponent& c = components[g];
-    if (c.redundancy < 1.0) continue;  // not estimable: factor stays empty
+    if (!estimable(g)) continue;  // factor stays empty
     c.factor = total[g];
     c.factor_sd = total[g] * std::sqrt(2.0 / c.redundancy);  // Eq. M47
     // Eq. M47': under the a priori σ, σ̂_g² is distributed about as χ²(r_g)/r_g. Its own sd
     // (which grows with the estimate) would call 34 ± 18 "realistic".
-    stats::ChiSquared const chi2(c.redundancy);
-    c.lower = boost::math::quantile(chi2, alpha / 2.0) / c.redundancy;
-    c.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0) / c.redundancy;
-    c.realistic = c.lower <= *c.factor && *c.factor <= c.upper;
+    double const r0 = first_redundancy[g];
+    stats::ChiSquared const chi2(r0);
+    c.alpha = alpha;
+    c.lower = boost::math::quantile(chi2, alpha / 2.0) / r0;
+    c.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0) / r0;
+    c.realistic = c.lower <= c.statistic && c.statistic <= c.upper;
+    double const below = boost::math::cdf(chi2, c.statistic * r0);
+    c.p = std::min(1.0, 2.0 * std::min(below, 1.0 - below));
+    c.chance = -std::expm1(tested * std::log1p(-c.p));
   }
   return components;
 }

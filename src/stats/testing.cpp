@@ -1,6 +1,7 @@
 // The global test, redundancy numbers, w- and τ-tests and MDBs of an adjustment (Eqs. M27–M36).
 #include "leverarm/stats/testing.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "distributions.hpp"
@@ -17,7 +18,37 @@ GlobalTest global_test(double vtpv, Eigen::Index dof, double alpha) {
   test.lower = boost::math::quantile(chi2, alpha / 2.0);
   test.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0);
   test.passed = test.lower <= vtpv && vtpv <= test.upper;
+  // Eq. M27a: the two-sided p-value, from the nearer tail.
+  double const below = boost::math::cdf(chi2, vtpv);
+  test.p = std::min(1.0, 2.0 * std::min(below, boost::math::cdf(boost::math::complement(chi2, vtpv))));
   return test;
+}
+
+DecisionLevel decision_level(TestingOptions const& options, std::size_t tested) {
+  DecisionLevel level;
+  level.decision = options.decision;
+  level.tested = tested;
+  level.power = options.power;
+  level.alpha_global = options.alpha_global;
+  auto const n = static_cast<double>(std::max<std::size_t>(tested, 1));
+  if (options.decision == Decision::family) {
+    // Šidák: n independent tests of size α0 raise no flag with probability (1 − α0)ⁿ = 1 − α_g/2.
+    level.alpha0 = -std::expm1(std::log1p(-options.alpha_global / 2.0) / n);
+  } else {
+    level.alpha0 = options.alpha;
+  }
+  level.critical = w_critical(level.alpha0);
+  level.delta0 = noncentrality(level.alpha0, options.power);
+  level.w_family = tested == 0 ? 0.0 : -std::expm1(n * std::log1p(-level.alpha0));
+  double const global_share =
+      options.decision == Decision::family ? options.alpha_global / 2.0 : options.alpha_global;
+  level.exit_chance = std::min(1.0, global_share + level.w_family);
+  return level;
+}
+
+double chance_of_largest(double w, std::size_t tested) {
+  double const single = 2.0 * boost::math::cdf(stats::Normal(), -std::abs(w));
+  return -std::expm1(static_cast<double>(std::max<std::size_t>(tested, 1)) * std::log1p(-single));
 }
 
 std::optional<double> sigma0_posterior(double vtpv, Eigen::Index dof) {
@@ -53,11 +84,29 @@ char const* name(Control control) {
   return "?";
 }
 
+std::size_t tested_count(std::vector<ObservationTest> const& tests) {
+  return static_cast<std::size_t>(
+      std::count_if(tests.begin(), tests.end(), [](ObservationTest const& t) { return t.w.has_value(); }));
+}
+
+std::optional<LargestW> largest_w(std::vector<ObservationTest> const& tests) {
+  std::optional<LargestW> largest;
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    auto const& t = tests[i];
+    if (!t.w || t.control == Control::excluded) continue;
+    if (!largest || std::abs(*t.w) > std::abs(largest->w)) largest = LargestW{i, *t.w, 1.0};
+  }
+  if (largest) largest->chance = chance_of_largest(largest->w, tested_count(tests));
+  return largest;
+}
+
+DecisionLevel decision_level(TestingOptions const& options, std::vector<ObservationTest> const& tests) {
+  return decision_level(options, tested_count(tests));
+}
+
 std::vector<ObservationTest> test_observations(solve::Adjustment const& adj, TestingOptions const& options) {
   LEVERARM_ASSERT(adj.summary.usable(), "testing needs a converged adjustment");
   auto const n = adj.residual.size();
-  double const k = w_critical(options.alpha);
-  double const delta0 = noncentrality(options.alpha, options.power);
   std::optional<double> const s0 = sigma0_posterior(adj.vtpv, adj.dof);
   std::vector<ObservationTest> tests(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -70,7 +119,6 @@ std::vector<ObservationTest> test_observations(solve::Adjustment const& adj, Tes
       t.control = Control::excluded;
       t.qvv = sigma2 + qll_hat;
       t.w = adj.residual[i] / std::sqrt(t.qvv);
-      t.outlier = std::abs(*t.w) > k;
       continue;
     }
     double const p = adj.factor[i] / sigma2;
@@ -81,10 +129,18 @@ std::vector<ObservationTest> test_observations(solve::Adjustment const& adj, Tes
       continue;
     }
     t.control = t.redundancy < kPoorlyControlled ? Control::poorly_controlled : Control::controlled;
-    t.w = adj.residual[i] / std::sqrt(t.qvv);                       // Eq. M31
-    if (s0 && *s0 > 0.0) t.tau = *t.w / *s0;                        // Eq. M32
-    t.mdb = delta0 * std::sqrt(1.0 / p) / std::sqrt(t.redundancy);  // Eq. M33
-    t.outlier = std::abs(*t.w) > k;
+    t.w = adj.residual[i] / std::sqrt(t.qvv);  // Eq. M31
+    if (s0 && *s0 > 0.0) t.tau = *t.w / *s0;   // Eq. M32
+  }
+  // The critical value and δ0 follow from how many were tested (Eq. M36a).
+  DecisionLevel const level = decision_level(options, tests);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    ObservationTest& t = tests[static_cast<std::size_t>(i)];
+    if (!t.w) continue;
+    t.outlier = std::abs(*t.w) > level.critical;
+    if (t.control == Control::excluded) continue;
+    double const p = adj.factor[i] / (adj.sigma[i] * adj.sigma[i]);
+    t.mdb = level.delta0 * std::sqrt(1.0 / p) / std::sqrt(t.redundancy);  // Eq. M33
   }
   return tests;
 }

@@ -43,24 +43,26 @@ struct Trial {
   std::vector<stats::ObservationTest> tests;
 };
 
-Trial run(Survey const& survey) {
+Trial run(Survey const& survey, stats::TestingOptions const& testing = {}) {
   model::Network net = model::Network::from_survey(survey);
   Eigen::VectorXd const x0 = solve::initial_values(net).x;
   solve::Adjustment adj = solve::adjust(net, x0, {});
   EXPECT_TRUE(adj.summary.usable());
-  std::vector<stats::ObservationTest> tests = stats::test_observations(adj, {});
+  std::vector<stats::ObservationTest> tests = stats::test_observations(adj, testing);
   return {std::move(net), std::move(adj), std::move(tests)};
 }
 
-// Under H0 the w-test rejects at α0 = 0.001 per observation and the global test at 0.05.
+// Under H0 the w-test rejects at α0 = 0.001 per observation (the single rule) and the global test at 0.05.
 // Bounds are ±4 binomial standard deviations: ~90 000 w-tests (sd 0.0001) and 1000 global tests
 // (sd 0.0069); a wrong redundancy number or quantile moves the rates far outside.
 TEST(Simulation, FalseAlarmsStayNearAlpha) {
   long tests = 0, alarms = 0;
   int global_rejections = 0;
+  stats::TestingOptions single;
+  single.decision = Decision::single;
   for (int t = 0; t < kTrials; ++t) {
     Trial const trial =
-        run(test::make_synthetic_survey(survey_options(1000 + static_cast<std::uint32_t>(t))).survey);
+        run(test::make_synthetic_survey(survey_options(1000 + static_cast<std::uint32_t>(t))).survey, single);
     for (auto const& w : trial.tests) {
       if (!w.w) continue;
       ++tests;
@@ -77,7 +79,7 @@ TEST(Simulation, FalseAlarmsStayNearAlpha) {
 }
 
 // A blunder of one MDB is found with the nominal power β0 = 0.80, one of 1.5 MDB with at least
-// that (Φ(1.5·4.13 − 3.29) ≈ 0.998 expected). Bound: 4 sd of 1000 Bernoulli trials (0.0126).
+// that (Φ(1.5·δ0 − k) ≈ 0.999 expected at the family's k ≈ 3.6 of ~100 tests). Bound: 4 sd of 1000 Bernoulli trials (0.0126).
 TEST(Simulation, BlundersAreDetectedWithNominalPower) {
   std::mt19937 rng(77);
   int detected_1 = 0, detected_15 = 0;
@@ -141,7 +143,7 @@ TEST(Simulation, VarianceComponentsRecoverTheFactors) {
     opt.sensors = 3;
     opt.noise_scale = Eigen::Vector3d(2.0, 0.7, 1.5);
     Trial const trial = run(test::make_synthetic_survey(opt).survey);
-    auto const components = stats::variance_components(trial.network, trial.adj, {}, 0.05);
+    auto const components = stats::variance_components(trial.network, trial.adj, {}, {});
     ASSERT_EQ(components.size(), 3u);
     for (int g = 0; g < 3; ++g) {
       ASSERT_TRUE(components[static_cast<std::size_t>(g)].factor.has_value());

@@ -91,7 +91,9 @@ TEST(ObservationTests, BlunderOfOneMdbShiftsWByDelta0) {
   test::SyntheticSurvey syn = test::make_synthetic_survey(opt);
   Result const clean = solve_survey(syn.survey);
   ASSERT_TRUE(clean.usable());
-  double const delta0 = stats::noncentrality(0.001, 0.80);
+  // δ0 of the decision level in force: its critical value for this many tests (Eq. M36a) plus Φ⁻¹(β0).
+  double const delta0 = clean.level.critical + 0.8416212335729143;
+  ASSERT_DOUBLE_EQ(clean.level.delta0, stats::noncentrality(clean.level.alpha0, 0.80));
   // Distance to marker M3 from TS1: row 2.
   std::size_t const obs = 6;  // rows have 3 observations each: row 2, distance
   ASSERT_EQ(clean.network.observations()[obs].kind, model::ObservationKind::distance);

@@ -166,11 +166,21 @@ inline constexpr Estimator kEstimators[] = {Estimator::lsq, Estimator::snooping,
 /// The estimator of that name ("lsq", "snooping", "huber", "danish"), if any.
 [[nodiscard]] std::optional<Estimator> parse_estimator(std::string_view text);
 
+/// How the single-observation tests decide (docs/method.md M36a). family: the survey fails its
+/// tests with probability alpha_global under H0, shared between the global test's upper tail and
+/// the largest |w| (Šidák over the tested observations); single: each test at `alpha`, and the
+/// global test on both sides (a clean survey of n tests is then flagged in about 1 − (1 − α0)ⁿ).
+enum class Decision { family, single };
+[[nodiscard]] char const* name(Decision decision);
+/// The rule of that name ("family", "single"), if any.
+[[nodiscard]] std::optional<Decision> parse_decision(std::string_view text);
+
 /// FORMAT.md `options`, with defaults.
 struct Options {
   Estimator estimator = Estimator::lsq;
-  double alpha = 0.001;         ///< size of each single-observation test (Baarda's α0)
-  double alpha_global = 0.05;   ///< size of the global (variance factor) test
+  Decision decision = Decision::family;
+  double alpha = 0.001;         ///< size of each single-observation test (Baarda's α0) under `single`
+  double alpha_global = 0.05;   ///< size of the global test, and of the decision under `family`
   double power = 0.80;          ///< power β0 of the single-observation tests (MDB)
   double confidence = 0.95;     ///< level of the lever arms' confidence regions
   double convergence_m = 1e-6;  ///< stop once every correction is below it (Eq. M20)

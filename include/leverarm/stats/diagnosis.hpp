@@ -33,6 +33,8 @@ struct Suspect {
   /// tell which of them holds the blunder.
   std::vector<std::size_t> confounded_with;
   bool removed = false;  ///< data snooping took it out
+  /// The chance that a clean survey's largest |w| reaches this one's (Eq. M36b).
+  double chance = 1.0;
 };
 
 /// Two w-tests correlated beyond this cannot be told apart: a blunder in one gives the other at
@@ -84,6 +86,6 @@ class SingleExtensions {
 /// pattern.
 [[nodiscard]] std::vector<Finding> model_error_findings(SingleExtensions& singles,
                                                         std::vector<ObservationTest> const& tests,
-                                                        double alpha);
+                                                        double critical);
 
 }  // namespace leverarm::stats

@@ -13,6 +13,7 @@
 #include "leverarm/core/survey.hpp"
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve/adjustment.hpp"
+#include "leverarm/stats/testing.hpp"
 
 namespace leverarm::stats {
 
@@ -53,10 +54,16 @@ struct VarianceComponent {
   std::optional<double> factor;     ///< σ̂_g² (the a priori variances should be multiplied by it)
   std::optional<double> factor_sd;  ///< ≈ σ̂_g²·sqrt(2/r_g) (Eq. M47)
   /// The factor's acceptance interval under the a priori σ: χ²_{α/2}(r_g)/r_g to χ²_{1−α/2}(r_g)/r_g
-  /// (Eq. M47'), α the global test's.
+  /// (Eq. M47'), α the group test's (Eq. M47'').
   double lower = 0.0;
   double upper = 0.0;
-  bool realistic = true;  ///< the factor lies in [lower, upper]
+  /// The test's statistic: the first estimate v_gᵀP_g v_g / r_g, at the a priori weights that H0
+  /// asserts (Eq. M47'); the factor iterates on from it.
+  double statistic = 1.0;
+  bool realistic = true;  ///< the statistic lies in [lower, upper]
+  double alpha = 0.0;     ///< each group test's size: α_global shared by the m groups (M47'')
+  double p = 1.0;         ///< the chance of a factor at least this far out on its side, alone
+  double chance = 1.0;    ///< ... and of one among the m groups: 1 − (1 − p)^m (Eq. M47'')
 };
 
 /// Förstner's iterative estimator over groups by kind, and by kind per station when there are
@@ -66,7 +73,7 @@ struct VarianceComponent {
 [[nodiscard]] std::vector<VarianceComponent> variance_components(model::Network const& network,
                                                                  solve::Adjustment const& adj,
                                                                  solve::SolveOptions const& options,
-                                                                 double alpha,
+                                                                 TestingOptions const& testing,
                                                                  std::span<double const> redundancy = {});
 
 }  // namespace leverarm::stats
