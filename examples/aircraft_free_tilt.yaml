@@ -90,7 +90,6 @@ sensors:
   CAMERA: {point: S2, offset: [0.035, 0, -0.012]}
 options:
   estimator: huber
-  alpha: 0.001
   alpha_global: 0.05
   power: 0.8
   confidence: 0.99

@@ -128,6 +128,7 @@ add_library(leverarm_report
   report/export/ublox.cpp
   report/export/vectornav.cpp
   report/export/writer.cpp
+  report/decision.cpp
   report/findings.cpp
   report/gama_xml.cpp
   report/html_figures.cpp

@@ -42,7 +42,6 @@ sensors:
   ODO: {point: S3, offset: [0, 0, 0], type: odometer}
 options:
   estimator: snooping
-  alpha: 0.001
   alpha_global: 0.05
   power: 0.8
   confidence: 0.95

@@ -254,6 +254,8 @@ std::vector<Finding> realism_findings(std::vector<stats::VarianceComponent> cons
                 {"lower", c.lower},
                 {"upper", c.upper},
                 {"redundancy", c.redundancy},
+                {"statistic", c.statistic},
+                {"dof", c.statistic_dof},
                 {"sigma_scale", std::sqrt(*c.factor)},
                 {"alpha", c.alpha},
                 {"chance", c.chance}};

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "leverarm/core/angle.hpp"
+#include "leverarm/report/decision.hpp"
 #include "leverarm/stats/diagnosis.hpp"
 #include "leverarm/stats/testing.hpp"
 
@@ -109,9 +110,11 @@ std::string blunder(Finding const& f, model::Network const& net, AngleUnit unit)
   double const rank = f.value("rank").value_or(1.0);
   double const sign = net.observations()[i].as_read_sign();  // in the sense of the value as read
   std::string out = fmt::format(
-      "{}: {}: w = {:.2f}; it is off by about {} ± {} (observed minus what the others say)",
+      "{}: {}: w = {:.2f} (chance alone gives a |w| this large in {} of clean surveys like this); it is "
+      "off by about {} ± {} (observed minus what the others say)",
       rank == 1.0 ? "prime suspect" : fmt::format("suspect {}", rank), label.text(),
-      sign * f.value("w").value_or(0.0), label.quantity(sign * f.value("estimate").value_or(0.0), unit),
+      sign * f.value("w").value_or(0.0), chance_text(f.value("chance").value_or(1.0)),
+      label.quantity(sign * f.value("estimate").value_or(0.0), unit),
       label.quantity(f.value("estimate_sd").value_or(0.0), unit).substr(1));
   if (f.observations.size() > 1) {
     std::string others;
@@ -236,13 +239,14 @@ std::string tilt_sign(Finding const& f, model::Network const& net, AngleUnit uni
 std::string sigma_realism(Finding const& f) {
   double const factor = f.value("factor").value_or(1.0);
   return fmt::format(
-      "a priori σ of '{}' too {}: its variance factor is {:.2f}, outside {:.2f} to {:.2f}, where {:.0f} "
-      "% "
-      "of factors fall when the σ are right (χ² with {:.1f} degrees of freedom); the data suggest σ × "
-      "{:.2f}{}",
+      "a priori σ of '{}' too {}: its variance factor is {:.2f}; its test at the a priori σ falls outside "
+      "{:.2f} to {:.2f}, where {} of them fall when the σ are right (χ² with {:.1f} degrees of freedom; "
+      "the groups are tested as a family), and chance alone puts one group this far out in {} of clean "
+      "surveys like this; the data suggest σ × {:.2f}{}",
       f.group, factor > 1.0 ? "optimistic" : "pessimistic", factor, f.value("lower").value_or(0.0),
-      f.value("upper").value_or(0.0), 100.0 * (1.0 - f.value("alpha").value_or(0.05)),
-      f.value("redundancy").value_or(0.0), f.value("sigma_scale").value_or(1.0),
+      f.value("upper").value_or(0.0), chance_text(1.0 - f.value("alpha").value_or(0.05)),
+      f.value("dof").value_or(0.0), chance_text(f.value("chance").value_or(1.0)),
+      f.value("sigma_scale").value_or(1.0),
       factor > 1.0 ? " (or a blunder or model error inflates it: see the suspects first)" : "");
 }
 
@@ -394,8 +398,8 @@ std::string verdict(stats::VarianceComponent const& c) {
   }
   double const scale = std::sqrt(*c.factor);
   if (c.realistic)
-    return fmt::format("a priori σ realistic (factor {:.2f} on σ², accepted {:.2f} to {:.2f})", *c.factor,
-                       c.lower, c.upper);
+    return fmt::format("a priori σ realistic (factor {:.2f} on σ²; its test {:.2f}, accepted {:.2f} to {:.2f})",
+                       *c.factor, c.statistic, c.lower, c.upper);
   if (*c.factor > 1.0) return fmt::format("a priori σ too optimistic: the data suggest σ × {:.2f}", scale);
   return fmt::format("a priori σ too pessimistic: the data suggest σ × {:.2f}", scale);
 }

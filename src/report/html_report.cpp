@@ -14,6 +14,7 @@
 #include "html_figures.hpp"
 #include "leverarm/core/angle.hpp"
 #include "leverarm/core/text.hpp"
+#include "leverarm/report/decision.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/version.hpp"
 
@@ -65,6 +66,16 @@ std::string simulation_section(SimulationResult const& sim) {
   if (!sim.sigma0_histogram.counts.empty())
     h += "<figure>" + html::sigma0_histogram_svg(sim.sigma0_histogram) +
          "<figcaption>If the stochastic model holds, the bars follow the red line.</figcaption></figure>\n";
+  if (auto const& f = sim.false_alarms) {
+    stats::DecisionLevel const& level = sim.truth.level;
+    h += fmt::format(
+        "<p>False alarms in these clean trials, what <code>solve</code> would raise by chance alone ({} "
+        "rule): the global test failed in <b>{:.1f} %</b> (its α {:.1f} %), a suspect was named in "
+        "<b>{:.1f} %</b>, a σ-realism finding made in <b>{:.1f} %</b>, and <code>solve</code> would have "
+        "exited 1 in <b>{:.1f} %</b> (at most {:.1f} % planned).</p>\n",
+        name(level.decision), 100.0 * f->global_test, 100.0 * level.alpha_global, 100.0 * f->suspects,
+        100.0 * f->sigma_realism, 100.0 * f->exit_1, 100.0 * level.exit_chance);
+  }
   if (sim.blunder) {
     BlunderSimulation const& b = *sim.blunder;
     h += fmt::format(
@@ -179,17 +190,11 @@ std::string verdict_section(ReportModel const& m) {
   std::string h =
       fmt::format("<div class=\"verdict {}\">{}</div>\n", code == 0 ? "ok" : "fail", esc(headline));
   h += "<p>";
-  if (r.sigma0) {
-    h += fmt::format(
-        "σ0 a posteriori {:.3f} (a priori 1). Global test χ²({}) at α {}: vᵀPv = {:.2f}, accepted in "
-        "[{:.2f}, "
-        "{:.2f}]: <b>{}</b>. ",
-        *r.sigma0, adj.dof, r.global.alpha, r.global.statistic, r.global.lower, r.global.upper,
-        r.global.passed ? "passed" : "failed");
-  }
-  h += fmt::format(
-      "{} observations, {} unknowns, redundancy {}; single tests at α0 {}: |w| &gt; {:.2f}.</p>\n",
-      adj.active, m.network().parameter_count(), adj.dof, m.critical.alpha, m.critical.w);
+  if (r.sigma0) h += fmt::format("σ0 a posteriori {:.3f} (a priori 1). ", *r.sigma0);
+  h += fmt::format("{} observations, {} unknowns, redundancy {}.</p>\n<ul>\n", adj.active,
+                   m.network().parameter_count(), adj.dof);
+  for (std::string const& line : decision_lines(r)) h += "<li>" + esc(line) + "</li>\n";
+  h += "</ul>\n";
   return h;
 }
 

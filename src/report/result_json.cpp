@@ -159,6 +159,16 @@ void simulation(Json& j, SimulationResult const& sim) {
   for (double e : sim.sigma0_histogram.expected) j.number(e);
   j.end_array();
   j.end_object();
+  if (auto const& f = sim.false_alarms) {
+    j.key("false_alarms").begin_object();
+    j.key("global_test").number(f->global_test);
+    j.key("suspects").number(f->suspects);
+    j.key("sigma_realism").number(f->sigma_realism);
+    j.key("exit_1").number(f->exit_1);
+    j.key("alpha_global").number(sim.truth.level.alpha_global);
+    j.key("exit_chance").number(sim.truth.level.exit_chance);
+    j.end_object();
+  }
   if (!sim.blunder) return;
   BlunderSimulation const& b = *sim.blunder;
   j.key("blunder").begin_object();
@@ -194,11 +204,11 @@ class ResultJsonWriter::Impl {
     j_.begin_object();
     program();
     if (sim_) simulation(j_, *sim_);
+    quote_names();
     adjustment();
     tests();
     j_.key("estimator").string(name(m_.survey().options.estimator));
     if (!m_.result.usable()) return failure();
-    quote_names();
     points();
     stations();
     tilt();
@@ -256,17 +266,42 @@ class ResultJsonWriter::Impl {
     j_.key("passed").boolean(r.global.passed);
     j_.key("applicable").boolean(r.global.applicable);
     j_.key("alpha").number(r.global.alpha);
+    if (r.global.applicable) {
+      j_.key("p").number(r.global.p);
+      j_.key("side");
+      if (r.global.passed) {
+        j_.null();
+      } else {
+        j_.string(r.global.too_large() ? "high" : "low");
+      }
+      j_.key("alarm").boolean(r.global.alarm(r.level.decision));
+    }
     j_.end_object();
   }
 
+  // The decision rule in force (Eq. M36a), its critical values, and the largest |w| with its chance.
   void tests() {
     CriticalValues const& c = m_.critical;
+    stats::DecisionLevel const& level = m_.result.level;
     j_.key("tests").begin_object();
+    j_.key("decision").string(name(level.decision));
+    j_.key("tested").integer(static_cast<std::int64_t>(level.tested));
     j_.key("alpha").number(c.alpha);
     j_.key("power").number(c.power);
     j_.key("w_critical").number(c.w);
     j_.key("tau_critical").optional(c.tau);
     j_.key("delta0").number(c.delta0);
+    j_.key("w_family").number(level.w_family);
+    j_.key("exit_chance").number(level.exit_chance);
+    if (auto const& largest = m_.result.largest) {
+      j_.key("largest");
+      double const sign = m_.network().observations()[largest->observation].as_read_sign();
+      FlatObject& f = observation_ref(largest->observation);
+      f.key("w").number(largest->w * sign);
+      f.key("chance").number(largest->chance);
+      f.key("suspect").boolean(std::abs(largest->w) > level.critical);
+      j_.end_flat();
+    }
     j_.end_object();
   }
 
@@ -498,6 +533,7 @@ class ResultJsonWriter::Impl {
     for (stats::Suspect const& s : m_.result.suspects) {
       FlatObject& f = blunder_estimate(s.observation, s.w, s.estimate, s.estimate_sd);
       f.key("removed").boolean(s.removed);
+      f.key("chance").number(s.chance);
       f.key("confounded_with").integers(s.confounded_with, 1);
       j_.end_flat();
     }
@@ -527,6 +563,14 @@ class ResultJsonWriter::Impl {
       j_.key("factor").optional(c.factor);
       j_.key("factor_sd").optional(c.factor_sd);
       j_.key("realistic").boolean(c.realistic);
+      if (c.factor) {
+        j_.key("statistic").number(c.statistic);
+        j_.key("lower").number(c.lower);
+        j_.key("upper").number(c.upper);
+        j_.key("alpha").number(c.alpha);
+        j_.key("p").number(c.p);
+        j_.key("chance").number(c.chance);
+      }
       j_.key("verdict").string(verdict(c));
       j_.end_object();
     }

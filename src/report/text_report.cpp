@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "leverarm/core/text.hpp"
+#include "leverarm/report/decision.hpp"
 #include "leverarm/report/findings.hpp"
 #include "leverarm/version.hpp"
 #include "text_row.hpp"
@@ -82,19 +83,10 @@ void summary(std::string& out, ReportModel const& m) {
         "accuracies; the planned observations are exact, so there is nothing to test yet\n";
   } else if (r.sigma0) {
     out += fmt::format("  sigma0 a posteriori {:.3f} (a priori 1)\n", *r.sigma0);
-    out += fmt::format(
-        "  global test, chi-square({}) at alpha {}: vTPv = {:.2f}, accepted in [{:.2f}, {:.2f}]: {}\n",
-        adj.dof, r.global.alpha, r.global.statistic, r.global.lower, r.global.upper,
-        r.global.passed ? "passed" : "FAILED");
   } else {
     out += "  sigma0 a posteriori: not applicable (zero redundancy); global test: not applicable\n";
   }
-  CriticalValues const& c = m.critical;
-  out += fmt::format(
-      "  single-observation tests at alpha0 {}: |w| > {:.2f} (sigma0 known){}; MDB at power {} "
-      "(delta0 {:.2f})\n",
-      c.alpha, c.w, c.tau ? fmt::format(", |tau| > {:.2f} (sigma0 estimated)", *c.tau) : std::string(),
-      c.power, c.delta0);
+  for (std::string const& line : decision_lines(r)) out += "  " + line + "\n";
   out += "\n";
 }
 
@@ -475,6 +467,18 @@ std::string simulation_report(SimulationResult const& sim) {
   out += fmt::format(
       "  (a coverage within {:.1f} points of {:.0f} % is what {} trials can tell: 2 standard errors)\n",
       200.0 * se, sim.level * 100.0, sim.usable);
+  if (auto const& f = sim.false_alarms) {
+    stats::DecisionLevel const& level = r.level;
+    double const fse = std::sqrt(level.alpha_global * (1.0 - level.alpha_global) / std::max(1, sim.usable));
+    out += fmt::format(
+        "FALSE ALARMS in these clean trials (what `solve` would raise by chance alone; {} rule)\n"
+        "  global test failed {:.1f} % (its alpha {:.1f} %), a suspect named {:.1f} %, a sigma-realism "
+        "finding {:.1f} %, exit 1 {:.1f} % (at most {:.1f} % planned); 2 standard errors at {:.0f} %: "
+        "{:.1f} points\n",
+        name(level.decision), 100.0 * f->global_test, 100.0 * level.alpha_global, 100.0 * f->suspects,
+        100.0 * f->sigma_realism, 100.0 * f->exit_1, 100.0 * level.exit_chance, 100.0 * level.alpha_global,
+        200.0 * fse);
+  }
   if (sim.blunder) {
     BlunderSimulation const& b = *sim.blunder;
     double const bse = std::sqrt(b.planned_power * (1.0 - b.planned_power) / std::max(1, b.trials));

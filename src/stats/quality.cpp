@@ -158,6 +158,7 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
     double const r0 = first_redundancy[g];
     stats::ChiSquared const chi2(r0);
     c.alpha = alpha;
+    c.statistic_dof = r0;
     c.lower = boost::math::quantile(chi2, alpha / 2.0) / r0;
     c.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0) / r0;
     c.realistic = c.lower <= c.statistic && c.statistic <= c.upper;

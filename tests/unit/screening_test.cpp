@@ -54,7 +54,7 @@ TEST(Hardening, ASwappedDistanceAndDirectionIsSetAsideAndTheRestAdjusted) {
 TEST(Hardening, ASwappedRowToATargetSeenFromTwoStationsIsSetAsideBeforeSnooping) {
   Result const r = solve_survey(io::read_project(
       std::string(LEVERARM_SOURCE_DIR) +
-      "/tests/regress/2026-12-22-swapped-row-to-a-target-seen-from-two-stations.exit1.yaml"));
+      "/tests/regress/2026-12-22-swapped-row-to-a-target-seen-from-two-stations.exit0.yaml"));
   ASSERT_TRUE(r.usable());
   ASSERT_EQ(r.set_aside.size(), 2U);
   for (SetAsideRow const& row : r.set_aside)

@@ -60,6 +60,7 @@ struct VarianceComponent {
   /// The test's statistic: the first estimate v_gᵀP_g v_g / r_g, at the a priori weights that H0
   /// asserts (Eq. M47'); the factor iterates on from it.
   double statistic = 1.0;
+  double statistic_dof = 0.0;  ///< its χ² degrees of freedom: r_g at the a priori weights
   bool realistic = true;  ///< the statistic lies in [lower, upper]
   double alpha = 0.0;     ///< each group test's size: α_global shared by the m groups (M47'')
   double p = 1.0;         ///< the chance of a factor at least this far out on its side, alone
