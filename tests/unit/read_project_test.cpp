@@ -185,6 +185,22 @@ options: {estimator: huber, alpha: 0.01, alpha_global: 0.1, power: 0.9, converge
   EXPECT_DOUBLE_EQ(s.options.power, 0.9);
 }
 
+// The decision rule (Eq. M36a): family by default; a file that sizes each test (`alpha`) asks for
+// the single rule; `decision: family` beside `alpha` is refused where alpha stands.
+TEST(Reader, DecisionFollowsAlphaUnlessNamed) {
+  EXPECT_EQ(io::parse_project(kMinimal, "t.yaml").options.decision, Decision::family);
+  Survey const single = io::parse_project(kMinimal + "options: {alpha: 0.001}\n", "t.yaml");
+  EXPECT_EQ(single.options.decision, Decision::single);
+  EXPECT_DOUBLE_EQ(single.options.alpha, 0.001);
+  EXPECT_EQ(io::parse_project(kMinimal + "options: {decision: single}\n", "t.yaml").options.decision,
+            Decision::single);
+  InputError const both = parse_error(kMinimal + "options: {decision: family,\n  alpha: 0.001}\n");
+  EXPECT_NE(both.message().find("drop alpha, or write `decision: single`"), std::string::npos) << both.what();
+  EXPECT_EQ(both.where().line, static_cast<int>(std::count(kMinimal.begin(), kMinimal.end(), '\n')) + 2);
+  InputError const typo = parse_error(kMinimal + "options: {decision: familywise}\n");
+  EXPECT_NE(typo.message().find("'familywise' is not family or single"), std::string::npos) << typo.what();
+}
+
 TEST(Reader, DidYouMeanIgnoresFarWords) {
   EXPECT_EQ(io::did_you_mean("markrs", {"markers", "targets"}), "markers");
   EXPECT_EQ(io::did_you_mean("zzzzzz", {"markers", "targets"}), "");

@@ -6,6 +6,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 
 #include "leverarm/model/network.hpp"
 #include "leverarm/solve_survey.hpp"
@@ -17,6 +18,47 @@ namespace {
 
 // Printed tables carry 3–4 decimals; 5e-4 is half a unit in the last printed place.
 constexpr double kTableTol = 5e-4;
+
+// Eq. M36a: the family's α0 solves (1 − α0)ⁿ = 1 − α_global/2, so that the chance of any |w| > k
+// in a clean survey (independent tests) is α_global/2; the single rule keeps the file's α0.
+TEST(DecisionLevel, SidakShareOfTheFamily) {
+  stats::TestingOptions family;  // α_global 0.05, family by default
+  for (std::size_t n : {1U, 57U, 360U, 100000U}) {
+    stats::DecisionLevel const level = stats::decision_level(family, n);
+    // pow of the rounded 1 − α0 carries n times its rounding (1.1e-16): 1e-15·n bounds it.
+    EXPECT_NEAR(std::pow(1.0 - level.alpha0, static_cast<double>(n)), 0.975, 1e-15 * static_cast<double>(n) + 1e-14)
+        << n;
+    EXPECT_NEAR(level.w_family, 0.025, 1e-12) << n;
+    EXPECT_NEAR(level.exit_chance, 0.05, 1e-12) << n;
+    // The largest |w| at k has exactly the family's chance (Eq. M36b).
+    EXPECT_NEAR(stats::chance_of_largest(level.critical, n), 0.025, 1e-9) << n;
+    EXPECT_NEAR(level.delta0, level.critical + 0.8416212335729143, 1e-12) << n;  // Φ⁻¹(0.8)
+  }
+  // n = 1: one test of size α_global/2, k = Φ⁻¹(1 − 0.0125) = 2.2414 (normal tables).
+  EXPECT_NEAR(stats::decision_level(family, 1).critical, 2.2414, kTableTol);
+  stats::TestingOptions single;
+  single.decision = Decision::single;
+  stats::DecisionLevel const s = stats::decision_level(single, 360);
+  EXPECT_DOUBLE_EQ(s.alpha0, 0.001);
+  EXPECT_NEAR(s.critical, 3.2905, kTableTol);
+  EXPECT_NEAR(s.w_family, 1.0 - std::pow(0.999, 360.0), 1e-12);  // 30 % of clean surveys
+  EXPECT_NEAR(s.exit_chance, 0.05 + s.w_family, 1e-12);
+}
+
+// Eq. M27a: the global test's p-value is two-sided, from the nearer tail; only the upper tail is an
+// alarm under the family rule.
+TEST(DecisionLevel, GlobalTestSideAndChance) {
+  stats::GlobalTest const high = stats::global_test(71.420, 50, 0.05);  // the upper 2.5 % point
+  EXPECT_NEAR(high.p, 0.05, 1e-4);
+  stats::GlobalTest const low = stats::global_test(30.0, 50, 0.05);
+  EXPECT_FALSE(low.passed);
+  EXPECT_FALSE(low.alarm(Decision::family));
+  EXPECT_TRUE(low.alarm(Decision::single));
+  stats::GlobalTest const bad = stats::global_test(80.0, 50, 0.05);
+  EXPECT_TRUE(bad.too_large());
+  EXPECT_TRUE(bad.alarm(Decision::family));
+  EXPECT_LT(bad.p, 0.05);
+}
 
 TEST(Quantiles, MatchPrintedTables) {
   // Chi-square table (e.g. Abramowitz & Stegun 26.8): f = 50 and f = 10, two-sided 5 %.

@@ -75,6 +75,18 @@ TEST(Encodings, AngleUnitsRoundTripThroughTheFile) {
   }
 }
 
+// The decision rule survives the file: `family` without alpha, `single` with it (Eq. M36a).
+TEST(Encodings, DecisionRuleRoundTripsThroughTheFile) {
+  Survey s = reference_survey();
+  Survey const family = io::parse_project(io::write_project(s, AngleUnit::deg), "written.yaml");
+  EXPECT_EQ(family.options.decision, Decision::family);
+  s.options.decision = Decision::single;
+  s.options.alpha = 0.002;
+  Survey const single = io::parse_project(io::write_project(s, AngleUnit::deg), "written.yaml");
+  EXPECT_EQ(single.options.decision, Decision::single);
+  EXPECT_DOUBLE_EQ(single.options.alpha, 0.002);
+}
+
 TEST(Encodings, FluIsFrdWithYAndZFlipped) {
   for (Tilt::Mode tilt : {Tilt::Mode::level, Tilt::Mode::observed, Tilt::Mode::free}) {
     Survey const frd = reference_survey(tilt);
