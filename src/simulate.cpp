@@ -203,7 +203,8 @@ class Trials {
     std::vector<double> redundancy;
     redundancy.reserve(tests.size());
     for (auto const& test : tests) redundancy.push_back(test.redundancy);
-    for (auto const& c : stats::variance_components(network_, adj, truth_.solve_options, truth_.testing, redundancy))
+    for (auto const& c :
+         stats::variance_components(network_, adj, truth_.solve_options, truth_.testing, redundancy))
       t.realism = t.realism || (c.factor && !c.realistic);
   }
 

@@ -95,8 +95,7 @@ Result const& SolveInProgress::complete() {
     try {
       if (s.components.valid()) {
         result.variance_components = s.components.get();
-        for (Finding& f :
-             pipeline::realism_findings(result.variance_components))
+        for (Finding& f : pipeline::realism_findings(result.variance_components))
           result.findings.push_back(std::move(f));
       }
     } catch (...) {  // every caller sees it, not only the first

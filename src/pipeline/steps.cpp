@@ -155,11 +155,10 @@ std::future<std::vector<stats::VarianceComponent>> start_variance_components(Res
   std::vector<double> redundancy;
   redundancy.reserve(result.tests.size());
   for (auto const& t : result.tests) redundancy.push_back(t.redundancy);
-  return std::async(parallel ? std::launch::async : std::launch::deferred,
-                    [&network = result.network, &a = result.adjustment, solve = settings.solve,
-                     testing = settings.testing, r = std::move(redundancy)] {
-                      return stats::variance_components(network, a, solve, testing, r);
-                    });
+  return std::async(
+      parallel ? std::launch::async : std::launch::deferred,
+      [&network = result.network, &a = result.adjustment, solve = settings.solve, testing = settings.testing,
+       r = std::move(redundancy)] { return stats::variance_components(network, a, solve, testing, r); });
 }
 
 // What the tests cannot see, the remedies, the diagnosis against `least_squares`, and the

@@ -39,8 +39,9 @@ std::string global_line(Result const& r) {
                                  : ": the observations fit better than their a priori sigma say; the "
                                    "lever arms' sd are conservative, and nothing needs measuring again");
   }
-  return fmt::format("global test, chi-square({}) at alpha {}: vTPv = {:.2f}, accepted in [{:.2f}, {:.2f}]: {}",
-                     r.adjustment.dof, g.alpha, g.statistic, g.lower, g.upper, verdict);
+  return fmt::format(
+      "global test, chi-square({}) at alpha {}: vTPv = {:.2f}, accepted in [{:.2f}, {:.2f}]: {}",
+      r.adjustment.dof, g.alpha, g.statistic, g.lower, g.upper, verdict);
 }
 
 std::string rule_line(Result const& r) {
@@ -49,9 +50,10 @@ std::string rule_line(Result const& r) {
     auto const t = stats::tau_critical(level.alpha0, r.adjustment.dof);
     return t ? fmt::format(", |tau| > {:.2f} with sigma0 estimated", *t) : std::string();
   }();
-  std::string const each = fmt::format("each at alpha0 {:.2g}: |w| > {:.2f} with sigma0 known{}; MDB at power {} "
-                                       "(delta0 {:.2f})",
-                                       level.alpha0, level.critical, tau, level.power, level.delta0);
+  std::string const each = fmt::format(
+      "each at alpha0 {:.2g}: |w| > {:.2f} with sigma0 known{}; MDB at power {} "
+      "(delta0 {:.2f})",
+      level.alpha0, level.critical, tau, level.power, level.delta0);
   if (level.decision == Decision::family)
     return fmt::format(
         "decision family-wise (docs/method.md M36a): a clean survey fails its tests in at most {}, the "
@@ -77,7 +79,8 @@ std::vector<std::string> decision_lines(Result const& r) {
     lines.push_back(fmt::format(
         "largest |w| {:.2f} ({}): chance alone gives one that large in {} of clean surveys like this{}",
         std::abs(largest->w), observation_label(largest->observation, r.network).text(),
-        chance_text(largest->chance), suspect ? ": a suspect (see SUSPECTS)" : ": information, not a suspect"));
+        chance_text(largest->chance),
+        suspect ? ": a suspect (see SUSPECTS)" : ": information, not a suspect"));
   }
   lines.push_back(fmt::format(
       "false flags to expect in a clean survey of this geometry: {:.2f} (the w-tests, the global test "

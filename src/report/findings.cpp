@@ -244,9 +244,9 @@ std::string sigma_realism(Finding const& f) {
       "the groups are tested as a family), and chance alone puts one group this far out in {} of clean "
       "surveys like this; the data suggest σ × {:.2f}{}",
       f.group, factor > 1.0 ? "optimistic" : "pessimistic", factor, f.value("lower").value_or(0.0),
-      f.value("upper").value_or(0.0), fmt::format("{:.4g} %", 100.0 * (1.0 - f.value("alpha").value_or(0.05))),
-      f.value("dof").value_or(0.0), chance_text(f.value("chance").value_or(1.0)),
-      f.value("sigma_scale").value_or(1.0),
+      f.value("upper").value_or(0.0),
+      fmt::format("{:.4g} %", 100.0 * (1.0 - f.value("alpha").value_or(0.05))), f.value("dof").value_or(0.0),
+      chance_text(f.value("chance").value_or(1.0)), f.value("sigma_scale").value_or(1.0),
       factor > 1.0 ? " (or a blunder or model error inflates it: see the suspects first)" : "");
 }
 
@@ -398,13 +398,14 @@ std::string verdict(stats::VarianceComponent const& c) {
   }
   double const scale = std::sqrt(*c.factor);
   if (c.realistic)
-    return fmt::format("a priori σ realistic (factor {:.2f} on σ²; its test {:.2f}{}, accepted {:.2f} to {:.2f})",
-                       *c.factor, c.statistic,
-                       // The test's r_g is the a priori weights'; the iteration's may differ.
-                       std::abs(c.statistic_dof - c.redundancy) > 0.05
-                           ? fmt::format(" on r = {:.2f} at the a priori σ", c.statistic_dof)
-                           : std::string(),
-                       c.lower, c.upper);
+    return fmt::format(
+        "a priori σ realistic (factor {:.2f} on σ²; its test {:.2f}{}, accepted {:.2f} to {:.2f})", *c.factor,
+        c.statistic,
+        // The test's r_g is the a priori weights'; the iteration's may differ.
+        std::abs(c.statistic_dof - c.redundancy) > 0.05
+            ? fmt::format(" on r = {:.2f} at the a priori σ", c.statistic_dof)
+            : std::string(),
+        c.lower, c.upper);
   if (*c.factor > 1.0) return fmt::format("a priori σ too optimistic: the data suggest σ × {:.2f}", scale);
   return fmt::format("a priori σ too pessimistic: the data suggest σ × {:.2f}", scale);
 }

@@ -73,7 +73,9 @@ void expect_family_rates(Rates const& r) {
   EXPECT_NEAR(r.global / double(r.trials), alpha, three_sd(alpha, r.trials));
 }
 
-TEST(FalseAlarms, TwoStationVanPassesAtTheFamilyLevel) { expect_family_rates(clean_surveys(2, Decision::family, 9000)); }
+TEST(FalseAlarms, TwoStationVanPassesAtTheFamilyLevel) {
+  expect_family_rates(clean_surveys(2, Decision::family, 9000));
+}
 
 TEST(FalseAlarms, FourStationVanPassesAtTheFamilyLevel) {
   expect_family_rates(clean_surveys(4, Decision::family, 19000));
@@ -95,7 +97,9 @@ SimulateOptions options(int trials, std::uint64_t seed, std::optional<double> bl
   return o;
 }
 
-Survey van() { return io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml"); }
+Survey van() {
+  return io::read_project(std::string(LEVERARM_SOURCE_DIR) + "/examples/van_two_stations.yaml");
+}
 
 // simulate's false_alarms (Eq. M55''): over 4000 clean trials the global test fails within 1.2
 // points of alpha_global (3.5 sd of 4000 trials), and the rest stay within the family bound.

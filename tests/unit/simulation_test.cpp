@@ -79,7 +79,8 @@ TEST(Simulation, FalseAlarmsStayNearAlpha) {
 }
 
 // A blunder of one MDB is found with the nominal power β0 = 0.80, one of 1.5 MDB with at least
-// that (Φ(1.5·δ0 − k) ≈ 0.999 expected at the family's k ≈ 3.6 of ~100 tests). Bound: 4 sd of 1000 Bernoulli trials (0.0126).
+// that (Φ(1.5·δ0 − k) ≈ 0.999 expected at the family's k ≈ 3.6 of ~100 tests). Bound: 4 sd of 1000 Bernoulli
+// trials (0.0126).
 TEST(Simulation, BlundersAreDetectedWithNominalPower) {
   std::mt19937 rng(77);
   int detected_1 = 0, detected_15 = 0;

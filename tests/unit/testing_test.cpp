@@ -26,7 +26,8 @@ TEST(DecisionLevel, SidakShareOfTheFamily) {
   for (std::size_t n : {1U, 57U, 360U, 100000U}) {
     stats::DecisionLevel const level = stats::decision_level(family, n);
     // pow of the rounded 1 − α0 carries n times its rounding (1.1e-16): 1e-15·n bounds it.
-    EXPECT_NEAR(std::pow(1.0 - level.alpha0, static_cast<double>(n)), 0.975, 1e-15 * static_cast<double>(n) + 1e-14)
+    EXPECT_NEAR(std::pow(1.0 - level.alpha0, static_cast<double>(n)), 0.975,
+                1e-15 * static_cast<double>(n) + 1e-14)
         << n;
     EXPECT_NEAR(level.w_family, 0.025, 1e-12) << n;
     EXPECT_NEAR(level.exit_chance, 0.05, 1e-12) << n;

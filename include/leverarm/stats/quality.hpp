@@ -61,10 +61,10 @@ struct VarianceComponent {
   /// asserts (Eq. M47'); the factor iterates on from it.
   double statistic = 1.0;
   double statistic_dof = 0.0;  ///< its χ² degrees of freedom: r_g at the a priori weights
-  bool realistic = true;  ///< the statistic lies in [lower, upper]
-  double alpha = 0.0;     ///< each group test's size: α_global shared by the m groups (M47'')
-  double p = 1.0;         ///< the chance of a factor at least this far out on its side, alone
-  double chance = 1.0;    ///< ... and of one among the m groups: 1 − (1 − p)^m (Eq. M47'')
+  bool realistic = true;       ///< the statistic lies in [lower, upper]
+  double alpha = 0.0;          ///< each group test's size: α_global shared by the m groups (M47'')
+  double p = 1.0;              ///< the chance of a factor at least this far out on its side, alone
+  double chance = 1.0;         ///< ... and of one among the m groups: 1 − (1 − p)^m (Eq. M47'')
 };
 
 /// Förstner's iterative estimator over groups by kind, and by kind per station when there are
