@@ -129,6 +129,7 @@ add_library(leverarm_report
   report/export/vectornav.cpp
   report/export/writer.cpp
   report/decision.cpp
+  report/simulation_json.cpp
   report/findings.cpp
   report/gama_xml.cpp
   report/html_figures.cpp
