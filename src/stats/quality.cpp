@@ -78,6 +78,33 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups
   return groups;
 }
 
+namespace {
+
+// Eqs. M47', M47'': each estimable group's statistic against χ²(r_g)/r_g, the m groups as one family
+// under `family` (α_g = 1 − (1 − α)^(1/m)). Its own sd (which grows with the estimate) would call
+// 34 ± 18 "realistic".
+void test_groups(std::vector<VarianceComponent>& components, TestingOptions const& testing) {
+  auto const tested = static_cast<double>(std::count_if(components.begin(), components.end(),
+                                                        [](auto const& c) { return c.factor.has_value(); }));
+  double const alpha = testing.decision == Decision::family
+                           ? -std::expm1(std::log1p(-testing.alpha_global) / std::max(1.0, tested))
+                           : testing.alpha_global;
+  for (VarianceComponent& c : components) {
+    if (!c.factor) continue;
+    double const r0 = c.statistic_dof;
+    stats::ChiSquared const chi2(r0);
+    c.alpha = alpha;
+    c.lower = boost::math::quantile(chi2, alpha / 2.0) / r0;
+    c.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0) / r0;
+    c.realistic = c.lower <= c.statistic && c.statistic <= c.upper;
+    double const below = boost::math::cdf(chi2, c.statistic * r0);
+    c.p = std::min(1.0, 2.0 * std::min(below, 1.0 - below));
+    c.chance = -std::expm1(tested * std::log1p(-c.p));
+  }
+}
+
+}  // namespace
+
 std::vector<VarianceComponent> variance_components(model::Network const& network,
                                                    solve::Adjustment const& adj,
                                                    solve::SolveOptions const& options,
@@ -99,7 +126,6 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
   constexpr double kVceShareOfSd = 0.01;
   constexpr double kVceTolerance = 1e-4;
   std::vector<double> total(components.size(), 1.0);
-  std::vector<double> first_redundancy(components.size(), 0.0);
   // The adjustment being reweighted: the given one, then each reweighting's (not a copy of it).
   std::optional<solve::Adjustment> latest;
   solve::Adjustment const* current = &adj;
@@ -126,7 +152,7 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
       double const estimate = vtpv / r;
       if (iteration == 0) {  // at H0's weights (Eq. M47')
         components[g].statistic = estimate;
-        first_redundancy[g] = r;
+        components[g].statistic_dof = r;
       }
       total[g] *= estimate;
       double const tolerance = std::max(kVceTolerance, kVceShareOfSd * std::sqrt(2.0 / r));
@@ -139,33 +165,13 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
     latest = std::move(next);
     current = &*latest;
   }
-  // The groups are tested as one family (Eq. M47''): m tests at α_g each under `family`.
-  auto const estimable = [&](std::size_t g) {
-    return components[g].redundancy >= 1.0 && first_redundancy[g] >= 1.0;
-  };
-  double tested = 0.0;
-  for (std::size_t g = 0; g < components.size(); ++g) tested += estimable(g) ? 1.0 : 0.0;
-  double const alpha = testing.decision == Decision::family
-                           ? -std::expm1(std::log1p(-testing.alpha_global) / std::max(1.0, tested))
-                           : testing.alpha_global;
   for (std::size_t g = 0; g < components.size(); ++g) {
     VarianceComponent& c = components[g];
-    if (!estimable(g)) continue;  // factor stays empty
+    if (c.redundancy < 1.0 || c.statistic_dof < 1.0) continue;  // not estimable: factor stays empty
     c.factor = total[g];
     c.factor_sd = total[g] * std::sqrt(2.0 / c.redundancy);  // Eq. M47
-    // Eq. M47': under the a priori σ, σ̂_g² is distributed about as χ²(r_g)/r_g. Its own sd
-    // (which grows with the estimate) would call 34 ± 18 "realistic".
-    double const r0 = first_redundancy[g];
-    stats::ChiSquared const chi2(r0);
-    c.alpha = alpha;
-    c.statistic_dof = r0;
-    c.lower = boost::math::quantile(chi2, alpha / 2.0) / r0;
-    c.upper = boost::math::quantile(chi2, 1.0 - alpha / 2.0) / r0;
-    c.realistic = c.lower <= c.statistic && c.statistic <= c.upper;
-    double const below = boost::math::cdf(chi2, c.statistic * r0);
-    c.p = std::min(1.0, 2.0 * std::min(below, 1.0 - below));
-    c.chance = -std::expm1(tested * std::log1p(-c.p));
   }
+  test_groups(components, testing);
   return components;
 }
 
