@@ -97,7 +97,12 @@ std::vector<std::string> Options::validate() const {
   check("alpha", alpha, limits::kAlpha);
   check("alpha_global", alpha_global, limits::kAlpha);
   check("power", power, limits::kPower);
-  if (!(power > alpha)) errors.push_back(fmt::format("power {:g} does not exceed alpha {:g}", power, alpha));
+  // Under `family` a single test's size is at most alpha_global/2 (docs/method.md M36a).
+  if (decision == Decision::single && !(power > alpha))
+    errors.push_back(fmt::format("power {:g} does not exceed alpha {:g}", power, alpha));
+  if (decision == Decision::family && !(power > alpha_global / 2.0))
+    errors.push_back(
+        fmt::format("power {:g} does not exceed alpha_global/2 = {:g}", power, alpha_global / 2.0));
   check("confidence", confidence, limits::kConfidence);
   check("convergence_mm", convergence_m * 1e3, limits::kConvergence_mm, " mm");
   if (max_iterations < 1 || max_iterations > limits::kMaxIterations)

@@ -24,7 +24,11 @@ Options read_options(Reader const& r, yaml::Node const& node) {
   if (auto const& n = node["decision"]; n) {
     std::string const d = r.string(n, "options decision");
     auto const decision = parse_decision(d);
-    if (!decision) r.fail(n, fmt::format("options decision: '{}' is not family or single", d));
+    if (!decision) {
+      std::string const hint = did_you_mean(d, {"family", "single"});
+      r.fail(n, fmt::format("options decision: '{}' is not family or single{}", d,
+                            hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+    }
     if (*decision == Decision::family && node["alpha"])
       r.fail(node["alpha"],
              "options alpha sizes each single test, which `decision: family` derives from alpha_global "
@@ -34,11 +38,19 @@ Options read_options(Reader const& r, yaml::Node const& node) {
   if (auto const& n = node["alpha_global"]; n)
     o.alpha_global = r.in_range(n, "options alpha_global", limits::kAlpha, "");
   if (auto const& n = node["power"]; n) o.power = r.in_range(n, "options power", limits::kPower, "");
-  if (!(o.power > o.alpha)) {
-    yaml::Node const& at = node["power"] ? node["power"] : node["alpha"];
-    r.fail(at, fmt::format("options power {:g} must exceed alpha {:g}: a test of size alpha detects nothing "
-                           "with a probability below alpha (typical: alpha 0.001, power 0.8)",
-                           o.power, o.alpha));
+  // Under `family` α0 is at most alpha_global/2 (one test): the power must exceed that.
+  double const largest_alpha0 = o.decision == Decision::single ? o.alpha : o.alpha_global / 2.0;
+  if (!(o.power > largest_alpha0)) {
+    yaml::Node const& at = node["power"]   ? node["power"]
+                           : node["alpha"] ? node["alpha"]
+                                           : node["alpha_global"];
+    r.fail(at, o.decision == Decision::single
+                   ? fmt::format("options power {:g} must exceed alpha {:g}: a test of size alpha detects "
+                                 "nothing with a probability below alpha (typical: alpha 0.001, power 0.8)",
+                                 o.power, o.alpha)
+                   : fmt::format("options power {:g} must exceed alpha_global/2 = {:g}, the largest size a "
+                                 "single test can have under `decision: family` (typical: power 0.8)",
+                                 o.power, o.alpha_global / 2.0));
   }
   if (auto const& n = node["confidence"]; n)
     o.confidence = r.in_range(n, "options confidence", limits::kConfidence, "");

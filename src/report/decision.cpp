@@ -17,13 +17,24 @@ std::string chance_text(double p) {
   return fmt::format("{:.{}f} %", percent, percent < 10.0 ? 1 : 0);
 }
 
-double expected_false_flags(Result const& r) {
-  stats::DecisionLevel const& level = r.level;
-  double flags = static_cast<double>(level.tested) * level.alpha0;
-  if (r.global.applicable) flags += level.alpha_global;
+namespace {
+
+double realism_flags(Result const& r) {
+  double flags = 0.0;
   for (auto const& c : r.variance_components)
     if (c.factor) flags += c.alpha;
   return flags;
+}
+
+}  // namespace
+
+double expected_false_flags(Result const& r) {
+  stats::DecisionLevel const& level = r.level;
+  double flags = static_cast<double>(level.tested) * level.alpha0;
+  // Under `family` a vᵀPv below the range is information, not a flag: the upper tail counts.
+  if (r.global.applicable)
+    flags += level.decision == Decision::family ? level.alpha_global / 2.0 : level.alpha_global;
+  return flags + realism_flags(r);
 }
 
 namespace {
@@ -31,13 +42,24 @@ namespace {
 std::string global_line(Result const& r) {
   stats::GlobalTest const& g = r.global;
   std::string verdict = "passed";
-  if (!g.passed) {
-    bool const counts = g.alarm(r.level.decision);
-    verdict = fmt::format("FAILED, vTPv too {} (chance alone: {}){}", g.too_large() ? "large" : "small",
-                          chance_text(g.p),
-                          counts ? ""
-                                 : ": the observations fit better than their a priori sigma say; the "
-                                   "lever arms' sd are conservative, and nothing needs measuring again");
+  // The chance on the side it fell (half the two-sided p of M27a): what the upper tail's share of
+  // the family (α/2) is set against.
+  std::string const chance = chance_text(g.p / 2.0);
+  if (g.too_large()) {
+    verdict = fmt::format("FAILED, vTPv too large (a clean survey gives one this large in {})", chance);
+    if (r.suspects.empty())
+      verdict +=
+          ": the observations fit worse than their a priori sigma say, and no single observation explains "
+          "it: sigma optimistic for all (see VARIANCE COMPONENTS), or a small error shared by many (a prism "
+          "constant, centring, a wrong instrument height)";
+  } else if (!g.passed && g.alarm(r.level.decision)) {
+    verdict = fmt::format("FAILED, vTPv too small (a clean survey gives one this small in {})", chance);
+  } else if (!g.passed) {
+    verdict = fmt::format(
+        "below the range, which does not fail the survey: the observations fit better than their a priori "
+        "sigma say (a clean survey gives one this small in {}); the lever arms' sd are conservative, and "
+        "nothing needs measuring again",
+        chance);
   }
   return fmt::format(
       "global test, chi-square({}) at alpha {}: vTPv = {:.2f}, accepted in [{:.2f}, {:.2f}]: {}",
@@ -61,9 +83,9 @@ std::string rule_line(Result const& r) {
         chance_text(level.exit_chance), chance_text(level.alpha_global / 2.0), level.tested,
         chance_text(level.w_family), each);
   return fmt::format(
-      "decision per test (`alpha` given, docs/method.md M36a): chance alone flags one of the {} w-tests in "
-      "{} of clean surveys and fails the survey in up to {}; `decision: family` (the default) holds that "
-      "to alpha_global; {}",
+      "decision per test (`decision: single`, docs/method.md M36a): chance alone flags one of the {} "
+      "w-tests in {} of clean surveys and fails the survey in up to {}; `decision: family` (the default "
+      "without `alpha`) holds that to alpha_global; {}",
       level.tested, chance_text(level.w_family), chance_text(level.exit_chance), each);
 }
 
@@ -80,12 +102,18 @@ std::vector<std::string> decision_lines(Result const& r) {
         "largest |w| {:.2f} ({}): chance alone gives one that large in {} of clean surveys like this{}",
         std::abs(largest->w), observation_label(largest->observation, r.network).text(),
         chance_text(largest->chance),
-        suspect ? ": a suspect (see SUSPECTS)" : ": information, not a suspect"));
+        !suspect                               ? ": information, not a suspect"
+        : r.level.decision == Decision::family ? ": a suspect (see SUSPECTS)"
+                                               : ": flagged by its single test (see SUSPECTS)"));
   }
   lines.push_back(fmt::format(
-      "false flags to expect in a clean survey of this geometry: {:.2f} (the w-tests, the global test "
-      "and the sigma-realism groups together)",
-      expected_false_flags(r)));
+      "expected number of false flags in a clean survey of this geometry: {:.3f} (a count: the w-tests' "
+      "{:.3f}, the global test's {:.3f}, the sigma-realism groups' {:.3f})",
+      expected_false_flags(r), static_cast<double>(r.level.tested) * r.level.alpha0,
+      r.global.applicable
+          ? (r.level.decision == Decision::family ? r.level.alpha_global / 2.0 : r.level.alpha_global)
+          : 0.0,
+      realism_flags(r)));
   return lines;
 }
 

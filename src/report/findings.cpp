@@ -201,14 +201,14 @@ std::string snooping_stopped(Finding const& f) {
 std::string prism_constant(Finding const& f, model::Network const& net) {
   double const e_mm = f.value("estimate_m").value_or(0.0) * 1e3;
   return fmt::format(
-      "prism constant? the {} distances to {} are all {:.1f} ± {:.1f} mm too {} (w = {:.1f}; one "
-      "constant explains them better than a blunder in any one, largest |w| {:.1f}). A forgotten or "
-      "wrong prism constant does this: add {:+.1f} mm to the prism constant of {}'s distances and solve "
-      "again.",
+      "prism constant? the {} distances to {} are all {:.1f} ± {:.1f} mm too {} (w = {:.1f}: chance alone "
+      "gives a w this large in {} of clean surveys like this; one constant explains them better than a "
+      "blunder in any one, largest |w| {:.1f}). A forgotten or wrong prism constant does this: add {:+.1f} "
+      "mm to the prism constant of {}'s distances and solve again.",
       f.value("distances").value_or(0.0), net.points()[f.index].name, std::abs(e_mm),
       f.value("sd_m").value_or(0.0) * 1e3, e_mm > 0.0 ? "long" : "short",
-      std::abs(f.value("w").value_or(0.0)), f.value("largest_single_w").value_or(0.0), -e_mm,
-      net.points()[f.index].name);
+      std::abs(f.value("w").value_or(0.0)), chance_text(f.value("chance").value_or(1.0)),
+      f.value("largest_single_w").value_or(0.0), -e_mm, net.points()[f.index].name);
 }
 
 // An observed tilt that the markers fit with the opposite sign.
@@ -238,16 +238,17 @@ std::string tilt_sign(Finding const& f, model::Network const& net, AngleUnit uni
 // A group whose a priori σ the variance component rejects (Eq. M47).
 std::string sigma_realism(Finding const& f) {
   double const factor = f.value("factor").value_or(1.0);
+  double const statistic = f.value("statistic").value_or(1.0);
   return fmt::format(
-      "a priori σ of '{}' too {}: its variance factor is {:.2f}; its test at the a priori σ falls outside "
-      "{:.2f} to {:.2f}, where {} of them fall when the σ are right (χ² with {:.1f} degrees of freedom; "
-      "the groups are tested as a family), and chance alone puts one group this far out in {} of clean "
-      "surveys like this; the data suggest σ × {:.2f}{}",
-      f.group, factor > 1.0 ? "optimistic" : "pessimistic", factor, f.value("lower").value_or(0.0),
+      "a priori σ of '{}' too {}: its test statistic (vᵀPv/r of the group at the a priori σ) is {:.2f}, "
+      "outside {:.2f} to {:.2f}, where {} of them fall when the σ are right (χ² with {:.2f} degrees of "
+      "freedom; the groups are tested as a family), and chance alone puts one group this far out in {} of "
+      "clean surveys like this; its estimated variance factor {:.2f} suggests σ × {:.2f}{}",
+      f.group, statistic > 1.0 ? "optimistic" : "pessimistic", statistic, f.value("lower").value_or(0.0),
       f.value("upper").value_or(0.0),
       fmt::format("{:.4g} %", 100.0 * (1.0 - f.value("alpha").value_or(0.05))), f.value("dof").value_or(0.0),
-      chance_text(f.value("chance").value_or(1.0)), f.value("sigma_scale").value_or(1.0),
-      factor > 1.0 ? " (or a blunder or model error inflates it: see the suspects first)" : "");
+      chance_text(f.value("chance").value_or(1.0)), factor, f.value("sigma_scale").value_or(1.0),
+      statistic > 1.0 ? " (a blunder or a model error would inflate it too)" : "");
 }
 
 std::string not_settled(Finding const& f) {
@@ -396,18 +397,14 @@ std::string verdict(stats::VarianceComponent const& c) {
       ++decimals;
     return fmt::format("not estimable: the group's redundancy is {:.{}f} (< 1)", c.redundancy, decimals);
   }
-  double const scale = std::sqrt(*c.factor);
-  if (c.realistic)
-    return fmt::format(
-        "a priori σ realistic (factor {:.2f} on σ²; its test {:.2f}{}, accepted {:.2f} to {:.2f})", *c.factor,
-        c.statistic,
-        // The test's r_g is the a priori weights'; the iteration's may differ.
-        std::abs(c.statistic_dof - c.redundancy) > 0.05
-            ? fmt::format(" on r = {:.2f} at the a priori σ", c.statistic_dof)
-            : std::string(),
-        c.lower, c.upper);
-  if (*c.factor > 1.0) return fmt::format("a priori σ too optimistic: the data suggest σ × {:.2f}", scale);
-  return fmt::format("a priori σ too pessimistic: the data suggest σ × {:.2f}", scale);
+  // The test (M47') compares the statistic at the a priori σ with its range; the factor is the
+  // iterated estimate (M46), which moves on with the other groups' weights.
+  std::string const numbers =
+      fmt::format("test {:.2f}, accepted {:.2f} to {:.2f}; estimated factor {:.2f} on σ²", c.statistic,
+                  c.lower, c.upper, *c.factor);
+  if (c.realistic) return fmt::format("a priori σ realistic ({})", numbers);
+  return fmt::format("a priori σ too {} ({}): the data suggest σ × {:.2f}",
+                     c.statistic > 1.0 ? "optimistic" : "pessimistic", numbers, std::sqrt(*c.factor));
 }
 
 std::vector<std::string> undetermined_lines(std::vector<std::vector<std::size_t>> const& sets,

@@ -70,7 +70,8 @@ std::string simulation_section(SimulationResult const& sim) {
     stats::DecisionLevel const& level = sim.truth.level;
     h += fmt::format(
         "<p>False alarms in these clean trials, what <code>solve</code> would raise by chance alone ({} "
-        "rule): the global test failed in <b>{:.1f} %</b> (its α {:.1f} %), a suspect was named in "
+        "rule): the global test failed in <b>{:.1f} %</b> (its α {:.1f} %, both sides), a suspect was named "
+        "in "
         "<b>{:.1f} %</b>, a σ-realism finding made in <b>{:.1f} %</b>, and <code>solve</code> would have "
         "exited 1 in <b>{:.1f} %</b> (at most {:.1f} % planned).</p>\n",
         name(level.decision), 100.0 * f->global_test, 100.0 * level.alpha_global, 100.0 * f->suspects,

@@ -306,7 +306,8 @@ void variance_components(std::string& out, ReportModel const& m) {
   if (m.result.variance_components.empty()) return;
   out += "VARIANCE COMPONENTS (Foerstner; diagnostic, the solution keeps the a priori weights)\n";
   for (auto const& c : m.result.variance_components)
-    out += fmt::format("  {:<24} r = {:>6.2f}  {}\n", c.group, c.redundancy, verdict(c));
+    out += fmt::format("  {:<24} r = {:>6.2f}  {}\n", c.group, c.factor ? c.statistic_dof : c.redundancy,
+                       verdict(c));
   out += "\n";
 }
 
@@ -472,7 +473,8 @@ std::string simulation_report(SimulationResult const& sim) {
     double const fse = std::sqrt(level.alpha_global * (1.0 - level.alpha_global) / std::max(1, sim.usable));
     out += fmt::format(
         "FALSE ALARMS in these clean trials (what `solve` would raise by chance alone; {} rule)\n"
-        "  global test failed {:.1f} % (its alpha {:.1f} %), a suspect named {:.1f} %, a sigma-realism "
+        "  global test failed {:.1f} % (its alpha {:.1f} %, both sides), a suspect named {:.1f} %, a "
+        "sigma-realism "
         "finding {:.1f} %, exit 1 {:.1f} % (at most {:.1f} % planned); 2 standard errors at {:.0f} %: "
         "{:.1f} points\n",
         name(level.decision), 100.0 * f->global_test, 100.0 * level.alpha_global, 100.0 * f->suspects,

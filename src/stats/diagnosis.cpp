@@ -445,7 +445,9 @@ Finding prism_constant(std::size_t p, Extension const& distances, std::vector<Ob
               {"sd_m", c.test.sd},
               {"w", c.test.w},
               {"distances", static_cast<double>(distances.size())},
-              {"largest_single_w", largest_single}};
+              {"largest_single_w", largest_single},
+              // Tested at the w-tests' critical value, and as often (Eq. M36b).
+              {"chance", chance_of_largest(c.test.w, tested_count(tests))}};
   return f;
 }
 

@@ -190,6 +190,7 @@ TEST(Settings, OneNameTableAndValidate) {
   EXPECT_FALSE(parse_estimator("grad").has_value());
   EXPECT_TRUE(Options{}.validate().empty());
   Options bad;
+  bad.decision = Decision::single;  // where alpha sizes each test
   bad.alpha = 1.5;
   bad.max_iterations = 0;
   std::vector<std::string> const errors = bad.validate();

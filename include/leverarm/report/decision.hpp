@@ -20,7 +20,8 @@ namespace leverarm::report {
 [[nodiscard]] std::vector<std::string> decision_lines(Result const& result);
 
 /// The expected number of false flags in a clean survey of this geometry (Eq. M36b): n·α0 of the
-/// w-tests, α_global of the global test, and the σ-realism groups' sizes summed.
+/// w-tests, the global test's share (α_global/2, its upper tail, under `family`; α_global under
+/// `single`) and the σ-realism groups' sizes summed. A count, not a chance.
 [[nodiscard]] double expected_false_flags(Result const& result);
 
 }  // namespace leverarm::report
