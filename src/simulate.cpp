@@ -189,8 +189,8 @@ class Trials {
   }
 
   // The decisions of `solve` under least squares (Eq. M55''): a suspect is named exactly when a
-  // w-test fails (the ranking M51' starts from the largest |w|), and the variance components
-  // are solve's own, at the trial's redundancy numbers.
+  // w-test fails (the ranking M51' starts from the largest |w|), and the σ groups' tests are
+  // solve's own, at the trial's redundancy numbers.
   void raise_alarms(solve::Adjustment const& adj, std::vector<stats::ObservationTest> const& tests,
                     Trial& t) const {
     stats::GlobalTest const global = stats::global_test(adj.vtpv, adj.dof, truth_.testing.alpha_global);
@@ -203,9 +203,9 @@ class Trials {
     std::vector<double> redundancy;
     redundancy.reserve(tests.size());
     for (auto const& test : tests) redundancy.push_back(test.redundancy);
-    for (auto const& c :
-         stats::variance_components(network_, adj, truth_.solve_options, truth_.testing, redundancy))
-      t.realism = t.realism || (c.factor && !c.realistic);
+    // solve's own group tests (M47''), which read the a priori weights only: no iteration needed.
+    for (auto const& c : stats::group_tests(network_, adj, truth_.testing, redundancy))
+      t.realism = t.realism || (c.tested() && !c.realistic);
   }
 
   model::Network network_;

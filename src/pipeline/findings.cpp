@@ -247,16 +247,18 @@ std::optional<Finding> not_settled(estimate::RobustSummary const& robust) {
 std::vector<Finding> realism_findings(std::vector<stats::VarianceComponent> const& components) {
   std::vector<Finding> out;
   for (auto const& c : components) {
-    if (!c.factor || c.realistic) continue;
+    if (!c.tested() || c.realistic) continue;
     Finding& f = out.emplace_back(finding(FindingKind::sigma_realism));
     f.group = c.group;
-    f.values = {{"factor", *c.factor},
+    // The iterated factor where the iteration left a redundant group, else the test's own estimate.
+    double const factor = c.factor.value_or(c.statistic);
+    f.values = {{"factor", factor},
                 {"lower", c.lower},
                 {"upper", c.upper},
                 {"redundancy", c.redundancy},
                 {"statistic", c.statistic},
                 {"dof", c.statistic_dof},
-                {"sigma_scale", std::sqrt(*c.factor)},
+                {"sigma_scale", std::sqrt(factor)},
                 {"alpha", c.alpha},
                 {"chance", c.chance}};
   }

@@ -22,7 +22,7 @@ namespace {
 double realism_flags(Result const& r) {
   double flags = 0.0;
   for (auto const& c : r.variance_components)
-    if (c.factor) flags += c.alpha;
+    if (c.tested()) flags += c.alpha;
   return flags;
 }
 

@@ -390,7 +390,7 @@ std::vector<std::string> describe(std::vector<Finding> const& findings, model::N
 }
 
 std::string verdict(stats::VarianceComponent const& c) {
-  if (!c.factor || !c.factor_sd) {
+  if (!c.tested()) {
     // As many decimals as it takes to show the value below 1 (0.9996 is not "1.00 (< 1)").
     int decimals = 2;
     while (decimals < 6 && std::round(c.redundancy * std::pow(10.0, decimals)) >= std::pow(10.0, decimals))
@@ -399,12 +399,13 @@ std::string verdict(stats::VarianceComponent const& c) {
   }
   // The test (M47') compares the statistic at the a priori σ with its range; the factor is the
   // iterated estimate (M46), which moves on with the other groups' weights.
+  double const factor = c.factor.value_or(c.statistic);
   std::string const numbers =
       fmt::format("test {:.2f}, accepted {:.2f} to {:.2f}; estimated factor {:.2f} on σ²", c.statistic,
-                  c.lower, c.upper, *c.factor);
+                  c.lower, c.upper, factor);
   if (c.realistic) return fmt::format("a priori σ realistic ({})", numbers);
   return fmt::format("a priori σ too {} ({}): the data suggest σ × {:.2f}",
-                     c.statistic > 1.0 ? "optimistic" : "pessimistic", numbers, std::sqrt(*c.factor));
+                     c.statistic > 1.0 ? "optimistic" : "pessimistic", numbers, std::sqrt(factor));
 }
 
 std::vector<std::string> undetermined_lines(std::vector<std::vector<std::size_t>> const& sets,

@@ -346,8 +346,9 @@ std::string variance_components(ReportModel const& m) {
   for (auto const& c : m.result.variance_components) {
     h += fmt::format(
         "<tr><td class=\"l\">{}</td><td>{:.2f}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td></tr>\n",
-        esc(c.group), c.redundancy, c.factor ? fmt::format("{:.2f}", *c.factor) : "—",
-        c.factor ? fmt::format("{:.2f} to {:.2f}", c.lower, c.upper) : "—", esc(report::verdict(c)));
+        esc(c.group), c.tested() ? c.statistic_dof : c.redundancy,
+        c.factor ? fmt::format("{:.2f}", *c.factor) : "—",
+        c.tested() ? fmt::format("{:.2f} to {:.2f}", c.lower, c.upper) : "—", esc(report::verdict(c)));
   }
   h += "</table>\n";
   return h;

@@ -513,7 +513,7 @@ class ResultJsonWriter::Impl {
       j_.key("factor").optional(c.factor);
       j_.key("factor_sd").optional(c.factor_sd);
       j_.key("realistic").boolean(c.realistic);
-      if (c.factor) {
+      if (c.tested()) {
         j_.key("statistic").number(c.statistic);
         j_.key("lower").number(c.lower);
         j_.key("upper").number(c.upper);

@@ -306,7 +306,7 @@ void variance_components(std::string& out, ReportModel const& m) {
   if (m.result.variance_components.empty()) return;
   out += "VARIANCE COMPONENTS (Foerstner; diagnostic, the solution keeps the a priori weights)\n";
   for (auto const& c : m.result.variance_components)
-    out += fmt::format("  {:<24} r = {:>6.2f}  {}\n", c.group, c.factor ? c.statistic_dof : c.redundancy,
+    out += fmt::format("  {:<24} r = {:>6.2f}  {}\n", c.group, c.tested() ? c.statistic_dof : c.redundancy,
                        verdict(c));
   out += "\n";
 }

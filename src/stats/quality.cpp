@@ -80,17 +80,36 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> observation_groups
 
 namespace {
 
-// Eqs. M47', M47'': each estimable group's statistic against χ²(r_g)/r_g, the m groups as one family
+// v_gᵀ P_g v_g and r_g = Σ r_i over a group's active members in `a` (Eqs. M30, M46); `redundancy`,
+// when given, holds a's r_i as test_observations computed them.
+std::pair<double, double> group_sums(solve::Adjustment const& a, std::vector<std::size_t> const& members,
+                                     std::span<double const> redundancy) {
+  double vtpv = 0.0, r = 0.0;
+  for (std::size_t i : members) {
+    auto const ii = static_cast<Eigen::Index>(i);
+    vtpv += a.weight[ii] * a.residual[ii] * a.residual[ii];
+    if (a.factor[ii] <= 0.0) continue;
+    if (!redundancy.empty()) {
+      r += redundancy[i];
+      continue;
+    }
+    double const q = a.covariance->observation(*a.linearization, i);
+    r += std::clamp(1.0 - a.weight[ii] * q, 0.0, 1.0);
+  }
+  return {vtpv, r};
+}
+
+// Eqs. M47', M47'': each tested group's statistic against χ²(r_g)/r_g, the m groups as one family
 // under `family` (α_g = 1 − (1 − α)^(1/m)). Its own sd (which grows with the estimate) would call
 // 34 ± 18 "realistic".
 void test_groups(std::vector<VarianceComponent>& components, TestingOptions const& testing) {
-  auto const tested = static_cast<double>(std::count_if(components.begin(), components.end(),
-                                                        [](auto const& c) { return c.factor.has_value(); }));
+  auto const tested = static_cast<double>(
+      std::count_if(components.begin(), components.end(), [](auto const& c) { return c.tested(); }));
   double const alpha = testing.decision == Decision::family
                            ? -std::expm1(std::log1p(-testing.alpha_global) / std::max(1.0, tested))
                            : testing.alpha_global;
   for (VarianceComponent& c : components) {
-    if (!c.factor) continue;
+    if (!c.tested()) continue;
     double const r0 = c.statistic_dof;
     stats::ChiSquared const chi2(r0);
     c.alpha = alpha;
@@ -105,11 +124,9 @@ void test_groups(std::vector<VarianceComponent>& components, TestingOptions cons
 
 }  // namespace
 
-std::vector<VarianceComponent> variance_components(model::Network const& network,
-                                                   solve::Adjustment const& adj,
-                                                   solve::SolveOptions const& options,
-                                                   TestingOptions const& testing,
-                                                   std::span<double const> redundancy) {
+std::vector<VarianceComponent> group_tests(model::Network const& network, solve::Adjustment const& adj,
+                                           TestingOptions const& testing,
+                                           std::span<double const> redundancy) {
   LEVERARM_ASSERT(redundancy.empty() || redundancy.size() == static_cast<std::size_t>(adj.residual.size()),
                   "one redundancy number per observation");
   std::vector<VarianceComponent> components;
@@ -117,8 +134,23 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
     VarianceComponent& c = components.emplace_back();
     c.group = label;
     c.members = members;
+    auto const [vtpv, r] = group_sums(adj, c.members, redundancy);
+    c.redundancy = r;
+    // A group with less than one redundant observation cannot estimate its own variance.
+    if (r < 1.0) continue;
+    c.statistic = vtpv / r;  // at H0's weights (Eq. M47')
+    c.statistic_dof = r;
   }
+  test_groups(components, testing);
+  return components;
+}
 
+std::vector<VarianceComponent> variance_components(model::Network const& network,
+                                                   solve::Adjustment const& adj,
+                                                   solve::SolveOptions const& options,
+                                                   TestingOptions const& testing,
+                                                   std::span<double const> redundancy) {
+  std::vector<VarianceComponent> components = group_tests(network, adj, testing, redundancy);
   // Förstner's iteration: σ̂_g² = v_gᵀ P_g v_g / r_g, then P_g /= σ̂_g², until every σ̂_g² ≈ 1 (Eq. M46).
   constexpr int kMaxVceIterations = 50;
   // Settled when each factor changed by less than 1 % of its own sd sqrt(2/r_g) (Eq. M47), or by
@@ -133,27 +165,11 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
     Eigen::VectorXd factor = current->factor;
     double change_over_tolerance = 0.0;
     for (std::size_t g = 0; g < components.size(); ++g) {
-      double vtpv = 0.0, r = 0.0;
-      for (std::size_t i : components[g].members) {
-        auto const ii = static_cast<Eigen::Index>(i);
-        vtpv += current->weight[ii] * current->residual[ii] * current->residual[ii];
-        // r_i = 1 − p_i a_i Qxx a_iᵀ (Eq. M30), as test_observations computes it; only r is needed here.
-        if (current->factor[ii] <= 0.0) continue;
-        if (iteration == 0 && !redundancy.empty()) {
-          r += redundancy[i];
-          continue;
-        }
-        double const q = current->covariance->observation(*current->linearization, i);
-        r += std::clamp(1.0 - current->weight[ii] * q, 0.0, 1.0);
-      }
+      auto const [vtpv, r] = group_sums(*current, components[g].members,
+                                        iteration == 0 ? redundancy : std::span<double const>());
       components[g].redundancy = r;
-      // A group with less than one redundant observation cannot estimate its own variance.
       if (r < 1.0) continue;
       double const estimate = vtpv / r;
-      if (iteration == 0) {  // at H0's weights (Eq. M47')
-        components[g].statistic = estimate;
-        components[g].statistic_dof = r;
-      }
       total[g] *= estimate;
       double const tolerance = std::max(kVceTolerance, kVceShareOfSd * std::sqrt(2.0 / r));
       change_over_tolerance = std::max(change_over_tolerance, std::abs(estimate - 1.0) / tolerance);
@@ -167,11 +183,10 @@ std::vector<VarianceComponent> variance_components(model::Network const& network
   }
   for (std::size_t g = 0; g < components.size(); ++g) {
     VarianceComponent& c = components[g];
-    if (c.redundancy < 1.0 || c.statistic_dof < 1.0) continue;  // not estimable: factor stays empty
+    if (c.redundancy < 1.0 || !c.tested()) continue;  // not estimable: factor stays empty
     c.factor = total[g];
     c.factor_sd = total[g] * std::sqrt(2.0 / c.redundancy);  // Eq. M47
   }
-  test_groups(components, testing);
   return components;
 }
 

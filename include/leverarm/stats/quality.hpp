@@ -63,9 +63,18 @@ struct VarianceComponent {
   double statistic_dof = 0.0;  ///< its χ² degrees of freedom: r_g at the a priori weights
   bool realistic = true;       ///< the statistic lies in [lower, upper]
   double alpha = 0.0;          ///< each group test's size: α_global shared by the m groups (M47'')
-  double p = 1.0;              ///< the chance of a factor at least this far out on its side, alone
+  double p = 1.0;              ///< the chance of a statistic at least this far out, either side, alone
   double chance = 1.0;         ///< ... and of one among the m groups: 1 − (1 − p)^m (Eq. M47'')
+  /// Tested (Eq. M47'): at least one redundant observation at the a priori weights.
+  [[nodiscard]] bool tested() const { return statistic_dof >= 1.0; }
 };
+
+/// The groups (Eq. M45) and their tests at the a priori weights (Eqs. M47', M47''), without
+/// Förstner's iteration: what decides a σ-realism finding. `redundancy` as in variance_components.
+[[nodiscard]] std::vector<VarianceComponent> group_tests(model::Network const& network,
+                                                         solve::Adjustment const& adj,
+                                                         TestingOptions const& testing,
+                                                         std::span<double const> redundancy = {});
 
 /// Förstner's iterative estimator over groups by kind, and by kind per station when there are
 /// several stations (Eq. M45). Diagnostic only: the reported solution keeps the a priori weights.
