@@ -200,9 +200,7 @@ class Trials {
     });
     t.exit_1 = t.suspect || global.alarm(truth_.testing.decision);
     if (adj.dof <= 0) return;
-    std::vector<double> redundancy;
-    redundancy.reserve(tests.size());
-    for (auto const& test : tests) redundancy.push_back(test.redundancy);
+    std::vector<double> const redundancy = stats::redundancy_numbers(tests);
     // solve's own group tests (M47''), which read the a priori weights only: no iteration needed.
     for (auto const& c : stats::group_tests(network_, adj, truth_.testing, redundancy))
       t.realism = t.realism || (c.tested() && !c.realistic);

@@ -67,7 +67,7 @@ std::unique_ptr<SolveInProgress::State> run(Survey survey, bool plan) {
 
   pipeline::test_solution(result, settings.testing);
   state->components = pipeline::start_variance_components(result, settings);
-  pipeline::mark_robust_outliers(result, settings.testing);
+  pipeline::mark_robust_outliers(result);
   pipeline::add_findings(result, least_squares, settings.testing);
   lever::LeverFrames const frames = lever::lever_frames(result.survey);
   result.imu_R_marker = frames.imu_R_marker;

@@ -134,9 +134,9 @@ void test_solution(Result& result, stats::TestingOptions const& testing) {
 
 // A down-weighted observation's own w is small by construction (its weight is); what marks it
 // as an outlier is its robustly standardized residual |ū|/s beyond the critical value.
-void mark_robust_outliers(Result& result, stats::TestingOptions const& testing) {
+void mark_robust_outliers(Result& result) {
   if (!result.robust.used || result.robust.normalized.size() != result.adjustment.residual.size()) return;
-  double const critical = stats::decision_level(testing, result.tests).critical;
+  double const critical = result.level.critical;  // test_solution's
   for (std::size_t i = 0; i < result.tests.size(); ++i) {
     if (std::abs(result.robust.normalized[static_cast<Eigen::Index>(i)]) > critical)
       result.tests[i].outlier = true;
@@ -152,9 +152,7 @@ std::future<std::vector<stats::VarianceComponent>> start_variance_components(Res
                                                                              Settings const& settings) {
   if (result.adjustment.dof <= 0 || result.planned) return {};
   bool const parallel = result.network.observations().size() >= kParallelComponentsFrom;
-  std::vector<double> redundancy;
-  redundancy.reserve(result.tests.size());
-  for (auto const& t : result.tests) redundancy.push_back(t.redundancy);
+  std::vector<double> redundancy = stats::redundancy_numbers(result.tests);
   return std::async(
       parallel ? std::launch::async : std::launch::deferred,
       [&network = result.network, &a = result.adjustment, solve = settings.solve, testing = settings.testing,

@@ -43,7 +43,7 @@ void report_failure(Result& result, solve::Adjustment adj, std::vector<Finding> 
 /// σ̂0, the global test and the single tests of result.adjustment (Eqs. M27–M36).
 void test_solution(Result& result, stats::TestingOptions const& testing);
 /// Under reweighting, the observations whose robustly standardized residual fails.
-void mark_robust_outliers(Result& result, stats::TestingOptions const& testing);
+void mark_robust_outliers(Result& result);
 /// The variance components (Eq. M46) of result.adjustment, on a second core in a large survey;
 /// empty without redundancy or for a plan. `result` must outlive the future and stay in place.
 [[nodiscard]] std::future<std::vector<stats::VarianceComponent>> start_variance_components(

@@ -32,8 +32,7 @@ double expected_false_flags(Result const& r) {
   stats::DecisionLevel const& level = r.level;
   double flags = static_cast<double>(level.tested) * level.alpha0;
   // Under `family` a vᵀPv below the range is information, not a flag: the upper tail counts.
-  if (r.global.applicable)
-    flags += level.decision == Decision::family ? level.alpha_global / 2.0 : level.alpha_global;
+  if (r.global.applicable) flags += level.global_share;
   return flags + realism_flags(r);
 }
 
@@ -80,7 +79,7 @@ std::string rule_line(Result const& r) {
     return fmt::format(
         "decision family-wise (docs/method.md M36a): a clean survey fails its tests in at most {}, the "
         "global test's upper tail {} and the largest of {} w-tests {}; {}",
-        chance_text(level.exit_chance), chance_text(level.alpha_global / 2.0), level.tested,
+        chance_text(level.exit_chance), chance_text(level.global_share), level.tested,
         chance_text(level.w_family), each);
   return fmt::format(
       "decision per test (`decision: single`, docs/method.md M36a): chance alone flags one of the {} "
@@ -110,10 +109,7 @@ std::vector<std::string> decision_lines(Result const& r) {
       "expected number of false flags in a clean survey of this geometry: {:.3f} (a count: the w-tests' "
       "{:.3f}, the global test's {:.3f}, the sigma-realism groups' {:.3f})",
       expected_false_flags(r), static_cast<double>(r.level.tested) * r.level.alpha0,
-      r.global.applicable
-          ? (r.level.decision == Decision::family ? r.level.alpha_global / 2.0 : r.level.alpha_global)
-          : 0.0,
-      realism_flags(r)));
+      r.global.applicable ? r.level.global_share : 0.0, realism_flags(r)));
   return lines;
 }
 

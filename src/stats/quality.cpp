@@ -106,7 +106,7 @@ void test_groups(std::vector<VarianceComponent>& components, TestingOptions cons
   auto const tested = static_cast<double>(
       std::count_if(components.begin(), components.end(), [](auto const& c) { return c.tested(); }));
   double const alpha = testing.decision == Decision::family
-                           ? -std::expm1(std::log1p(-testing.alpha_global) / std::max(1.0, tested))
+                           ? sidak_share(testing.alpha_global, std::max(1.0, tested))
                            : testing.alpha_global;
   for (VarianceComponent& c : components) {
     if (!c.tested()) continue;
@@ -118,7 +118,7 @@ void test_groups(std::vector<VarianceComponent>& components, TestingOptions cons
     c.realistic = c.lower <= c.statistic && c.statistic <= c.upper;
     double const below = boost::math::cdf(chi2, c.statistic * r0);
     c.p = std::min(1.0, 2.0 * std::min(below, 1.0 - below));
-    c.chance = -std::expm1(tested * std::log1p(-c.p));
+    c.chance = chance_of_any(c.p, tested);
   }
 }
 

@@ -24,6 +24,10 @@ GlobalTest global_test(double vtpv, Eigen::Index dof, double alpha) {
   return test;
 }
 
+double chance_of_any(double p, double n) { return -std::expm1(n * std::log1p(-p)); }
+
+double sidak_share(double family, double n) { return -std::expm1(std::log1p(-family) / n); }
+
 DecisionLevel decision_level(TestingOptions const& options, std::size_t tested) {
   DecisionLevel level;
   level.decision = options.decision;
@@ -33,22 +37,22 @@ DecisionLevel decision_level(TestingOptions const& options, std::size_t tested) 
   auto const n = static_cast<double>(std::max<std::size_t>(tested, 1));
   if (options.decision == Decision::family) {
     // Šidák: n independent tests of size α0 raise no flag with probability (1 − α0)ⁿ = 1 − α_g/2.
-    level.alpha0 = -std::expm1(std::log1p(-options.alpha_global / 2.0) / n);
+    level.alpha0 = sidak_share(options.alpha_global / 2.0, n);
   } else {
     level.alpha0 = options.alpha;
   }
   level.critical = w_critical(level.alpha0);
   level.delta0 = noncentrality(level.alpha0, options.power);
-  level.w_family = tested == 0 ? 0.0 : -std::expm1(n * std::log1p(-level.alpha0));
-  double const global_share =
+  level.w_family = tested == 0 ? 0.0 : chance_of_any(level.alpha0, n);
+  level.global_share =
       options.decision == Decision::family ? options.alpha_global / 2.0 : options.alpha_global;
-  level.exit_chance = std::min(1.0, global_share + level.w_family);
+  level.exit_chance = std::min(1.0, level.global_share + level.w_family);
   return level;
 }
 
 double chance_of_largest(double w, std::size_t tested) {
   double const single = 2.0 * boost::math::cdf(stats::Normal(), -std::abs(w));
-  return -std::expm1(static_cast<double>(std::max<std::size_t>(tested, 1)) * std::log1p(-single));
+  return chance_of_any(single, static_cast<double>(std::max<std::size_t>(tested, 1)));
 }
 
 std::optional<double> sigma0_posterior(double vtpv, Eigen::Index dof) {
@@ -82,6 +86,13 @@ char const* name(Control control) {
       return "excluded";
   }
   return "?";
+}
+
+std::vector<double> redundancy_numbers(std::vector<ObservationTest> const& tests) {
+  std::vector<double> r;
+  r.reserve(tests.size());
+  for (auto const& t : tests) r.push_back(t.redundancy);
+  return r;
 }
 
 std::size_t tested_count(std::vector<ObservationTest> const& tests) {

@@ -38,13 +38,21 @@ struct DecisionLevel {
   double delta0 = 0.0;        ///< k + Φ⁻¹(β0) (Eq. M33)
   double power = 0.0;         ///< β0
   double alpha_global = 0.0;  ///< the global test's size (Eq. M27)
+  /// The global test's share of exit 1: α_global/2 (its upper tail) under `family`, α_global under
+  /// `single` (Eq. M36a).
+  double global_share = 0.0;
   /// The chance that a clean survey has at least one |w| > k: 1 − (1 − α0)ⁿ (Eq. M36b).
   double w_family = 0.0;
-  /// The chance that a clean survey fails its tests (exit 1), at most: the global test's share
-  /// (α_global/2, its upper tail, under `family`; α_global under `single`) plus w_family.
+  /// The chance that a clean survey fails its tests (exit 1), at most: global_share plus w_family.
   double exit_chance = 0.0;
 };
 [[nodiscard]] DecisionLevel decision_level(TestingOptions const& options, std::size_t tested);
+
+/// The chance that at least one of n independent events of chance p happens: 1 − (1 − p)ⁿ.
+[[nodiscard]] double chance_of_any(double p, double n);
+/// Šidák's size of each of n independent tests whose family has size `family`: the p with
+/// chance_of_any(p, n) = family (Eq. M36a, M47'').
+[[nodiscard]] double sidak_share(double family, double n);
 
 /// The chance that the largest of n independent |w| of a clean survey reaches |w|:
 /// 1 − (1 − 2Φ(−|w|))ⁿ (Eq. M36b); the single test's p-value at n = 1.
@@ -109,6 +117,9 @@ struct LargestW {
   double chance = 1.0;  ///< chance_of_largest(w, tested_count)
 };
 [[nodiscard]] std::optional<LargestW> largest_w(std::vector<ObservationTest> const& tests);
+
+/// The tests' redundancy numbers r_i, in observation order (what variance_components reuses).
+[[nodiscard]] std::vector<double> redundancy_numbers(std::vector<ObservationTest> const& tests);
 
 /// n of Eq. M36a: the observations that have a w-test (the excluded ones' by their predicted residual).
 [[nodiscard]] std::size_t tested_count(std::vector<ObservationTest> const& tests);
