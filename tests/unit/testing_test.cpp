@@ -29,9 +29,11 @@ TEST(DecisionLevel, SidakShareOfTheFamily) {
     EXPECT_NEAR(std::pow(1.0 - level.alpha0, static_cast<double>(n)), 0.975,
                 1e-15 * static_cast<double>(n) + 1e-14)
         << n;
+    // Exact in exact arithmetic; 1e-12 is rounding in expm1/log1p.
     EXPECT_NEAR(level.w_family, 0.025, 1e-12) << n;
     EXPECT_NEAR(level.exit_chance, 0.05, 1e-12) << n;
-    // The largest |w| at k has exactly the family's chance (Eq. M36b).
+    // The largest |w| at k has exactly the family's chance (Eq. M36b); 1e-9 bounds the round trip
+    // through Boost's normal quantile and cdf (each good to a few ulps, times n up to 1e5).
     EXPECT_NEAR(stats::chance_of_largest(level.critical, n), 0.025, 1e-9) << n;
     EXPECT_NEAR(level.delta0, level.critical + 0.8416212335729143, 1e-12) << n;  // Φ⁻¹(0.8)
   }
@@ -50,6 +52,7 @@ TEST(DecisionLevel, SidakShareOfTheFamily) {
 // alarm under the family rule.
 TEST(DecisionLevel, GlobalTestSideAndChance) {
   stats::GlobalTest const high = stats::global_test(71.420, 50, 0.05);  // the upper 2.5 % point
+  // 71.420 is the table's 3-decimal value: half a unit there moves p by less than 1e-4.
   EXPECT_NEAR(high.p, 0.05, 1e-4);
   stats::GlobalTest const low = stats::global_test(30.0, 50, 0.05);
   EXPECT_FALSE(low.passed);
